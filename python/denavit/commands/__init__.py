@@ -1,0 +1,1 @@
+"""Subcommands of the ``denavit`` CLI, one module each (see ``denavit.cli``)."""

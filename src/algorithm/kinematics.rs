@@ -1,0 +1,64 @@
+//! Forward kinematics: `world_from_joint_i = world_from_parent * placement_i * joint_i(q_i)`.
+//!
+//! One forward pass over joints `0..n` (parents come first), then frames
+//! `world_from_frame = world_from_joint * joint_from_frame`.
+
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::SE3;
+
+/// Forward kinematics of every joint: fills `data.parent_from_joint` and `data.world_from_joint`
+/// (n each). Checks `q` (dof, finite).
+///
+/// # Example
+/// ```
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// denavit::algorithm::forward_kinematics(&model, &mut data, &[0.0, 0.0]).unwrap();
+/// denavit::algorithm::update_frames(&model, &mut data);
+/// let tip = data.world_from_frame[model.end_effector];
+/// assert!((tip.trans.x - 2.0).abs() < 1e-12);
+/// ```
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    model.check_q("q", q)?;
+    forward_kinematics_unchecked(model, data, q);
+    Ok(())
+}
+
+/// [`forward_kinematics`] without the checks on `q` (its length must be `dof`).
+#[inline]
+pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+    for i in 0..model.dof() {
+        let motion = model.joint_types[i].transform(&model.joint_axes[i], q[i]);
+        let lmi = model.joint_placements[i] * motion;
+        data.parent_from_joint[i] = lmi;
+        data.world_from_joint[i] = match model.parents[i] {
+            Some(p) => data.world_from_joint[p] * lmi,
+            None => lmi,
+        };
+    }
+}
+
+/// Fills `data.world_from_frame` (nframes) from `data.world_from_joint`; call after
+/// [`forward_kinematics`].
+#[inline]
+pub fn update_frames(model: &Model, data: &mut Data) {
+    for (k, f) in model.frames.iter().enumerate() {
+        data.world_from_frame[k] = match f.parent {
+            Some(j) => data.world_from_joint[j] * f.placement,
+            None => f.placement,
+        };
+    }
+}
+
+/// `world_from_frame` of frame `frame` from `data.world_from_joint` (after
+/// [`forward_kinematics`]), without touching the other frames.
+#[inline]
+pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> SE3 {
+    let f = &model.frames[frame];
+    match f.parent {
+        Some(j) => data.world_from_joint[j] * f.placement,
+        None => f.placement,
+    }
+}

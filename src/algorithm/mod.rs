@@ -1,0 +1,10 @@
+//! The algorithms, one family per file, each named as in the literature.
+//!
+//! Each takes `&Model`, `&mut Data` and the joint-space inputs, checks sizes and finiteness once
+//! at the entry point, and writes its results into `Data`. Functions ending in `_unchecked` skip
+//! the checks for callers that have already made them (batches, inner loops).
+
+pub mod batch;
+pub mod kinematics;
+
+pub use kinematics::{forward_kinematics, frame_placement, update_frames};

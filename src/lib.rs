@@ -1,0 +1,22 @@
+#![doc = include_str!("../README.md")]
+#![deny(missing_docs)]
+
+pub mod algorithm;
+pub mod data;
+pub mod error;
+pub mod model;
+pub mod spatial;
+
+#[cfg(feature = "python")]
+mod python;
+
+pub use data::Data;
+pub use error::{Error, Result};
+pub use model::dh::{DhConvention, DhLink, DhTable};
+pub use model::{Frame, FrameKind, JointType, Model, ModelBuilder};
+pub use spatial::{Force, Inertia, Motion, SE3};
+
+/// The built-in robots (see [`model::library`]).
+pub mod models {
+    pub use crate::model::library::*;
+}

@@ -1,0 +1,182 @@
+//! Assembling a [`Model`] joint by joint, with validation at the end.
+
+use super::{Frame, FrameKind, JointType, Mimic, Model, DEFAULT_GRAVITY};
+use crate::error::{Error, Result};
+use crate::spatial::{Inertia, SE3};
+use nalgebra::Vector3;
+
+/// Builds a [`Model`]. Joints must be added parents first (which any depth-first or
+/// breadth-first walk of a tree does); `build` checks names, axes, limits and inertias.
+///
+/// # Example
+/// ```
+/// use denavit::model::{ModelBuilder, JointType};
+/// use denavit::spatial::{SE3, Inertia};
+/// use nalgebra::{Vector3, Matrix3};
+/// let mut b = ModelBuilder::new("pendulum");
+/// let j = b.add_joint("hinge", None, SE3::identity(), JointType::Revolute, Vector3::z(), None).unwrap();
+/// b.add_inertia(j, Inertia::new(1.0, Vector3::new(1.0, 0.0, 0.0), Matrix3::zeros()));
+/// b.add_frame("tip", Some(j), SE3::translation(1.0, 0.0, 0.0), denavit::model::FrameKind::Tool).unwrap();
+/// let model = b.build().unwrap();
+/// assert_eq!(model.dof(), 1);
+/// ```
+#[derive(Debug, Clone)]
+pub struct ModelBuilder {
+    model: Model,
+    end_effector: Option<String>,
+}
+
+impl ModelBuilder {
+    /// An empty model called `name`.
+    pub fn new(name: &str) -> Self {
+        Self {
+            model: Model {
+                name: name.to_string(),
+                joint_names: vec![],
+                joint_types: vec![],
+                joint_axes: vec![],
+                parents: vec![],
+                joint_placements: vec![],
+                inertias: vec![],
+                lower_limits: vec![],
+                upper_limits: vec![],
+                velocity_limits: vec![],
+                effort_limits: vec![],
+                children: vec![],
+                frames: vec![],
+                end_effector: 0,
+                gravity: Vector3::from(DEFAULT_GRAVITY),
+                world_inertia: Inertia::zero(),
+                mimics: vec![],
+                dh: None,
+            },
+            end_effector: None,
+        }
+    }
+
+    /// Add a joint; returns its index. `placement` is `parent_from_joint` at `q = 0`, `axis` is
+    /// in the joint's frame (normalised here), `limits` are `(lower, upper)`.
+    pub fn add_joint(
+        &mut self,
+        name: &str,
+        parent: Option<usize>,
+        placement: SE3,
+        joint_type: JointType,
+        axis: Vector3<f64>,
+        limits: Option<(f64, f64)>,
+    ) -> Result<usize> {
+        let m = &mut self.model;
+        let idx = m.joint_names.len();
+        if let Some(p) = parent {
+            if p >= idx {
+                return Err(Error::InvalidParameter {
+                    what: format!("parent of joint '{name}'"),
+                    message: format!("parent index {p} is not an earlier joint (have {idx})"),
+                });
+            }
+        }
+        let norm = axis.norm();
+        if !norm.is_finite() || norm < 1e-12 {
+            return Err(Error::InvalidParameter {
+                what: format!("axis of joint '{name}'"),
+                message: format!("axis {:?} has no direction", axis.as_slice()),
+            });
+        }
+        let (lo, hi) = limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Err(Error::InvalidParameter {
+                what: format!("limits of joint '{name}'"),
+                message: format!("lower {lo} must not exceed upper {hi}"),
+            });
+        }
+        m.joint_names.push(name.to_string());
+        m.joint_types.push(joint_type);
+        m.joint_axes.push(axis / norm);
+        m.parents.push(parent);
+        m.joint_placements.push(placement);
+        m.inertias.push(Inertia::zero());
+        m.lower_limits.push(lo);
+        m.upper_limits.push(hi);
+        m.velocity_limits.push(f64::INFINITY);
+        m.effort_limits.push(f64::INFINITY);
+        m.children.push(vec![]);
+        if let Some(p) = parent {
+            m.children[p].push(idx);
+        }
+        Ok(idx)
+    }
+
+    /// Set a joint's velocity and effort limits.
+    pub fn set_joint_dynamics_limits(&mut self, joint: usize, velocity: f64, effort: f64) {
+        self.model.velocity_limits[joint] = velocity;
+        self.model.effort_limits[joint] = effort;
+    }
+
+    /// Add an inertia (expressed in the joint's frame, or world frame for `None`) to a body.
+    pub fn add_inertia_to(&mut self, joint: Option<usize>, inertia: Inertia) {
+        match joint {
+            Some(j) => self.model.inertias[j] = self.model.inertias[j].add(&inertia),
+            None => self.model.world_inertia = self.model.world_inertia.add(&inertia),
+        }
+    }
+
+    /// Add an inertia (expressed in the joint's frame) to joint `joint`'s body.
+    pub fn add_inertia(&mut self, joint: usize, inertia: Inertia) {
+        self.add_inertia_to(Some(joint), inertia);
+    }
+
+    /// Add a named frame; `placement` is `joint_from_frame` (`world_from_frame` for `None`).
+    pub fn add_frame(&mut self, name: &str, parent: Option<usize>, placement: SE3, kind: FrameKind) -> Result<usize> {
+        if self.model.frames.iter().any(|f| f.name == name) {
+            return Err(Error::InvalidParameter { what: "frame name".into(), message: format!("duplicate frame '{name}'") });
+        }
+        self.model.frames.push(Frame { name: name.to_string(), parent, placement, kind });
+        Ok(self.model.frames.len() - 1)
+    }
+
+    /// Record a mimic relation.
+    pub fn add_mimic(&mut self, mimic: Mimic) {
+        self.model.mimics.push(mimic);
+    }
+
+    /// Choose the default end effector by frame name (default: the last frame added).
+    pub fn set_end_effector(&mut self, name: &str) {
+        self.end_effector = Some(name.to_string());
+    }
+
+    /// Attach the DH table the model was made from.
+    pub fn set_dh(&mut self, dh: super::dh::DhTable) {
+        self.model.dh = Some(dh);
+    }
+
+    /// Validate and return the model.
+    pub fn build(self) -> Result<Model> {
+        let mut m = self.model;
+        for (i, name) in m.joint_names.iter().enumerate() {
+            if m.joint_names[..i].contains(name) {
+                return Err(Error::InvalidParameter { what: "joint name".into(), message: format!("duplicate joint '{name}'") });
+            }
+        }
+        for (i, p) in m.joint_placements.iter().enumerate() {
+            if p.rot.iter().chain(p.trans.iter()).any(|x| !x.is_finite()) {
+                return Err(Error::InvalidParameter {
+                    what: format!("placement of joint '{}'", m.joint_names[i]),
+                    message: "not finite".into(),
+                });
+            }
+        }
+        for f in &m.frames {
+            if f.placement.rot.iter().chain(f.placement.trans.iter()).any(|x| !x.is_finite()) {
+                return Err(Error::InvalidParameter { what: format!("placement of frame '{}'", f.name), message: "not finite".into() });
+            }
+        }
+        if m.frames.is_empty() {
+            m.frames.push(Frame { name: "base".into(), parent: None, placement: SE3::identity(), kind: FrameKind::Base });
+        }
+        m.end_effector = match &self.end_effector {
+            Some(n) => m.frame_index(n)?,
+            None => m.frames.len() - 1,
+        };
+        Ok(m)
+    }
+}

@@ -1,0 +1,200 @@
+//! Loading URDF (through urdf-rs) into a [`Model`], fallibly, saying what was not understood.
+//!
+//! Supported: `revolute`, `continuous` (one angle, no limits), `prismatic` and `fixed` joints;
+//! branching trees; `<inertial>` with its `<origin>` (position and rotation); `<limit>`; mimic
+//! joints, loaded as independent joints and listed in [`Model::mimics`]. The root link is welded
+//! to the world. Every URDF link becomes a frame named as in the URDF; links welded by fixed
+//! joints merge their inertia into the moving body that carries them. Meshes are ignored.
+//!
+//! Refused with an error naming the element: floating, planar and spherical joints, malformed
+//! XML, missing or duplicate links or joints, a link with two parents, cycles, several roots,
+//! a joint whose parent is its child, a zero axis, non-finite numbers, physically impossible
+//! inertias (negative mass, non-PSD tensor, triangle inequality broken), mimic joints that name
+//! a missing or fixed joint.
+//!
+//! Joint order (= coordinate order): depth first from the root, a link's child joints in the
+//! order the document lists them. A revolute or prismatic joint whose `<limit>` gives
+//! `lower == upper == 0` (what an omitted `lower`/`upper` reads as) is treated as unlimited.
+
+use super::{FrameKind, JointType, Mimic, Model, ModelBuilder};
+use crate::error::{Error, Result};
+use crate::spatial::{Inertia, SE3};
+use nalgebra::{Matrix3, Vector3};
+use std::collections::HashMap;
+
+fn urdf_err(element: impl Into<String>, message: impl Into<String>) -> Error {
+    Error::Urdf { element: element.into(), message: message.into() }
+}
+
+/// Parse URDF text into a model.
+pub fn from_str(xml: &str) -> Result<Model> {
+    let robot = urdf_rs::read_from_string(xml).map_err(|e| urdf_err("document", e.to_string()))?;
+    Model::try_from(&robot)
+}
+
+/// Read a URDF file into a model.
+pub fn from_file(path: &std::path::Path) -> Result<Model> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
+    from_str(&text)
+}
+
+fn pose(p: &urdf_rs::Pose, element: &str) -> Result<SE3> {
+    let v: Vec<f64> = p.xyz.0.iter().chain(p.rpy.0.iter()).copied().collect();
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(urdf_err(element, format!("origin has non-finite numbers (xyz {:?}, rpy {:?})", p.xyz.0, p.rpy.0)));
+    }
+    Ok(SE3::from_rpy_xyz(p.rpy.0, p.xyz.0))
+}
+
+fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia> {
+    let el = format!("link '{}' <inertial>", l.name);
+    let o = pose(&l.inertial.origin, &el)?;
+    let i = &l.inertial.inertia;
+    let m = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+    let local = Inertia::try_new(l.inertial.mass.value, Vector3::zeros(), m, &format!("link '{}'", l.name))
+        .map_err(|e| urdf_err(&el, e.to_string()))?;
+    Ok(o.act_inertia(&local))
+}
+
+impl TryFrom<&urdf_rs::Robot> for Model {
+    type Error = Error;
+
+    fn try_from(robot: &urdf_rs::Robot) -> Result<Model> {
+        let mut link_idx: HashMap<&str, usize> = HashMap::new();
+        for (k, l) in robot.links.iter().enumerate() {
+            if l.name.is_empty() {
+                return Err(urdf_err(format!("link #{}", k + 1), "has no name"));
+            }
+            if link_idx.insert(l.name.as_str(), k).is_some() {
+                return Err(urdf_err(format!("link '{}'", l.name), "is defined twice"));
+            }
+        }
+        if robot.links.is_empty() {
+            return Err(urdf_err("robot", "has no links"));
+        }
+        let mut joint_names: HashMap<&str, usize> = HashMap::new();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+        let mut child_joints: Vec<Vec<usize>> = vec![vec![]; robot.links.len()];
+        for (k, j) in robot.joints.iter().enumerate() {
+            let el = format!("joint '{}'", j.name);
+            if j.name.is_empty() {
+                return Err(urdf_err(format!("joint #{}", k + 1), "has no name"));
+            }
+            if joint_names.insert(j.name.as_str(), k).is_some() {
+                return Err(urdf_err(&el, "is defined twice"));
+            }
+            match j.joint_type {
+                urdf_rs::JointType::Revolute
+                | urdf_rs::JointType::Continuous
+                | urdf_rs::JointType::Prismatic
+                | urdf_rs::JointType::Fixed => {}
+                ref t => {
+                    let kind = format!("{t:?}").to_lowercase();
+                    return Err(Error::UnsupportedJoint { name: j.name.clone(), kind });
+                }
+            }
+            let p = *link_idx
+                .get(j.parent.link.as_str())
+                .ok_or_else(|| urdf_err(&el, format!("parent link '{}' does not exist", j.parent.link)))?;
+            let c = *link_idx
+                .get(j.child.link.as_str())
+                .ok_or_else(|| urdf_err(&el, format!("child link '{}' does not exist", j.child.link)))?;
+            if p == c {
+                return Err(urdf_err(&el, format!("link '{}' is both its parent and its child", j.parent.link)));
+            }
+            if let Some(other) = parent_joint[c] {
+                return Err(urdf_err(
+                    &el,
+                    format!("link '{}' is already the child of joint '{}' (a link has one parent; closed loops are not supported)", j.child.link, robot.joints[other].name),
+                ));
+            }
+            parent_joint[c] = Some(k);
+            child_joints[p].push(k);
+        }
+        let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
+        let root = match roots.as_slice() {
+            [r] => *r,
+            [] => return Err(urdf_err("robot", "has no root link (the joints form a cycle)")),
+            _ => {
+                let names: Vec<&str> = roots.iter().map(|&r| robot.links[r].name.as_str()).collect();
+                return Err(urdf_err("robot", format!("has {} root links ({}); a URDF must be one tree", names.len(), names.join(", "))));
+            }
+        };
+
+        let mut b = ModelBuilder::new(&robot.name);
+        // Where each link's frame sits: (joint carrying it, joint_from_link).
+        let mut link_at: Vec<Option<(Option<usize>, SE3)>> = vec![None; robot.links.len()];
+        link_at[root] = Some((None, SE3::identity()));
+        b.add_frame(&robot.links[root].name, None, SE3::identity(), FrameKind::Base)?;
+        b.add_inertia_to(None, link_inertia(&robot.links[root])?);
+        let mut urdf_to_joint: HashMap<usize, usize> = HashMap::new();
+        let mut stack: Vec<usize> = child_joints[root].iter().rev().copied().collect();
+        let mut visited = 1usize;
+        while let Some(k) = stack.pop() {
+            let j = &robot.joints[k];
+            let el = format!("joint '{}'", j.name);
+            let p = link_idx[j.parent.link.as_str()];
+            let c = link_idx[j.child.link.as_str()];
+            let (pjoint, p_from_link) = link_at[p].ok_or_else(|| urdf_err(&el, "parent link not reached from the root"))?;
+            let origin = pose(&j.origin, &el)?;
+            let placement = p_from_link * origin;
+            let child_link = &robot.links[c];
+            let inertia = link_inertia(child_link)?;
+            match j.joint_type {
+                urdf_rs::JointType::Fixed => {
+                    link_at[c] = Some((pjoint, placement));
+                    b.add_inertia_to(pjoint, placement.act_inertia(&inertia));
+                    b.add_frame(&child_link.name, pjoint, placement, FrameKind::Link)?;
+                }
+                ref t => {
+                    let axis = Vector3::from(j.axis.xyz.0);
+                    if axis.iter().any(|x| !x.is_finite()) || axis.norm() < 1e-12 {
+                        return Err(urdf_err(&el, format!("axis {:?} is not a direction", j.axis.xyz.0)));
+                    }
+                    let jt = if *t == urdf_rs::JointType::Prismatic { JointType::Prismatic } else { JointType::Revolute };
+                    let lim = &j.limit;
+                    let limits = if *t == urdf_rs::JointType::Continuous || (lim.lower == 0.0 && lim.upper == 0.0) {
+                        None
+                    } else {
+                        if lim.lower.is_nan() || lim.upper.is_nan() || lim.lower > lim.upper {
+                            return Err(urdf_err(&el, format!("limit lower {} exceeds upper {}", lim.lower, lim.upper)));
+                        }
+                        Some((lim.lower, lim.upper))
+                    };
+                    let ji = b.add_joint(&j.name, pjoint, placement, jt, axis, limits).map_err(|e| urdf_err(&el, e.to_string()))?;
+                    let vel = if lim.velocity > 0.0 { lim.velocity } else { f64::INFINITY };
+                    let eff = if lim.effort > 0.0 { lim.effort } else { f64::INFINITY };
+                    b.set_joint_dynamics_limits(ji, vel, eff);
+                    urdf_to_joint.insert(k, ji);
+                    link_at[c] = Some((Some(ji), SE3::identity()));
+                    b.add_inertia(ji, inertia);
+                    b.add_frame(&child_link.name, Some(ji), SE3::identity(), FrameKind::Link)?;
+                }
+            }
+            visited += 1;
+            stack.extend(child_joints[c].iter().rev().copied());
+        }
+        if visited != robot.links.len() {
+            let lost: Vec<&str> =
+                (0..robot.links.len()).filter(|&l| link_at[l].is_none()).map(|l| robot.links[l].name.as_str()).collect();
+            return Err(urdf_err("robot", format!("links not reachable from the root (a cycle?): {}", lost.join(", "))));
+        }
+        for (k, j) in robot.joints.iter().enumerate() {
+            if let Some(m) = &j.mimic {
+                let el = format!("joint '{}' <mimic>", j.name);
+                let target = *joint_names.get(m.joint.as_str()).ok_or_else(|| urdf_err(&el, format!("names joint '{}', which does not exist", m.joint)))?;
+                let (Some(&ji), Some(&ti)) = (urdf_to_joint.get(&k), urdf_to_joint.get(&target)) else {
+                    return Err(urdf_err(&el, "mimic between fixed joints"));
+                };
+                let multiplier = m.multiplier.unwrap_or(1.0);
+                let offset = m.offset.unwrap_or(0.0);
+                if !multiplier.is_finite() || !offset.is_finite() {
+                    return Err(urdf_err(&el, "multiplier and offset must be finite"));
+                }
+                b.add_mimic(Mimic { joint: ji, mimicked: ti, multiplier, offset });
+            }
+        }
+        b.build()
+    }
+}

@@ -1,0 +1,126 @@
+//! The one mapping from [`crate::Error`] to Python exceptions.
+//!
+//! Tree: `DenavitError(ValueError)` is the base; `DimensionError`, `NonFiniteError`,
+//! `UnknownNameError` (also a `KeyError`), `UrdfError`, `UnsupportedJointError(UrdfError)`,
+//! `DHTableError`, `InvalidParameterError`, `NotPositiveDefiniteError`, `NotConvergedError`,
+//! `NumericalError`, `DenavitIOError` (also an `OSError`) derive from it.
+
+use crate::error::Error;
+use pyo3::exceptions::{PyKeyError, PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+pyo3::create_exception!(_core, DenavitError, PyValueError, "Base of every denavit error (a ValueError).");
+pyo3::create_exception!(_core, DimensionError, DenavitError, "An input has the wrong shape or size.");
+pyo3::create_exception!(_core, NonFiniteError, DenavitError, "An input contains NaN or infinity.");
+pyo3::create_exception!(_core, DTypeError, DenavitError, "An input's dtype cannot be converted to float64 (complex, object, str).");
+pyo3::create_exception!(_core, UrdfError, DenavitError, "A URDF document cannot be turned into a model.");
+pyo3::create_exception!(_core, UnsupportedJointError, UrdfError, "A joint type denavit does not model (floating, planar, ...).");
+pyo3::create_exception!(_core, DHTableError, DenavitError, "A DH table (in code or in a file) is not valid.");
+pyo3::create_exception!(_core, InvalidParameterError, DenavitError, "A parameter outside its valid range.");
+pyo3::create_exception!(_core, NotPositiveDefiniteError, DenavitError, "A matrix that must be positive definite is not.");
+pyo3::create_exception!(_core, NotConvergedError, DenavitError, "An iterative method stopped before meeting its tolerance.");
+pyo3::create_exception!(_core, NumericalError, DenavitError, "A computation produced a non-finite result.");
+
+/// `UnknownNameError` derives from both `DenavitError` and `KeyError`, `DenavitIOError` from
+/// `DenavitError` and `OSError`; `create_exception!` makes single-base classes, so these two are
+/// made with `type()` at import time.
+static UNKNOWN_NAME: pyo3::sync::PyOnceLock<Py<pyo3::types::PyType>> = pyo3::sync::PyOnceLock::new();
+static IO_ERROR: pyo3::sync::PyOnceLock<Py<pyo3::types::PyType>> = pyo3::sync::PyOnceLock::new();
+
+fn make_type(py: Python<'_>, name: &str, bases: Bound<'_, PyTuple>, doc: &str) -> PyResult<Py<pyo3::types::PyType>> {
+    let builtins = py.import("builtins")?;
+    let ns = pyo3::types::PyDict::new(py);
+    ns.set_item("__doc__", doc)?;
+    ns.set_item("__module__", "denavit")?;
+    let t = builtins.getattr("type")?.call1((name, bases, ns))?;
+    Ok(t.cast_into::<pyo3::types::PyType>()?.unbind())
+}
+
+fn unknown_name(py: Python<'_>) -> PyResult<&Bound<'_, pyo3::types::PyType>> {
+    UNKNOWN_NAME
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [py.get_type::<DenavitError>().into_any(), py.get_type::<PyKeyError>().into_any()])?;
+            make_type(py, "UnknownNameError", bases, "A frame or joint name the model does not have.")
+        })
+        .map(|t| t.bind(py))
+}
+
+fn io_error(py: Python<'_>) -> PyResult<&Bound<'_, pyo3::types::PyType>> {
+    IO_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [py.get_type::<DenavitError>().into_any(), py.get_type::<PyOSError>().into_any()])?;
+            make_type(py, "DenavitIOError", bases, "A file could not be read or written.")
+        })
+        .map(|t| t.bind(py))
+}
+
+/// Convert a crate error into the matching Python exception.
+pub fn to_py(e: Error) -> PyErr {
+    let msg = e.to_string();
+    match e {
+        Error::SizeMismatch { .. } => DimensionError::new_err(msg),
+        Error::NonFinite { .. } => NonFiniteError::new_err(msg),
+        Error::UnknownFrame { .. } | Error::UnknownJoint { .. } => Python::attach(|py| match unknown_name(py) {
+            Ok(t) => PyErr::from_type(t.clone(), msg),
+            Err(e) => e,
+        }),
+        Error::Urdf { .. } => UrdfError::new_err(msg),
+        Error::UnsupportedJoint { .. } => UnsupportedJointError::new_err(msg),
+        Error::DhTable { .. } => DHTableError::new_err(msg),
+        Error::InvalidParameter { .. } => InvalidParameterError::new_err(msg),
+        Error::NotPositiveDefinite { .. } => NotPositiveDefiniteError::new_err(msg),
+        Error::NotConverged { .. } => NotConvergedError::new_err(msg),
+        Error::Numerical { .. } => NumericalError::new_err(msg),
+        Error::Io { .. } => Python::attach(|py| match io_error(py) {
+            Ok(t) => PyErr::from_type(t.clone(), msg),
+            Err(e) => e,
+        }),
+    }
+}
+
+/// Extension for `Result<T, Error>` -> `PyResult<T>`.
+pub trait IntoPyResult<T> {
+    /// Map the error with [`to_py`].
+    fn py(self) -> PyResult<T>;
+}
+
+impl<T> IntoPyResult<T> for crate::Result<T> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(to_py)
+    }
+}
+
+/// Run `f`, turning a Rust panic into a `DenavitError` instead of letting it reach Python.
+/// A last line of defence: library code returns errors and should never panic.
+pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(p) => {
+            let what = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".into());
+            Err(DenavitError::new_err(format!("internal error (please report): {what}")))
+        }
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("DenavitError", py.get_type::<DenavitError>())?;
+    m.add("DimensionError", py.get_type::<DimensionError>())?;
+    m.add("NonFiniteError", py.get_type::<NonFiniteError>())?;
+    m.add("DTypeError", py.get_type::<DTypeError>())?;
+    m.add("UrdfError", py.get_type::<UrdfError>())?;
+    m.add("UnsupportedJointError", py.get_type::<UnsupportedJointError>())?;
+    m.add("DHTableError", py.get_type::<DHTableError>())?;
+    m.add("InvalidParameterError", py.get_type::<InvalidParameterError>())?;
+    m.add("NotPositiveDefiniteError", py.get_type::<NotPositiveDefiniteError>())?;
+    m.add("NotConvergedError", py.get_type::<NotConvergedError>())?;
+    m.add("NumericalError", py.get_type::<NumericalError>())?;
+    m.add("UnknownNameError", unknown_name(py)?)?;
+    m.add("DenavitIOError", io_error(py)?)?;
+    Ok(())
+}

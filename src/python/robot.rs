@@ -1,0 +1,552 @@
+//! The `Robot` and `DHLink` classes: construction, model properties, forward kinematics, and the
+//! shared machinery (`map_rows`) every algorithm binding uses for single and batched calls.
+
+use super::convert::{self, Rows};
+use super::errors::{guard, DimensionError, InvalidParameterError, IntoPyResult};
+use crate::algorithm::{batch, kinematics};
+use crate::model::dh::{DhConvention, DhLink, DhTable};
+use crate::model::{library, JointType, Model};
+use crate::{Data, SE3};
+use nalgebra::{Matrix3, Matrix4, Vector3};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::sync::{Arc, Mutex, RwLock};
+
+/// A robot: an immutable model plus a pool of workspaces. Thread-safe; batched calls release
+/// the GIL and run on all cores.
+#[pyclass(name = "Robot", module = "denavit._core", frozen)]
+pub struct PyRobot {
+    model: RwLock<Arc<Model>>,
+    pool: Mutex<Vec<Data>>,
+}
+
+impl PyRobot {
+    pub fn new(model: Model) -> Self {
+        Self { model: RwLock::new(Arc::new(model)), pool: Mutex::new(Vec::new()) }
+    }
+
+    /// The current model (cheap: an `Arc` clone).
+    pub fn model(&self) -> Arc<Model> {
+        match self.model.read() {
+            Ok(g) => g.clone(),
+            Err(p) => p.into_inner().clone(),
+        }
+    }
+
+    /// Change the model (gravity, end effector): copy-on-write.
+    pub fn update_model(&self, f: impl FnOnce(&mut Model) -> crate::Result<()>) -> PyResult<()> {
+        let mut g = match self.model.write() {
+            Ok(g) => g,
+            Err(p) => p.into_inner(),
+        };
+        let mut m = (**g).clone();
+        f(&mut m).py()?;
+        *g = Arc::new(m);
+        Ok(())
+    }
+
+    /// Run `f` with a pooled workspace (no allocation in the steady state).
+    pub fn with_data<R>(&self, model: &Model, f: impl FnOnce(&mut Data) -> R) -> R {
+        let mut data = self.pool.lock().ok().and_then(|mut p| p.pop()).unwrap_or_else(|| Data::new(model));
+        let r = f(&mut data);
+        if let Ok(mut p) = self.pool.lock() {
+            if p.len() < 8 {
+                p.push(data);
+            }
+        }
+        r
+    }
+
+    /// Evaluate `f(model, data, row_inputs, row_out)` for each row of the inputs (broadcasting
+    /// unbatched inputs), returning an array of shape `item` (single) or `(N, *item)` (batched).
+    /// Batches release the GIL and run in parallel.
+    pub fn map_rows<'py, F>(&self, py: Python<'py>, inputs: &[&Rows], item: &[usize], f: F) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
+    {
+        let model = self.model();
+        let out_len: usize = item.iter().product();
+        let batched = inputs.iter().any(|r| r.batched);
+        if !batched {
+            let mut out = vec![0.0; out_len];
+            let rows: Vec<&[f64]> = inputs.iter().map(|r| r.row(0)).collect();
+            guard(|| self.with_data(&model, |d| f(&model, d, &rows, &mut out)).py())?;
+            return convert::array(py, item, out);
+        }
+        let n = inputs.iter().filter(|r| r.batched).map(|r| r.rows).max().unwrap_or(0);
+        for r in inputs.iter().filter(|r| r.batched) {
+            if r.rows != n {
+                return Err(DimensionError::new_err(format!("batched inputs disagree on N: {} and {}", n, r.rows)));
+            }
+        }
+        let expanded: Vec<Vec<f64>> = inputs
+            .iter()
+            .map(|r| if r.batched { Vec::new() } else { r.row(0).repeat(n) })
+            .collect();
+        let bufs: Vec<(&[f64], usize)> = inputs
+            .iter()
+            .zip(&expanded)
+            .map(|(r, e)| if r.batched { (r.data.as_slice(), r.cols) } else { (e.as_slice(), r.cols) })
+            .collect();
+        let mut out = vec![0.0; n * out_len];
+        let m: &Model = &model;
+        py.detach(|| guard(|| batch::for_each_row(m, &bufs, &mut out, out_len, |m, d, ins, o| f(m, d, ins, o)).py()))?;
+        convert::array(py, &convert::out_shape(true, n, item), out)
+    }
+}
+
+fn se3_rows(t: &SE3, out: &mut [f64]) {
+    convert::write_row_major(&t.to_homogeneous(), out);
+}
+
+fn parse_joint(s: &str) -> PyResult<JointType> {
+    match s {
+        "revolute" | "R" | "r" => Ok(JointType::Revolute),
+        "prismatic" | "P" | "p" => Ok(JointType::Prismatic),
+        _ => Err(InvalidParameterError::new_err(format!("joint '{s}' is not 'revolute' or 'prismatic'"))),
+    }
+}
+
+fn inertia_matrix(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Matrix3<f64>> {
+    let Some(obj) = obj else { return Ok(Matrix3::zeros()) };
+    if obj.is_none() {
+        return Ok(Matrix3::zeros());
+    }
+    let (d, shape) = convert::to_f64_array(obj, "inertia")?;
+    let m = match shape.as_slice() {
+        [3, 3] => Matrix3::from_row_slice(&d),
+        [6] => Matrix3::new(d[0], d[3], d[4], d[3], d[1], d[5], d[4], d[5], d[2]),
+        [3] => Matrix3::from_diagonal(&Vector3::new(d[0], d[1], d[2])),
+        _ => {
+            return Err(DimensionError::new_err(format!(
+                "inertia: expected (3, 3), (6,) [ixx, iyy, izz, ixy, ixz, iyz] or (3,) diagonal, got {}",
+                convert::shape_str(&shape)
+            )))
+        }
+    };
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err(super::errors::NonFiniteError::new_err("inertia has non-finite entries"));
+    }
+    Ok(m)
+}
+
+/// One row of a DH table with its joint, limits and inertia. Angles in radians, lengths in m.
+#[pyclass(name = "DHLink", module = "denavit._core", from_py_object)]
+#[derive(Clone)]
+pub struct PyDHLink {
+    pub link: DhLink,
+}
+
+#[pymethods]
+impl PyDHLink {
+    #[new]
+    #[pyo3(signature = (a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="revolute", limits=None, mass=0.0, com=None, inertia=None, name=None, velocity_limit=None, effort_limit=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn py_new(
+        a: f64,
+        alpha: f64,
+        d: f64,
+        theta: f64,
+        joint: &str,
+        limits: Option<(f64, f64)>,
+        mass: f64,
+        com: Option<&Bound<'_, PyAny>>,
+        inertia: Option<&Bound<'_, PyAny>>,
+        name: Option<String>,
+        velocity_limit: Option<f64>,
+        effort_limit: Option<f64>,
+    ) -> PyResult<Self> {
+        for (w, v) in [("a", a), ("alpha", alpha), ("d", d), ("theta", theta), ("mass", mass)] {
+            if !v.is_finite() {
+                return Err(super::errors::NonFiniteError::new_err(format!("{w} = {v} is not finite")));
+            }
+        }
+        let com = match com {
+            Some(c) if !c.is_none() => convert::vector(c, "com", 3)?,
+            _ => vec![0.0; 3],
+        };
+        Ok(Self {
+            link: DhLink {
+                a,
+                alpha,
+                d,
+                theta,
+                joint: parse_joint(joint)?,
+                name,
+                limits,
+                velocity_limit,
+                effort_limit,
+                mass,
+                com: Vector3::new(com[0], com[1], com[2]),
+                inertia: inertia_matrix(inertia)?,
+            },
+        })
+    }
+
+    #[getter]
+    fn a(&self) -> f64 {
+        self.link.a
+    }
+    #[getter]
+    fn alpha(&self) -> f64 {
+        self.link.alpha
+    }
+    #[getter]
+    fn d(&self) -> f64 {
+        self.link.d
+    }
+    #[getter]
+    fn theta(&self) -> f64 {
+        self.link.theta
+    }
+    #[getter]
+    fn joint(&self) -> &'static str {
+        self.link.joint.as_str()
+    }
+    #[getter]
+    fn limits(&self) -> Option<(f64, f64)> {
+        self.link.limits
+    }
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.link.mass
+    }
+    #[getter]
+    fn com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::array(py, &[3], self.link.com.as_slice().to_vec())
+    }
+    #[getter]
+    fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::dmatrix(py, &nalgebra::DMatrix::from_iterator(3, 3, self.link.inertia.iter().copied()))
+    }
+    #[getter]
+    fn name(&self) -> Option<String> {
+        self.link.name.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        let l = &self.link;
+        format!(
+            "DHLink(a={}, alpha={}, d={}, theta={}, joint='{}', mass={})",
+            l.a,
+            l.alpha,
+            l.d,
+            l.theta,
+            l.joint.as_str(),
+            l.mass
+        )
+    }
+}
+
+fn pose_or_identity(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<SE3> {
+    match obj {
+        Some(o) if !o.is_none() => {
+            let m = convert::pose(o, what)?;
+            let t = SE3::from_homogeneous(&m);
+            let err = (t.rot.transpose() * t.rot - Matrix3::identity()).amax();
+            if err > 1e-9 || (t.rot.determinant() - 1.0).abs() > 1e-9 || (m.row(3) - Matrix4::identity().row(3)).amax() > 0.0 {
+                return Err(InvalidParameterError::new_err(format!("{what} is not a rigid transform (rotation error {err:.2e})")));
+            }
+            Ok(t)
+        }
+        _ => Ok(SE3::identity()),
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// A robot from a list of DHLink rows.
+    #[staticmethod]
+    #[pyo3(signature = (links, convention="standard", base=None, tool=None, name=None))]
+    fn from_dh(
+        links: Vec<PyDHLink>,
+        convention: &str,
+        base: Option<&Bound<'_, PyAny>>,
+        tool: Option<&Bound<'_, PyAny>>,
+        name: Option<String>,
+    ) -> PyResult<Self> {
+        let mut table = DhTable::new(DhConvention::parse(convention).py()?, links.into_iter().map(|l| l.link).collect());
+        table.base = pose_or_identity(base, "base")?;
+        table.tool = pose_or_identity(tool, "tool")?;
+        Ok(Self::new(table.to_model(name.as_deref().unwrap_or("dh_robot")).py()?))
+    }
+
+    /// A robot from a DH table file (TOML or JSON; see the docs for the format).
+    #[staticmethod]
+    fn from_dh_file(path: std::path::PathBuf) -> PyResult<Self> {
+        let (table, meta) = DhTable::from_file(&path).py()?;
+        let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "dh_robot".into());
+        let mut model = table.to_model(meta.name.as_deref().unwrap_or(&stem)).py()?;
+        if let Some(ee) = meta.end_effector {
+            model.set_end_effector(&ee).py()?;
+        }
+        Ok(Self::new(model))
+    }
+
+    /// A robot from a URDF file.
+    #[staticmethod]
+    fn from_urdf(path: std::path::PathBuf) -> PyResult<Self> {
+        guard(|| Ok(Self::new(crate::model::urdf::from_file(&path).py()?)))
+    }
+
+    /// A robot from URDF text.
+    #[staticmethod]
+    fn from_urdf_string(xml: &str) -> PyResult<Self> {
+        guard(|| Ok(Self::new(crate::model::urdf::from_str(xml).py()?)))
+    }
+
+    /// A built-in robot by name (see `denavit.models`).
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<Self> {
+        match library::by_name(name) {
+            Some(m) => Ok(Self::new(m.py()?)),
+            None => Err(super::errors::to_py(crate::Error::InvalidParameter {
+                what: "robot name".into(),
+                message: format!("'{name}' is not built in (choose from {})", library::NAMES.join(", ")),
+            })),
+        }
+    }
+
+    /// Number of degrees of freedom (length of q).
+    #[getter]
+    fn dof(&self) -> usize {
+        self.model().dof()
+    }
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.model().name.clone()
+    }
+    /// Joint names in configuration order (q[i] moves joint_names[i]).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model().joint_names.clone()
+    }
+    /// Joint types ("revolute" / "prismatic"), in configuration order.
+    #[getter]
+    fn joint_types(&self) -> Vec<&'static str> {
+        self.model().joint_types.iter().map(|t| t.as_str()).collect()
+    }
+    /// Frame names (fk_all's keys).
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.model().frame_names()
+    }
+    /// Parent joint index of every joint (-1 for the world).
+    #[getter]
+    fn parents(&self) -> Vec<i64> {
+        self.model().parents.iter().map(|p| p.map_or(-1, |x| x as i64)).collect()
+    }
+    /// The default end-effector frame (settable).
+    #[getter]
+    fn get_end_effector(&self) -> String {
+        let m = self.model();
+        m.frames[m.end_effector].name.clone()
+    }
+    #[setter]
+    fn set_end_effector(&self, name: &str) -> PyResult<()> {
+        self.update_model(|m| m.set_end_effector(name))
+    }
+    /// Gravity in world axes, m/s^2 (settable; default [0, 0, -9.81]).
+    #[getter]
+    fn get_gravity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::array(py, &[3], self.model().gravity.as_slice().to_vec())
+    }
+    #[setter]
+    fn set_gravity(&self, g: &Bound<'_, PyAny>) -> PyResult<()> {
+        let g = convert::vector(g, "gravity", 3)?;
+        self.update_model(|m| m.set_gravity(Vector3::new(g[0], g[1], g[2])))
+    }
+    /// Lower position limits (dof,), -inf where unlimited.
+    #[getter]
+    fn lower_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        convert::array(py, &[m.dof()], m.lower_limits.clone())
+    }
+    /// Upper position limits (dof,), +inf where unlimited.
+    #[getter]
+    fn upper_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        convert::array(py, &[m.dof()], m.upper_limits.clone())
+    }
+    /// Velocity limits (dof,), +inf where unknown.
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        convert::array(py, &[m.dof()], m.velocity_limits.clone())
+    }
+    /// Effort limits (dof,), +inf where unknown.
+    #[getter]
+    fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        convert::array(py, &[m.dof()], m.effort_limits.clone())
+    }
+    /// Mimic relations read from a URDF, as (joint, mimicked, multiplier, offset); the joints are
+    /// independent coordinates in q.
+    #[getter]
+    fn mimic_joints(&self) -> Vec<(String, String, f64, f64)> {
+        let m = self.model();
+        m.mimics.iter().map(|x| (m.joint_names[x.joint].clone(), m.joint_names[x.mimicked].clone(), x.multiplier, x.offset)).collect()
+    }
+    /// Total mass of the moving links, kg.
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.model().total_mass()
+    }
+    /// "standard" or "modified" for DH robots, None otherwise.
+    #[getter]
+    fn dh_convention(&self) -> Option<&'static str> {
+        self.model().dh.as_ref().map(|t| t.convention.as_str())
+    }
+
+    /// The DH table as a list of dicts (a, alpha, d, theta, joint, name), or None for URDF robots.
+    fn dh_table<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyList>>> {
+        let m = self.model();
+        let Some(t) = &m.dh else { return Ok(None) };
+        let list = PyList::empty(py);
+        for (i, l) in t.links.iter().enumerate() {
+            let d = PyDict::new(py);
+            d.set_item("a", l.a)?;
+            d.set_item("alpha", l.alpha)?;
+            d.set_item("d", l.d)?;
+            d.set_item("theta", l.theta)?;
+            d.set_item("joint", l.joint.as_str())?;
+            d.set_item("name", &m.joint_names[i])?;
+            d.set_item("mass", l.mass)?;
+            list.append(d)?;
+        }
+        Ok(Some(list))
+    }
+
+    /// The DH links as DHLink objects (None for URDF robots).
+    fn dh_links(&self) -> Option<Vec<PyDHLink>> {
+        self.model().dh.as_ref().map(|t| t.links.iter().map(|l| PyDHLink { link: l.clone() }).collect())
+    }
+
+    /// Every A_i(q_i) of a DH robot, shape (dof, 4, 4) (base and tool not included).
+    fn dh_a_matrices<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        let Some(t) = &m.dh else {
+            return Err(InvalidParameterError::new_err("dh_a_matrices: this robot was not built from a DH table"));
+        };
+        let q = convert::vector(q, "q", m.dof())?;
+        let a = t.a_matrices(&q).py()?;
+        let mut out = vec![0.0; 16 * a.len()];
+        for (k, ai) in a.iter().enumerate() {
+            se3_rows(ai, &mut out[16 * k..16 * (k + 1)]);
+        }
+        convert::array(py, &[a.len(), 4, 4], out)
+    }
+
+    /// The base transform of a DH robot (4, 4); identity for URDF robots.
+    #[getter]
+    fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.base);
+        convert::mat4(py, &b.to_homogeneous())
+    }
+    /// The tool transform of a DH robot (4, 4); identity for URDF robots.
+    #[getter]
+    fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.tool);
+        convert::mat4(py, &b.to_homogeneous())
+    }
+
+    /// World pose (4, 4) of `frame` (default: the end effector); q of shape (N, dof) gives (N, 4, 4).
+    #[pyo3(signature = (q, frame=None))]
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let q = convert::rows(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        self.map_rows(py, &[&q], &[4, 4], move |m, d, ins, out| {
+            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+            se3_rows(&kinematics::frame_placement(m, d, f), out);
+            Ok(())
+        })
+    }
+
+    /// World pose of every frame: dict frame name -> (4, 4), or (N, 4, 4) for q of shape (N, dof).
+    fn fk_all<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+        let model = self.model();
+        let q = convert::rows(q, "q", model.dof())?;
+        let nf = model.nframes();
+        let all = self.map_rows(py, &[&q], &[nf, 4, 4], |m, d, ins, out| {
+            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+            kinematics::update_frames(m, d);
+            for (k, t) in d.world_from_frame.iter().enumerate() {
+                se3_rows(t, &mut out[16 * k..16 * (k + 1)]);
+            }
+            Ok(())
+        })?;
+        let dict = PyDict::new(py);
+        for (k, f) in model.frames.iter().enumerate() {
+            let item = if q.batched { all.get_item((pyo3::types::PySlice::full(py), k))? } else { all.get_item(k)? };
+            dict.set_item(&f.name, item)?;
+        }
+        Ok(dict)
+    }
+
+    fn __repr__(&self) -> String {
+        let m = self.model();
+        let mut s = format!("Robot('{}', dof={}, end_effector='{}'", m.name, m.dof(), m.frames[m.end_effector].name);
+        if let Some(t) = &m.dh {
+            s.push_str(&format!(", {} DH)\n", t.convention.as_str()));
+            s.push_str("  link         a      alpha          d      theta  joint\n");
+            for (i, l) in t.links.iter().enumerate() {
+                s.push_str(&format!(
+                    "  {:>4} {:>9.4} {:>9.2}deg {:>9.4} {:>7.2}deg  {}{}\n",
+                    i + 1,
+                    l.a,
+                    l.alpha.to_degrees(),
+                    l.d,
+                    l.theta.to_degrees(),
+                    l.joint.as_str(),
+                    if l.joint == JointType::Revolute { " (q adds to theta)" } else { " (q adds to d)" }
+                ));
+            }
+            s.pop();
+        } else {
+            s.push_str(&format!(", joints={:?})", m.joint_names));
+        }
+        s
+    }
+}
+
+#[pyfunction]
+fn model_cartesian() -> PyResult<PyRobot> {
+    Ok(PyRobot::new(library::cartesian().py()?))
+}
+#[pyfunction]
+fn model_elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> PyResult<PyRobot> {
+    Ok(PyRobot::new(library::elbow_spherical_wrist(d1, a2, a3, d6).py()?))
+}
+#[pyfunction]
+fn model_puma560() -> PyResult<PyRobot> {
+    Ok(PyRobot::new(library::puma560().py()?))
+}
+#[pyfunction]
+fn model_stanford() -> PyResult<PyRobot> {
+    Ok(PyRobot::new(library::stanford().py()?))
+}
+#[pyfunction]
+fn model_ur5() -> PyResult<PyRobot> {
+    Ok(PyRobot::new(library::ur5().py()?))
+}
+#[pyfunction]
+fn model_planar_2r(l1: f64, l2: f64, m1: f64, m2: f64) -> PyResult<PyRobot> {
+    Ok(PyRobot::new(library::planar_2r(l1, l2, m1, m2).py()?))
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyRobot>()?;
+    m.add_class::<PyDHLink>()?;
+    m.add_function(wrap_pyfunction!(model_cartesian, m)?)?;
+    m.add_function(wrap_pyfunction!(model_elbow_spherical_wrist, m)?)?;
+    m.add_function(wrap_pyfunction!(model_puma560, m)?)?;
+    m.add_function(wrap_pyfunction!(model_stanford, m)?)?;
+    m.add_function(wrap_pyfunction!(model_ur5, m)?)?;
+    m.add_function(wrap_pyfunction!(model_planar_2r, m)?)?;
+    m.add("BUILTIN_NAMES", library::NAMES.to_vec())?;
+    Ok(())
+}

@@ -1,0 +1,172 @@
+//! Rigid transforms stored as a rotation matrix and a translation.
+
+use super::{Force, Inertia, Motion};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3};
+
+/// A rigid transform `a_from_b`: `p_a = rot * p_b + trans`.
+///
+/// Stored as a 3x3 rotation matrix and a translation (composition is 36 multiplications, cheaper
+/// than going through quaternions in the kinematic loops).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SE3 {
+    /// Rotation part (orthonormal, determinant +1).
+    pub rot: Matrix3<f64>,
+    /// Translation part: the origin of frame `b` expressed in frame `a`.
+    pub trans: Vector3<f64>,
+}
+
+impl Default for SE3 {
+    fn default() -> Self {
+        Self::identity()
+    }
+}
+
+impl SE3 {
+    /// The identity transform.
+    #[inline]
+    pub fn identity() -> Self {
+        Self { rot: Matrix3::identity(), trans: Vector3::zeros() }
+    }
+
+    /// A transform from its parts.
+    #[inline]
+    pub fn new(rot: Matrix3<f64>, trans: Vector3<f64>) -> Self {
+        Self { rot, trans }
+    }
+
+    /// A pure translation.
+    #[inline]
+    pub fn translation(x: f64, y: f64, z: f64) -> Self {
+        Self { rot: Matrix3::identity(), trans: Vector3::new(x, y, z) }
+    }
+
+    /// A pure rotation about the unit `axis` by `angle` radians.
+    pub fn rotation(axis: &Unit<Vector3<f64>>, angle: f64) -> Self {
+        Self { rot: *Rotation3::from_axis_angle(axis, angle).matrix(), trans: Vector3::zeros() }
+    }
+
+    /// Rotation about x by `angle`.
+    #[inline]
+    pub fn rot_x(angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        Self { rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c), trans: Vector3::zeros() }
+    }
+
+    /// Rotation about y by `angle`.
+    #[inline]
+    pub fn rot_y(angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        Self { rot: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c), trans: Vector3::zeros() }
+    }
+
+    /// Rotation about z by `angle`.
+    #[inline]
+    pub fn rot_z(angle: f64) -> Self {
+        let (s, c) = angle.sin_cos();
+        Self { rot: Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0), trans: Vector3::zeros() }
+    }
+
+    /// Roll-pitch-yaw (URDF convention): `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+    pub fn from_rpy_xyz(rpy: [f64; 3], xyz: [f64; 3]) -> Self {
+        let r = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+        Self { rot: *r.matrix(), trans: Vector3::new(xyz[0], xyz[1], xyz[2]) }
+    }
+
+    /// The 4x4 homogeneous matrix.
+    pub fn to_homogeneous(&self) -> Matrix4<f64> {
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rot);
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.trans);
+        m
+    }
+
+    /// From a 4x4 homogeneous matrix; the caller vouches that the top-left block is a rotation.
+    pub fn from_homogeneous(m: &Matrix4<f64>) -> Self {
+        Self { rot: m.fixed_view::<3, 3>(0, 0).into_owned(), trans: m.fixed_view::<3, 1>(0, 3).into_owned() }
+    }
+
+    /// The inverse transform `b_from_a`.
+    #[inline]
+    pub fn inverse(&self) -> Self {
+        let rt = self.rot.transpose();
+        Self { rot: rt, trans: -(rt * self.trans) }
+    }
+
+    /// Composition `self * other` (`a_from_b * b_from_c = a_from_c`).
+    #[inline]
+    pub fn mul(&self, other: &SE3) -> SE3 {
+        SE3 { rot: self.rot * other.rot, trans: self.rot * other.trans + self.trans }
+    }
+
+    /// `self.inverse() * other` without forming the inverse.
+    #[inline]
+    pub fn inv_mul(&self, other: &SE3) -> SE3 {
+        let rt = self.rot.transpose();
+        SE3 { rot: rt * other.rot, trans: rt * (other.trans - self.trans) }
+    }
+
+    /// Maps a point given in frame `b` to frame `a`.
+    #[inline]
+    pub fn act_point(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.rot * p + self.trans
+    }
+
+    /// Motion in `b` coordinates to `a` coordinates: `w_a = R w`, `v_a = R v + p x w_a`.
+    #[inline]
+    pub fn act_motion(&self, m: &Motion) -> Motion {
+        let w = self.rot * m.angular;
+        Motion { linear: self.rot * m.linear + self.trans.cross(&w), angular: w }
+    }
+
+    /// Motion in `a` coordinates to `b` coordinates (the inverse action).
+    #[inline]
+    pub fn act_inv_motion(&self, m: &Motion) -> Motion {
+        let rt = self.rot.transpose();
+        Motion { linear: rt * (m.linear - self.trans.cross(&m.angular)), angular: rt * m.angular }
+    }
+
+    /// Force in `b` coordinates to `a` coordinates: `f_a = R f`, `n_a = R n + p x f_a`.
+    #[inline]
+    pub fn act_force(&self, f: &Force) -> Force {
+        let lin = self.rot * f.linear;
+        Force { linear: lin, angular: self.rot * f.angular + self.trans.cross(&lin) }
+    }
+
+    /// Force in `a` coordinates to `b` coordinates (the inverse action).
+    #[inline]
+    pub fn act_inv_force(&self, f: &Force) -> Force {
+        let rt = self.rot.transpose();
+        Force { linear: rt * f.linear, angular: rt * (f.angular - self.trans.cross(&f.linear)) }
+    }
+
+    /// Inertia expressed in `b` to the same inertia expressed in `a`.
+    #[inline]
+    pub fn act_inertia(&self, i: &Inertia) -> Inertia {
+        Inertia {
+            mass: i.mass,
+            com: self.act_point(&i.com),
+            inertia_com: self.rot * i.inertia_com * self.rot.transpose(),
+        }
+    }
+
+    /// Whether two transforms agree to `tol` in every entry.
+    pub fn approx_eq(&self, other: &SE3, tol: f64) -> bool {
+        (self.rot - other.rot).amax() <= tol && (self.trans - other.trans).amax() <= tol
+    }
+}
+
+impl std::ops::Mul for SE3 {
+    type Output = SE3;
+    #[inline]
+    fn mul(self, rhs: SE3) -> SE3 {
+        SE3::mul(&self, &rhs)
+    }
+}
+
+impl std::ops::Mul<&SE3> for &SE3 {
+    type Output = SE3;
+    #[inline]
+    fn mul(self, rhs: &SE3) -> SE3 {
+        SE3::mul(self, rhs)
+    }
+}
