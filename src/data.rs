@@ -23,6 +23,9 @@ pub struct Data {
     pub jacobian: Matrix6xX<f64>,
     /// (6 x n) a second Jacobian buffer (time derivatives, stacked tasks).
     pub jacobian_dot: Matrix6xX<f64>,
+    /// (n) spatial velocity of each body in world axes, about the world origin (Jacobian
+    /// derivatives).
+    pub world_velocity: Vec<Motion>,
     /// (n) spatial velocity of each body, joint frame.
     pub v: Vec<Motion>,
     /// (n) spatial acceleration of each body, joint frame (gravity included where noted).
@@ -58,6 +61,7 @@ impl Data {
             world_axis: vec![Motion::zero(); n],
             jacobian: Matrix6xX::zeros(n),
             jacobian_dot: Matrix6xX::zeros(n),
+            world_velocity: vec![Motion::zero(); n],
             v: vec![Motion::zero(); n],
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],

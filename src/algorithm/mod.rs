@@ -5,6 +5,11 @@
 //! the checks for callers that have already made them (batches, inner loops).
 
 pub mod batch;
+pub mod jacobian;
 pub mod kinematics;
 
+pub use jacobian::{
+    analytic_jacobian, frame_jacobian, frame_jacobian_dot, frame_jacobian_dot_unchecked,
+    frame_jacobian_unchecked, EulerConvention, Reference,
+};
 pub use kinematics::{forward_kinematics, frame_placement, update_frames};
