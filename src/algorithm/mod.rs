@@ -5,6 +5,7 @@
 //! the checks for callers that have already made them (batches, inner loops).
 
 pub mod batch;
+pub mod ik_closed;
 pub mod jacobian;
 pub mod kinematics;
 
