@@ -132,7 +132,11 @@ pub type Result<T> = std::result::Result<T, Error>;
 /// Check that `x` has `expected` elements and that all are finite.
 pub(crate) fn check_vector(what: &str, x: &[f64], expected: usize) -> Result<()> {
     if x.len() != expected {
-        return Err(Error::SizeMismatch { what: what.into(), expected, got: x.len() });
+        return Err(Error::SizeMismatch {
+            what: what.into(),
+            expected,
+            got: x.len(),
+        });
     }
     check_finite(what, x)
 }
@@ -140,13 +144,20 @@ pub(crate) fn check_vector(what: &str, x: &[f64], expected: usize) -> Result<()>
 /// Check that all elements of `x` are finite.
 pub(crate) fn check_finite(what: &str, x: &[f64]) -> Result<()> {
     match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(Error::NonFinite { what: what.into(), index, value: x[index] }),
+        Some(index) => Err(Error::NonFinite {
+            what: what.into(),
+            index,
+            value: x[index],
+        }),
         None => Ok(()),
     }
 }
 
 /// Names among `candidates` close to `name` (edit distance, substring), best first, at most 5.
-pub(crate) fn close_matches<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Vec<String> {
+pub(crate) fn close_matches<'a>(
+    name: &str,
+    candidates: impl Iterator<Item = &'a str>,
+) -> Vec<String> {
     let lname = name.to_lowercase();
     let mut scored: Vec<(usize, String)> = candidates
         .filter_map(|c| {
@@ -170,7 +181,9 @@ fn levenshtein(a: &str, b: &str) -> usize {
     for (i, ca) in a.chars().enumerate() {
         let mut cur = vec![i + 1; b.len() + 1];
         for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
         }
         prev = cur;
     }

@@ -49,6 +49,7 @@ impl ModelBuilder {
                 world_inertia: Inertia::zero(),
                 mimics: vec![],
                 dh: None,
+                warnings: vec![],
             },
             end_effector: None,
         }
@@ -126,11 +127,25 @@ impl ModelBuilder {
     }
 
     /// Add a named frame; `placement` is `joint_from_frame` (`world_from_frame` for `None`).
-    pub fn add_frame(&mut self, name: &str, parent: Option<usize>, placement: SE3, kind: FrameKind) -> Result<usize> {
+    pub fn add_frame(
+        &mut self,
+        name: &str,
+        parent: Option<usize>,
+        placement: SE3,
+        kind: FrameKind,
+    ) -> Result<usize> {
         if self.model.frames.iter().any(|f| f.name == name) {
-            return Err(Error::InvalidParameter { what: "frame name".into(), message: format!("duplicate frame '{name}'") });
+            return Err(Error::InvalidParameter {
+                what: "frame name".into(),
+                message: format!("duplicate frame '{name}'"),
+            });
         }
-        self.model.frames.push(Frame { name: name.to_string(), parent, placement, kind });
+        self.model.frames.push(Frame {
+            name: name.to_string(),
+            parent,
+            placement,
+            kind,
+        });
         Ok(self.model.frames.len() - 1)
     }
 
@@ -144,6 +159,11 @@ impl ModelBuilder {
         self.end_effector = Some(name.to_string());
     }
 
+    /// Record a note about something accepted but suspicious (see [`Model::warnings`]).
+    pub fn warn(&mut self, message: String) {
+        self.model.warnings.push(message);
+    }
+
     /// Attach the DH table the model was made from.
     pub fn set_dh(&mut self, dh: super::dh::DhTable) {
         self.model.dh = Some(dh);
@@ -154,7 +174,10 @@ impl ModelBuilder {
         let mut m = self.model;
         for (i, name) in m.joint_names.iter().enumerate() {
             if m.joint_names[..i].contains(name) {
-                return Err(Error::InvalidParameter { what: "joint name".into(), message: format!("duplicate joint '{name}'") });
+                return Err(Error::InvalidParameter {
+                    what: "joint name".into(),
+                    message: format!("duplicate joint '{name}'"),
+                });
             }
         }
         for (i, p) in m.joint_placements.iter().enumerate() {
@@ -166,12 +189,25 @@ impl ModelBuilder {
             }
         }
         for f in &m.frames {
-            if f.placement.rot.iter().chain(f.placement.trans.iter()).any(|x| !x.is_finite()) {
-                return Err(Error::InvalidParameter { what: format!("placement of frame '{}'", f.name), message: "not finite".into() });
+            if f.placement
+                .rot
+                .iter()
+                .chain(f.placement.trans.iter())
+                .any(|x| !x.is_finite())
+            {
+                return Err(Error::InvalidParameter {
+                    what: format!("placement of frame '{}'", f.name),
+                    message: "not finite".into(),
+                });
             }
         }
         if m.frames.is_empty() {
-            m.frames.push(Frame { name: "base".into(), parent: None, placement: SE3::identity(), kind: FrameKind::Base });
+            m.frames.push(Frame {
+                name: "base".into(),
+                parent: None,
+                placement: SE3::identity(),
+                kind: FrameKind::Base,
+            });
         }
         m.end_effector = match &self.end_effector {
             Some(n) => m.frame_index(n)?,

@@ -8,9 +8,9 @@
 //! The joint value is added to `theta` (revolute) or to `d` (prismatic); the other entry is a
 //! constant. `T_0^n = base * A_1 * ... * A_n`, and the tool frame is `T_0^n * tool`.
 //! Frames are named `base`, `link1` ... `linkN`, `tool`; the default end effector is `tool`.
-//! Link inertias are given in link frame `i` (DH frame `i`). They must be finite, symmetric and
-//! positive semi-definite with non-negative mass; unlike URDF, a DH link may carry rotational
-//! inertia without mass (a rotor, as in the published Puma 560 link 1).
+//! Link inertias are given in link frame `i` (DH frame `i`). They must be finite and symmetric with
+//! non-negative mass; physically impossible ones (for example the published Puma 560 link 1,
+//! a rotor inertia without mass) are accepted and listed in [`Model::warnings`].
 //!
 //! In the tree, DH joint `i` sits at frame `i-1` (standard) or at `frame_{i-1} * Rx(alpha) Tx(a)`
 //! (modified), and link frame `i` is a fixed frame on joint `i`'s body, so the DH chain uses the
@@ -72,7 +72,9 @@ impl DhConvention {
         match s.to_ascii_lowercase().as_str() {
             "standard" | "sdh" | "classic" | "dh" => Ok(Self::Standard),
             "modified" | "mdh" | "craig" => Ok(Self::Modified),
-            _ => Err(Error::DhTable { message: format!("unknown convention '{s}' (use 'standard' or 'modified')") }),
+            _ => Err(Error::DhTable {
+                message: format!("unknown convention '{s}' (use 'standard' or 'modified')"),
+            }),
         }
     }
 }
@@ -127,7 +129,10 @@ impl DhLink {
 
     /// A massless prismatic link.
     pub fn prismatic(a: f64, alpha: f64, d: f64, theta: f64) -> Self {
-        Self { joint: JointType::Prismatic, ..Self::revolute(a, alpha, d, theta) }
+        Self {
+            joint: JointType::Prismatic,
+            ..Self::revolute(a, alpha, d, theta)
+        }
     }
 
     /// With position limits.
@@ -158,10 +163,16 @@ impl DhLink {
         };
         match convention {
             DhConvention::Standard => {
-                SE3::rot_z(theta) * SE3::translation(0.0, 0.0, d) * SE3::translation(self.a, 0.0, 0.0) * SE3::rot_x(self.alpha)
+                SE3::rot_z(theta)
+                    * SE3::translation(0.0, 0.0, d)
+                    * SE3::translation(self.a, 0.0, 0.0)
+                    * SE3::rot_x(self.alpha)
             }
             DhConvention::Modified => {
-                SE3::rot_x(self.alpha) * SE3::translation(self.a, 0.0, 0.0) * SE3::rot_z(theta) * SE3::translation(0.0, 0.0, d)
+                SE3::rot_x(self.alpha)
+                    * SE3::translation(self.a, 0.0, 0.0)
+                    * SE3::rot_z(theta)
+                    * SE3::translation(0.0, 0.0, d)
             }
         }
     }
@@ -183,19 +194,31 @@ pub struct DhTable {
 impl DhTable {
     /// A table with identity base and tool.
     pub fn new(convention: DhConvention, links: Vec<DhLink>) -> Self {
-        Self { convention, links, base: SE3::identity(), tool: SE3::identity() }
+        Self {
+            convention,
+            links,
+            base: SE3::identity(),
+            tool: SE3::identity(),
+        }
     }
 
     /// `A_i(q_i)` for every row.
     pub fn a_matrices(&self, q: &[f64]) -> Result<Vec<SE3>> {
         crate::error::check_vector("q", q, self.links.len())?;
-        Ok(self.links.iter().zip(q).map(|(l, &qi)| l.transform(self.convention, qi)).collect())
+        Ok(self
+            .links
+            .iter()
+            .zip(q)
+            .map(|(l, &qi)| l.transform(self.convention, qi))
+            .collect())
     }
 
     /// Build the model (frames `base`, `link1`..`linkN`, `tool`).
     pub fn to_model(&self, name: &str) -> Result<Model> {
         if self.links.is_empty() {
-            return Err(Error::DhTable { message: "the table has no links".into() });
+            return Err(Error::DhTable {
+                message: "the table has no links".into(),
+            });
         }
         let mut b = ModelBuilder::new(name);
         b.add_frame("base", None, self.base, FrameKind::Base)?;
@@ -204,15 +227,25 @@ impl DhTable {
         let mut parent = None;
         for (k, l) in self.links.iter().enumerate() {
             let i = k + 1;
-            for (what, v) in [("a", l.a), ("alpha", l.alpha), ("d", l.d), ("theta", l.theta)] {
+            for (what, v) in [
+                ("a", l.a),
+                ("alpha", l.alpha),
+                ("d", l.d),
+                ("theta", l.theta),
+            ] {
                 if !v.is_finite() {
-                    return Err(Error::DhTable { message: format!("link {i}: {what} = {v} is not finite") });
+                    return Err(Error::DhTable {
+                        message: format!("link {i}: {what} = {v} is not finite"),
+                    });
                 }
             }
             let (pre, post) = match self.convention {
                 DhConvention::Standard => (
                     SE3::identity(),
-                    SE3::rot_z(l.theta) * SE3::translation(0.0, 0.0, l.d) * SE3::translation(l.a, 0.0, 0.0) * SE3::rot_x(l.alpha),
+                    SE3::rot_z(l.theta)
+                        * SE3::translation(0.0, 0.0, l.d)
+                        * SE3::translation(l.a, 0.0, 0.0)
+                        * SE3::rot_x(l.alpha),
                 ),
                 DhConvention::Modified => (
                     SE3::rot_x(l.alpha) * SE3::translation(l.a, 0.0, 0.0),
@@ -221,8 +254,15 @@ impl DhTable {
             };
             let jname = l.name.clone().unwrap_or_else(|| format!("joint{i}"));
             let j = b.add_joint(&jname, parent, prev * pre, l.joint, Vector3::z(), l.limits)?;
-            b.set_joint_dynamics_limits(j, l.velocity_limit.unwrap_or(f64::INFINITY), l.effort_limit.unwrap_or(f64::INFINITY));
-            let inertia = Inertia::try_new_checked(l.mass, l.com, l.inertia, &format!("link {i}"), false)?;
+            b.set_joint_dynamics_limits(
+                j,
+                l.velocity_limit.unwrap_or(f64::INFINITY),
+                l.effort_limit.unwrap_or(f64::INFINITY),
+            );
+            let inertia = Inertia::try_new(l.mass, l.com, l.inertia, &format!("link {i}"))?;
+            for issue in inertia.physical_issues() {
+                b.warn(format!("link {i} inertia: {issue}"));
+            }
             b.add_inertia(j, post.act_inertia(&inertia));
             b.add_frame(&format!("link{i}"), Some(j), post, FrameKind::Link)?;
             prev = post;
@@ -236,21 +276,30 @@ impl DhTable {
 
     /// Parse a table from TOML text (see the module docs for the format).
     pub fn from_toml_str(s: &str) -> Result<(Self, FileMeta)> {
-        let f: DhFile = toml::from_str(s).map_err(|e| Error::DhTable { message: format!("TOML: {e}") })?;
+        let f: DhFile = toml::from_str(s).map_err(|e| Error::DhTable {
+            message: format!("TOML: {e}"),
+        })?;
         f.into_table()
     }
 
     /// Parse a table from JSON text (see the module docs for the format).
     pub fn from_json_str(s: &str) -> Result<(Self, FileMeta)> {
-        let f: DhFile = serde_json::from_str(s).map_err(|e| Error::DhTable { message: format!("JSON: {e}") })?;
+        let f: DhFile = serde_json::from_str(s).map_err(|e| Error::DhTable {
+            message: format!("JSON: {e}"),
+        })?;
         f.into_table()
     }
 
     /// Read a table file; `.json` is parsed as JSON, anything else as TOML.
     pub fn from_file(path: &std::path::Path) -> Result<(Self, FileMeta)> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
             Self::from_json_str(&text)
         } else {
             Self::from_toml_str(&text)
@@ -310,7 +359,12 @@ impl DhFile {
             Some("deg") | Some("degree") | Some("degrees") => std::f64::consts::PI / 180.0,
             Some("rad") | Some("radian") | Some("radians") => 1.0,
             Some(u) => return err(format!("angle_unit '{u}' is not 'deg' or 'rad'")),
-            None => return err("angle_unit is required ('deg' or 'rad') so that angles are never misread".into()),
+            None => {
+                return err(
+                    "angle_unit is required ('deg' or 'rad') so that angles are never misread"
+                        .into(),
+                )
+            }
         };
         let convention = DhConvention::parse(self.convention.as_deref().unwrap_or("standard"))?;
         let pose = |p: Option<PoseFile>| -> SE3 {
@@ -318,7 +372,10 @@ impl DhFile {
                 None => SE3::identity(),
                 Some(p) => {
                     let r = p.rpy.unwrap_or([0.0; 3]);
-                    SE3::from_rpy_xyz([r[0] * unit, r[1] * unit, r[2] * unit], p.xyz.unwrap_or([0.0; 3]))
+                    SE3::from_rpy_xyz(
+                        [r[0] * unit, r[1] * unit, r[2] * unit],
+                        p.xyz.unwrap_or([0.0; 3]),
+                    )
                 }
             }
         };
@@ -332,9 +389,17 @@ impl DhFile {
             let joint = match l.joint.as_deref().unwrap_or("revolute") {
                 "revolute" | "r" | "R" => JointType::Revolute,
                 "prismatic" | "p" | "P" => JointType::Prismatic,
-                j => return err(format!("link {i}: joint '{j}' is not 'revolute' or 'prismatic'")),
+                j => {
+                    return err(format!(
+                        "link {i}: joint '{j}' is not 'revolute' or 'prismatic'"
+                    ))
+                }
             };
-            let lscale = if joint == JointType::Revolute { unit } else { 1.0 };
+            let lscale = if joint == JointType::Revolute {
+                unit
+            } else {
+                1.0
+            };
             let inertia = match l.inertia.as_deref() {
                 None => Matrix3::zeros(),
                 Some([ixx, iyy, izz, ixy, ixz, iyz]) => Matrix3::new(*ixx, *ixy, *ixz, *ixy, *iyy, *iyz, *ixz, *iyz, *izz),
@@ -356,7 +421,18 @@ impl DhFile {
                 inertia,
             });
         }
-        let table = DhTable { convention, links: rows, base: pose(self.base), tool: pose(self.tool) };
-        Ok((table, FileMeta { name: self.name, end_effector: self.end_effector }))
+        let table = DhTable {
+            convention,
+            links: rows,
+            base: pose(self.base),
+            tool: pose(self.tool),
+        };
+        Ok((
+            table,
+            FileMeta {
+                name: self.name,
+                end_effector: self.end_effector,
+            },
+        ))
     }
 }

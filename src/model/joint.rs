@@ -25,8 +25,14 @@ impl JointType {
     #[inline]
     pub fn transform(&self, axis: &Vector3<f64>, q: f64) -> SE3 {
         match self {
-            JointType::Revolute => SE3 { rot: axis_angle(axis, q), trans: Vector3::zeros() },
-            JointType::Prismatic => SE3 { rot: Matrix3::identity(), trans: axis * q },
+            JointType::Revolute => SE3 {
+                rot: axis_angle(axis, q),
+                trans: Vector3::zeros(),
+            },
+            JointType::Prismatic => SE3 {
+                rot: Matrix3::identity(),
+                trans: axis * q,
+            },
         }
     }
 
@@ -34,8 +40,14 @@ impl JointType {
     #[inline]
     pub fn motion_subspace(&self, axis: &Vector3<f64>) -> Motion {
         match self {
-            JointType::Revolute => Motion { linear: Vector3::zeros(), angular: *axis },
-            JointType::Prismatic => Motion { linear: *axis, angular: Vector3::zeros() },
+            JointType::Revolute => Motion {
+                linear: Vector3::zeros(),
+                angular: *axis,
+            },
+            JointType::Prismatic => Motion {
+                linear: *axis,
+                angular: Vector3::zeros(),
+            },
         }
     }
 }

@@ -32,7 +32,14 @@ fn cylinder(m: f64, r: f64, l: f64, axis: usize) -> Matrix3<f64> {
 }
 
 /// The names accepted by [`by_name`] (and by the CLI).
-pub const NAMES: [&str; 6] = ["cartesian", "elbow_spherical_wrist", "puma560", "stanford", "ur5", "planar_2r"];
+pub const NAMES: [&str; 6] = [
+    "cartesian",
+    "elbow_spherical_wrist",
+    "puma560",
+    "stanford",
+    "ur5",
+    "planar_2r",
+];
 
 /// A built-in robot by name, with default parameters.
 pub fn by_name(name: &str) -> Option<Result<Model>> {
@@ -61,9 +68,18 @@ pub fn by_name(name: &str) -> Option<Result<Model>> {
 pub fn cartesian() -> Result<Model> {
     let cube = 1.0 * (0.1f64 * 0.1 + 0.1 * 0.1) / 12.0;
     let link = |alpha: f64, theta: f64| {
-        DhLink::prismatic(0.0, alpha, 0.0, theta).with_limits(0.0, 1.0).with_inertia(1.0, [0.0; 3], diag(cube, cube, cube))
+        DhLink::prismatic(0.0, alpha, 0.0, theta)
+            .with_limits(0.0, 1.0)
+            .with_inertia(1.0, [0.0; 3], diag(cube, cube, cube))
     };
-    let table = DhTable::new(DhConvention::Standard, vec![link(-FRAC_PI_2, 0.0), link(-FRAC_PI_2, -FRAC_PI_2), link(0.0, 0.0)]);
+    let table = DhTable::new(
+        DhConvention::Standard,
+        vec![
+            link(-FRAC_PI_2, 0.0),
+            link(-FRAC_PI_2, -FRAC_PI_2),
+            link(0.0, 0.0),
+        ],
+    );
     table.to_model("cartesian")
 }
 
@@ -87,17 +103,39 @@ pub fn cartesian() -> Result<Model> {
 pub fn elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> Result<Model> {
     let rod = |m: f64, l: f64| cylinder(m, 0.04, l, 0);
     let links = vec![
-        DhLink::revolute(0.0, FRAC_PI_2, d1, 0.0).with_inertia(3.0, [0.0, -d1 / 2.0, 0.0], cylinder(3.0, 0.06, d1, 1)),
+        DhLink::revolute(0.0, FRAC_PI_2, d1, 0.0).with_inertia(
+            3.0,
+            [0.0, -d1 / 2.0, 0.0],
+            cylinder(3.0, 0.06, d1, 1),
+        ),
         DhLink::revolute(a2, 0.0, 0.0, 0.0).with_inertia(2.0, [-a2 / 2.0, 0.0, 0.0], rod(2.0, a2)),
         DhLink::revolute(a3, 0.0, 0.0, 0.0).with_inertia(1.5, [-a3 / 2.0, 0.0, 0.0], rod(1.5, a3)),
-        DhLink::revolute(0.0, -FRAC_PI_2, 0.0, 0.0).with_inertia(0.5, [0.0; 3], cylinder(0.5, 0.04, 0.08, 1)),
-        DhLink::revolute(0.0, FRAC_PI_2, 0.0, 0.0).with_inertia(0.5, [0.0; 3], cylinder(0.5, 0.04, 0.08, 1)),
-        DhLink::revolute(0.0, 0.0, d6, 0.0).with_inertia(0.2, [0.0, 0.0, -d6 / 2.0], cylinder(0.2, 0.03, d6, 2)),
+        DhLink::revolute(0.0, -FRAC_PI_2, 0.0, 0.0).with_inertia(
+            0.5,
+            [0.0; 3],
+            cylinder(0.5, 0.04, 0.08, 1),
+        ),
+        DhLink::revolute(0.0, FRAC_PI_2, 0.0, 0.0).with_inertia(
+            0.5,
+            [0.0; 3],
+            cylinder(0.5, 0.04, 0.08, 1),
+        ),
+        DhLink::revolute(0.0, 0.0, d6, 0.0).with_inertia(
+            0.2,
+            [0.0, 0.0, -d6 / 2.0],
+            cylinder(0.2, 0.03, d6, 2),
+        ),
     ];
     let links = links
         .into_iter()
         .enumerate()
-        .map(|(k, l)| if k == 4 { l.with_limits(-120.0 * DEG, 120.0 * DEG) } else { l.with_limits(-170.0 * DEG, 170.0 * DEG) })
+        .map(|(k, l)| {
+            if k == 4 {
+                l.with_limits(-120.0 * DEG, 120.0 * DEG)
+            } else {
+                l.with_limits(-170.0 * DEG, 170.0 * DEG)
+            }
+        })
         .collect();
     DhTable::new(DhConvention::Standard, links).to_model("elbow_spherical_wrist")
 }
@@ -111,16 +149,51 @@ pub fn elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> Result<Model
 /// Link 1 has no mass but a rotational inertia of 0.35 kg m^2 about its y axis (= joint 1's axis),
 /// as published. Limits (deg): [-160 160; -45 225; -225 45; -110 170; -100 100; -266 266].
 pub fn puma560() -> Result<Model> {
-    let lim = [(-160.0, 160.0), (-45.0, 225.0), (-225.0, 45.0), (-110.0, 170.0), (-100.0, 100.0), (-266.0, 266.0)];
-    let links = vec![
-        DhLink::revolute(0.0, FRAC_PI_2, 0.0, 0.0).with_inertia(0.0, [0.0; 3], diag(0.0, 0.35, 0.0)),
-        DhLink::revolute(0.4318, 0.0, 0.0, 0.0).with_inertia(17.4, [-0.3638, 0.006, 0.2275], diag(0.13, 0.524, 0.539)),
-        DhLink::revolute(0.0203, -FRAC_PI_2, 0.15005, 0.0).with_inertia(4.8, [-0.0203, -0.0141, 0.070], diag(0.066, 0.086, 0.0125)),
-        DhLink::revolute(0.0, FRAC_PI_2, 0.4318, 0.0).with_inertia(0.82, [0.0, 0.019, 0.0], diag(1.8e-3, 1.3e-3, 1.8e-3)),
-        DhLink::revolute(0.0, -FRAC_PI_2, 0.0, 0.0).with_inertia(0.34, [0.0; 3], diag(0.3e-3, 0.4e-3, 0.3e-3)),
-        DhLink::revolute(0.0, 0.0, 0.0, 0.0).with_inertia(0.09, [0.0, 0.0, 0.032], diag(0.15e-3, 0.15e-3, 0.04e-3)),
+    let lim = [
+        (-160.0, 160.0),
+        (-45.0, 225.0),
+        (-225.0, 45.0),
+        (-110.0, 170.0),
+        (-100.0, 100.0),
+        (-266.0, 266.0),
     ];
-    let links = links.into_iter().zip(lim).map(|(l, (lo, hi))| l.with_limits(lo * DEG, hi * DEG)).collect();
+    let links = vec![
+        DhLink::revolute(0.0, FRAC_PI_2, 0.0, 0.0).with_inertia(
+            0.0,
+            [0.0; 3],
+            diag(0.0, 0.35, 0.0),
+        ),
+        DhLink::revolute(0.4318, 0.0, 0.0, 0.0).with_inertia(
+            17.4,
+            [-0.3638, 0.006, 0.2275],
+            diag(0.13, 0.524, 0.539),
+        ),
+        DhLink::revolute(0.0203, -FRAC_PI_2, 0.15005, 0.0).with_inertia(
+            4.8,
+            [-0.0203, -0.0141, 0.070],
+            diag(0.066, 0.086, 0.0125),
+        ),
+        DhLink::revolute(0.0, FRAC_PI_2, 0.4318, 0.0).with_inertia(
+            0.82,
+            [0.0, 0.019, 0.0],
+            diag(1.8e-3, 1.3e-3, 1.8e-3),
+        ),
+        DhLink::revolute(0.0, -FRAC_PI_2, 0.0, 0.0).with_inertia(
+            0.34,
+            [0.0; 3],
+            diag(0.3e-3, 0.4e-3, 0.3e-3),
+        ),
+        DhLink::revolute(0.0, 0.0, 0.0, 0.0).with_inertia(
+            0.09,
+            [0.0, 0.0, 0.032],
+            diag(0.15e-3, 0.15e-3, 0.04e-3),
+        ),
+    ];
+    let links = links
+        .into_iter()
+        .zip(lim)
+        .map(|(l, (lo, hi))| l.with_limits(lo * DEG, hi * DEG))
+        .collect();
     DhTable::new(DhConvention::Standard, links).to_model("puma560")
 }
 
@@ -136,12 +209,24 @@ pub fn puma560() -> Result<Model> {
 pub fn stanford() -> Result<Model> {
     let r = 170.0 * DEG;
     let links = vec![
-        DhLink::revolute(0.0, -FRAC_PI_2, 0.412, 0.0).with_limits(-r, r).with_inertia(9.29, [0.0, 0.0175, -0.1105], diag(0.276, 0.255, 0.071)),
-        DhLink::revolute(0.0, FRAC_PI_2, 0.154, 0.0).with_limits(-r, r).with_inertia(5.01, [0.0, -1.054, 0.0], diag(0.108, 0.018, 0.100)),
-        DhLink::prismatic(0.0, 0.0, 0.0, -FRAC_PI_2).with_limits(0.3048, 1.27).with_inertia(4.25, [0.0, 0.0, -6.447], diag(2.51, 2.51, 0.006)),
-        DhLink::revolute(0.0, -FRAC_PI_2, 0.0, 0.0).with_limits(-r, r).with_inertia(1.08, [0.0, 0.092, -0.054], diag(0.002, 0.001, 0.001)),
-        DhLink::revolute(0.0, FRAC_PI_2, 0.0, 0.0).with_limits(-90.0 * DEG, 90.0 * DEG).with_inertia(0.63, [0.0, 0.0, 0.566], diag(0.003, 0.003, 0.0004)),
-        DhLink::revolute(0.0, 0.0, 0.263, 0.0).with_limits(-r, r).with_inertia(0.51, [0.0, 0.0, 1.554], diag(0.013, 0.013, 0.0003)),
+        DhLink::revolute(0.0, -FRAC_PI_2, 0.412, 0.0)
+            .with_limits(-r, r)
+            .with_inertia(9.29, [0.0, 0.0175, -0.1105], diag(0.276, 0.255, 0.071)),
+        DhLink::revolute(0.0, FRAC_PI_2, 0.154, 0.0)
+            .with_limits(-r, r)
+            .with_inertia(5.01, [0.0, -1.054, 0.0], diag(0.108, 0.018, 0.100)),
+        DhLink::prismatic(0.0, 0.0, 0.0, -FRAC_PI_2)
+            .with_limits(0.3048, 1.27)
+            .with_inertia(4.25, [0.0, 0.0, -6.447], diag(2.51, 2.51, 0.006)),
+        DhLink::revolute(0.0, -FRAC_PI_2, 0.0, 0.0)
+            .with_limits(-r, r)
+            .with_inertia(1.08, [0.0, 0.092, -0.054], diag(0.002, 0.001, 0.001)),
+        DhLink::revolute(0.0, FRAC_PI_2, 0.0, 0.0)
+            .with_limits(-90.0 * DEG, 90.0 * DEG)
+            .with_inertia(0.63, [0.0, 0.0, 0.566], diag(0.003, 0.003, 0.0004)),
+        DhLink::revolute(0.0, 0.0, 0.263, 0.0)
+            .with_limits(-r, r)
+            .with_inertia(0.51, [0.0, 0.0, 1.554], diag(0.013, 0.013, 0.0003)),
     ];
     DhTable::new(DhConvention::Standard, links).to_model("stanford")
 }
@@ -179,7 +264,16 @@ pub fn ur5() -> Result<Model> {
             DhLink::revolute(a[i], alpha[i], d[i], 0.0)
                 .with_limits(-2.0 * PI, 2.0 * PI)
                 .with_inertia(m[i], com[i], inertia[i])
-                .with_name(["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"][i])
+                .with_name(
+                    [
+                        "shoulder_pan",
+                        "shoulder_lift",
+                        "elbow",
+                        "wrist_1",
+                        "wrist_2",
+                        "wrist_3",
+                    ][i],
+                )
         })
         .collect();
     DhTable::new(DhConvention::Standard, links).to_model("ur5")

@@ -107,6 +107,8 @@ pub struct Model {
     pub mimics: Vec<Mimic>,
     /// The DH table the model came from, if any.
     pub dh: Option<dh::DhTable>,
+    /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
+    pub warnings: Vec<String>,
 }
 
 /// The default gravity, `[0, 0, -9.81]` m/s^2.
@@ -127,10 +129,13 @@ impl Model {
 
     /// Index of the frame called `name`, or an error listing close matches.
     pub fn frame_index(&self, name: &str) -> Result<usize> {
-        self.frames.iter().position(|f| f.name == name).ok_or_else(|| Error::UnknownFrame {
-            name: name.to_string(),
-            suggestions: close_matches(name, self.frames.iter().map(|f| f.name.as_str())),
-        })
+        self.frames
+            .iter()
+            .position(|f| f.name == name)
+            .ok_or_else(|| Error::UnknownFrame {
+                name: name.to_string(),
+                suggestions: close_matches(name, self.frames.iter().map(|f| f.name.as_str())),
+            })
     }
 
     /// Index of the frame called `name`, or the end effector when `None`.
@@ -143,10 +148,13 @@ impl Model {
 
     /// Index of the joint called `name`, or an error listing close matches.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
-        self.joint_names.iter().position(|j| j == name).ok_or_else(|| Error::UnknownJoint {
-            name: name.to_string(),
-            suggestions: close_matches(name, self.joint_names.iter().map(|s| s.as_str())),
-        })
+        self.joint_names
+            .iter()
+            .position(|j| j == name)
+            .ok_or_else(|| Error::UnknownJoint {
+                name: name.to_string(),
+                suggestions: close_matches(name, self.joint_names.iter().map(|s| s.as_str())),
+            })
     }
 
     /// Frame names, in frame order.

@@ -8,9 +8,11 @@
 //!
 //! Refused with an error naming the element: floating, planar and spherical joints, malformed
 //! XML, missing or duplicate links or joints, a link with two parents, cycles, several roots,
-//! a joint whose parent is its child, a zero axis, non-finite numbers, physically impossible
-//! inertias (negative mass, non-PSD tensor, triangle inequality broken), mimic joints that name
-//! a missing or fixed joint.
+//! a joint whose parent is its child, a zero axis, non-finite numbers, negative masses, mimic
+//! joints that name a missing joint (a mimic involving a fixed joint is void and ignored, with a
+//! note in [`Model::warnings`]). Physically inconsistent inertias (not positive
+//! semi-definite, triangle inequality broken, inertia without mass) are accepted with a note in
+//! [`Model::warnings`], or refused with [`UrdfOptions::strict_inertia`].
 //!
 //! Joint order (= coordinate order): depth first from the root, a link's child joints in the
 //! order the document lists them. A revolute or prismatic joint whose `<limit>` gives
@@ -23,44 +25,93 @@ use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
 fn urdf_err(element: impl Into<String>, message: impl Into<String>) -> Error {
-    Error::Urdf { element: element.into(), message: message.into() }
+    Error::Urdf {
+        element: element.into(),
+        message: message.into(),
+    }
+}
+
+/// How strictly to read a URDF.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct UrdfOptions {
+    /// Refuse physically inconsistent inertias (see [`Inertia::physical_issues`]) instead of
+    /// accepting them with a note in [`Model::warnings`]. Default `false`: many published URDFs
+    /// (Talos, Romeo, Tiago) break the triangle inequality or PSD by round-off, and Pinocchio
+    /// loads them.
+    pub strict_inertia: bool,
+}
+
+/// Parse URDF text into a model (default options).
+pub fn from_str(xml: &str) -> Result<Model> {
+    from_str_with(xml, UrdfOptions::default())
 }
 
 /// Parse URDF text into a model.
-pub fn from_str(xml: &str) -> Result<Model> {
+pub fn from_str_with(xml: &str, options: UrdfOptions) -> Result<Model> {
     let robot = urdf_rs::read_from_string(xml).map_err(|e| urdf_err("document", e.to_string()))?;
-    Model::try_from(&robot)
+    convert(&robot, options)
+}
+
+/// Read a URDF file into a model (default options).
+pub fn from_file(path: &std::path::Path) -> Result<Model> {
+    from_file_with(path, UrdfOptions::default())
 }
 
 /// Read a URDF file into a model.
-pub fn from_file(path: &std::path::Path) -> Result<Model> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Io { path: path.display().to_string(), message: e.to_string() })?;
-    from_str(&text)
+pub fn from_file_with(path: &std::path::Path, options: UrdfOptions) -> Result<Model> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    from_str_with(&text, options)
 }
 
 fn pose(p: &urdf_rs::Pose, element: &str) -> Result<SE3> {
     let v: Vec<f64> = p.xyz.0.iter().chain(p.rpy.0.iter()).copied().collect();
     if v.iter().any(|x| !x.is_finite()) {
-        return Err(urdf_err(element, format!("origin has non-finite numbers (xyz {:?}, rpy {:?})", p.xyz.0, p.rpy.0)));
+        return Err(urdf_err(
+            element,
+            format!(
+                "origin has non-finite numbers (xyz {:?}, rpy {:?})",
+                p.xyz.0, p.rpy.0
+            ),
+        ));
     }
     Ok(SE3::from_rpy_xyz(p.rpy.0, p.xyz.0))
 }
 
-fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia> {
+fn link_inertia(l: &urdf_rs::Link, options: UrdfOptions, b: &mut ModelBuilder) -> Result<Inertia> {
     let el = format!("link '{}' <inertial>", l.name);
     let o = pose(&l.inertial.origin, &el)?;
     let i = &l.inertial.inertia;
-    let m = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    let local = Inertia::try_new(l.inertial.mass.value, Vector3::zeros(), m, &format!("link '{}'", l.name))
-        .map_err(|e| urdf_err(&el, e.to_string()))?;
+    let m = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    );
+    let what = format!("link '{}'", l.name);
+    let local = if options.strict_inertia {
+        Inertia::try_new_strict(l.inertial.mass.value, Vector3::zeros(), m, &what)
+    } else {
+        Inertia::try_new(l.inertial.mass.value, Vector3::zeros(), m, &what)
+    }
+    .map_err(|e| urdf_err(&el, e.to_string()))?;
+    for issue in local.physical_issues() {
+        b.warn(format!("{el}: {issue}"));
+    }
     Ok(o.act_inertia(&local))
 }
 
 impl TryFrom<&urdf_rs::Robot> for Model {
     type Error = Error;
 
+    /// Convert with default [`UrdfOptions`].
     fn try_from(robot: &urdf_rs::Robot) -> Result<Model> {
+        convert(robot, UrdfOptions::default())
+    }
+}
+
+/// Convert a parsed URDF into a model.
+pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
+    {
         let mut link_idx: HashMap<&str, usize> = HashMap::new();
         for (k, l) in robot.links.iter().enumerate() {
             if l.name.is_empty() {
@@ -91,17 +142,26 @@ impl TryFrom<&urdf_rs::Robot> for Model {
                 | urdf_rs::JointType::Fixed => {}
                 ref t => {
                     let kind = format!("{t:?}").to_lowercase();
-                    return Err(Error::UnsupportedJoint { name: j.name.clone(), kind });
+                    return Err(Error::UnsupportedJoint {
+                        name: j.name.clone(),
+                        kind,
+                    });
                 }
             }
-            let p = *link_idx
-                .get(j.parent.link.as_str())
-                .ok_or_else(|| urdf_err(&el, format!("parent link '{}' does not exist", j.parent.link)))?;
-            let c = *link_idx
-                .get(j.child.link.as_str())
-                .ok_or_else(|| urdf_err(&el, format!("child link '{}' does not exist", j.child.link)))?;
+            let p = *link_idx.get(j.parent.link.as_str()).ok_or_else(|| {
+                urdf_err(
+                    &el,
+                    format!("parent link '{}' does not exist", j.parent.link),
+                )
+            })?;
+            let c = *link_idx.get(j.child.link.as_str()).ok_or_else(|| {
+                urdf_err(&el, format!("child link '{}' does not exist", j.child.link))
+            })?;
             if p == c {
-                return Err(urdf_err(&el, format!("link '{}' is both its parent and its child", j.parent.link)));
+                return Err(urdf_err(
+                    &el,
+                    format!("link '{}' is both its parent and its child", j.parent.link),
+                ));
             }
             if let Some(other) = parent_joint[c] {
                 return Err(urdf_err(
@@ -112,13 +172,30 @@ impl TryFrom<&urdf_rs::Robot> for Model {
             parent_joint[c] = Some(k);
             child_joints[p].push(k);
         }
-        let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
         let root = match roots.as_slice() {
             [r] => *r,
-            [] => return Err(urdf_err("robot", "has no root link (the joints form a cycle)")),
+            [] => {
+                return Err(urdf_err(
+                    "robot",
+                    "has no root link (the joints form a cycle)",
+                ))
+            }
             _ => {
-                let names: Vec<&str> = roots.iter().map(|&r| robot.links[r].name.as_str()).collect();
-                return Err(urdf_err("robot", format!("has {} root links ({}); a URDF must be one tree", names.len(), names.join(", "))));
+                let names: Vec<&str> = roots
+                    .iter()
+                    .map(|&r| robot.links[r].name.as_str())
+                    .collect();
+                return Err(urdf_err(
+                    "robot",
+                    format!(
+                        "has {} root links ({}); a URDF must be one tree",
+                        names.len(),
+                        names.join(", ")
+                    ),
+                ));
             }
         };
 
@@ -126,8 +203,14 @@ impl TryFrom<&urdf_rs::Robot> for Model {
         // Where each link's frame sits: (joint carrying it, joint_from_link).
         let mut link_at: Vec<Option<(Option<usize>, SE3)>> = vec![None; robot.links.len()];
         link_at[root] = Some((None, SE3::identity()));
-        b.add_frame(&robot.links[root].name, None, SE3::identity(), FrameKind::Base)?;
-        b.add_inertia_to(None, link_inertia(&robot.links[root])?);
+        b.add_frame(
+            &robot.links[root].name,
+            None,
+            SE3::identity(),
+            FrameKind::Base,
+        )?;
+        let root_inertia = link_inertia(&robot.links[root], options, &mut b)?;
+        b.add_inertia_to(None, root_inertia);
         let mut urdf_to_joint: HashMap<usize, usize> = HashMap::new();
         let mut stack: Vec<usize> = child_joints[root].iter().rev().copied().collect();
         let mut visited = 1usize;
@@ -136,11 +219,12 @@ impl TryFrom<&urdf_rs::Robot> for Model {
             let el = format!("joint '{}'", j.name);
             let p = link_idx[j.parent.link.as_str()];
             let c = link_idx[j.child.link.as_str()];
-            let (pjoint, p_from_link) = link_at[p].ok_or_else(|| urdf_err(&el, "parent link not reached from the root"))?;
+            let (pjoint, p_from_link) =
+                link_at[p].ok_or_else(|| urdf_err(&el, "parent link not reached from the root"))?;
             let origin = pose(&j.origin, &el)?;
             let placement = p_from_link * origin;
             let child_link = &robot.links[c];
-            let inertia = link_inertia(child_link)?;
+            let inertia = link_inertia(child_link, options, &mut b)?;
             match j.joint_type {
                 urdf_rs::JointType::Fixed => {
                     link_at[c] = Some((pjoint, placement));
@@ -150,21 +234,43 @@ impl TryFrom<&urdf_rs::Robot> for Model {
                 ref t => {
                     let axis = Vector3::from(j.axis.xyz.0);
                     if axis.iter().any(|x| !x.is_finite()) || axis.norm() < 1e-12 {
-                        return Err(urdf_err(&el, format!("axis {:?} is not a direction", j.axis.xyz.0)));
+                        return Err(urdf_err(
+                            &el,
+                            format!("axis {:?} is not a direction", j.axis.xyz.0),
+                        ));
                     }
-                    let jt = if *t == urdf_rs::JointType::Prismatic { JointType::Prismatic } else { JointType::Revolute };
+                    let jt = if *t == urdf_rs::JointType::Prismatic {
+                        JointType::Prismatic
+                    } else {
+                        JointType::Revolute
+                    };
                     let lim = &j.limit;
-                    let limits = if *t == urdf_rs::JointType::Continuous || (lim.lower == 0.0 && lim.upper == 0.0) {
+                    let limits = if *t == urdf_rs::JointType::Continuous
+                        || (lim.lower == 0.0 && lim.upper == 0.0)
+                    {
                         None
                     } else {
                         if lim.lower.is_nan() || lim.upper.is_nan() || lim.lower > lim.upper {
-                            return Err(urdf_err(&el, format!("limit lower {} exceeds upper {}", lim.lower, lim.upper)));
+                            return Err(urdf_err(
+                                &el,
+                                format!("limit lower {} exceeds upper {}", lim.lower, lim.upper),
+                            ));
                         }
                         Some((lim.lower, lim.upper))
                     };
-                    let ji = b.add_joint(&j.name, pjoint, placement, jt, axis, limits).map_err(|e| urdf_err(&el, e.to_string()))?;
-                    let vel = if lim.velocity > 0.0 { lim.velocity } else { f64::INFINITY };
-                    let eff = if lim.effort > 0.0 { lim.effort } else { f64::INFINITY };
+                    let ji = b
+                        .add_joint(&j.name, pjoint, placement, jt, axis, limits)
+                        .map_err(|e| urdf_err(&el, e.to_string()))?;
+                    let vel = if lim.velocity > 0.0 {
+                        lim.velocity
+                    } else {
+                        f64::INFINITY
+                    };
+                    let eff = if lim.effort > 0.0 {
+                        lim.effort
+                    } else {
+                        f64::INFINITY
+                    };
                     b.set_joint_dynamics_limits(ji, vel, eff);
                     urdf_to_joint.insert(k, ji);
                     link_at[c] = Some((Some(ji), SE3::identity()));
@@ -176,23 +282,48 @@ impl TryFrom<&urdf_rs::Robot> for Model {
             stack.extend(child_joints[c].iter().rev().copied());
         }
         if visited != robot.links.len() {
-            let lost: Vec<&str> =
-                (0..robot.links.len()).filter(|&l| link_at[l].is_none()).map(|l| robot.links[l].name.as_str()).collect();
-            return Err(urdf_err("robot", format!("links not reachable from the root (a cycle?): {}", lost.join(", "))));
+            let lost: Vec<&str> = (0..robot.links.len())
+                .filter(|&l| link_at[l].is_none())
+                .map(|l| robot.links[l].name.as_str())
+                .collect();
+            return Err(urdf_err(
+                "robot",
+                format!(
+                    "links not reachable from the root (a cycle?): {}",
+                    lost.join(", ")
+                ),
+            ));
         }
         for (k, j) in robot.joints.iter().enumerate() {
             if let Some(m) = &j.mimic {
                 let el = format!("joint '{}' <mimic>", j.name);
-                let target = *joint_names.get(m.joint.as_str()).ok_or_else(|| urdf_err(&el, format!("names joint '{}', which does not exist", m.joint)))?;
-                let (Some(&ji), Some(&ti)) = (urdf_to_joint.get(&k), urdf_to_joint.get(&target)) else {
-                    return Err(urdf_err(&el, "mimic between fixed joints"));
+                let target = *joint_names.get(m.joint.as_str()).ok_or_else(|| {
+                    urdf_err(
+                        &el,
+                        format!("names joint '{}', which does not exist", m.joint),
+                    )
+                })?;
+                let (Some(&ji), Some(&ti)) = (urdf_to_joint.get(&k), urdf_to_joint.get(&target))
+                else {
+                    // A fixed joint cannot follow or be followed: nothing moves, so the relation
+                    // is void (Talos' grippers do this). Accepted with a note.
+                    b.warn(format!(
+                        "{el}: ignored, joint '{}' or '{}' is fixed",
+                        j.name, m.joint
+                    ));
+                    continue;
                 };
                 let multiplier = m.multiplier.unwrap_or(1.0);
                 let offset = m.offset.unwrap_or(0.0);
                 if !multiplier.is_finite() || !offset.is_finite() {
                     return Err(urdf_err(&el, "multiplier and offset must be finite"));
                 }
-                b.add_mimic(Mimic { joint: ji, mimicked: ti, multiplier, offset });
+                b.add_mimic(Mimic {
+                    joint: ji,
+                    mimicked: ti,
+                    multiplier,
+                    offset,
+                });
             }
         }
         b.build()

@@ -38,12 +38,17 @@ pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, V
     let py = obj.py();
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,)).map_err(|e| {
-        DTypeError::new_err(format!("{what}: cannot be read as an array of numbers ({})", e.value(py)))
+        DTypeError::new_err(format!(
+            "{what}: cannot be read as an array of numbers ({})",
+            e.value(py)
+        ))
     })?;
     let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
     if !matches!(kind.as_str(), "f" | "i" | "u" | "b") {
         let dt: String = arr.getattr("dtype")?.str()?.extract()?;
-        return Err(DTypeError::new_err(format!("{what}: dtype {dt} is not real numbers (use float64)")));
+        return Err(DTypeError::new_err(format!(
+            "{what}: dtype {dt} is not real numbers (use float64)"
+        )));
     }
     let arr = np.call_method1("ascontiguousarray", (arr, "float64"))?;
     let a = arr.cast::<PyArrayDyn<f64>>()?;
@@ -61,7 +66,11 @@ fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
             rem /= shape[d].max(1);
         }
         let idx: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
-        return Err(NonFiniteError::new_err(format!("{what}[{}] is not finite ({})", idx.join(", "), data[k])));
+        return Err(NonFiniteError::new_err(format!(
+            "{what}[{}] is not finite ({})",
+            idx.join(", "),
+            data[k]
+        )));
     }
     Ok(())
 }
@@ -70,8 +79,18 @@ fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
 pub fn rows(obj: &Bound<'_, PyAny>, what: &str, cols: usize) -> PyResult<Rows> {
     let (data, shape) = to_f64_array(obj, what)?;
     let r = match shape.as_slice() {
-        [c] if *c == cols => Rows { data, rows: 1, cols, batched: false },
-        [n, c] if *c == cols => Rows { data, rows: *n, cols, batched: true },
+        [c] if *c == cols => Rows {
+            data,
+            rows: 1,
+            cols,
+            batched: false,
+        },
+        [n, c] if *c == cols => Rows {
+            data,
+            rows: *n,
+            cols,
+            batched: true,
+        },
         _ => {
             return Err(DimensionError::new_err(format!(
                 "{what}: expected shape ({cols},) or (N, {cols}), got {}",
@@ -87,7 +106,10 @@ pub fn rows(obj: &Bound<'_, PyAny>, what: &str, cols: usize) -> PyResult<Rows> {
 pub fn vector(obj: &Bound<'_, PyAny>, what: &str, len: usize) -> PyResult<Vec<f64>> {
     let (data, shape) = to_f64_array(obj, what)?;
     if shape.as_slice() != [len] {
-        return Err(DimensionError::new_err(format!("{what}: expected shape ({len},), got {}", shape_str(&shape))));
+        return Err(DimensionError::new_err(format!(
+            "{what}: expected shape ({len},), got {}",
+            shape_str(&shape)
+        )));
     }
     check_finite(what, &data, &shape)?;
     Ok(data)
@@ -97,7 +119,11 @@ pub fn vector(obj: &Bound<'_, PyAny>, what: &str, len: usize) -> PyResult<Vec<f6
 pub fn fixed(obj: &Bound<'_, PyAny>, what: &str, shape: &[usize]) -> PyResult<Vec<f64>> {
     let (data, got) = to_f64_array(obj, what)?;
     if got.as_slice() != shape {
-        return Err(DimensionError::new_err(format!("{what}: expected shape {}, got {}", shape_str(shape), shape_str(&got))));
+        return Err(DimensionError::new_err(format!(
+            "{what}: expected shape {}, got {}",
+            shape_str(shape),
+            shape_str(&got)
+        )));
     }
     check_finite(what, &data, &got)?;
     Ok(data)
@@ -105,7 +131,11 @@ pub fn fixed(obj: &Bound<'_, PyAny>, what: &str, shape: &[usize]) -> PyResult<Ve
 
 /// A 4x4 pose, also from an object with a 4x4 `.A` (spatialmath `SE3`).
 pub fn pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix4<f64>> {
-    let src = if !obj.hasattr("shape")? && obj.hasattr("A")? { obj.getattr("A")? } else { obj.clone() };
+    let src = if !obj.hasattr("shape")? && obj.hasattr("A")? {
+        obj.getattr("A")?
+    } else {
+        obj.clone()
+    };
     let d = fixed(&src, what, &[4, 4])?;
     Ok(Matrix4::from_row_slice(&d))
 }
@@ -113,13 +143,21 @@ pub fn pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix4<f64>> {
 pub fn shape_str(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
-        _ => format!("({})", shape.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 
 /// A numpy array of `shape` from row-major data.
 pub fn array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
-    let a = ArrayD::from_shape_vec(IxDyn(shape), data).map_err(|e| DimensionError::new_err(e.to_string()))?;
+    let a = ArrayD::from_shape_vec(IxDyn(shape), data)
+        .map_err(|e| DimensionError::new_err(e.to_string()))?;
     Ok(a.into_pyarray(py).into_any())
 }
 

@@ -10,25 +10,86 @@ use pyo3::exceptions::{PyKeyError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-pyo3::create_exception!(_core, DenavitError, PyValueError, "Base of every denavit error (a ValueError).");
-pyo3::create_exception!(_core, DimensionError, DenavitError, "An input has the wrong shape or size.");
-pyo3::create_exception!(_core, NonFiniteError, DenavitError, "An input contains NaN or infinity.");
-pyo3::create_exception!(_core, DTypeError, DenavitError, "An input's dtype cannot be converted to float64 (complex, object, str).");
-pyo3::create_exception!(_core, UrdfError, DenavitError, "A URDF document cannot be turned into a model.");
-pyo3::create_exception!(_core, UnsupportedJointError, UrdfError, "A joint type denavit does not model (floating, planar, ...).");
-pyo3::create_exception!(_core, DHTableError, DenavitError, "A DH table (in code or in a file) is not valid.");
-pyo3::create_exception!(_core, InvalidParameterError, DenavitError, "A parameter outside its valid range.");
-pyo3::create_exception!(_core, NotPositiveDefiniteError, DenavitError, "A matrix that must be positive definite is not.");
-pyo3::create_exception!(_core, NotConvergedError, DenavitError, "An iterative method stopped before meeting its tolerance.");
-pyo3::create_exception!(_core, NumericalError, DenavitError, "A computation produced a non-finite result.");
+pyo3::create_exception!(
+    _core,
+    DenavitError,
+    PyValueError,
+    "Base of every denavit error (a ValueError)."
+);
+pyo3::create_exception!(
+    _core,
+    DimensionError,
+    DenavitError,
+    "An input has the wrong shape or size."
+);
+pyo3::create_exception!(
+    _core,
+    NonFiniteError,
+    DenavitError,
+    "An input contains NaN or infinity."
+);
+pyo3::create_exception!(
+    _core,
+    DTypeError,
+    DenavitError,
+    "An input's dtype cannot be converted to float64 (complex, object, str)."
+);
+pyo3::create_exception!(
+    _core,
+    UrdfError,
+    DenavitError,
+    "A URDF document cannot be turned into a model."
+);
+pyo3::create_exception!(
+    _core,
+    UnsupportedJointError,
+    UrdfError,
+    "A joint type denavit does not model (floating, planar, ...)."
+);
+pyo3::create_exception!(
+    _core,
+    DHTableError,
+    DenavitError,
+    "A DH table (in code or in a file) is not valid."
+);
+pyo3::create_exception!(
+    _core,
+    InvalidParameterError,
+    DenavitError,
+    "A parameter outside its valid range."
+);
+pyo3::create_exception!(
+    _core,
+    NotPositiveDefiniteError,
+    DenavitError,
+    "A matrix that must be positive definite is not."
+);
+pyo3::create_exception!(
+    _core,
+    NotConvergedError,
+    DenavitError,
+    "An iterative method stopped before meeting its tolerance."
+);
+pyo3::create_exception!(
+    _core,
+    NumericalError,
+    DenavitError,
+    "A computation produced a non-finite result."
+);
 
 /// `UnknownNameError` derives from both `DenavitError` and `KeyError`, `DenavitIOError` from
 /// `DenavitError` and `OSError`; `create_exception!` makes single-base classes, so these two are
 /// made with `type()` at import time.
-static UNKNOWN_NAME: pyo3::sync::PyOnceLock<Py<pyo3::types::PyType>> = pyo3::sync::PyOnceLock::new();
+static UNKNOWN_NAME: pyo3::sync::PyOnceLock<Py<pyo3::types::PyType>> =
+    pyo3::sync::PyOnceLock::new();
 static IO_ERROR: pyo3::sync::PyOnceLock<Py<pyo3::types::PyType>> = pyo3::sync::PyOnceLock::new();
 
-fn make_type(py: Python<'_>, name: &str, bases: Bound<'_, PyTuple>, doc: &str) -> PyResult<Py<pyo3::types::PyType>> {
+fn make_type(
+    py: Python<'_>,
+    name: &str,
+    bases: Bound<'_, PyTuple>,
+    doc: &str,
+) -> PyResult<Py<pyo3::types::PyType>> {
     let builtins = py.import("builtins")?;
     let ns = pyo3::types::PyDict::new(py);
     ns.set_item("__doc__", doc)?;
@@ -40,8 +101,19 @@ fn make_type(py: Python<'_>, name: &str, bases: Bound<'_, PyTuple>, doc: &str) -
 fn unknown_name(py: Python<'_>) -> PyResult<&Bound<'_, pyo3::types::PyType>> {
     UNKNOWN_NAME
         .get_or_try_init(py, || {
-            let bases = PyTuple::new(py, [py.get_type::<DenavitError>().into_any(), py.get_type::<PyKeyError>().into_any()])?;
-            make_type(py, "UnknownNameError", bases, "A frame or joint name the model does not have.")
+            let bases = PyTuple::new(
+                py,
+                [
+                    py.get_type::<DenavitError>().into_any(),
+                    py.get_type::<PyKeyError>().into_any(),
+                ],
+            )?;
+            make_type(
+                py,
+                "UnknownNameError",
+                bases,
+                "A frame or joint name the model does not have.",
+            )
         })
         .map(|t| t.bind(py))
 }
@@ -49,8 +121,19 @@ fn unknown_name(py: Python<'_>) -> PyResult<&Bound<'_, pyo3::types::PyType>> {
 fn io_error(py: Python<'_>) -> PyResult<&Bound<'_, pyo3::types::PyType>> {
     IO_ERROR
         .get_or_try_init(py, || {
-            let bases = PyTuple::new(py, [py.get_type::<DenavitError>().into_any(), py.get_type::<PyOSError>().into_any()])?;
-            make_type(py, "DenavitIOError", bases, "A file could not be read or written.")
+            let bases = PyTuple::new(
+                py,
+                [
+                    py.get_type::<DenavitError>().into_any(),
+                    py.get_type::<PyOSError>().into_any(),
+                ],
+            )?;
+            make_type(
+                py,
+                "DenavitIOError",
+                bases,
+                "A file could not be read or written.",
+            )
         })
         .map(|t| t.bind(py))
 }
@@ -61,10 +144,12 @@ pub fn to_py(e: Error) -> PyErr {
     match e {
         Error::SizeMismatch { .. } => DimensionError::new_err(msg),
         Error::NonFinite { .. } => NonFiniteError::new_err(msg),
-        Error::UnknownFrame { .. } | Error::UnknownJoint { .. } => Python::attach(|py| match unknown_name(py) {
-            Ok(t) => PyErr::from_type(t.clone(), msg),
-            Err(e) => e,
-        }),
+        Error::UnknownFrame { .. } | Error::UnknownJoint { .. } => {
+            Python::attach(|py| match unknown_name(py) {
+                Ok(t) => PyErr::from_type(t.clone(), msg),
+                Err(e) => e,
+            })
+        }
         Error::Urdf { .. } => UrdfError::new_err(msg),
         Error::UnsupportedJoint { .. } => UnsupportedJointError::new_err(msg),
         Error::DhTable { .. } => DHTableError::new_err(msg),
@@ -102,7 +187,9 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
                 .map(|s| s.to_string())
                 .or_else(|| p.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown".into());
-            Err(DenavitError::new_err(format!("internal error (please report): {what}")))
+            Err(DenavitError::new_err(format!(
+                "internal error (please report): {what}"
+            )))
         }
     }
 }
@@ -114,10 +201,19 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("NonFiniteError", py.get_type::<NonFiniteError>())?;
     m.add("DTypeError", py.get_type::<DTypeError>())?;
     m.add("UrdfError", py.get_type::<UrdfError>())?;
-    m.add("UnsupportedJointError", py.get_type::<UnsupportedJointError>())?;
+    m.add(
+        "UnsupportedJointError",
+        py.get_type::<UnsupportedJointError>(),
+    )?;
     m.add("DHTableError", py.get_type::<DHTableError>())?;
-    m.add("InvalidParameterError", py.get_type::<InvalidParameterError>())?;
-    m.add("NotPositiveDefiniteError", py.get_type::<NotPositiveDefiniteError>())?;
+    m.add(
+        "InvalidParameterError",
+        py.get_type::<InvalidParameterError>(),
+    )?;
+    m.add(
+        "NotPositiveDefiniteError",
+        py.get_type::<NotPositiveDefiniteError>(),
+    )?;
     m.add("NotConvergedError", py.get_type::<NotConvergedError>())?;
     m.add("NumericalError", py.get_type::<NumericalError>())?;
     m.add("UnknownNameError", unknown_name(py)?)?;

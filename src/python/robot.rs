@@ -2,7 +2,7 @@
 //! shared machinery (`map_rows`) every algorithm binding uses for single and batched calls.
 
 use super::convert::{self, Rows};
-use super::errors::{guard, DimensionError, InvalidParameterError, IntoPyResult};
+use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use crate::algorithm::{batch, kinematics};
 use crate::model::dh::{DhConvention, DhLink, DhTable};
 use crate::model::{library, JointType, Model};
@@ -22,7 +22,10 @@ pub struct PyRobot {
 
 impl PyRobot {
     pub fn new(model: Model) -> Self {
-        Self { model: RwLock::new(Arc::new(model)), pool: Mutex::new(Vec::new()) }
+        Self {
+            model: RwLock::new(Arc::new(model)),
+            pool: Mutex::new(Vec::new()),
+        }
     }
 
     /// The current model (cheap: an `Arc` clone).
@@ -47,7 +50,12 @@ impl PyRobot {
 
     /// Run `f` with a pooled workspace (no allocation in the steady state).
     pub fn with_data<R>(&self, model: &Model, f: impl FnOnce(&mut Data) -> R) -> R {
-        let mut data = self.pool.lock().ok().and_then(|mut p| p.pop()).unwrap_or_else(|| Data::new(model));
+        let mut data = self
+            .pool
+            .lock()
+            .ok()
+            .and_then(|mut p| p.pop())
+            .unwrap_or_else(|| Data::new(model));
         let r = f(&mut data);
         if let Ok(mut p) = self.pool.lock() {
             if p.len() < 8 {
@@ -60,7 +68,13 @@ impl PyRobot {
     /// Evaluate `f(model, data, row_inputs, row_out)` for each row of the inputs (broadcasting
     /// unbatched inputs), returning an array of shape `item` (single) or `(N, *item)` (batched).
     /// Batches release the GIL and run in parallel.
-    pub fn map_rows<'py, F>(&self, py: Python<'py>, inputs: &[&Rows], item: &[usize], f: F) -> PyResult<Bound<'py, PyAny>>
+    pub fn map_rows<'py, F>(
+        &self,
+        py: Python<'py>,
+        inputs: &[&Rows],
+        item: &[usize],
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
     where
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
@@ -70,27 +84,55 @@ impl PyRobot {
         if !batched {
             let mut out = vec![0.0; out_len];
             let rows: Vec<&[f64]> = inputs.iter().map(|r| r.row(0)).collect();
-            guard(|| self.with_data(&model, |d| f(&model, d, &rows, &mut out)).py())?;
+            guard(|| {
+                self.with_data(&model, |d| f(&model, d, &rows, &mut out))
+                    .py()
+            })?;
             return convert::array(py, item, out);
         }
-        let n = inputs.iter().filter(|r| r.batched).map(|r| r.rows).max().unwrap_or(0);
+        let n = inputs
+            .iter()
+            .filter(|r| r.batched)
+            .map(|r| r.rows)
+            .max()
+            .unwrap_or(0);
         for r in inputs.iter().filter(|r| r.batched) {
             if r.rows != n {
-                return Err(DimensionError::new_err(format!("batched inputs disagree on N: {} and {}", n, r.rows)));
+                return Err(DimensionError::new_err(format!(
+                    "batched inputs disagree on N: {} and {}",
+                    n, r.rows
+                )));
             }
         }
         let expanded: Vec<Vec<f64>> = inputs
             .iter()
-            .map(|r| if r.batched { Vec::new() } else { r.row(0).repeat(n) })
+            .map(|r| {
+                if r.batched {
+                    Vec::new()
+                } else {
+                    r.row(0).repeat(n)
+                }
+            })
             .collect();
         let bufs: Vec<(&[f64], usize)> = inputs
             .iter()
             .zip(&expanded)
-            .map(|(r, e)| if r.batched { (r.data.as_slice(), r.cols) } else { (e.as_slice(), r.cols) })
+            .map(|(r, e)| {
+                if r.batched {
+                    (r.data.as_slice(), r.cols)
+                } else {
+                    (e.as_slice(), r.cols)
+                }
+            })
             .collect();
         let mut out = vec![0.0; n * out_len];
         let m: &Model = &model;
-        py.detach(|| guard(|| batch::for_each_row(m, &bufs, &mut out, out_len, |m, d, ins, o| f(m, d, ins, o)).py()))?;
+        py.detach(|| {
+            guard(|| {
+                batch::for_each_row(m, &bufs, &mut out, out_len, |m, d, ins, o| f(m, d, ins, o))
+                    .py()
+            })
+        })?;
         convert::array(py, &convert::out_shape(true, n, item), out)
     }
 }
@@ -103,12 +145,16 @@ fn parse_joint(s: &str) -> PyResult<JointType> {
     match s {
         "revolute" | "R" | "r" => Ok(JointType::Revolute),
         "prismatic" | "P" | "p" => Ok(JointType::Prismatic),
-        _ => Err(InvalidParameterError::new_err(format!("joint '{s}' is not 'revolute' or 'prismatic'"))),
+        _ => Err(InvalidParameterError::new_err(format!(
+            "joint '{s}' is not 'revolute' or 'prismatic'"
+        ))),
     }
 }
 
 fn inertia_matrix(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Matrix3<f64>> {
-    let Some(obj) = obj else { return Ok(Matrix3::zeros()) };
+    let Some(obj) = obj else {
+        return Ok(Matrix3::zeros());
+    };
     if obj.is_none() {
         return Ok(Matrix3::zeros());
     }
@@ -125,7 +171,9 @@ fn inertia_matrix(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Matrix3<f64>> {
         }
     };
     if m.iter().any(|x| !x.is_finite()) {
-        return Err(super::errors::NonFiniteError::new_err("inertia has non-finite entries"));
+        return Err(super::errors::NonFiniteError::new_err(
+            "inertia has non-finite entries",
+        ));
     }
     Ok(m)
 }
@@ -156,9 +204,17 @@ impl PyDHLink {
         velocity_limit: Option<f64>,
         effort_limit: Option<f64>,
     ) -> PyResult<Self> {
-        for (w, v) in [("a", a), ("alpha", alpha), ("d", d), ("theta", theta), ("mass", mass)] {
+        for (w, v) in [
+            ("a", a),
+            ("alpha", alpha),
+            ("d", d),
+            ("theta", theta),
+            ("mass", mass),
+        ] {
             if !v.is_finite() {
-                return Err(super::errors::NonFiniteError::new_err(format!("{w} = {v} is not finite")));
+                return Err(super::errors::NonFiniteError::new_err(format!(
+                    "{w} = {v} is not finite"
+                )));
             }
         }
         let com = match com {
@@ -217,7 +273,10 @@ impl PyDHLink {
     }
     #[getter]
     fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::dmatrix(py, &nalgebra::DMatrix::from_iterator(3, 3, self.link.inertia.iter().copied()))
+        convert::dmatrix(
+            py,
+            &nalgebra::DMatrix::from_iterator(3, 3, self.link.inertia.iter().copied()),
+        )
     }
     #[getter]
     fn name(&self) -> Option<String> {
@@ -244,8 +303,13 @@ fn pose_or_identity(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<SE3>
             let m = convert::pose(o, what)?;
             let t = SE3::from_homogeneous(&m);
             let err = (t.rot.transpose() * t.rot - Matrix3::identity()).amax();
-            if err > 1e-9 || (t.rot.determinant() - 1.0).abs() > 1e-9 || (m.row(3) - Matrix4::identity().row(3)).amax() > 0.0 {
-                return Err(InvalidParameterError::new_err(format!("{what} is not a rigid transform (rotation error {err:.2e})")));
+            if err > 1e-9
+                || (t.rot.determinant() - 1.0).abs() > 1e-9
+                || (m.row(3) - Matrix4::identity().row(3)).amax() > 0.0
+            {
+                return Err(InvalidParameterError::new_err(format!(
+                    "{what} is not a rigid transform (rotation error {err:.2e})"
+                )));
             }
             Ok(t)
         }
@@ -265,17 +329,25 @@ impl PyRobot {
         tool: Option<&Bound<'_, PyAny>>,
         name: Option<String>,
     ) -> PyResult<Self> {
-        let mut table = DhTable::new(DhConvention::parse(convention).py()?, links.into_iter().map(|l| l.link).collect());
+        let mut table = DhTable::new(
+            DhConvention::parse(convention).py()?,
+            links.into_iter().map(|l| l.link).collect(),
+        );
         table.base = pose_or_identity(base, "base")?;
         table.tool = pose_or_identity(tool, "tool")?;
-        Ok(Self::new(table.to_model(name.as_deref().unwrap_or("dh_robot")).py()?))
+        Ok(Self::new(
+            table.to_model(name.as_deref().unwrap_or("dh_robot")).py()?,
+        ))
     }
 
     /// A robot from a DH table file (TOML or JSON; see the docs for the format).
     #[staticmethod]
     fn from_dh_file(path: std::path::PathBuf) -> PyResult<Self> {
         let (table, meta) = DhTable::from_file(&path).py()?;
-        let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "dh_robot".into());
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "dh_robot".into());
         let mut model = table.to_model(meta.name.as_deref().unwrap_or(&stem)).py()?;
         if let Some(ee) = meta.end_effector {
             model.set_end_effector(&ee).py()?;
@@ -283,16 +355,39 @@ impl PyRobot {
         Ok(Self::new(model))
     }
 
-    /// A robot from a URDF file.
+    /// A robot from a URDF file. `strict=True` refuses physically inconsistent inertias
+    /// (otherwise they are accepted and listed in `warnings`).
     #[staticmethod]
-    fn from_urdf(path: std::path::PathBuf) -> PyResult<Self> {
-        guard(|| Ok(Self::new(crate::model::urdf::from_file(&path).py()?)))
+    #[pyo3(signature = (path, strict=false))]
+    fn from_urdf(path: std::path::PathBuf, strict: bool) -> PyResult<Self> {
+        let opts = crate::model::urdf::UrdfOptions {
+            strict_inertia: strict,
+        };
+        guard(|| {
+            Ok(Self::new(
+                crate::model::urdf::from_file_with(&path, opts).py()?,
+            ))
+        })
     }
 
-    /// A robot from URDF text.
+    /// A robot from URDF text (see `from_urdf`).
     #[staticmethod]
-    fn from_urdf_string(xml: &str) -> PyResult<Self> {
-        guard(|| Ok(Self::new(crate::model::urdf::from_str(xml).py()?)))
+    #[pyo3(signature = (xml, strict=false))]
+    fn from_urdf_string(xml: &str, strict: bool) -> PyResult<Self> {
+        let opts = crate::model::urdf::UrdfOptions {
+            strict_inertia: strict,
+        };
+        guard(|| {
+            Ok(Self::new(
+                crate::model::urdf::from_str_with(xml, opts).py()?,
+            ))
+        })
+    }
+
+    /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.model().warnings.clone()
     }
 
     /// A built-in robot by name (see `denavit.models`).
@@ -302,7 +397,10 @@ impl PyRobot {
             Some(m) => Ok(Self::new(m.py()?)),
             None => Err(super::errors::to_py(crate::Error::InvalidParameter {
                 what: "robot name".into(),
-                message: format!("'{name}' is not built in (choose from {})", library::NAMES.join(", ")),
+                message: format!(
+                    "'{name}' is not built in (choose from {})",
+                    library::NAMES.join(", ")
+                ),
             })),
         }
     }
@@ -325,7 +423,11 @@ impl PyRobot {
     /// Joint types ("revolute" / "prismatic"), in configuration order.
     #[getter]
     fn joint_types(&self) -> Vec<&'static str> {
-        self.model().joint_types.iter().map(|t| t.as_str()).collect()
+        self.model()
+            .joint_types
+            .iter()
+            .map(|t| t.as_str())
+            .collect()
     }
     /// Frame names (fk_all's keys).
     #[getter]
@@ -335,7 +437,11 @@ impl PyRobot {
     /// Parent joint index of every joint (-1 for the world).
     #[getter]
     fn parents(&self) -> Vec<i64> {
-        self.model().parents.iter().map(|p| p.map_or(-1, |x| x as i64)).collect()
+        self.model()
+            .parents
+            .iter()
+            .map(|p| p.map_or(-1, |x| x as i64))
+            .collect()
     }
     /// The default end-effector frame (settable).
     #[getter]
@@ -386,7 +492,17 @@ impl PyRobot {
     #[getter]
     fn mimic_joints(&self) -> Vec<(String, String, f64, f64)> {
         let m = self.model();
-        m.mimics.iter().map(|x| (m.joint_names[x.joint].clone(), m.joint_names[x.mimicked].clone(), x.multiplier, x.offset)).collect()
+        m.mimics
+            .iter()
+            .map(|x| {
+                (
+                    m.joint_names[x.joint].clone(),
+                    m.joint_names[x.mimicked].clone(),
+                    x.multiplier,
+                    x.offset,
+                )
+            })
+            .collect()
     }
     /// Total mass of the moving links, kg.
     #[getter]
@@ -420,14 +536,25 @@ impl PyRobot {
 
     /// The DH links as DHLink objects (None for URDF robots).
     fn dh_links(&self) -> Option<Vec<PyDHLink>> {
-        self.model().dh.as_ref().map(|t| t.links.iter().map(|l| PyDHLink { link: l.clone() }).collect())
+        self.model().dh.as_ref().map(|t| {
+            t.links
+                .iter()
+                .map(|l| PyDHLink { link: l.clone() })
+                .collect()
+        })
     }
 
     /// Every A_i(q_i) of a DH robot, shape (dof, 4, 4) (base and tool not included).
-    fn dh_a_matrices<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn dh_a_matrices<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let m = self.model();
         let Some(t) = &m.dh else {
-            return Err(InvalidParameterError::new_err("dh_a_matrices: this robot was not built from a DH table"));
+            return Err(InvalidParameterError::new_err(
+                "dh_a_matrices: this robot was not built from a DH table",
+            ));
         };
         let q = convert::vector(q, "q", m.dof())?;
         let a = t.a_matrices(&q).py()?;
@@ -455,7 +582,12 @@ impl PyRobot {
 
     /// World pose (4, 4) of `frame` (default: the end effector); q of shape (N, dof) gives (N, 4, 4).
     #[pyo3(signature = (q, frame=None))]
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model();
         let q = convert::rows(q, "q", model.dof())?;
         let f = model.frame_or_ee(frame).py()?;
@@ -481,7 +613,11 @@ impl PyRobot {
         })?;
         let dict = PyDict::new(py);
         for (k, f) in model.frames.iter().enumerate() {
-            let item = if q.batched { all.get_item((pyo3::types::PySlice::full(py), k))? } else { all.get_item(k)? };
+            let item = if q.batched {
+                all.get_item((pyo3::types::PySlice::full(py), k))?
+            } else {
+                all.get_item(k)?
+            };
             dict.set_item(&f.name, item)?;
         }
         Ok(dict)
@@ -489,7 +625,12 @@ impl PyRobot {
 
     fn __repr__(&self) -> String {
         let m = self.model();
-        let mut s = format!("Robot('{}', dof={}, end_effector='{}'", m.name, m.dof(), m.frames[m.end_effector].name);
+        let mut s = format!(
+            "Robot('{}', dof={}, end_effector='{}'",
+            m.name,
+            m.dof(),
+            m.frames[m.end_effector].name
+        );
         if let Some(t) = &m.dh {
             s.push_str(&format!(", {} DH)\n", t.convention.as_str()));
             s.push_str("  link         a      alpha          d      theta  joint\n");
@@ -502,7 +643,11 @@ impl PyRobot {
                     l.d,
                     l.theta.to_degrees(),
                     l.joint.as_str(),
-                    if l.joint == JointType::Revolute { " (q adds to theta)" } else { " (q adds to d)" }
+                    if l.joint == JointType::Revolute {
+                        " (q adds to theta)"
+                    } else {
+                        " (q adds to d)"
+                    }
                 ));
             }
             s.pop();
@@ -519,7 +664,9 @@ fn model_cartesian() -> PyResult<PyRobot> {
 }
 #[pyfunction]
 fn model_elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> PyResult<PyRobot> {
-    Ok(PyRobot::new(library::elbow_spherical_wrist(d1, a2, a3, d6).py()?))
+    Ok(PyRobot::new(
+        library::elbow_spherical_wrist(d1, a2, a3, d6).py()?,
+    ))
 }
 #[pyfunction]
 fn model_puma560() -> PyResult<PyRobot> {

@@ -25,28 +25,42 @@ impl Default for Inertia {
 impl Inertia {
     /// A massless body.
     pub fn zero() -> Self {
-        Self { mass: 0.0, com: Vector3::zeros(), inertia_com: Matrix3::zeros() }
+        Self {
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::zeros(),
+        }
     }
 
     /// From its parts, without checks.
     pub fn new(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> Self {
-        Self { mass, com, inertia_com }
+        Self {
+            mass,
+            com,
+            inertia_com,
+        }
     }
 
-    /// From its parts, checking that the mass is non-negative, the tensor symmetric and
-    /// physically consistent (positive semi-definite, principal moments obey the triangle
-    /// inequality), and every number finite. `what` names the body in errors.
-    pub fn try_new(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>, what: &str) -> Result<Self> {
-        Self::try_new_checked(mass, com, inertia_com, what, true)
-    }
-
-    /// As [`Inertia::try_new`]; with `strict = false` a massless body may carry rotational
-    /// inertia and the triangle inequality is not required (published DH models such as the
-    /// Puma 560 give link 1 a rotor inertia and no mass). Finiteness, non-negative mass,
-    /// symmetry and positive semi-definiteness are always required.
-    pub fn try_new_checked(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>, what: &str, strict: bool) -> Result<Self> {
-        let bad = |m: String| Err(Error::InvalidParameter { what: format!("inertia of {what}"), message: m });
-        if !mass.is_finite() || com.iter().any(|x| !x.is_finite()) || inertia_com.iter().any(|x| !x.is_finite()) {
+    /// From its parts, checking what no rigid body can violate: every number finite, mass
+    /// non-negative, tensor symmetric (it is symmetrised to round-off). Physical consistency
+    /// beyond that is reported by [`Inertia::physical_issues`], not enforced here, because many
+    /// published models (Puma 560, Talos, Romeo, Tiago) break it slightly. `what` names the body.
+    pub fn try_new(
+        mass: f64,
+        com: Vector3<f64>,
+        inertia_com: Matrix3<f64>,
+        what: &str,
+    ) -> Result<Self> {
+        let bad = |m: String| {
+            Err(Error::InvalidParameter {
+                what: format!("inertia of {what}"),
+                message: m,
+            })
+        };
+        if !mass.is_finite()
+            || com.iter().any(|x| !x.is_finite())
+            || inertia_com.iter().any(|x| !x.is_finite())
+        {
             return bad("mass, centre of mass and inertia must be finite".into());
         }
         if mass < 0.0 {
@@ -56,20 +70,58 @@ impl Inertia {
         if (inertia_com - inertia_com.transpose()).amax() > 1e-9 * scale {
             return bad("inertia tensor is not symmetric".into());
         }
-        if strict && mass == 0.0 && inertia_com.amax() > 0.0 {
-            return bad("zero mass with non-zero rotational inertia".into());
+        Ok(Self {
+            mass,
+            com,
+            inertia_com: (inertia_com + inertia_com.transpose()) * 0.5,
+        })
+    }
+
+    /// [`Inertia::try_new`] that also refuses every [`Inertia::physical_issues`].
+    pub fn try_new_strict(
+        mass: f64,
+        com: Vector3<f64>,
+        inertia_com: Matrix3<f64>,
+        what: &str,
+    ) -> Result<Self> {
+        let i = Self::try_new(mass, com, inertia_com, what)?;
+        match i.physical_issues().first() {
+            Some(issue) => Err(Error::InvalidParameter {
+                what: format!("inertia of {what}"),
+                message: issue.clone(),
+            }),
+            None => Ok(i),
         }
-        let sym = (inertia_com + inertia_com.transpose()) * 0.5;
-        let eig = sym.symmetric_eigenvalues();
+    }
+
+    /// What makes this inertia physically impossible, if anything: rotational inertia without
+    /// mass, a tensor that is not positive semi-definite, principal moments that break the
+    /// triangle inequality (each to a relative tolerance of 1e-9).
+    pub fn physical_issues(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let scale = self.inertia_com.amax();
+        if scale == 0.0 {
+            return out;
+        }
+        if self.mass == 0.0 {
+            out.push("zero mass with non-zero rotational inertia".into());
+        }
+        let eig = self.inertia_com.symmetric_eigenvalues();
         let tol = 1e-9 * scale;
         if eig.iter().any(|&e| e < -tol) {
-            return bad(format!("inertia tensor is not positive semi-definite (eigenvalues {:?})", eig.as_slice()));
+            out.push(format!(
+                "inertia tensor is not positive semi-definite (eigenvalues {:?})",
+                eig.as_slice()
+            ));
         }
         let (a, b, c) = (eig[0], eig[1], eig[2]);
-        if strict && (a + b < c - tol || a + c < b - tol || b + c < a - tol) {
-            return bad(format!("principal moments {:?} break the triangle inequality", eig.as_slice()));
+        if a + b < c - tol || a + c < b - tol || b + c < a - tol {
+            out.push(format!(
+                "principal moments {:?} break the triangle inequality",
+                eig.as_slice()
+            ));
         }
-        Ok(Self { mass, com, inertia_com: sym })
+        out
     }
 
     /// Rotational inertia about the frame's origin: `Ic + m [c]^T [c]`.
@@ -82,14 +134,21 @@ impl Inertia {
     #[inline]
     pub fn mul_motion(&self, v: &Motion) -> Force {
         let lin = self.mass * (v.linear - self.com.cross(&v.angular));
-        Force { linear: lin, angular: self.inertia_com * v.angular + self.com.cross(&lin) }
+        Force {
+            linear: lin,
+            angular: self.inertia_com * v.angular + self.com.cross(&lin),
+        }
     }
 
     /// The sum of two inertias expressed in the same frame.
     pub fn add(&self, o: &Inertia) -> Inertia {
         let m = self.mass + o.mass;
         if m <= 0.0 {
-            return Inertia { mass: 0.0, com: Vector3::zeros(), inertia_com: self.inertia_com + o.inertia_com };
+            return Inertia {
+                mass: 0.0,
+                com: Vector3::zeros(),
+                inertia_com: self.inertia_com + o.inertia_com,
+            };
         }
         let c = (self.com * self.mass + o.com * o.mass) / m;
         let d1 = skew(&(self.com - c));
@@ -106,10 +165,12 @@ impl Inertia {
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let s = skew(&self.com);
         let mut m = Matrix6::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.mass));
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-self.mass * s));
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(self.mass * s));
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&(self.inertia_com - self.mass * s * s));
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(self.inertia_com - self.mass * s * s));
         m
     }
 

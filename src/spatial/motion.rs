@@ -27,7 +27,10 @@ macro_rules! six_vector {
             /// The zero vector.
             #[inline]
             pub fn zero() -> Self {
-                Self { linear: Vector3::zeros(), angular: Vector3::zeros() }
+                Self {
+                    linear: Vector3::zeros(),
+                    angular: Vector3::zeros(),
+                }
             }
             /// From its linear and angular parts.
             #[inline]
@@ -59,14 +62,20 @@ macro_rules! six_vector {
             type Output = $t;
             #[inline]
             fn add(self, o: $t) -> $t {
-                $t { linear: self.linear + o.linear, angular: self.angular + o.angular }
+                $t {
+                    linear: self.linear + o.linear,
+                    angular: self.angular + o.angular,
+                }
             }
         }
         impl std::ops::Sub for $t {
             type Output = $t;
             #[inline]
             fn sub(self, o: $t) -> $t {
-                $t { linear: self.linear - o.linear, angular: self.angular - o.angular }
+                $t {
+                    linear: self.linear - o.linear,
+                    angular: self.angular - o.angular,
+                }
             }
         }
         impl std::ops::AddAssign for $t {
@@ -87,14 +96,20 @@ macro_rules! six_vector {
             type Output = $t;
             #[inline]
             fn neg(self) -> $t {
-                $t { linear: -self.linear, angular: -self.angular }
+                $t {
+                    linear: -self.linear,
+                    angular: -self.angular,
+                }
             }
         }
         impl std::ops::Mul<f64> for $t {
             type Output = $t;
             #[inline]
             fn mul(self, s: f64) -> $t {
-                $t { linear: self.linear * s, angular: self.angular * s }
+                $t {
+                    linear: self.linear * s,
+                    angular: self.angular * s,
+                }
             }
         }
     };

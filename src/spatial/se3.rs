@@ -25,7 +25,10 @@ impl SE3 {
     /// The identity transform.
     #[inline]
     pub fn identity() -> Self {
-        Self { rot: Matrix3::identity(), trans: Vector3::zeros() }
+        Self {
+            rot: Matrix3::identity(),
+            trans: Vector3::zeros(),
+        }
     }
 
     /// A transform from its parts.
@@ -37,39 +40,57 @@ impl SE3 {
     /// A pure translation.
     #[inline]
     pub fn translation(x: f64, y: f64, z: f64) -> Self {
-        Self { rot: Matrix3::identity(), trans: Vector3::new(x, y, z) }
+        Self {
+            rot: Matrix3::identity(),
+            trans: Vector3::new(x, y, z),
+        }
     }
 
     /// A pure rotation about the unit `axis` by `angle` radians.
     pub fn rotation(axis: &Unit<Vector3<f64>>, angle: f64) -> Self {
-        Self { rot: *Rotation3::from_axis_angle(axis, angle).matrix(), trans: Vector3::zeros() }
+        Self {
+            rot: *Rotation3::from_axis_angle(axis, angle).matrix(),
+            trans: Vector3::zeros(),
+        }
     }
 
     /// Rotation about x by `angle`.
     #[inline]
     pub fn rot_x(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
-        Self { rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c), trans: Vector3::zeros() }
+        Self {
+            rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+            trans: Vector3::zeros(),
+        }
     }
 
     /// Rotation about y by `angle`.
     #[inline]
     pub fn rot_y(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
-        Self { rot: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c), trans: Vector3::zeros() }
+        Self {
+            rot: Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+            trans: Vector3::zeros(),
+        }
     }
 
     /// Rotation about z by `angle`.
     #[inline]
     pub fn rot_z(angle: f64) -> Self {
         let (s, c) = angle.sin_cos();
-        Self { rot: Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0), trans: Vector3::zeros() }
+        Self {
+            rot: Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+            trans: Vector3::zeros(),
+        }
     }
 
     /// Roll-pitch-yaw (URDF convention): `R = Rz(yaw) Ry(pitch) Rx(roll)`.
     pub fn from_rpy_xyz(rpy: [f64; 3], xyz: [f64; 3]) -> Self {
         let r = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
-        Self { rot: *r.matrix(), trans: Vector3::new(xyz[0], xyz[1], xyz[2]) }
+        Self {
+            rot: *r.matrix(),
+            trans: Vector3::new(xyz[0], xyz[1], xyz[2]),
+        }
     }
 
     /// The 4x4 homogeneous matrix.
@@ -82,27 +103,39 @@ impl SE3 {
 
     /// From a 4x4 homogeneous matrix; the caller vouches that the top-left block is a rotation.
     pub fn from_homogeneous(m: &Matrix4<f64>) -> Self {
-        Self { rot: m.fixed_view::<3, 3>(0, 0).into_owned(), trans: m.fixed_view::<3, 1>(0, 3).into_owned() }
+        Self {
+            rot: m.fixed_view::<3, 3>(0, 0).into_owned(),
+            trans: m.fixed_view::<3, 1>(0, 3).into_owned(),
+        }
     }
 
     /// The inverse transform `b_from_a`.
     #[inline]
     pub fn inverse(&self) -> Self {
         let rt = self.rot.transpose();
-        Self { rot: rt, trans: -(rt * self.trans) }
+        Self {
+            rot: rt,
+            trans: -(rt * self.trans),
+        }
     }
 
     /// Composition `self * other` (`a_from_b * b_from_c = a_from_c`).
     #[inline]
     pub fn mul(&self, other: &SE3) -> SE3 {
-        SE3 { rot: self.rot * other.rot, trans: self.rot * other.trans + self.trans }
+        SE3 {
+            rot: self.rot * other.rot,
+            trans: self.rot * other.trans + self.trans,
+        }
     }
 
     /// `self.inverse() * other` without forming the inverse.
     #[inline]
     pub fn inv_mul(&self, other: &SE3) -> SE3 {
         let rt = self.rot.transpose();
-        SE3 { rot: rt * other.rot, trans: rt * (other.trans - self.trans) }
+        SE3 {
+            rot: rt * other.rot,
+            trans: rt * (other.trans - self.trans),
+        }
     }
 
     /// Maps a point given in frame `b` to frame `a`.
@@ -115,28 +148,40 @@ impl SE3 {
     #[inline]
     pub fn act_motion(&self, m: &Motion) -> Motion {
         let w = self.rot * m.angular;
-        Motion { linear: self.rot * m.linear + self.trans.cross(&w), angular: w }
+        Motion {
+            linear: self.rot * m.linear + self.trans.cross(&w),
+            angular: w,
+        }
     }
 
     /// Motion in `a` coordinates to `b` coordinates (the inverse action).
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
         let rt = self.rot.transpose();
-        Motion { linear: rt * (m.linear - self.trans.cross(&m.angular)), angular: rt * m.angular }
+        Motion {
+            linear: rt * (m.linear - self.trans.cross(&m.angular)),
+            angular: rt * m.angular,
+        }
     }
 
     /// Force in `b` coordinates to `a` coordinates: `f_a = R f`, `n_a = R n + p x f_a`.
     #[inline]
     pub fn act_force(&self, f: &Force) -> Force {
         let lin = self.rot * f.linear;
-        Force { linear: lin, angular: self.rot * f.angular + self.trans.cross(&lin) }
+        Force {
+            linear: lin,
+            angular: self.rot * f.angular + self.trans.cross(&lin),
+        }
     }
 
     /// Force in `a` coordinates to `b` coordinates (the inverse action).
     #[inline]
     pub fn act_inv_force(&self, f: &Force) -> Force {
         let rt = self.rot.transpose();
-        Force { linear: rt * f.linear, angular: rt * (f.angular - self.trans.cross(&f.linear)) }
+        Force {
+            linear: rt * f.linear,
+            angular: rt * (f.angular - self.trans.cross(&f.linear)),
+        }
     }
 
     /// Inertia expressed in `b` to the same inertia expressed in `a`.
