@@ -4,6 +4,7 @@
 pub mod algorithm;
 pub mod data;
 pub mod error;
+pub mod lagrangian;
 pub mod model;
 pub mod spatial;
 
