@@ -1,0 +1,185 @@
+"""Type stubs for the compiled core ``denavit._core``.
+
+Shapes: ``dof`` = number of joints; functions taking ``q`` accept ``(dof,)`` or ``(N, dof)``
+(any array-like convertible to float64) and return an extra leading ``N`` axis when batched.
+"""
+
+from os import PathLike
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+
+__version__: str
+BUILTIN_NAMES: list[str]
+
+class DenavitError(ValueError):
+    """Base of every denavit error (a ValueError)."""
+
+class DimensionError(DenavitError):
+    """An input has the wrong shape or size."""
+
+class NonFiniteError(DenavitError):
+    """An input contains NaN or infinity."""
+
+class DTypeError(DenavitError):
+    """An input's dtype cannot be converted to float64 (complex, object, str)."""
+
+class UrdfError(DenavitError):
+    """A URDF document cannot be turned into a model."""
+
+class UnsupportedJointError(UrdfError):
+    """A joint type denavit does not model (floating, planar, ...)."""
+
+class DHTableError(DenavitError):
+    """A DH table (in code or in a file) is not valid."""
+
+class InvalidParameterError(DenavitError):
+    """A parameter outside its valid range."""
+
+class NotPositiveDefiniteError(DenavitError):
+    """A matrix that must be positive definite is not."""
+
+class NotConvergedError(DenavitError):
+    """An iterative method stopped before meeting its tolerance."""
+
+class NumericalError(DenavitError):
+    """A computation produced a non-finite result."""
+
+class UnknownNameError(DenavitError, KeyError):
+    """A frame or joint name the model does not have."""
+
+class DenavitIOError(DenavitError, OSError):
+    """A file could not be read or written."""
+
+class DHLink:
+    """One row of a DH table with its joint, limits and inertia. Angles in radians, lengths in m.
+
+    ``inertia`` is about the centre of mass in link-frame axes: (3, 3), or (6,)
+    ``[ixx, iyy, izz, ixy, ixz, iyz]``, or (3,) diagonal. ``com`` is in link frame i.
+    """
+
+    def __init__(
+        self,
+        a: float = 0.0,
+        alpha: float = 0.0,
+        d: float = 0.0,
+        theta: float = 0.0,
+        joint: str = "revolute",
+        limits: Optional[tuple[float, float]] = None,
+        mass: float = 0.0,
+        com: Optional[ArrayLike] = None,
+        inertia: Optional[ArrayLike] = None,
+        name: Optional[str] = None,
+        velocity_limit: Optional[float] = None,
+        effort_limit: Optional[float] = None,
+    ) -> None: ...
+    @property
+    def a(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def d(self) -> float: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def joint(self) -> str: ...
+    @property
+    def limits(self) -> Optional[tuple[float, float]]: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def com(self) -> FloatArray: ...
+    @property
+    def inertia(self) -> FloatArray: ...
+    @property
+    def name(self) -> Optional[str]: ...
+
+class Robot:
+    """A robot: an immutable model plus a pool of workspaces. Thread-safe."""
+
+    @staticmethod
+    def from_dh(
+        links: Sequence[DHLink],
+        convention: str = "standard",
+        base: Optional[Any] = None,
+        tool: Optional[Any] = None,
+        name: Optional[str] = None,
+    ) -> Robot:
+        """A robot from DH rows; ``convention`` is "standard" or "modified"; base/tool are 4x4."""
+    @staticmethod
+    def from_dh_file(path: Union[str, PathLike[str]]) -> Robot:
+        """A robot from a DH table file (TOML, or JSON by extension)."""
+    @staticmethod
+    def from_urdf(path: Union[str, PathLike[str]], strict: bool = False) -> Robot:
+        """A robot from a URDF file; ``strict`` refuses physically inconsistent inertias."""
+    @staticmethod
+    def from_urdf_string(xml: str, strict: bool = False) -> Robot:
+        """A robot from URDF text."""
+    @staticmethod
+    def builtin(name: str) -> Robot:
+        """A built-in robot by name (see ``BUILTIN_NAMES``)."""
+    @property
+    def dof(self) -> int: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def joint_names(self) -> list[str]:
+        """Joint names in configuration order (``q[i]`` moves ``joint_names[i]``)."""
+    @property
+    def joint_types(self) -> list[str]: ...
+    @property
+    def frame_names(self) -> list[str]: ...
+    @property
+    def parents(self) -> list[int]:
+        """Parent joint index of every joint (-1 for the world)."""
+    @property
+    def end_effector(self) -> str: ...
+    @end_effector.setter
+    def end_effector(self, name: str) -> None: ...
+    @property
+    def gravity(self) -> FloatArray:
+        """Gravity in world axes, m/s^2 (default [0, 0, -9.81])."""
+    @gravity.setter
+    def gravity(self, g: ArrayLike) -> None: ...
+    @property
+    def lower_limits(self) -> FloatArray: ...
+    @property
+    def upper_limits(self) -> FloatArray: ...
+    @property
+    def velocity_limits(self) -> FloatArray: ...
+    @property
+    def effort_limits(self) -> FloatArray: ...
+    @property
+    def mimic_joints(self) -> list[tuple[str, str, float, float]]:
+        """(joint, mimicked, multiplier, offset) read from a URDF; the joints stay independent."""
+    @property
+    def total_mass(self) -> float: ...
+    @property
+    def warnings(self) -> list[str]:
+        """What the loader accepted but found suspicious."""
+    @property
+    def dh_convention(self) -> Optional[str]: ...
+    @property
+    def base(self) -> FloatArray: ...
+    @property
+    def tool(self) -> FloatArray: ...
+    def dh_table(self) -> Optional[list[dict[str, Any]]]:
+        """The DH rows as dicts (a, alpha, d, theta, joint, name, mass), None for URDF robots."""
+    def dh_links(self) -> Optional[list[DHLink]]: ...
+    def dh_a_matrices(self, q: ArrayLike) -> FloatArray:
+        """Every A_i(q_i), shape (dof, 4, 4)."""
+    def fk(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray:
+        """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
+    def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
+        """World pose of every frame: name -> (4, 4), or (N, 4, 4) when batched."""
+
+def model_cartesian() -> Robot: ...
+def model_elbow_spherical_wrist(d1: float, a2: float, a3: float, d6: float) -> Robot: ...
+def model_puma560() -> Robot: ...
+def model_stanford() -> Robot: ...
+def model_ur5() -> Robot: ...
+def model_planar_2r(l1: float, l2: float, m1: float, m2: float) -> Robot: ...
