@@ -6,7 +6,7 @@
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, SE3};
-use nalgebra::{DMatrix, DVector, Matrix6xX};
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// Workspace and results for one model. See the module docs.
 #[derive(Debug, Clone)]
@@ -48,6 +48,40 @@ pub struct Data {
     pub ddq: DVector<f64>,
     /// (n) a spare joint-space vector.
     pub vec_n: DVector<f64>,
+    /// (n) articulated-body inertia `IA_i` of each joint's subtree (ABA), joint frame, 6x6 on
+    /// `[linear; angular]`.
+    pub articulated_inertia: Vec<Matrix6<f64>>,
+    /// (n) articulated-body bias force `pA_i` (ABA), joint frame.
+    pub articulated_bias: Vec<Force>,
+    /// (n) `U_i = IA_i S_i` (ABA), joint frame.
+    pub aba_u: Vec<Vector6<f64>>,
+    /// (n) `D_i = S_i^T IA_i S_i` (ABA): the inertia joint `i` feels along its axis.
+    pub aba_d: Vec<f64>,
+    /// (n) `u_i = tau_i - S_i^T pA_i` (ABA).
+    pub aba_bias: Vec<f64>,
+    /// (n) spatial velocity of each body, world frame (about the world origin; Coriolis).
+    pub world_v: Vec<Motion>,
+    /// (n) time derivative of `world_axis` (`v_i x S_i`), world frame (Coriolis).
+    pub world_axis_dot: Vec<Motion>,
+    /// (n) composite inertia of each subtree as a 6x6 matrix, world frame about the world origin
+    /// (Coriolis, Christoffel).
+    pub world_ycrb: Vec<Matrix6<f64>>,
+    /// (n) subtree sum of the Coriolis factor `B_b = 1/2 (v x* I - I v x + (I v) x-bar)`, world
+    /// frame 6x6 (Coriolis).
+    pub world_coriolis_b: Vec<Matrix6<f64>>,
+    /// (n x n) Christoffel-consistent Coriolis matrix C(q, qdot): `C_kj = sum_i c_ijk qdot_i`.
+    pub coriolis: DMatrix<f64>,
+    /// (n^3, flat) `dD/dq`: entry `i*n*n + j*n + k` is `d D_jk / d q_i`.
+    pub mass_matrix_derivative: Vec<f64>,
+    /// (n^3, flat) Christoffel symbols of the first kind: entry `i*n*n + j*n + k` is
+    /// `c_ijk = 1/2 (d D_kj/dq_i + d D_ki/dq_j - d D_ij/dq_k)`.
+    pub christoffel: Vec<f64>,
+    /// (3) centre of mass of the moving bodies, world frame, m.
+    pub com: Vector3<f64>,
+    /// Kinetic energy `1/2 qdot^T D qdot`, J (after `kinetic_energy`).
+    pub kinetic_energy: f64,
+    /// Potential energy `-sum_i m_i g . c_i`, J (after `potential_energy`).
+    pub potential_energy: f64,
 }
 
 impl Data {
@@ -73,6 +107,21 @@ impl Data {
             tau: DVector::zeros(n),
             ddq: DVector::zeros(n),
             vec_n: DVector::zeros(n),
+            articulated_inertia: vec![Matrix6::zeros(); n],
+            articulated_bias: vec![Force::zero(); n],
+            aba_u: vec![Vector6::zeros(); n],
+            aba_d: vec![0.0; n],
+            aba_bias: vec![0.0; n],
+            world_v: vec![Motion::zero(); n],
+            world_axis_dot: vec![Motion::zero(); n],
+            world_ycrb: vec![Matrix6::zeros(); n],
+            world_coriolis_b: vec![Matrix6::zeros(); n],
+            coriolis: DMatrix::zeros(n, n),
+            mass_matrix_derivative: vec![0.0; n * n * n],
+            christoffel: vec![0.0; n * n * n],
+            com: Vector3::zeros(),
+            kinetic_energy: 0.0,
+            potential_energy: 0.0,
         }
     }
 }

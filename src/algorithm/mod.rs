@@ -4,13 +4,24 @@
 //! at the entry point, and writes its results into `Data`. Functions ending in `_unchecked` skip
 //! the checks for callers that have already made them (batches, inner loops).
 
+pub mod aba;
 pub mod batch;
+pub mod crba;
 pub mod ik_closed;
 pub mod jacobian;
 pub mod kinematics;
+pub mod lagrange;
+pub mod rnea;
 
+pub use aba::{aba, aba_with_external};
+pub use crba::crba;
 pub use jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_dot, frame_jacobian_dot_unchecked,
     frame_jacobian_unchecked, EulerConvention, Reference,
 };
 pub use kinematics::{forward_kinematics, frame_placement, update_frames};
+pub use lagrange::{
+    center_of_mass, christoffel, coriolis_matrix, kinetic_energy, mass_matrix_derivative,
+    potential_energy,
+};
+pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_external};
