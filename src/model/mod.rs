@@ -17,6 +17,7 @@
 pub mod dh;
 pub mod library;
 pub mod urdf;
+pub mod urdf_export;
 
 mod builder;
 mod joint;

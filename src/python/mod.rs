@@ -8,6 +8,7 @@
 
 mod convert;
 mod errors;
+mod export;
 mod robot;
 
 use pyo3::prelude::*;
