@@ -133,13 +133,24 @@ fn dh_with_base_tool_and_modified_convention_round_trips() {
 }
 
 #[test]
-fn puma_is_written_but_flagged_as_not_physical() {
+fn puma_is_written_as_published_and_flagged_as_not_physical() {
     let m = models::puma560().unwrap();
     let xml = m.to_urdf().unwrap();
-    assert!(xml.contains("rotational inertia without mass"));
+    assert!(xml.contains("zero mass with non-zero rotational inertia"));
     assert!(xml.contains("triangle inequality"));
-    // denavit's URDF reader is strict about inertias and says which link is at fault.
-    let err = urdf::from_str(&xml).unwrap_err().to_string();
+    // The default reader takes it (with warnings) and gives the same model back ...
+    let back = urdf::from_str(&xml).unwrap();
+    assert_same(&m, &back, 1e-13);
+    assert!(
+        back.warnings.iter().any(|w| w.contains("joint1_body")),
+        "{:?}",
+        back.warnings
+    );
+    // ... a strict reader refuses it and names the link.
+    let strict = urdf::UrdfOptions {
+        strict_inertia: true,
+    };
+    let err = urdf::from_str_with(&xml, strict).unwrap_err().to_string();
     assert!(err.contains("joint1_body"), "{err}");
 }
 

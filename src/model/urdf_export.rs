@@ -30,8 +30,11 @@
 //!
 //! Not checked here: whether a body's inertia is physically consistent. DH models may carry
 //! rotor inertia without mass or break the triangle inequality (the published Puma 560 does);
-//! such links are written as they are with a comment, and strict readers (denavit's URDF reader,
-//! MuJoCo) refuse them.
+//! such links are written as they are with a comment. denavit's URDF reader (by default) and
+//! Pinocchio read them; strict readers (`UrdfOptions::strict_inertia`, MuJoCo) refuse them.
+//! MuJoCo also wants strictly positive principal moments, so it refuses ideal thin rods
+//! (`planar_2r`'s links have no axial moment). Tested: Pinocchio and MuJoCo read the exported
+//! built-in robots with the same frames, mass matrix and gravity torques to 1e-12.
 
 use super::{JointType, Model};
 use crate::error::Result;
@@ -140,30 +143,6 @@ fn origin(t: &SE3) -> String {
     )
 }
 
-/// Why an inertia would be refused by a strict reader, if it would.
-fn inertia_issue(i: &Inertia) -> Option<String> {
-    let m = &i.inertia_com;
-    let scale = m.amax();
-    if i.mass == 0.0 && scale > 0.0 {
-        return Some("rotational inertia without mass".into());
-    }
-    if scale == 0.0 {
-        return None;
-    }
-    let e = ((m + m.transpose()) * 0.5).symmetric_eigenvalues();
-    let tol = 1e-9 * scale;
-    let (a, b, c) = (e[0], e[1], e[2]);
-    if a + b < c - tol || a + c < b - tol || b + c < a - tol {
-        return Some(format!(
-            "principal moments [{}, {}, {}] break the triangle inequality",
-            num(a),
-            num(b),
-            num(c)
-        ));
-    }
-    None
-}
-
 /// A `<link>` element with its `<inertial>` (none for a massless link).
 fn write_link(out: &mut String, name: &str, i: &Inertia) {
     if i.mass == 0.0 && i.inertia_com.amax() == 0.0 {
@@ -171,10 +150,10 @@ fn write_link(out: &mut String, name: &str, i: &Inertia) {
         return;
     }
     let _ = writeln!(out, "  <link name=\"{}\">", esc(name));
-    if let Some(why) = inertia_issue(i) {
+    for why in i.physical_issues() {
         let _ = writeln!(
             out,
-            "    <!-- not physically consistent ({}); strict readers refuse it -->",
+            "    <!-- not physically consistent: {}; strict readers refuse it -->",
             comment(&why)
         );
     }
