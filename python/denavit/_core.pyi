@@ -176,6 +176,11 @@ class Robot:
         """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
     def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
         """World pose of every frame: name -> (4, 4), or (N, 4, 4) when batched."""
+    def to_urdf(self, path: Union[str, PathLike[str], None] = None) -> str:
+        """The robot as URDF text (also written to ``path`` when given). Moving links' frames are
+        their joint frames and carry the inertias; other frames are massless links on fixed
+        joints. Reading it back gives the same kinematics and dynamics to ~1e-15."""
+
 
 def model_cartesian() -> Robot: ...
 def model_elbow_spherical_wrist(d1: float, a2: float, a3: float, d6: float) -> Robot: ...
