@@ -5,6 +5,7 @@ pub mod algorithm;
 pub mod data;
 pub mod error;
 pub mod lagrangian;
+pub mod linalg;
 pub mod model;
 pub mod spatial;
 

@@ -12,6 +12,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod lagrange;
 pub mod rnea;
+pub mod singularity;
 
 pub use aba::{aba, aba_with_external};
 pub use crba::crba;
@@ -25,3 +26,7 @@ pub use lagrange::{
     potential_energy,
 };
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_external};
+pub use singularity::{
+    find_singularity, manipulability, manipulability_scan, singularity, Axes, SingularityKind,
+    SingularityReport,
+};

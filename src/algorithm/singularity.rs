@@ -1,0 +1,1002 @@
+//! Singularity analysis of a frame Jacobian `J` (world reference, rows `[v; w]`, 6 x n, rows
+//! selected by [`Axes`]): singular values, rank, Yoshikawa manipulability `sqrt(det(J J^T))`,
+//! the lost task directions (left singular vectors of the vanishing singular values), the
+//! self-motions (a null-space basis), and the kind of singularity; plus a search for a nearby
+//! singular configuration and manipulability scans over one or two joints.
+//!
+//! **Rank tolerance.** By default a singular value counts as zero when it is at most
+//! [`DEFAULT_RELATIVE_TOL`]` * sigma_max` (1e-8 times the largest one). Reasons: (1) near a
+//! simple singularity `sigma_min` grows linearly with the distance (in rad or m, scaled by the
+//! arm's size, which `sigma_max` carries), so 1e-8 relative flags configurations within about
+//! 1e-8 rad of the singular set, far below what any controller or encoder resolves; (2) it is
+//! seven orders of magnitude above the round-off of a Jacobian computed in double precision
+//! (about 1e-15 relative; `sin(pi)` is 1.2e-16), so configurations that are singular exactly on
+//! paper (`q5 = 0`, `q3 = pi`) are always recognised although their computed `sigma_min` is not
+//! exactly zero; (3) relative, so it does not depend on the unit of length. A caller may pass
+//! an absolute tolerance instead (the same units as `J`: m/rad or rad/rad).
+//!
+//! **Kinds.** For a 6-DOF support (6 task rows) whose last three joints are revolute with axes
+//! through one point (a spherical wrist; detected from the geometry, at any configuration since
+//! the intersection is structural), `J` at the wrist centre `c` is block lower-triangular,
+//! `[J11 0; J21 J22]`, and `det J = det J11 det J22`: a rank drop of the wrist block `J22`
+//! (angular velocities of the wrist axes) is a *wrist* singularity (two wrist axes aligned); of
+//! the arm block `J11` (velocity of `c` from the first three joints) an *elbow* singularity when
+//! already the second and third arm columns are dependent (the arm stretched or folded), else a
+//! *shoulder* singularity (the first column falls into their span: the wrist centre in the plane
+//! through the first axis spanned by the first and the second axes, which is "on the first axis"
+//! when the second and third axes are parallel and there is no shoulder offset). Otherwise the
+//! kind is *translational* (the lost directions are translations only), *rotational*
+//! (rotations only) or *mixed*.
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::linalg;
+use crate::model::{JointType, Model};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Matrix6xX, Vector3};
+
+use super::jacobian::{
+    check_frame, frame_jacobian_dot_unchecked, frame_jacobian_unchecked, Reference,
+};
+use super::kinematics::{forward_kinematics, forward_kinematics_unchecked, frame_placement};
+
+/// Default relative rank tolerance: `sigma <= 1e-8 * sigma_max` counts as zero (see the module
+/// docs for the reasoning).
+pub const DEFAULT_RELATIVE_TOL: f64 = 1e-8;
+
+/// Which task-space rows of the 6 x n world Jacobian take part.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Axes {
+    /// All six rows `[vx, vy, vz, wx, wy, wz]`.
+    All,
+    /// The linear rows 0, 1, 2.
+    Position,
+    /// The angular rows 3, 4, 5.
+    Orientation,
+    /// Chosen rows (0..6, increasing, no repeats).
+    Rows(Vec<usize>),
+}
+
+impl Axes {
+    /// Parse `"all"`, `"position"` or `"orientation"` (also `"translation"`, `"rotation"`).
+    pub fn parse(s: &str) -> Result<Self> {
+        match s.to_ascii_lowercase().as_str() {
+            "all" | "full" => Ok(Axes::All),
+            "position" | "translation" | "linear" => Ok(Axes::Position),
+            "orientation" | "rotation" | "angular" => Ok(Axes::Orientation),
+            _ => Err(Error::InvalidParameter {
+                what: "axes".into(),
+                message: format!(
+                    "'{s}' is not 'all', 'position', 'orientation' or a list of rows 0..5"
+                ),
+            }),
+        }
+    }
+
+    /// Rows given as indices; checked (each in 0..6, no repeats), then sorted.
+    pub fn from_rows(rows: &[usize]) -> Result<Self> {
+        let mut r = rows.to_vec();
+        r.sort_unstable();
+        if r.is_empty() || r.iter().any(|&i| i > 5) || r.windows(2).any(|w| w[0] == w[1]) {
+            return Err(Error::InvalidParameter {
+                what: "axes".into(),
+                message: format!(
+                    "rows {rows:?} must be distinct indices in 0..5 (0-2 linear, 3-5 angular)"
+                ),
+            });
+        }
+        Ok(Axes::Rows(r))
+    }
+
+    /// The selected row indices.
+    pub fn rows(&self) -> Vec<usize> {
+        match self {
+            Axes::All => (0..6).collect(),
+            Axes::Position => vec![0, 1, 2],
+            Axes::Orientation => vec![3, 4, 5],
+            Axes::Rows(r) => r.clone(),
+        }
+    }
+
+    fn is_all(&self) -> bool {
+        self.rows().len() == 6
+    }
+}
+
+/// The kind of a singularity (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SingularityKind {
+    /// Not singular.
+    None,
+    /// Two wrist axes aligned (spherical-wrist arms).
+    Wrist,
+    /// The arm stretched or folded (spherical-wrist arms).
+    Elbow,
+    /// The wrist centre on the shoulder's singular surface (spherical-wrist arms).
+    Shoulder,
+    /// Only translations are lost.
+    Translational,
+    /// Only rotations are lost.
+    Rotational,
+    /// The lost directions combine translation and rotation.
+    Mixed,
+}
+
+impl SingularityKind {
+    /// The lower-case name (`"none"`, `"wrist"`, `"elbow"`, ...), as in Python.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            SingularityKind::None => "none",
+            SingularityKind::Wrist => "wrist",
+            SingularityKind::Elbow => "elbow",
+            SingularityKind::Shoulder => "shoulder",
+            SingularityKind::Translational => "translational",
+            SingularityKind::Rotational => "rotational",
+            SingularityKind::Mixed => "mixed",
+        }
+    }
+}
+
+/// The geometry of a spherical wrist: its three joints and the point their axes pass through.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SphericalWrist {
+    /// The three arm joints (root first) before the wrist.
+    pub arm: [usize; 3],
+    /// The three wrist joints (root first).
+    pub wrist: [usize; 3],
+    /// The wrist centre in world coordinates at the analysed configuration.
+    pub centre: Vector3<f64>,
+}
+
+/// The result of [`singularity`]. Sizes: `r` selected rows, `n = dof`, `k = min(r, n)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SingularityReport {
+    /// The analysed frame.
+    pub frame: usize,
+    /// The selected rows of the world Jacobian (0-2 linear, 3-5 angular).
+    pub rows: Vec<usize>,
+    /// (r x n) the selected rows of the world Jacobian at `q`.
+    pub jacobian: DMatrix<f64>,
+    /// (k) singular values, descending.
+    pub singular_values: Vec<f64>,
+    /// Numerical rank: the number of singular values above `tol`.
+    pub rank: usize,
+    /// The absolute tolerance used (given, or `DEFAULT_RELATIVE_TOL * sigma_max`).
+    pub tol: f64,
+    /// Whether `rank < k`.
+    pub is_singular: bool,
+    /// Yoshikawa manipulability, the product of the `k` singular values (`sqrt(det(J J^T))`
+    /// when `r <= n`).
+    pub manipulability: f64,
+    /// `sigma_max / sigma_min` (`inf` when `sigma_min` is 0).
+    pub condition_number: f64,
+    /// (r x (k - rank)) unit task-space directions (rows as selected) the frame cannot move in,
+    /// sign chosen so that the largest entry is positive.
+    pub lost_directions: DMatrix<f64>,
+    /// A plain description of each lost direction ("translation along [0.00, 0.71, 0.71]").
+    pub lost_descriptions: Vec<String>,
+    /// (n x (n - rank)) orthonormal joint velocities that do not move the frame (including
+    /// joints that do not carry it).
+    pub self_motions: DMatrix<f64>,
+    /// The primary kind (the first of `kinds`, or `None`).
+    pub kind: SingularityKind,
+    /// Every kind that applies (for example wrist and elbow at once), primary first.
+    pub kinds: Vec<SingularityKind>,
+    /// The spherical wrist used for the decoupling, when there is one.
+    pub spherical_wrist: Option<SphericalWrist>,
+}
+
+fn row_name(r: usize) -> &'static str {
+    ["vx", "vy", "vz", "wx", "wy", "wz"][r]
+}
+
+fn fmt_vec(v: &Vector3<f64>) -> String {
+    let c = |x: f64| if x.abs() < 5e-3 { 0.0 } else { x };
+    format!("[{:.2}, {:.2}, {:.2}]", c(v.x), c(v.y), c(v.z))
+}
+
+/// Norm below which one part of a unit lost direction counts as absent.
+const PART_TOL: f64 = 1e-6;
+
+/// Plain words for a unit task direction given on `rows`.
+pub fn describe_direction(rows: &[usize], u: &[f64]) -> String {
+    let mut full = [0.0; 6];
+    for (k, &r) in rows.iter().enumerate() {
+        full[r] = u[k];
+    }
+    let lin = Vector3::new(full[0], full[1], full[2]);
+    let ang = Vector3::new(full[3], full[4], full[5]);
+    let (nl, na) = (lin.norm(), ang.norm());
+    if na <= PART_TOL {
+        format!(
+            "translation along {}",
+            fmt_vec(&(lin / nl.max(f64::MIN_POSITIVE)))
+        )
+    } else if nl <= PART_TOL {
+        format!(
+            "rotation about {}",
+            fmt_vec(&(ang / na.max(f64::MIN_POSITIVE)))
+        )
+    } else {
+        format!(
+            "translation along {} ({:.0}%) combined with rotation about {} ({:.0}%)",
+            fmt_vec(&(lin / nl)),
+            100.0 * nl * nl,
+            fmt_vec(&(ang / na)),
+            100.0 * na * na
+        )
+    }
+}
+
+impl std::fmt::Display for SingularityReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let k = self.singular_values.len();
+        if self.is_singular {
+            writeln!(
+                f,
+                "SINGULAR ({}): rank {} of {} (tol {:.1e})",
+                self.kinds_str(),
+                self.rank,
+                k,
+                self.tol
+            )?;
+        } else {
+            writeln!(
+                f,
+                "not singular: rank {} of {} (tol {:.1e})",
+                self.rank, k, self.tol
+            )?;
+        }
+        let rows: Vec<&str> = self.rows.iter().map(|&r| row_name(r)).collect();
+        writeln!(f, "  task rows: {}", rows.join(", "))?;
+        let sv: Vec<String> = self
+            .singular_values
+            .iter()
+            .map(|s| format!("{s:.4e}"))
+            .collect();
+        writeln!(f, "  singular values: [{}]", sv.join(", "))?;
+        writeln!(f, "  manipulability: {:.4e}", self.manipulability)?;
+        writeln!(f, "  condition number: {:.4e}", self.condition_number)?;
+        if let Some(w) = &self.spherical_wrist {
+            writeln!(
+                f,
+                "  spherical wrist: joints {:?}, centre {}",
+                w.wrist,
+                fmt_vec(&w.centre)
+            )?;
+        }
+        for d in &self.lost_descriptions {
+            writeln!(f, "  cannot move: {d}")?;
+        }
+        for c in 0..self.self_motions.ncols() {
+            let v: Vec<String> = self
+                .self_motions
+                .column(c)
+                .iter()
+                .map(|x| format!("{:.2}", if x.abs() < 5e-3 { 0.0 } else { *x }))
+                .collect();
+            writeln!(f, "  self-motion: qdot = [{}]", v.join(", "))?;
+        }
+        Ok(())
+    }
+}
+
+impl SingularityReport {
+    fn kinds_str(&self) -> String {
+        self.kinds
+            .iter()
+            .map(|k| k.as_str())
+            .collect::<Vec<_>>()
+            .join(" + ")
+    }
+}
+
+/// The joints of `frame`'s support, root first (no allocation beyond the returned vector).
+fn support_of(model: &Model, frame: usize) -> Vec<usize> {
+    match model.frames[frame].parent {
+        Some(j) => model.support(j),
+        None => Vec::new(),
+    }
+}
+
+/// The spherical wrist of `frame`'s support at the current forward kinematics, if its support
+/// has exactly six joints and the last three are revolute with axes meeting in one point
+/// (within 1e-9 of the arm's size).
+pub fn spherical_wrist(model: &Model, data: &Data, frame: usize) -> Option<SphericalWrist> {
+    let s = support_of(model, frame);
+    if s.len() != 6
+        || s[3..]
+            .iter()
+            .any(|&j| model.joint_types[j] != JointType::Revolute)
+    {
+        return None;
+    }
+    let mut a = Matrix3::zeros();
+    let mut b = Vector3::zeros();
+    let mut lines = [(Vector3::zeros(), Vector3::zeros()); 3];
+    let mut scale: f64 = 1e-3;
+    for (k, &j) in s[3..].iter().enumerate() {
+        let t = &data.world_from_joint[j];
+        let z = (t.rot * model.joint_axes[j]).normalize();
+        let o = t.trans;
+        let p = Matrix3::identity() - z * z.transpose();
+        a += p;
+        b += p * o;
+        lines[k] = (o, z);
+        scale = scale.max(o.norm());
+    }
+    for &j in &s[..3] {
+        scale = scale.max(data.world_from_joint[j].trans.norm());
+    }
+    // The three axes must not be parallel (then the normal matrix is rank 1).
+    let c = a.try_inverse()? * b;
+    let far = lines.iter().any(|(o, z)| {
+        let d = c - o;
+        (d - z * z.dot(&d)).norm() > 1e-9 * scale
+    });
+    if far {
+        return None;
+    }
+    Some(SphericalWrist {
+        arm: [s[0], s[1], s[2]],
+        wrist: [s[3], s[4], s[5]],
+        centre: c,
+    })
+}
+
+fn smallest_singular_value3(m: &Matrix3<f64>) -> (f64, f64) {
+    let sv = m.singular_values();
+    (sv.max(), sv.min())
+}
+
+/// Singularity report of frame `frame` at `q` on the rows `axes`, with the absolute tolerance
+/// `tol` (default `DEFAULT_RELATIVE_TOL * sigma_max`). Runs forward kinematics. See the module
+/// docs for the tolerance and the kinds.
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::singularity::{singularity, Axes, SingularityKind};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let r = singularity(&model, &mut data, &[0.3, 0.0], model.end_effector, &Axes::Rows(vec![0, 1]), None).unwrap();
+/// assert!(r.is_singular && r.rank == 1 && r.kind == SingularityKind::Translational);
+/// ```
+pub fn singularity(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+    axes: &Axes,
+    tol: Option<f64>,
+) -> Result<SingularityReport> {
+    check_frame(model, frame)?;
+    if let Some(t) = tol {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(Error::InvalidParameter {
+                what: "tol".into(),
+                message: format!("{t} must be finite and >= 0"),
+            });
+        }
+    }
+    forward_kinematics(model, data, q)?;
+    singularity_unchecked(model, data, frame, axes, tol)
+}
+
+/// [`singularity`] after forward kinematics (no checks on `frame`, `tol`). Overwrites
+/// `data.jacobian`.
+pub fn singularity_unchecked(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    axes: &Axes,
+    tol: Option<f64>,
+) -> Result<SingularityReport> {
+    let n = model.dof();
+    let rows = axes.rows();
+    let mut full = std::mem::replace(&mut data.jacobian, Matrix6xX::zeros(0));
+    frame_jacobian_unchecked(model, data, frame, Reference::World, &mut full);
+    let jac = DMatrix::from_fn(rows.len(), n, |i, j| full[(rows[i], j)]);
+    data.jacobian = full;
+    let svd = linalg::svd_full(&jac)?;
+    let s = &svd.singular_values;
+    let k = s.len();
+    let smax = s.first().copied().unwrap_or(0.0);
+    let tol = tol.unwrap_or(DEFAULT_RELATIVE_TOL * smax);
+    let rank = s.iter().filter(|&&x| x > tol).count();
+    let is_singular = rank < k;
+    let manipulability = s.iter().product::<f64>();
+    let smin = s.last().copied().unwrap_or(0.0);
+    let condition_number = if smin > 0.0 {
+        smax / smin
+    } else {
+        f64::INFINITY
+    };
+
+    let mut lost = svd.u.columns(rank, k - rank).into_owned();
+    for mut c in lost.column_iter_mut() {
+        let imax = c.iamax();
+        if c[imax] < 0.0 {
+            c.neg_mut();
+        }
+    }
+    let lost_descriptions = lost
+        .column_iter()
+        .map(|c| describe_direction(&rows, c.as_slice()))
+        .collect();
+    let mut self_motions = svd.v.columns(rank, n - rank).into_owned();
+    for mut c in self_motions.column_iter_mut() {
+        let imax = c.iamax();
+        if c[imax] < 0.0 {
+            c.neg_mut();
+        }
+    }
+
+    let wrist = if axes.is_all() {
+        spherical_wrist(model, data, frame)
+    } else {
+        None
+    };
+    let mut kinds = Vec::new();
+    if is_singular {
+        if let Some(w) = &wrist {
+            kinds = decoupled_kinds(model, data, frame, w, tol / smax.max(f64::MIN_POSITIVE));
+        }
+        if kinds.is_empty() {
+            let lin_rows: Vec<usize> = rows
+                .iter()
+                .enumerate()
+                .filter(|(_, &r)| r < 3)
+                .map(|(i, _)| i)
+                .collect();
+            let ang_rows: Vec<usize> = rows
+                .iter()
+                .enumerate()
+                .filter(|(_, &r)| r >= 3)
+                .map(|(i, _)| i)
+                .collect();
+            let part = |idx: &[usize]| {
+                idx.iter()
+                    .map(|&i| lost.row(i).norm_squared())
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            let (lin, ang) = (part(&lin_rows), part(&ang_rows));
+            kinds.push(if ang <= PART_TOL {
+                SingularityKind::Translational
+            } else if lin <= PART_TOL {
+                SingularityKind::Rotational
+            } else {
+                SingularityKind::Mixed
+            });
+        }
+    }
+    let kind = kinds.first().copied().unwrap_or(SingularityKind::None);
+    Ok(SingularityReport {
+        frame,
+        rows,
+        jacobian: jac,
+        singular_values: s.clone(),
+        rank,
+        tol,
+        is_singular,
+        manipulability,
+        condition_number,
+        lost_directions: lost,
+        lost_descriptions,
+        self_motions,
+        kind,
+        kinds,
+        spherical_wrist: wrist,
+    })
+}
+
+/// The kinds of a singular spherical-wrist arm, from the arm block `J11` and the wrist block
+/// `J22` of `J` at the wrist centre. `rel` is the relative tolerance that made `J` singular.
+fn decoupled_kinds(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    w: &SphericalWrist,
+    rel: f64,
+) -> Vec<SingularityKind> {
+    let _ = frame;
+    let axis = |j: usize| {
+        let t = &data.world_from_joint[j];
+        (t.rot * model.joint_axes[j], t.trans, model.joint_types[j])
+    };
+    // Arm block: velocity of the wrist centre per unit arm-joint velocity.
+    let mut j11 = Matrix3::zeros();
+    for (c, &j) in w.arm.iter().enumerate() {
+        let (z, o, ty) = axis(j);
+        let col = match ty {
+            JointType::Revolute => z.cross(&(w.centre - o)),
+            JointType::Prismatic => z,
+        };
+        j11.set_column(c, &col);
+    }
+    let mut j22 = Matrix3::zeros();
+    for (c, &j) in w.wrist.iter().enumerate() {
+        j22.set_column(c, &axis(j).0);
+    }
+    let (amax, amin) = smallest_singular_value3(&j11);
+    let (wmax, wmin) = smallest_singular_value3(&j22);
+    // A block is singular when its own relative smallest singular value is within a generous
+    // factor of the tolerance that made J singular (the blocks are scaled differently from J).
+    let slack = (rel * 1e3).max(1e-9);
+    let (arel, wrel) = (
+        amin / amax.max(f64::MIN_POSITIVE),
+        wmin / wmax.max(f64::MIN_POSITIVE),
+    );
+    let mut kinds = Vec::new();
+    let wrist_sing = wrel <= slack;
+    let mut arm_sing = arel <= slack;
+    if !wrist_sing && !arm_sing {
+        // J is singular but neither block clearly: take the closer one.
+        arm_sing = arel <= wrel;
+    }
+    if wrist_sing || (!arm_sing) {
+        kinds.push(SingularityKind::Wrist);
+    }
+    if arm_sing {
+        let m32 = nalgebra::Matrix3x2::from_columns(&[
+            j11.column(1).into_owned(),
+            j11.column(2).into_owned(),
+        ]);
+        let sv = m32.singular_values();
+        let elbow = sv.min() <= slack * amax.max(f64::MIN_POSITIVE);
+        kinds.push(if elbow {
+            SingularityKind::Elbow
+        } else {
+            SingularityKind::Shoulder
+        });
+        if elbow {
+            // Also on the shoulder surface? The first column in the span of the other two
+            // is then not informative; check whether the wrist centre moves with joint 1 at all.
+            if j11.column(0).norm() <= slack * amax.max(f64::MIN_POSITIVE) {
+                kinds.push(SingularityKind::Shoulder);
+            }
+        }
+    }
+    kinds
+}
+
+/// Yoshikawa manipulability `sqrt(det(J J^T))` of frame `frame` on `axes` (the product of the
+/// `min(r, n)` singular values; `sqrt(det(J^T J))` when there are fewer joints than rows).
+/// Runs forward kinematics; no allocation (the Gram matrix is at most 6 x 6).
+pub fn manipulability(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+    axes: &Axes,
+) -> Result<f64> {
+    check_frame(model, frame)?;
+    forward_kinematics(model, data, q)?;
+    Ok(manipulability_unchecked(model, data, frame, &axes.rows()))
+}
+
+/// [`manipulability`] after forward kinematics, for the selected `rows` (each < 6).
+pub fn manipulability_unchecked(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    rows: &[usize],
+) -> f64 {
+    let n = model.dof();
+    let mut full = std::mem::replace(&mut data.jacobian, Matrix6xX::zeros(0));
+    frame_jacobian_unchecked(model, data, frame, Reference::World, &mut full);
+    let r = rows.len();
+    let mut g = Matrix6::identity();
+    if r <= n {
+        for a in 0..r {
+            for b in 0..r {
+                g[(a, b)] = full.row(rows[a]).dot(&full.row(rows[b]));
+            }
+        }
+    } else {
+        for a in 0..n {
+            for b in 0..n {
+                g[(a, b)] = rows.iter().map(|&k| full[(k, a)] * full[(k, b)]).sum();
+            }
+        }
+    }
+    data.jacobian = full;
+    g.determinant().max(0.0).sqrt()
+}
+
+/// Options of [`find_singularity`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchOptions {
+    /// Maximum number of iterations (default 200).
+    pub max_iterations: usize,
+    /// Longest step, rad or m (default 0.3).
+    pub max_step: f64,
+    /// Rank tolerance of the final report (default relative, see the module docs).
+    pub tol: Option<f64>,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 200,
+            max_step: 0.3,
+            tol: None,
+        }
+    }
+}
+
+/// The result of [`find_singularity`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchResult {
+    /// The configuration found (within the joint limits).
+    pub q: Vec<f64>,
+    /// The smallest singular value there.
+    pub sigma_min: f64,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Whether `q` is singular by the report's tolerance.
+    pub converged: bool,
+    /// The singularity report at `q`.
+    pub report: SingularityReport,
+}
+
+/// `sigma_min`, its singular vectors, and `sigma_max` of the selected rows at the current FK.
+fn smallest(
+    model: &Model,
+    data: &mut Data,
+    frame: usize,
+    rows: &[usize],
+    jac: &mut Matrix6xX<f64>,
+) -> Result<(f64, f64, DVector<f64>, DVector<f64>)> {
+    frame_jacobian_unchecked(model, data, frame, Reference::World, jac);
+    let sel = DMatrix::from_fn(rows.len(), model.dof(), |i, j| jac[(rows[i], j)]);
+    let svd = linalg::svd_full(&sel)?;
+    let k = svd.singular_values.len();
+    if k == 0 {
+        return Ok((
+            0.0,
+            0.0,
+            DVector::zeros(rows.len()),
+            DVector::zeros(model.dof()),
+        ));
+    }
+    Ok((
+        svd.singular_values[k - 1],
+        svd.singular_values[0],
+        svd.u.column(k - 1).into_owned(),
+        svd.v.column(k - 1).into_owned(),
+    ))
+}
+
+fn clamp_to_limits(model: &Model, q: &mut [f64]) {
+    for (i, x) in q.iter_mut().enumerate() {
+        *x = x.clamp(model.lower_limits[i], model.upper_limits[i]);
+    }
+}
+
+/// Singularity search: from `q0`, a nearby configuration within the joint limits that
+/// minimises the smallest singular value `sigma_min` of the selected rows of the world Jacobian.
+///
+/// Newton steps on `sigma_min(q) = 0` along its gradient `d sigma_min / d q_j = u^T (dJ/dq_j) v`
+/// (`u`, `v` its singular vectors, `dJ/dq_j` = `Jdot` at `qdot = e_j`), projected onto the limits,
+/// with backtracking so that `sigma_min` decreases. `converged` says whether the end point is
+/// singular by the report's tolerance; a local minimum that is not singular is returned as is.
+pub fn find_singularity(
+    model: &Model,
+    data: &mut Data,
+    q0: &[f64],
+    frame: usize,
+    axes: &Axes,
+    options: &SearchOptions,
+) -> Result<SearchResult> {
+    check_frame(model, frame)?;
+    model.check_q("q", q0)?;
+    let n = model.dof();
+    let rows = axes.rows();
+    let mut q = q0.to_vec();
+    clamp_to_limits(model, &mut q);
+    let mut jac = Matrix6xX::zeros(n);
+    let mut djac = Matrix6xX::zeros(n);
+    let mut e = vec![0.0; n];
+    let mut grad = DVector::zeros(n);
+    forward_kinematics_unchecked(model, data, &q);
+    let (mut sigma, smax0, mut u, mut v) = smallest(model, data, frame, &rows, &mut jac)?;
+    let stop = options.tol.unwrap_or(DEFAULT_RELATIVE_TOL * smax0) * 1e-3;
+    let mut it = 0;
+    while it < options.max_iterations && sigma > stop {
+        it += 1;
+        for j in 0..n {
+            e.fill(0.0);
+            e[j] = 1.0;
+            frame_jacobian_dot_unchecked(model, data, &e, frame, Reference::World, &mut djac);
+            let mut g = 0.0;
+            for (a, &r) in rows.iter().enumerate() {
+                for b in 0..n {
+                    g += u[a] * djac[(r, b)] * v[b];
+                }
+            }
+            // Joints at a limit and pushing outward are frozen (projected gradient).
+            let at_lo = q[j] <= model.lower_limits[j] && g > 0.0;
+            let at_hi = q[j] >= model.upper_limits[j] && g < 0.0;
+            grad[j] = if at_lo || at_hi { 0.0 } else { g };
+        }
+        let g2 = grad.norm_squared();
+        if g2 <= f64::MIN_POSITIVE || !g2.is_finite() {
+            break;
+        }
+        let mut step = grad.clone() * (-sigma / g2);
+        let len = step.norm();
+        if len > options.max_step {
+            step *= options.max_step / len;
+        }
+        let mut alpha = 1.0;
+        let mut improved = false;
+        for _ in 0..30 {
+            let mut qt: Vec<f64> = q
+                .iter()
+                .zip(step.iter())
+                .map(|(a, b)| a + alpha * b)
+                .collect();
+            clamp_to_limits(model, &mut qt);
+            forward_kinematics_unchecked(model, data, &qt);
+            let (st, _, ut, vt) = smallest(model, data, frame, &rows, &mut jac)?;
+            if st < sigma {
+                q = qt;
+                sigma = st;
+                u = ut;
+                v = vt;
+                improved = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let report = singularity(model, data, &q, frame, axes, options.tol)?;
+    Ok(SearchResult {
+        sigma_min: sigma,
+        iterations: it,
+        converged: report.is_singular,
+        q,
+        report,
+    })
+}
+
+/// The result of [`manipulability_scan`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScanResult {
+    /// The scanned joints (1 or 2).
+    pub joints: Vec<usize>,
+    /// The grid values of each scanned joint (`grid` each).
+    pub values: Vec<Vec<f64>>,
+    /// Manipulability on the grid, row-major: index `a * grid + b` for `values[0][a]`,
+    /// `values[1][b]` (or just `a` for one joint).
+    pub manipulability: Vec<f64>,
+    /// `sigma_min / sigma_max` (the inverse condition number) on the same grid.
+    pub inverse_condition: Vec<f64>,
+    /// Singular configurations found on the grid lines, refined to machine precision along
+    /// them: each is the values of the scanned joints (1 or 2 numbers).
+    pub loci: Vec<Vec<f64>>,
+}
+
+/// The grid range of joint `j`: its limits, or `[-pi, pi]` (revolute) / `[-1, 1]` m (prismatic)
+/// where unlimited.
+pub fn default_range(model: &Model, j: usize) -> (f64, f64) {
+    let (lo, hi) = (model.lower_limits[j], model.upper_limits[j]);
+    let d = match model.joint_types[j] {
+        JointType::Revolute => std::f64::consts::PI,
+        JointType::Prismatic => 1.0,
+    };
+    (
+        if lo.is_finite() { lo } else { -d },
+        if hi.is_finite() { hi } else { d },
+    )
+}
+
+/// Relative `sigma_min / sigma_max` below which a refined point is accepted as a locus point.
+pub const LOCUS_TOL: f64 = 1e-7;
+
+struct Evaluator<'a> {
+    model: &'a Model,
+    frame: usize,
+    rows: Vec<usize>,
+    q: Vec<f64>,
+    joints: Vec<usize>,
+    jac: Matrix6xX<f64>,
+}
+
+impl Evaluator<'_> {
+    /// (manipulability, sigma_min / sigma_max) with the scanned joints at `x`.
+    fn eval(&mut self, data: &mut Data, x: &[f64]) -> Result<(f64, f64)> {
+        for (k, &j) in self.joints.iter().enumerate() {
+            self.q[j] = x[k];
+        }
+        forward_kinematics_unchecked(self.model, data, &self.q);
+        frame_jacobian_unchecked(
+            self.model,
+            data,
+            self.frame,
+            Reference::World,
+            &mut self.jac,
+        );
+        let sel = DMatrix::from_fn(self.rows.len(), self.model.dof(), |i, j| {
+            self.jac[(self.rows[i], j)]
+        });
+        let s = linalg::singular_values(&sel)?;
+        let w = s.iter().product::<f64>();
+        let (smax, smin) = (
+            s.first().copied().unwrap_or(0.0),
+            s.last().copied().unwrap_or(0.0),
+        );
+        Ok((w, if smax > 0.0 { smin / smax } else { 0.0 }))
+    }
+
+    /// Golden-section search of the inverse condition on the segment `a + t (b - a)`, t in [0, 1].
+    fn refine(&mut self, data: &mut Data, a: &[f64], b: &[f64]) -> Result<(Vec<f64>, f64)> {
+        let at = |t: f64| -> Vec<f64> { a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect() };
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut t1 = hi - g * (hi - lo);
+        let mut t2 = lo + g * (hi - lo);
+        let mut f1 = self.eval(data, &at(t1))?.1;
+        let mut f2 = self.eval(data, &at(t2))?.1;
+        for _ in 0..80 {
+            if f1 <= f2 {
+                hi = t2;
+                t2 = t1;
+                f2 = f1;
+                t1 = hi - g * (hi - lo);
+                f1 = self.eval(data, &at(t1))?.1;
+            } else {
+                lo = t1;
+                t1 = t2;
+                f1 = f2;
+                t2 = lo + g * (hi - lo);
+                f2 = self.eval(data, &at(t2))?.1;
+            }
+        }
+        let t = if f1 <= f2 { t1 } else { t2 };
+        Ok((at(t), f1.min(f2)))
+    }
+}
+
+/// Manipulability scan over a grid of one or two joints (the others fixed at `q0`), on rows
+/// `axes` of frame `frame`'s world Jacobian. `ranges` defaults to [`default_range`]; `grid`
+/// points per joint (at least 3). `progress(done, total)` is called after each grid row.
+///
+/// Loci: along every grid line (the one line, or each row and each column of a 2-D grid) each
+/// local minimum of `sigma_min / sigma_max` is refined by golden-section search between its
+/// neighbours and kept when it falls to [`LOCUS_TOL`]; grid points already singular are kept too.
+#[allow(clippy::too_many_arguments)]
+pub fn manipulability_scan(
+    model: &Model,
+    data: &mut Data,
+    q0: &[f64],
+    frame: usize,
+    axes: &Axes,
+    joints: &[usize],
+    ranges: Option<&[(f64, f64)]>,
+    grid: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<ScanResult> {
+    check_frame(model, frame)?;
+    model.check_q("q", q0)?;
+    if joints.is_empty()
+        || joints.len() > 2
+        || joints.iter().any(|&j| j >= model.dof())
+        || (joints.len() == 2 && joints[0] == joints[1])
+    {
+        return Err(Error::InvalidParameter {
+            what: "joints".into(),
+            message: format!(
+                "{joints:?}: give one or two distinct joint indices below {}",
+                model.dof()
+            ),
+        });
+    }
+    if !(3..=4096).contains(&grid) {
+        return Err(Error::InvalidParameter {
+            what: "grid".into(),
+            message: format!("{grid} must be in 3..=4096"),
+        });
+    }
+    let ranges: Vec<(f64, f64)> = match ranges {
+        Some(r) => {
+            if r.len() != joints.len()
+                || r.iter()
+                    .any(|(a, b)| !(a.is_finite() && b.is_finite() && a < b))
+            {
+                return Err(Error::InvalidParameter {
+                    what: "ranges".into(),
+                    message: format!(
+                        "{r:?}: one finite (low, high) with low < high per scanned joint"
+                    ),
+                });
+            }
+            r.to_vec()
+        }
+        None => joints.iter().map(|&j| default_range(model, j)).collect(),
+    };
+    let values: Vec<Vec<f64>> = ranges
+        .iter()
+        .map(|(a, b)| {
+            (0..grid)
+                .map(|k| a + (b - a) * k as f64 / (grid - 1) as f64)
+                .collect()
+        })
+        .collect();
+    let mut ev = Evaluator {
+        model,
+        frame,
+        rows: axes.rows(),
+        q: q0.to_vec(),
+        joints: joints.to_vec(),
+        jac: Matrix6xX::zeros(model.dof()),
+    };
+    let two = joints.len() == 2;
+    let nrows = if two { grid } else { 1 };
+    let mut w = vec![0.0; nrows * grid];
+    let mut ic = vec![0.0; nrows * grid];
+    for a in 0..nrows {
+        for b in 0..grid {
+            let x: Vec<f64> = if two {
+                vec![values[0][a], values[1][b]]
+            } else {
+                vec![values[0][b]]
+            };
+            let (m, c) = ev.eval(data, &x)?;
+            w[a * grid + b] = m;
+            ic[a * grid + b] = c;
+        }
+        progress(a + 1, nrows);
+    }
+    let point = |a: usize, b: usize| -> Vec<f64> {
+        if two {
+            vec![values[0][a], values[1][b]]
+        } else {
+            vec![values[0][b]]
+        }
+    };
+    let mut loci: Vec<Vec<f64>> = Vec::new();
+    // Lines: (list of grid indices (a, b)) along rows and (2-D) columns.
+    let mut lines: Vec<Vec<(usize, usize)>> = (0..nrows)
+        .map(|a| (0..grid).map(|b| (a, b)).collect())
+        .collect();
+    if two {
+        lines.extend((0..grid).map(|b| (0..grid).map(|a| (a, b)).collect::<Vec<_>>()));
+    }
+    for line in &lines {
+        for k in 0..line.len() {
+            let (a, b) = line[k];
+            let f = ic[a * grid + b];
+            if f <= LOCUS_TOL {
+                loci.push(point(a, b));
+                continue;
+            }
+            if k == 0 || k + 1 == line.len() {
+                continue;
+            }
+            let (pa, pb) = line[k - 1];
+            let (na, nb) = line[k + 1];
+            if f <= ic[pa * grid + pb] && f < ic[na * grid + nb] {
+                let (x, fx) = ev.refine(data, &point(pa, pb), &point(na, nb))?;
+                if fx <= LOCUS_TOL {
+                    loci.push(x);
+                }
+            }
+        }
+    }
+    Ok(ScanResult {
+        joints: joints.to_vec(),
+        values,
+        manipulability: w,
+        inverse_condition: ic,
+        loci,
+    })
+}
+
+/// The frame origin of `frame` at the current forward kinematics (a convenience for reports).
+pub fn frame_origin(model: &Model, data: &Data, frame: usize) -> Vector3<f64> {
+    frame_placement(model, data, frame).trans
+}

@@ -1,0 +1,216 @@
+//! Dense linear algebra beyond nalgebra's small fixed-size routines: the full singular value
+//! decomposition `A = U diag(s) V^T` (U m x m, V n x n, s descending) used by the singularity
+//! analysis. The only module that talks to faer.
+//!
+//! Small matrices (the usual 6 x 6 arm Jacobian) go to nalgebra (its fixed-size `Matrix6` SVD
+//! for 6 x 6); matrices with `max(m, n) >=` [`FAER_SVD_CROSSOVER`] go to faer, which is faster
+//! there (measured by `benches/jacobian.rs`, recorded in ARCHITECTURE.md).
+
+use crate::error::{Error, Result};
+use nalgebra::{DMatrix, Matrix6};
+
+/// From this many rows or columns on, [`svd_full`] uses faer instead of nalgebra (the measured
+/// crossover of `benches/jacobian.rs`; see ARCHITECTURE.md).
+pub const FAER_SVD_CROSSOVER: usize = 24;
+
+/// A full SVD `A = U diag(s) V^T` of an m x n matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FullSvd {
+    /// The `min(m, n)` singular values, descending, non-negative.
+    pub singular_values: Vec<f64>,
+    /// (m x m) orthogonal; column `i < min(m, n)` belongs to `singular_values[i]`, the columns
+    /// from the numerical rank on span the left null space.
+    pub u: DMatrix<f64>,
+    /// (n x n) orthogonal; column `i < min(m, n)` belongs to `singular_values[i]`, the columns
+    /// from the numerical rank on span the null space.
+    pub v: DMatrix<f64>,
+}
+
+fn not_converged(m: usize, n: usize) -> Error {
+    Error::Numerical {
+        what: format!("SVD of a {m} x {n} matrix"),
+        message: "did not converge".into(),
+    }
+}
+
+/// Full SVD of `a`, by nalgebra below [`FAER_SVD_CROSSOVER`] and by faer from it on.
+///
+/// Errors: [`Error::NonFinite`] for a non-finite entry, [`Error::Numerical`] if the iteration
+/// does not converge. For `m != n` with nalgebra, `U` and `V` come from two decompositions and a
+/// pair `(u_i, v_i)` may differ in sign; their null-space columns are exact either way.
+pub fn svd_full(a: &DMatrix<f64>) -> Result<FullSvd> {
+    if a.nrows().max(a.ncols()) >= FAER_SVD_CROSSOVER {
+        svd_full_faer(a)
+    } else {
+        svd_full_nalgebra(a)
+    }
+}
+
+fn check(a: &DMatrix<f64>) -> Result<()> {
+    crate::error::check_finite("matrix", a.as_slice())
+}
+
+/// Sort an SVD's values descending and permute the matching columns of `u` and/or `v`.
+fn sorted(
+    s: &[f64],
+    u: Option<DMatrix<f64>>,
+    v: Option<DMatrix<f64>>,
+) -> (Vec<f64>, Option<DMatrix<f64>>, Option<DMatrix<f64>>) {
+    let mut idx: Vec<usize> = (0..s.len()).collect();
+    idx.sort_by(|&i, &j| s[j].total_cmp(&s[i]));
+    let vals = idx.iter().map(|&i| s[i]).collect();
+    let perm = |m: DMatrix<f64>| {
+        let mut out = m.clone();
+        for (k, &i) in idx.iter().enumerate() {
+            out.set_column(k, &m.column(i));
+        }
+        out
+    };
+    (vals, u.map(perm), v.map(perm))
+}
+
+/// Thin SVD by nalgebra: (values descending, U m x k, V n x k), k = min(m, n).
+fn thin(a: &DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>, DMatrix<f64>)> {
+    let (m, n) = a.shape();
+    if m == 6 && n == 6 {
+        // The fixed-size path for the common 6 x 6 Jacobian.
+        let f = Matrix6::from_iterator(a.iter().copied());
+        let svd = f
+            .try_svd(true, true, 5.0 * f64::EPSILON, 0)
+            .ok_or_else(|| not_converged(m, n))?;
+        let (u, vt) = (
+            svd.u.ok_or_else(|| not_converged(m, n))?,
+            svd.v_t.ok_or_else(|| not_converged(m, n))?,
+        );
+        let u = DMatrix::from_iterator(6, 6, u.iter().copied());
+        let v = DMatrix::from_iterator(6, 6, vt.transpose().iter().copied());
+        let (s, u, v) = sorted(svd.singular_values.as_slice(), Some(u), Some(v));
+        return Ok((
+            s,
+            u.unwrap_or(DMatrix::zeros(0, 0)),
+            v.unwrap_or(DMatrix::zeros(0, 0)),
+        ));
+    }
+    let svd = a
+        .clone()
+        .try_svd(true, true, 5.0 * f64::EPSILON, 0)
+        .ok_or_else(|| not_converged(m, n))?;
+    let (u, vt) = (
+        svd.u.ok_or_else(|| not_converged(m, n))?,
+        svd.v_t.ok_or_else(|| not_converged(m, n))?,
+    );
+    let (s, u, v) = sorted(
+        svd.singular_values.as_slice(),
+        Some(u),
+        Some(vt.transpose()),
+    );
+    Ok((
+        s,
+        u.unwrap_or(DMatrix::zeros(0, 0)),
+        v.unwrap_or(DMatrix::zeros(0, 0)),
+    ))
+}
+
+/// [`svd_full`] by nalgebra at any size. A wide matrix (m < n) gets its full `V` from the SVD of
+/// `[A; 0]` (n x n, same right singular vectors), a tall one its full `U` from `[A 0]`.
+pub fn svd_full_nalgebra(a: &DMatrix<f64>) -> Result<FullSvd> {
+    check(a)?;
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return Ok(FullSvd {
+            singular_values: vec![],
+            u: DMatrix::identity(m, m),
+            v: DMatrix::identity(n, n),
+        });
+    }
+    let (s, u, v) = thin(a)?;
+    if m == n {
+        return Ok(FullSvd {
+            singular_values: s,
+            u,
+            v,
+        });
+    }
+    if m < n {
+        let mut p = DMatrix::zeros(n, n);
+        p.view_mut((0, 0), (m, n)).copy_from(a);
+        let (_, _, vfull) = thin(&p)?;
+        Ok(FullSvd {
+            singular_values: s,
+            u,
+            v: vfull,
+        })
+    } else {
+        let mut p = DMatrix::zeros(m, m);
+        p.view_mut((0, 0), (m, n)).copy_from(a);
+        let (_, ufull, _) = thin(&p)?;
+        Ok(FullSvd {
+            singular_values: s,
+            u: ufull,
+            v,
+        })
+    }
+}
+
+/// [`svd_full`] by faer at any size (one decomposition; values already descending).
+pub fn svd_full_faer(a: &DMatrix<f64>) -> Result<FullSvd> {
+    check(a)?;
+    let (m, n) = a.shape();
+    if m == 0 || n == 0 {
+        return Ok(FullSvd {
+            singular_values: vec![],
+            u: DMatrix::identity(m, m),
+            v: DMatrix::identity(n, n),
+        });
+    }
+    let fa = faer::Mat::<f64>::from_fn(m, n, |i, j| a[(i, j)]);
+    let svd = fa.svd().map_err(|_| not_converged(m, n))?;
+    let (fu, fv, fs) = (svd.U(), svd.V(), svd.S());
+    let k = m.min(n);
+    let sv = fs.column_vector();
+    let s: Vec<f64> = (0..k).map(|i| sv[i]).collect();
+    let u = DMatrix::from_fn(m, m, |i, j| fu[(i, j)]);
+    let v = DMatrix::from_fn(n, n, |i, j| fv[(i, j)]);
+    // faer documents a non-increasing order; keep the contract even if that ever changes.
+    if s.windows(2).all(|w| w[0] >= w[1]) {
+        return Ok(FullSvd {
+            singular_values: s,
+            u,
+            v,
+        });
+    }
+    let (s2, u2, v2) = sorted(
+        &s,
+        Some(u.columns(0, k).into_owned()),
+        Some(v.columns(0, k).into_owned()),
+    );
+    let (mut u, mut v) = (u, v);
+    if let (Some(u2), Some(v2)) = (u2, v2) {
+        u.columns_mut(0, k).copy_from(&u2);
+        v.columns_mut(0, k).copy_from(&v2);
+    }
+    Ok(FullSvd {
+        singular_values: s2,
+        u,
+        v,
+    })
+}
+
+/// Singular values only (descending), by nalgebra below [`FAER_SVD_CROSSOVER`], else faer.
+pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
+    check(a)?;
+    let (m, n) = a.shape();
+    if m.max(n) >= FAER_SVD_CROSSOVER {
+        let fa = faer::Mat::<f64>::from_fn(m, n, |i, j| a[(i, j)]);
+        let mut s = fa.singular_values().map_err(|_| not_converged(m, n))?;
+        s.sort_by(|x, y| y.total_cmp(x));
+        return Ok(s);
+    }
+    let svd = a
+        .clone()
+        .try_svd(false, false, 5.0 * f64::EPSILON, 0)
+        .ok_or_else(|| not_converged(m, n))?;
+    let mut s: Vec<f64> = svd.singular_values.iter().copied().collect();
+    s.sort_by(|x, y| y.total_cmp(x));
+    Ok(s)
+}
