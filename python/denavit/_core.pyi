@@ -180,6 +180,32 @@ class Robot:
         """The robot as URDF text (also written to ``path`` when given). Moving links' frames are
         their joint frames and carry the inertias; other frames are massless links on fixed
         joints. Reading it back gives the same kinematics and dynamics to ~1e-15."""
+    # --- dynamics (D(q) qddot + C(q, qdot) qdot + g(q) = tau); (N, dof) batches broadcast ---
+    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, f_ext: Optional[ArrayLike] = None) -> FloatArray:
+        """Recursive Newton-Euler: tau = D a + C v + g - sum_i J_i^T f_ext_i, (dof,) or (N, dof).
+        ``f_ext``: one wrench [force; moment] per joint body in that joint's frame (moment about
+        the joint origin, as Pinocchio's fext), shape (dof, 6) or (N, dof, 6)."""
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """Mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or (N, dof, dof)."""
+    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, f_ext: Optional[ArrayLike] = None) -> FloatArray:
+        """Articulated-body algorithm: qddot = D^-1 (tau - C v - g + sum_i J_i^T f_ext_i).
+        Raises NotPositiveDefiniteError when D(q) is singular (massless chain)."""
+    def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """C(q, v) v + g(q), (dof,) or (N, dof)."""
+    def gravity_torques(self, q: ArrayLike) -> FloatArray:
+        """g(q) = dV/dq, (dof,) or (N, dof)."""
+    def coriolis_matrix(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """Christoffel-consistent C(q, v): C[k, j] = sum_i c[i, j, k] v[i], Ddot - 2C skew;
+        (dof, dof) or (N, dof, dof)."""
+    def christoffel(self, q: ArrayLike) -> FloatArray:
+        """c[i, j, k] = 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k) (0-based), analytic;
+        (dof, dof, dof) or (N, dof, dof, dof)."""
+    def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> Any:
+        """1/2 v^T D(q) v in J: a float, or (N,) when batched."""
+    def potential_energy(self, q: ArrayLike) -> Any:
+        """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
+    def center_of_mass(self, q: ArrayLike) -> FloatArray:
+        """World centre of mass of the moving links, (3,) or (N, 3). NumericalError without mass."""
 
 
 def model_cartesian() -> Robot: ...

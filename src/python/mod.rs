@@ -7,6 +7,7 @@
 //! Every entry point returns `PyResult`; nothing here may panic (see `guard`).
 
 mod convert;
+mod dynamics;
 mod errors;
 mod export;
 mod robot;

@@ -1,0 +1,280 @@
+//! `Robot` dynamics methods: RNEA, CRBA, ABA, Coriolis matrix, Christoffel symbols, energies,
+//! centre of mass. Every method takes `(dof,)` inputs or `(N, dof)` batches (unbatched inputs
+//! broadcast against batched ones) and runs the Rust algorithms through `map_rows`.
+
+use super::convert::{self, Rows};
+use super::errors::{DimensionError, NonFiniteError};
+use super::robot::PyRobot;
+use crate::algorithm::{aba, crba, lagrange, rnea};
+use crate::{Data, Force, Model};
+use nalgebra::Vector3;
+use pyo3::prelude::*;
+
+/// `f_ext` as rows of `dof * 6`: shape `(dof, 6)` (one wrench per joint body, joint frame,
+/// `[force; moment]`) or `(N, dof, 6)`.
+fn wrench_rows(obj: &Bound<'_, PyAny>, dof: usize) -> PyResult<Rows> {
+    let (data, shape) = convert::to_f64_array(obj, "f_ext")?;
+    let (rows, batched) = match shape.as_slice() {
+        [d, 6] if *d == dof => (1, false),
+        [n, d, 6] if *d == dof => (*n, true),
+        _ => {
+            return Err(DimensionError::new_err(format!(
+                "f_ext: expected shape ({dof}, 6) or (N, {dof}, 6) (one [force; moment] per joint body, joint frame), got {}",
+                convert::shape_str(&shape)
+            )))
+        }
+    };
+    if let Some(k) = data.iter().position(|x| !x.is_finite()) {
+        return Err(NonFiniteError::new_err(format!(
+            "f_ext: element {k} (joint {}, component {}) is not finite ({})",
+            (k / 6) % dof.max(1),
+            k % 6,
+            data[k]
+        )));
+    }
+    Ok(Rows {
+        data,
+        rows,
+        cols: dof * 6,
+        batched,
+    })
+}
+
+/// Copy a flat `dof x 6` row of wrenches into `data.tmp_force` and run `f` with it, without
+/// allocating (the buffer is moved out of `data` for the call and put back).
+fn with_wrenches<R>(data: &mut Data, row: &[f64], f: impl FnOnce(&mut Data, &[Force]) -> R) -> R {
+    let mut buf = std::mem::take(&mut data.tmp_force);
+    for (w, c) in buf.iter_mut().zip(row.chunks_exact(6)) {
+        *w = Force::new(
+            Vector3::new(c[0], c[1], c[2]),
+            Vector3::new(c[3], c[4], c[5]),
+        );
+    }
+    let r = f(data, &buf);
+    data.tmp_force = buf;
+    r
+}
+
+fn copy_matrix(m: &nalgebra::DMatrix<f64>, out: &mut [f64]) {
+    convert::write_row_major(m, out);
+}
+
+/// A 0-d result becomes a Python float; a batch stays an `(N,)` array.
+fn scalar_or_batch<'py>(r: Bound<'py, PyAny>, batched: bool) -> PyResult<Bound<'py, PyAny>> {
+    if batched {
+        Ok(r)
+    } else {
+        r.call_method0("item")
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Inverse dynamics by the recursive Newton-Euler algorithm:
+    /// `tau = D(q) a + C(q, v) v + g(q) - sum_i J_i^T f_ext_i`, shape (dof,) or (N, dof).
+    /// `f_ext` (optional) is one wrench `[force; moment]` per joint body, in that joint's frame
+    /// (moment about the joint origin, as Pinocchio's `fext`), shape (dof, 6) or (N, dof, 6).
+    #[pyo3(signature = (q, v, a, f_ext=None))]
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        let v = convert::rows(v, "v", n)?;
+        let a = convert::rows(a, "a", n)?;
+        match f_ext.filter(|f| !f.is_none()) {
+            None => self.map_rows(py, &[&q, &v, &a], &[n], |m: &Model, d, ins, out| {
+                rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
+                out.copy_from_slice(d.tau.as_slice());
+                Ok(())
+            }),
+            Some(f) => {
+                let f = wrench_rows(f, n)?;
+                self.map_rows(py, &[&q, &v, &a, &f], &[n], |m: &Model, d, ins, out| {
+                    with_wrenches(d, ins[3], |d, fe| {
+                        rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe))
+                    });
+                    out.copy_from_slice(d.tau.as_slice());
+                    Ok(())
+                })
+            }
+        }
+    }
+
+    /// Joint-space mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or
+    /// (N, dof, dof); symmetric, both triangles filled.
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        self.map_rows(py, &[&q], &[n, n], |m: &Model, d, ins, out| {
+            crba::crba_unchecked(m, d, ins[0]);
+            copy_matrix(&d.mass_matrix, out);
+            Ok(())
+        })
+    }
+
+    /// Forward dynamics by the articulated-body algorithm:
+    /// `qddot = D^-1 (tau - C v - g + sum_i J_i^T f_ext_i)`, (dof,) or (N, dof). Raises
+    /// NotPositiveDefiniteError when D(q) is singular (a massless chain). `f_ext` as in
+    /// `inverse_dynamics`.
+    #[pyo3(signature = (q, v, tau, f_ext=None))]
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        f_ext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        let v = convert::rows(v, "v", n)?;
+        let tau = convert::rows(tau, "tau", n)?;
+        match f_ext.filter(|f| !f.is_none()) {
+            None => self.map_rows(py, &[&q, &v, &tau], &[n], |m: &Model, d, ins, out| {
+                aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None)?;
+                out.copy_from_slice(d.ddq.as_slice());
+                Ok(())
+            }),
+            Some(f) => {
+                let f = wrench_rows(f, n)?;
+                self.map_rows(py, &[&q, &v, &tau, &f], &[n], |m: &Model, d, ins, out| {
+                    with_wrenches(d, ins[3], |d, fe| {
+                        aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
+                    })?;
+                    out.copy_from_slice(d.ddq.as_slice());
+                    Ok(())
+                })
+            }
+        }
+    }
+
+    /// Nonlinear effects `C(q, v) v + g(q)` (RNEA with zero acceleration), (dof,) or (N, dof).
+    fn nonlinear_effects<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        let v = convert::rows(v, "v", n)?;
+        self.map_rows(py, &[&q, &v], &[n], |m: &Model, d, ins, out| {
+            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
+            out.copy_from_slice(d.tau.as_slice());
+            Ok(())
+        })
+    }
+
+    /// Generalised gravity `g(q) = dV/dq` (the torques that hold the robot still), (dof,) or
+    /// (N, dof).
+    fn gravity_torques<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        self.map_rows(py, &[&q], &[n], |m: &Model, d, ins, out| {
+            rnea::rnea_unchecked(m, d, ins[0], None, None, None);
+            out.copy_from_slice(d.tau.as_slice());
+            Ok(())
+        })
+    }
+
+    /// The Christoffel-consistent Coriolis matrix `C(q, v)`, `C[k, j] = sum_i c[i, j, k] v[i]`,
+    /// so that `Ddot - 2 C` is skew-symmetric; (dof, dof) or (N, dof, dof).
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        let v = convert::rows(v, "v", n)?;
+        self.map_rows(py, &[&q, &v], &[n, n], |m: &Model, d, ins, out| {
+            lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
+            copy_matrix(&d.coriolis, out);
+            Ok(())
+        })
+    }
+
+    /// Christoffel symbols of the first kind, `c[i, j, k] = c_ijk =
+    /// 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k)` (0-based, the notes' index order),
+    /// from the analytic derivative of the CRBA (no differencing); (dof, dof, dof) or
+    /// (N, dof, dof, dof).
+    fn christoffel<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        self.map_rows(py, &[&q], &[n, n, n], |m: &Model, d, ins, out| {
+            lagrange::christoffel_unchecked(m, d, ins[0]);
+            out.copy_from_slice(&d.christoffel);
+            Ok(())
+        })
+    }
+
+    /// Kinetic energy `1/2 v^T D(q) v`, J: a float, or (N,) for batches.
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        let v = convert::rows(v, "v", n)?;
+        let batched = q.batched || v.batched;
+        let r = self.map_rows(py, &[&q, &v], &[], |m: &Model, d, ins, out| {
+            out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
+            Ok(())
+        })?;
+        scalar_or_batch(r, batched)
+    }
+
+    /// Potential energy `V(q) = -sum_i m_i g . c_i` (world centres of mass; zero at z = 0 for
+    /// the default gravity), J: a float, or (N,) for batches.
+    fn potential_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        let batched = q.batched;
+        let r = self.map_rows(py, &[&q], &[], |m: &Model, d, ins, out| {
+            out[0] = lagrange::potential_energy(m, d, ins[0])?;
+            Ok(())
+        })?;
+        scalar_or_batch(r, batched)
+    }
+
+    /// Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
+    /// to the world are not included. Raises NumericalError for a robot without mass.
+    fn center_of_mass<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.model().dof();
+        let q = convert::rows(q, "q", n)?;
+        self.map_rows(py, &[&q], &[3], |m: &Model, d, ins, out| {
+            let c = lagrange::center_of_mass(m, d, ins[0])?;
+            out.copy_from_slice(c.as_slice());
+            Ok(())
+        })
+    }
+}
