@@ -241,3 +241,44 @@ fn rpy_is_exact_near_and_at_gimbal_lock() {
     let [roll, pitch, yaw] = rpy_from_matrix(&r);
     assert!((roll - FRAC_PI_2).abs() < 1e-15 && pitch.abs() < 1e-15 && (yaw - 0.5).abs() < 1e-15);
 }
+
+/// The dynamics themselves: D(q) (CRBA) and RNEA torques at random (q, qdot, qddot) agree to
+/// 1e-12 between every robot and its URDF copy (gravity carried over: URDF has none).
+#[test]
+fn round_trip_keeps_the_dynamics() {
+    use denavit::algorithm::{crba, rnea};
+    let tree = urdf::from_str(TREE).unwrap();
+    for m in [
+        models::cartesian().unwrap(),
+        models::elbow_spherical_wrist(0.4, 0.4, 0.35, 0.1).unwrap(),
+        models::puma560().unwrap(),
+        models::stanford().unwrap(),
+        models::ur5().unwrap(),
+        models::planar_2r(1.0, 0.7, 2.0, 1.0).unwrap(),
+        tree,
+    ] {
+        let mut back = urdf::from_str(&m.to_urdf().unwrap()).unwrap();
+        back.set_gravity(m.gravity).unwrap();
+        let (mut da, mut db) = (Data::new(&m), Data::new(&back));
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let n = m.dof();
+        for _ in 0..10 {
+            let mut r = |s: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-s..s)).collect() };
+            let (q, v, a) = (r(PI), r(2.0), r(5.0));
+            let ma = crba(&m, &mut da, &q).unwrap().clone();
+            let mb = crba(&back, &mut db, &q).unwrap().clone();
+            assert!(
+                (&ma - &mb).amax() < 1e-12 * (1.0 + ma.amax()),
+                "{}: D {ma} vs {mb}",
+                m.name
+            );
+            let ta = rnea(&m, &mut da, &q, &v, &a).unwrap().clone();
+            let tb = rnea(&back, &mut db, &q, &v, &a).unwrap().clone();
+            assert!(
+                (&ta - &tb).amax() < 1e-12 * (1.0 + ta.amax()),
+                "{}: tau {ta} vs {tb}",
+                m.name
+            );
+        }
+    }
+}

@@ -27,6 +27,17 @@ from . import models
 
 __version__ = _core.__version__
 
+
+def _symbolic(self, numeric: bool = False, symbols=("a", "d"), frame=None):
+    """Symbolic A_i, T_0^i and J(q) of a DH robot in the notes' shorthand (needs sympy); see
+    :func:`denavit.symbolic.derive`."""
+    from .symbolic import derive
+
+    return derive(self, numeric=numeric, symbols=symbols, frame=frame)
+
+
+Robot.symbolic = _symbolic  # pure-Python method on the compiled class (sympy imported on use)
+
 __all__ = [
     "DHLink",
     "Robot",
