@@ -9,6 +9,7 @@ from . import _core
 from ._core import (
     DHLink,
     Robot,
+    SingularityReport,
     DenavitError,
     DimensionError,
     NonFiniteError,
@@ -41,6 +42,7 @@ Robot.symbolic = _symbolic  # pure-Python method on the compiled class (sympy im
 __all__ = [
     "DHLink",
     "Robot",
+    "SingularityReport",
     "models",
     "DenavitError",
     "DimensionError",

@@ -259,8 +259,10 @@ impl std::fmt::Display for SingularityReport {
         if let Some(w) = &self.spherical_wrist {
             writeln!(
                 f,
-                "  spherical wrist: joints {:?}, centre {}",
-                w.wrist,
+                "  spherical wrist: q[{}], q[{}], q[{}] about the centre {}",
+                w.wrist[0],
+                w.wrist[1],
+                w.wrist[2],
                 fmt_vec(&w.centre)
             )?;
         }

@@ -10,6 +10,7 @@ mod convert;
 mod dynamics;
 mod errors;
 mod export;
+mod jacobian;
 mod robot;
 
 use pyo3::prelude::*;
@@ -20,5 +21,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     robot::register(m)?;
+    jacobian::register(m)?;
     Ok(())
 }

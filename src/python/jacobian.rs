@@ -1,0 +1,491 @@
+//! `Robot.jacobian`, `jacobian_dot`, `analytic_jacobian`, `manipulability` (batched over
+//! (N, dof)), `singularity` (a `SingularityReport`), `find_singularity` and
+//! `manipulability_scan`.
+
+use super::convert;
+use super::errors::{guard, IntoPyResult};
+use super::robot::PyRobot;
+use crate::algorithm::jacobian::{
+    frame_jacobian_dot_unchecked, frame_jacobian_unchecked, EulerConvention, Reference,
+};
+use crate::algorithm::kinematics::forward_kinematics_unchecked;
+use crate::algorithm::singularity::{self as sing, Axes, SearchOptions, SingularityReport};
+use crate::algorithm::{analytic_jacobian, jacobian};
+use crate::{Data, Model};
+use nalgebra::Matrix6xX;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+/// `axes`: "all", "position", "orientation", or a list of row indices (0-2 linear, 3-5 angular).
+fn parse_axes(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Axes> {
+    let Some(o) = obj else { return Ok(Axes::All) };
+    if o.is_none() {
+        return Ok(Axes::All);
+    }
+    if let Ok(s) = o.extract::<String>() {
+        return Axes::parse(&s).py();
+    }
+    match o.extract::<Vec<i64>>() {
+        Ok(v) => {
+            if v.iter().any(|&x| !(0..6).contains(&x)) {
+                return Axes::from_rows(&[usize::MAX]).py();
+            }
+            Axes::from_rows(&v.iter().map(|&x| x as usize).collect::<Vec<_>>()).py()
+        }
+        Err(_) => Axes::parse(&format!("{o}")).py(),
+    }
+}
+
+/// Run `f` with the world-axes... Jacobian buffer of `d` taken out (so `d` stays borrowable).
+fn with_jac<R>(d: &mut Data, f: impl FnOnce(&mut Data, &mut Matrix6xX<f64>) -> R) -> R {
+    let mut j = std::mem::replace(&mut d.jacobian, Matrix6xX::zeros(0));
+    let r = f(d, &mut j);
+    d.jacobian = j;
+    r
+}
+
+/// The singularity report of a configuration (see `Robot.singularity`).
+#[pyclass(name = "SingularityReport", module = "denavit._core", frozen)]
+pub struct PySingularityReport {
+    report: SingularityReport,
+    frame_name: String,
+    joint_names: Vec<String>,
+}
+
+#[pymethods]
+impl PySingularityReport {
+    /// Singular values of the selected Jacobian rows, descending, shape (min(rows, dof),).
+    #[getter]
+    fn singular_values<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s = &self.report.singular_values;
+        convert::array(py, &[s.len()], s.clone())
+    }
+    /// Numerical rank (singular values above `tol`).
+    #[getter]
+    fn rank(&self) -> usize {
+        self.report.rank
+    }
+    /// The absolute rank tolerance used.
+    #[getter]
+    fn tol(&self) -> f64 {
+        self.report.tol
+    }
+    /// Whether the rank is below min(rows, dof).
+    #[getter]
+    fn is_singular(&self) -> bool {
+        self.report.is_singular
+    }
+    /// Yoshikawa manipulability (product of the singular values).
+    #[getter]
+    fn manipulability(&self) -> f64 {
+        self.report.manipulability
+    }
+    /// sigma_max / sigma_min (inf at an exact singularity).
+    #[getter]
+    fn condition_number(&self) -> f64 {
+        self.report.condition_number
+    }
+    /// Unit task directions the frame cannot move in, shape (rows, k).
+    #[getter]
+    fn lost_directions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::dmatrix(py, &self.report.lost_directions)
+    }
+    /// Plain-words description of each lost direction.
+    #[getter]
+    fn lost_descriptions(&self) -> Vec<String> {
+        self.report.lost_descriptions.clone()
+    }
+    /// Orthonormal joint velocities that do not move the frame, shape (dof, m).
+    #[getter]
+    fn self_motions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::dmatrix(py, &self.report.self_motions)
+    }
+    /// "wrist", "elbow", "shoulder", "translational", "rotational", "mixed" or "none".
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.report.kind.as_str()
+    }
+    /// Every kind that applies, primary first (empty when not singular).
+    #[getter]
+    fn kinds(&self) -> Vec<&'static str> {
+        self.report.kinds.iter().map(|k| k.as_str()).collect()
+    }
+    /// The selected task rows (0-2 linear, 3-5 angular).
+    #[getter]
+    fn rows(&self) -> Vec<usize> {
+        self.report.rows.clone()
+    }
+    /// The selected rows of the world Jacobian, shape (rows, dof).
+    #[getter]
+    fn jacobian<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        convert::dmatrix(py, &self.report.jacobian)
+    }
+    /// The analysed frame's name.
+    #[getter]
+    fn frame(&self) -> String {
+        self.frame_name.clone()
+    }
+    /// The spherical wrist used for the wrist/elbow/shoulder decoupling: dict with `arm`,
+    /// `wrist` (joint names) and `centre` (3,), or None.
+    #[getter]
+    fn spherical_wrist<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(w) = &self.report.spherical_wrist else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        let names = |j: &[usize; 3]| -> Vec<String> {
+            j.iter()
+                .map(|&i| self.joint_names.get(i).cloned().unwrap_or_default())
+                .collect()
+        };
+        d.set_item("arm", names(&w.arm))?;
+        d.set_item("wrist", names(&w.wrist))?;
+        d.set_item(
+            "centre",
+            convert::array(py, &[3], w.centre.as_slice().to_vec())?,
+        )?;
+        Ok(Some(d))
+    }
+    /// The report as a dict of plain Python values (for JSON).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = &self.report;
+        let d = PyDict::new(py);
+        d.set_item("frame", &self.frame_name)?;
+        d.set_item("rows", r.rows.clone())?;
+        d.set_item("singular_values", r.singular_values.clone())?;
+        d.set_item("rank", r.rank)?;
+        d.set_item("tol", r.tol)?;
+        d.set_item("is_singular", r.is_singular)?;
+        d.set_item("manipulability", r.manipulability)?;
+        d.set_item(
+            "condition_number",
+            if r.condition_number.is_finite() {
+                Some(r.condition_number)
+            } else {
+                None
+            },
+        )?;
+        d.set_item("kind", r.kind.as_str())?;
+        d.set_item("kinds", self.kinds())?;
+        let cols = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+            m.column_iter()
+                .map(|c| c.iter().copied().collect())
+                .collect()
+        };
+        d.set_item("lost_directions", cols(&r.lost_directions))?;
+        d.set_item("lost_descriptions", r.lost_descriptions.clone())?;
+        d.set_item("self_motions", cols(&r.self_motions))?;
+        Ok(d)
+    }
+    fn __str__(&self) -> String {
+        format!(
+            "singularity report of frame '{}'\n{}",
+            self.frame_name, self.report
+        )
+        .trim_end()
+        .to_string()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "SingularityReport(frame='{}', rank={}, is_singular={}, kind='{}')",
+            self.frame_name,
+            self.report.rank,
+            if self.report.is_singular {
+                "True"
+            } else {
+                "False"
+            },
+            self.report.kind.as_str()
+        )
+    }
+}
+
+impl PySingularityReport {
+    fn new(model: &Model, report: SingularityReport) -> Self {
+        Self {
+            frame_name: model.frames[report.frame].name.clone(),
+            joint_names: model.joint_names.clone(),
+            report,
+        }
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Geometric Jacobian (6, dof) of `frame` (default: the end effector), rows [linear; angular],
+    /// in `reference`: "world" (frame-origin velocity and angular velocity in world axes; the
+    /// notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same in the frame's axes,
+    /// Pinocchio LOCAL) or "spatial" (velocity of the point at the world origin, Pinocchio
+    /// WORLD). q of shape (N, dof) gives (N, 6, dof).
+    #[pyo3(signature = (q, frame=None, reference="world"))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let n = model.dof();
+        let q = convert::rows(q, "q", n)?;
+        let f = model.frame_or_ee(frame).py()?;
+        let r = Reference::parse(reference).py()?;
+        self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
+            forward_kinematics_unchecked(m, d, ins[0]);
+            with_jac(d, |d, j| {
+                frame_jacobian_unchecked(m, d, f, r, j);
+                convert::write_row_major(j, out);
+            });
+            Ok(())
+        })
+    }
+
+    /// Time derivative of the Jacobian, dJ/dt (6, dof), at (q, qdot), same references as
+    /// `jacobian`; batched over (N, dof).
+    #[pyo3(signature = (q, qdot, frame=None, reference="world"))]
+    fn jacobian_dot<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let n = model.dof();
+        let q = convert::rows(q, "q", n)?;
+        let qd = convert::rows(qdot, "qdot", n)?;
+        let f = model.frame_or_ee(frame).py()?;
+        let r = Reference::parse(reference).py()?;
+        self.map_rows(py, &[&q, &qd], &[6, n], move |m, d, ins, out| {
+            forward_kinematics_unchecked(m, d, ins[0]);
+            let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
+            frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
+            convert::write_row_major(&j, out);
+            d.jacobian_dot = j;
+            Ok(())
+        })
+    }
+
+    /// Analytic Jacobian (6, dof): rows d/dt of the frame origin (world) and of the orientation
+    /// angles of `representation` ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz":
+    /// R = Rz(a) Ry(b) Rz(c)). Raises NumericalError at a representation singularity (pitch =
+    /// +-pi/2 for rpy, b = 0 or pi for zyz). Batched over (N, dof).
+    #[pyo3(signature = (q, frame=None, representation="rpy"))]
+    fn analytic_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        representation: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let n = model.dof();
+        let q = convert::rows(q, "q", n)?;
+        let f = model.frame_or_ee(frame).py()?;
+        let c = EulerConvention::parse(representation).py()?;
+        self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
+            with_jac(d, |d, j| {
+                analytic_jacobian(m, d, ins[0], f, c, j)?;
+                convert::write_row_major(j, out);
+                Ok(())
+            })
+        })
+    }
+
+    /// Yoshikawa manipulability sqrt(det(J J^T)) of the `axes` rows ("all", "position",
+    /// "orientation" or a list of rows) of the world Jacobian; a float, or (N,) for q (N, dof).
+    #[pyo3(signature = (q, frame=None, axes=None))]
+    fn manipulability<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        axes: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let q = convert::rows(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let rows = parse_axes(axes)?.rows();
+        let batched = q.batched;
+        let a = self.map_rows(py, &[&q], &[], move |m, d, ins, out| {
+            forward_kinematics_unchecked(m, d, ins[0]);
+            out[0] = sing::manipulability_unchecked(m, d, f, &rows);
+            Ok(())
+        })?;
+        if batched {
+            Ok(a)
+        } else {
+            Ok(a.call_method0("item")?)
+        }
+    }
+
+    /// Singularity report at one configuration q (dof,): singular values (descending), rank
+    /// with the tolerance used (default 1e-8 * sigma_max), is_singular, manipulability,
+    /// condition number, lost directions, self-motions and the kind. `axes` selects task rows:
+    /// "all", "position", "orientation" or a list of row indices (0-2 linear, 3-5 angular).
+    #[pyo3(signature = (q, frame=None, axes=None, tol=None))]
+    fn singularity<'py>(
+        &self,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        axes: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
+    ) -> PyResult<PySingularityReport> {
+        let model = self.model();
+        let q = convert::vector(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let axes = parse_axes(axes)?;
+        let r = guard(|| {
+            self.with_data(&model, |d| sing::singularity(&model, d, &q, f, &axes, tol))
+                .py()
+        })?;
+        Ok(PySingularityReport::new(&model, r))
+    }
+
+    /// Singularity search from q: a nearby configuration within the joint limits minimising
+    /// the smallest singular value of the `axes` rows. Returns a dict with `q`, `sigma_min`,
+    /// `iterations`, `converged` (singular by the report's tolerance) and `report`.
+    #[pyo3(signature = (q, frame=None, axes=None, tol=None, max_iterations=200, max_step=0.3))]
+    #[allow(clippy::too_many_arguments)]
+    fn find_singularity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        axes: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
+        max_iterations: usize,
+        max_step: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = self.model();
+        let q = convert::vector(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let axes = parse_axes(axes)?;
+        if !(max_step.is_finite() && max_step > 0.0) {
+            return Err(crate::Error::InvalidParameter {
+                what: "max_step".into(),
+                message: format!("{max_step} must be finite and > 0"),
+            })
+            .py();
+        }
+        let opts = SearchOptions {
+            max_iterations,
+            max_step,
+            tol,
+        };
+        let res = guard(|| {
+            self.with_data(&model, |d| {
+                sing::find_singularity(&model, d, &q, f, &axes, &opts)
+            })
+            .py()
+        })?;
+        let d = PyDict::new(py);
+        d.set_item("q", convert::array(py, &[res.q.len()], res.q.clone())?)?;
+        d.set_item("sigma_min", res.sigma_min)?;
+        d.set_item("iterations", res.iterations)?;
+        d.set_item("converged", res.converged)?;
+        d.set_item("report", PySingularityReport::new(&model, res.report))?;
+        Ok(d)
+    }
+
+    /// Manipulability scan over a grid of one or two joints (names or indices), the others
+    /// fixed at q. `ranges` [(lo, hi), ...] defaults to the joint limits ([-pi, pi] or [-1, 1] m
+    /// where unlimited). `progress(done, total)` is called after each grid row. Returns a dict:
+    /// `joints` (names), `values` (list of (grid,) arrays), `manipulability` and
+    /// `inverse_condition` ((grid,) or (grid, grid), first joint along axis 0), `loci`
+    /// ((L, njoints) singular configurations found on the grid lines).
+    #[pyo3(signature = (q, joints, grid=50, ranges=None, frame=None, axes=None, progress=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn manipulability_scan<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        joints: &Bound<'py, PyAny>,
+        grid: usize,
+        ranges: Option<Vec<(f64, f64)>>,
+        frame: Option<&str>,
+        axes: Option<&Bound<'py, PyAny>>,
+        progress: Option<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = self.model();
+        let q = convert::vector(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let axes = parse_axes(axes)?;
+        let mut js = Vec::new();
+        for item in joints.try_iter()? {
+            let item = item?;
+            if let Ok(i) = item.extract::<usize>() {
+                js.push(i);
+            } else {
+                let name: String = item.extract()?;
+                js.push(model.joint_index(&name).py()?);
+            }
+        }
+        let mut cb_err: Option<PyErr> = None;
+        let mut cb = |a: usize, n: usize| {
+            if let (Some(p), None) = (&progress, &cb_err) {
+                if let Err(e) = p.call1((a, n)) {
+                    cb_err = Some(e);
+                }
+            }
+        };
+        let res = guard(|| {
+            self.with_data(&model, |d| {
+                sing::manipulability_scan(
+                    &model,
+                    d,
+                    &q,
+                    f,
+                    &axes,
+                    &js,
+                    ranges.as_deref(),
+                    grid,
+                    &mut cb,
+                )
+            })
+            .py()
+        })?;
+        if let Some(e) = cb_err {
+            return Err(e);
+        }
+        let shape: Vec<usize> = if js.len() == 2 {
+            vec![grid, grid]
+        } else {
+            vec![grid]
+        };
+        let d = PyDict::new(py);
+        let names: Vec<String> = js.iter().map(|&j| model.joint_names[j].clone()).collect();
+        d.set_item("joints", names)?;
+        let vals = PyList::empty(py);
+        for v in &res.values {
+            vals.append(convert::array(py, &[v.len()], v.clone())?)?;
+        }
+        d.set_item("values", vals)?;
+        d.set_item(
+            "manipulability",
+            convert::array(py, &shape, res.manipulability)?,
+        )?;
+        d.set_item(
+            "inverse_condition",
+            convert::array(py, &shape, res.inverse_condition)?,
+        )?;
+        let nl = res.loci.len();
+        d.set_item(
+            "loci",
+            convert::array(
+                py,
+                &[nl, js.len()],
+                res.loci.into_iter().flatten().collect(),
+            )?,
+        )?;
+        Ok(d)
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySingularityReport>()?;
+    m.add("DEFAULT_RELATIVE_TOL", sing::DEFAULT_RELATIVE_TOL)?;
+    let _ = jacobian::REPRESENTATION_SINGULARITY_TOL;
+    Ok(())
+}

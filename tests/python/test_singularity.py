@@ -1,0 +1,105 @@
+"""Singularity reports through Python: the attribute contract, the known singular families
+(derived here from geometry, not from the Jacobian), search, scans, and no NaN near them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import denavit as dv
+
+ATTRS = ["singular_values", "rank", "tol", "is_singular", "manipulability", "condition_number",
+         "lost_directions", "self_motions", "kind"]
+
+
+def test_attribute_contract_and_str():
+    r = dv.models.puma560().singularity([0.2, 0.4, -0.3, 0.5, 0.0, 0.7])
+    for a in ATTRS:
+        assert hasattr(r, a), a
+    assert isinstance(r.singular_values, np.ndarray) and r.singular_values.shape == (6,)
+    assert np.all(np.diff(r.singular_values) <= 0)
+    assert r.rank == 5 and r.is_singular and r.kind == "wrist"
+    assert r.lost_directions.shape == (6, 1) and r.self_motions.shape == (6, 1)
+    assert r.tol == pytest.approx(dv._core.DEFAULT_RELATIVE_TOL * r.singular_values[0])
+    s = str(r)
+    assert "SINGULAR (wrist)" in s and "rank 5 of 6" in s and "cannot move" in s and "self-motion" in s
+    assert "wrist" in repr(r)
+    d = r.to_dict()
+    assert d["kind"] == "wrist" and d["rank"] == 5 and d["condition_number"] is None
+
+
+def test_notes_arm_families():
+    arm = dv.models.elbow_spherical_wrist()
+    assert arm.singularity([0.3, 0.7, -1.1, 0.4, 0.0, -0.6]).kind == "wrist"
+    for q3 in (0.0, np.pi):
+        r = arm.singularity([0.3, 0.5, q3, 0.4, 0.9, -0.6])
+        assert (r.kind, r.rank) == ("elbow", 5)
+    # Wrist centre on axis 1: with q3 = pi/2, a2 cos q2 - a3 sin q2 = 0.
+    a2, a3 = arm.dh_links()[1].a, arm.dh_links()[2].a
+    q = [0.3, np.arctan2(a2, a3), np.pi / 2, 0.4, 0.9, -0.6]
+    r = arm.singularity(q)
+    assert (r.kind, r.rank) == ("shoulder", 5), str(r)
+    w = r.spherical_wrist["centre"]
+    assert np.hypot(w[0], w[1]) < 1e-12
+    assert not arm.singularity([0.3, 0.5, 0.8, 0.4, 0.9, -0.6]).is_singular
+
+
+@pytest.mark.parametrize("q2", [0.0, np.pi])
+def test_planar_2r_radial_direction(q2):
+    arm = dv.models.planar_2r()
+    q1 = 0.7
+    for axes in ([0, 1], "position"):
+        r = arm.singularity([q1, q2], axes=axes)
+        assert r.is_singular and r.rank == 1 and r.kind == "translational"
+        u = r.lost_directions[:, 0]
+        np.testing.assert_allclose(abs(u[0] * np.sin(q1) - u[1] * np.cos(q1)), 0, atol=1e-9)
+        assert r.lost_directions.shape[1] == 1
+    assert not arm.singularity([q1, q2]).is_singular  # all six rows: rank 2 = dof
+
+
+def test_ppp_never_singular_in_position():
+    rng = np.random.default_rng(2)
+    arm = dv.models.cartesian()
+    qs = rng.uniform(0, 1, (30, 3))
+    for q in qs:
+        r = arm.singularity(q, axes="position")
+        assert not r.is_singular and r.rank == 3 and r.kind == "none"
+    np.testing.assert_allclose(arm.manipulability(qs, axes="position"), 1.0, atol=1e-12)
+
+
+def test_no_nan_near_singularities():
+    arm = dv.models.puma560()
+    for e in [0.0, 1e-300, 1e-16, 1e-12, 1e-8, 1e-4]:
+        r = arm.singularity([0.2, 0.4, -0.3, 0.5, e, 0.7])
+        for a in ["singular_values", "lost_directions", "self_motions"]:
+            assert np.all(np.isfinite(getattr(r, a)))
+        assert not np.isnan(r.condition_number) and np.isfinite(r.manipulability)
+    assert np.all(np.isfinite(arm.manipulability(np.zeros((4, 6)))))
+
+
+def test_axes_and_tol_options():
+    arm = dv.models.planar_2r()
+    assert arm.singularity([0, 1e-3], axes=[0, 1], tol=1e-2).is_singular
+    assert not arm.singularity([0, 1e-3], axes=[0, 1]).is_singular
+    with pytest.raises(dv.InvalidParameterError):
+        arm.singularity([0, 0], axes=[0, 9])
+    with pytest.raises(dv.InvalidParameterError):
+        arm.singularity([0, 0], axes="diagonal")
+    with pytest.raises(dv.InvalidParameterError):
+        arm.singularity([0, 0], tol=-1.0)
+
+
+def test_search_and_scan():
+    arm = dv.models.planar_2r()
+    res = arm.find_singularity([0.3, 0.5], axes="position")
+    assert res["converged"] and abs(res["q"][1]) < 1e-8 and res["report"].kind == "translational"
+    calls = []
+    sc = arm.manipulability_scan([0.0, 0.0], ["joint1", "joint2"], grid=12, axes=[0, 1],
+                                 ranges=[(-1, 1), (-3, 3)], progress=lambda a, n: calls.append((a, n)))
+    assert sc["manipulability"].shape == (12, 12) and calls[-1] == (12, 12)
+    loci = sc["loci"]
+    assert loci.shape[1] == 2 and len(loci) >= 12
+    np.testing.assert_allclose(loci[:, 1], 0.0, atol=1e-8)  # q2 = 0 is the only singular line in range
+    one = arm.manipulability_scan([0.0, 0.0], [1], grid=30, axes=[0, 1])
+    assert one["manipulability"].shape == (30,) and one["loci"].shape[1] == 1
+    np.testing.assert_allclose(one["manipulability"], np.abs(np.sin(one["values"][0])), atol=1e-12)
