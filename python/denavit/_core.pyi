@@ -15,6 +15,11 @@ FloatArray = npt.NDArray[np.float64]
 
 __version__: str
 BUILTIN_NAMES: list[str]
+#: Default relative rank tolerance of ``Robot.singularity``: sigma <= 1e-8 * sigma_max is zero.
+#: Near a simple singularity sigma_min grows linearly with the distance, so this flags
+#: configurations within ~1e-8 rad of the singular set; it is far above double-precision
+#: round-off (~1e-15), so exactly singular poses (sin(pi) = 1.2e-16) are always caught.
+DEFAULT_RELATIVE_TOL: float
 
 class DenavitError(ValueError):
     """Base of every denavit error (a ValueError)."""
@@ -97,6 +102,58 @@ class DHLink:
     def inertia(self) -> FloatArray: ...
     @property
     def name(self) -> Optional[str]: ...
+
+class SingularityReport:
+    """The singularity report of one configuration (``Robot.singularity``). Sizes: ``rows``
+    selected task rows, ``k = min(rows, dof)``."""
+    @property
+    def singular_values(self) -> FloatArray:
+        """(k,) singular values of the selected rows of the world Jacobian, descending."""
+    @property
+    def rank(self) -> int:
+        """Number of singular values above ``tol``."""
+    @property
+    def tol(self) -> float:
+        """The absolute rank tolerance used."""
+    @property
+    def is_singular(self) -> bool:
+        """rank < k."""
+    @property
+    def manipulability(self) -> float:
+        """Yoshikawa manipulability (product of the singular values)."""
+    @property
+    def condition_number(self) -> float:
+        """sigma_max / sigma_min; inf at an exact singularity."""
+    @property
+    def lost_directions(self) -> FloatArray:
+        """(rows, k - rank) unit task directions (twists, selected rows) the frame cannot move in."""
+    @property
+    def lost_descriptions(self) -> list[str]:
+        """Plain words per lost direction, e.g. "translation along [0.00, 0.71, 0.71]"."""
+    @property
+    def self_motions(self) -> FloatArray:
+        """(dof, dof - rank) orthonormal joint velocities that do not move the frame."""
+    @property
+    def kind(self) -> str:
+        """"wrist", "elbow", "shoulder" (spherical-wrist arms, by arm/wrist decoupling),
+        "translational", "rotational", "mixed", or "none" when not singular."""
+    @property
+    def kinds(self) -> list[str]:
+        """Every kind that applies, primary first."""
+    @property
+    def rows(self) -> list[int]:
+        """The selected task rows (0-2 linear, 3-5 angular)."""
+    @property
+    def jacobian(self) -> FloatArray:
+        """(rows, dof) the analysed rows of the world Jacobian."""
+    @property
+    def frame(self) -> str:
+        """The analysed frame."""
+    @property
+    def spherical_wrist(self) -> Optional[dict[str, Any]]:
+        """{"arm": [3 joint names], "wrist": [3 joint names], "centre": (3,)} or None."""
+    def to_dict(self) -> dict[str, Any]:
+        """The report as plain Python values (for JSON)."""
 
 class Robot:
     """A robot: an immutable model plus a pool of workspaces. Thread-safe."""
@@ -206,6 +263,41 @@ class Robot:
         """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
     def center_of_mass(self, q: ArrayLike) -> FloatArray:
         """World centre of mass of the moving links, (3,) or (N, 3). NumericalError without mass."""
+
+    # --- velocity kinematics and singularities ([v; w] = J(q) qdot) ---
+    def jacobian(self, q: ArrayLike, frame: Optional[str] = None, reference: str = "world") -> FloatArray:
+        """Geometric Jacobian (6, dof) of ``frame`` (default: the end effector), rows [linear;
+        angular], columns of joints that do not carry the frame zero; (N, 6, dof) for (N, dof).
+        ``reference``: "world" (velocity of the frame origin and angular velocity, world axes;
+        the notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same twist in the frame's
+        axes, Pinocchio LOCAL) or "spatial" (linear part = velocity of the body point at the world
+        origin, world axes, Pinocchio WORLD)."""
+    def jacobian_dot(self, q: ArrayLike, qdot: ArrayLike, frame: Optional[str] = None, reference: str = "world") -> FloatArray:
+        """dJ/dt at (q, qdot), (6, dof) or (N, 6, dof), in the references of ``jacobian``."""
+    def analytic_jacobian(self, q: ArrayLike, frame: Optional[str] = None, representation: str = "rpy") -> FloatArray:
+        """Analytic Jacobian (6, dof): rows d/dt of the frame origin (world) and of the angles
+        ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz": R = Rz(a) Ry(b) Rz(c)). Raises
+        NumericalError at a representation singularity (pitch = +-pi/2; b = 0 or pi)."""
+    def manipulability(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None) -> Any:
+        """Yoshikawa manipulability sqrt(det(J J^T)) of the ``axes`` rows of the world Jacobian
+        ("all", "position", "orientation" or row indices 0-5): a float, or (N,) when batched."""
+    def singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
+                    tol: Optional[float] = None) -> SingularityReport:
+        """Singularity report at one q (dof,). ``tol``: absolute rank tolerance (default
+        ``DEFAULT_RELATIVE_TOL * sigma_max`` = 1e-8 sigma_max). ``axes`` as in ``manipulability``
+        (use [0, 1] or "position" for a planar arm)."""
+    def find_singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
+                         tol: Optional[float] = None, max_iterations: int = 200, max_step: float = 0.3) -> dict[str, Any]:
+        """From q, a nearby singular configuration within the joint limits (Newton steps that drive
+        the smallest singular value to zero). Returns {"q", "sigma_min", "iterations",
+        "converged", "report"}; converged is False at a non-singular local minimum."""
+    def manipulability_scan(self, q: ArrayLike, joints: Sequence[Union[int, str]], grid: int = 50,
+                            ranges: Optional[Sequence[tuple[float, float]]] = None, frame: Optional[str] = None,
+                            axes: Union[str, Sequence[int], None] = None, progress: Optional[Any] = None) -> dict[str, Any]:
+        """Manipulability over a grid of one or two joints (0-based indices or names), the others at
+        q. Returns {"joints", "values" (list of (grid,)), "manipulability" and "inverse_condition"
+        ((grid,) or (grid, grid), first joint on axis 0), "loci" ((L, len(joints)) singular
+        configurations found on the grid lines)}. ``progress(done, total)`` after each grid row."""
 
 
 def model_cartesian() -> Robot: ...

@@ -103,3 +103,42 @@ def test_search_and_scan():
     one = arm.manipulability_scan([0.0, 0.0], [1], grid=30, axes=[0, 1])
     assert one["manipulability"].shape == (30,) and one["loci"].shape[1] == 1
     np.testing.assert_allclose(one["manipulability"], np.abs(np.sin(one["values"][0])), atol=1e-12)
+
+
+def run_cli(*args):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "denavit.cli", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_cli_scan_writes_a_heat_map_with_progress(tmp_path):
+    import json
+
+    out = tmp_path / "map.png"
+    r = run_cli("singularities", "puma560", "--joints", "3", "5", "--grid", "15", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert out.exists() and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "15/15" in r.stderr and "#" in r.stderr  # progress bar on stderr
+    assert "wrist" in r.stdout and "elbow" in r.stdout
+    r = run_cli("singularities", "planar_2r", "--joints", "2", "--axes", "0,1", "--grid", "20", "--json", "--no-progress")
+    d = json.loads(r.stdout)
+    assert sorted(round(x[0], 6) for x in d["scan"]["loci"]) == [round(-np.pi, 6), 0.0, round(np.pi, 6)]
+    assert set(d["scan"]["kinds"]) == {"translational"}
+    assert "#" not in r.stderr  # --no-progress
+
+
+def test_cli_report_and_search():
+    import json
+
+    r = run_cli("singularities", "puma560", "--q", "0", "45", "-90", "0", "0", "0", "--deg")
+    assert r.returncode == 0 and "SINGULAR (wrist)" in r.stdout
+    d = json.loads(run_cli("singularities", "elbow_spherical_wrist", "--search", "--json").stdout)
+    assert d["search"]["converged"] and d["report"]["is_singular"]
+    rep = json.loads(run_cli("report", "--json").stdout)
+    v = rep["velocity kinematics"]
+    assert v["rank"] == 6 and v["kind"] == "none" and np.array(v["jacobian"]).shape == (6, 6)
+    text = run_cli("report").stdout
+    assert "Velocity kinematics" in text and "singular values" in text and "diagnosis: not singular" in text
+    bad = run_cli("singularities", "puma560", "--joints", "9")
+    assert bad.returncode != 0 and "1..6" in bad.stderr
