@@ -36,6 +36,36 @@ impl JointType {
         }
     }
 
+    /// `placement * transform(axis, q)` without forming the joint transform: for an axis along
+    /// `+-x`, `+-y` or `+-z` a revolute joint only mixes two columns of the placement's rotation
+    /// (12 multiplications instead of 27 + 36), a prismatic joint adds one scaled column.
+    #[inline]
+    pub fn compose_after(&self, placement: &SE3, axis: &Vector3<f64>, q: f64) -> SE3 {
+        let r = &placement.rot;
+        match self {
+            JointType::Revolute => {
+                let (s, c) = q.sin_cos();
+                let (k, sign) = match unit_axis(axis) {
+                    Some(ks) => ks,
+                    None => return SE3 { rot: r * axis_angle(axis, q), trans: placement.trans },
+                };
+                let s = sign * s;
+                // columns (a, b) of R mix as R Rk(q): x -> (1, 2), y -> (2, 0), z -> (0, 1)
+                let (ia, ib) = [(1, 2), (2, 0), (0, 1)][k];
+                let ca = r.column(ia).into_owned();
+                let cb = r.column(ib).into_owned();
+                let mut rot = *r;
+                rot.set_column(ia, &(ca * c + cb * s));
+                rot.set_column(ib, &(cb * c - ca * s));
+                SE3 { rot, trans: placement.trans }
+            }
+            JointType::Prismatic => match unit_axis(axis) {
+                Some((k, sign)) => SE3 { rot: *r, trans: placement.trans + r.column(k) * (sign * q) },
+                None => SE3 { rot: *r, trans: placement.trans + r * (axis * q) },
+            },
+        }
+    }
+
     /// The motion subspace `S` (the joint's twist per unit velocity, in its frame).
     #[inline]
     pub fn motion_subspace(&self, axis: &Vector3<f64>) -> Motion {
@@ -49,6 +79,17 @@ impl JointType {
                 angular: Vector3::zeros(),
             },
         }
+    }
+}
+
+/// `Some((k, sign))` when `a == sign * e_k` exactly, `None` for a general axis.
+#[inline]
+pub(crate) fn unit_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
+    match (a.x, a.y, a.z) {
+        (x, y, z) if y == 0.0 && z == 0.0 && x.abs() == 1.0 => Some((0, x)),
+        (x, y, z) if x == 0.0 && z == 0.0 && y.abs() == 1.0 => Some((1, y)),
+        (x, y, z) if x == 0.0 && y == 0.0 && z.abs() == 1.0 => Some((2, z)),
+        _ => None,
     }
 }
 
@@ -69,4 +110,33 @@ pub(crate) fn axis_angle(a: &Vector3<f64>, q: f64) -> Matrix3<f64> {
         t * y * z + s * x,
         t * z * z + c,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compose_after_equals_the_product_for_every_axis_kind() {
+        let placement = SE3::from_rpy_xyz([0.3, -0.7, 1.1], [0.1, -0.2, 0.3]);
+        let general = Vector3::new(0.48, -0.6, 0.64);
+        let axes = [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+            general,
+        ];
+        for jt in [JointType::Revolute, JointType::Prismatic] {
+            for a in &axes {
+                for q in [-2.1, 0.0, 0.4, 3.0] {
+                    let fast = jt.compose_after(&placement, a, q);
+                    let slow = placement * jt.transform(a, q);
+                    assert!(fast.approx_eq(&slow, 1e-14), "{jt:?} about {a:?} at {q}");
+                }
+            }
+        }
+    }
 }

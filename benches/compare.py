@@ -1,0 +1,450 @@
+#!/usr/bin/env python3
+"""Side-by-side benchmark: denavit against Pinocchio (the `pin` wheel), same models, same inputs.
+
+Run from the repository root, in a venv with `pin`, `example-robot-data`, `cmeel-eigen`,
+`cmeel-urdfdom-headers` and a release build of denavit (`maturin develop --release`):
+
+    python benches/compare.py                 # everything, markdown table on stdout
+    python benches/compare.py --robots ur5 --skip-python --skip-batch
+    python benches/compare.py --readme        # also rewrite the table in README.md
+
+What it does, in one run:
+1. `cargo bench --bench native -- --dump target/compare` writes each robot's model and 64
+   configurations as text and times denavit natively (median ns per call).
+2. builds `benches/pinocchio_cpp/bench.cpp` against the wheel's headers and libpinocchio
+   (no -march=native, to match the wheel's ABI) and times Pinocchio's C++ on the dumped model,
+   which has the same joints, order, inertias and frames; check vectors at configuration 0
+   confirm both compute the same values.
+3. times single calls from Python: `denavit.Robot` against `pinocchio` bindings.
+4. times the batch path: denavit batched `fk` / `inverse_dynamics` over N rows against
+   `pin.rneaInParallel(2, pin.ModelPool(model, 2), ...)`.
+Native runs are pinned to one core (`taskset -c 1`) and alternated `--rounds` times; the best
+median per operation counts (other processes on a shared machine only ever add time).
+The table reports ratios denavit / Pinocchio (below 1 means denavit is faster).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import resource
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+OUT = ROOT / "target" / "compare"
+ROBOTS = ["ur5", "panda7", "panda9", "talos", "puma560"]
+OPS = ["fk_all", "jacobian", "rnea", "crba", "aba", "coriolis", "christoffel"]
+OP_TITLES = {
+    "fk_all": "FK, all frames",
+    "jacobian": "end-effector Jacobian",
+    "rnea": "RNEA",
+    "crba": "CRBA",
+    "aba": "ABA",
+    "coriolis": "Coriolis matrix",
+    "christoffel": "Christoffel symbols",
+}
+ROBOT_TITLES = {
+    "ur5": "UR5 (6)",
+    "panda7": "Panda, 7 arm joints",
+    "panda9": "Panda, 9 joints",
+    "talos": "Talos reduced tree ({dof})",
+    "puma560": "Puma 560 (DH, 6)",
+}
+NATIVE_GOAL = 0.8
+PYTHON_GOAL = 0.6
+BATCH_GOAL = 0.8  # denavit batch time <= 0.8 x Pinocchio's rneaInParallel (beat it by 20%)
+
+
+def cmeel_prefix() -> Path:
+    import pinocchio
+
+    p = Path(pinocchio.__file__).resolve()
+    for parent in p.parents:
+        if parent.name == "cmeel.prefix":
+            return parent
+    raise SystemExit("cannot find the cmeel prefix of the pin wheel")
+
+
+def robots_dir() -> Path:
+    return cmeel_prefix() / "share" / "example-robot-data" / "robots"
+
+
+def pin_cmd(cmd: list[str]) -> list[str]:
+    if shutil.which("taskset") and (os.cpu_count() or 1) > 1:
+        return ["taskset", "-c", "1", *cmd]
+    return cmd
+
+
+def build_cpp() -> Path:
+    """Compile the Pinocchio C++ bench (skipped when the binary is newer than the source)."""
+    src = ROOT / "benches" / "pinocchio_cpp" / "bench.cpp"
+    exe = OUT / "pin_bench"
+    OUT.mkdir(parents=True, exist_ok=True)
+    if exe.exists() and exe.stat().st_mtime > src.stat().st_mtime:
+        return exe
+    p = cmeel_prefix()
+    defs = [
+        "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION",
+        "BOOST_MPL_LIMIT_LIST_SIZE=30",
+        "BOOST_MPL_LIMIT_VECTOR_SIZE=30",
+        "BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+        "BOOST_FUSION_INVOKE_MAX_ARITY=12",
+    ]
+    cmd = [
+        os.environ.get("CXX", "g++"), "-std=c++17", "-O3", "-DNDEBUG",
+        *[f"-D{d}" for d in defs],
+        f"-I{p / 'include'}", f"-I{p / 'include' / 'eigen3'}",
+        str(src), "-o", str(exe),
+        f"-L{p / 'lib'}", "-lpinocchio_default", "-lboost_serialization", f"-Wl,-rpath,{p / 'lib'}",
+    ]
+    print("building", exe.relative_to(ROOT), file=sys.stderr)
+    subprocess.run(cmd, check=True)
+    return exe
+
+
+def native_exe() -> Path:
+    """Build `benches/native.rs` (bench profile) and return its executable."""
+    r = subprocess.run(
+        ["cargo", "bench", "--bench", "native", "--no-run", "--message-format=json"],
+        cwd=ROOT, check=True, capture_output=True, text=True,
+    )
+    for line in r.stdout.splitlines():
+        msg = json.loads(line)
+        if msg.get("reason") == "compiler-artifact" and msg.get("target", {}).get("name") == "native" and msg.get("executable"):
+            return Path(msg["executable"])
+    raise SystemExit("cannot find the native bench executable")
+
+
+def run_json(cmd: list[str], env: dict | None = None) -> dict:
+    r = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env)
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def best_of(runs: list[dict]) -> dict:
+    """Per robot and op, the smallest median over the rounds."""
+    out = json.loads(json.dumps(runs[0]))
+    for run in runs[1:]:
+        for robot, rr in run.items():
+            for op, v in rr["ops"].items():
+                cur = out[robot]["ops"][op]
+                cur["ns"] = min(cur["ns"], v["ns"])
+    return out
+
+
+def close(a: list[float], b: list[float], tol: float = 1e-6) -> bool:
+    if len(a) != len(b):
+        return False
+    scale = max([1.0] + [abs(x) for x in b])
+    return all(abs(x - y) <= tol * scale for x, y in zip(a, b))
+
+
+# --- models for Python --------------------------------------------------------------------------
+
+
+def read_conf(path: Path):
+    import numpy as np
+
+    lines = path.read_text().splitlines()
+    n = int(lines[0].split()[3])
+    rows = np.array([[float(x) for x in ln.split()] for ln in lines[1:]])
+    return rows[:, :n].copy(), rows[:, n:2 * n].copy(), rows[:, 2 * n:].copy()
+
+
+def pin_model_from_dump(path: Path):
+    """The same construction as benches/pinocchio_cpp/bench.cpp, through the Python bindings."""
+    import numpy as np
+    import pinocchio as pin
+
+    model = pin.Model()
+    frames = []
+    ee = 0
+    for ln in path.read_text().splitlines():
+        t = ln.split()
+        if t[0] == "name":
+            model.name = t[1]
+        elif t[0] == "gravity":
+            model.gravity = pin.Motion(np.array([float(x) for x in t[1:4]]), np.zeros(3))
+        elif t[0] == "joint":
+            name, kind, parent = t[1], t[2], int(t[3])
+            x = [float(v) for v in t[4:]]
+            axis, rot, p = np.array(x[0:3]), np.array(x[3:12]).reshape(3, 3), np.array(x[12:15])
+            mass, com = x[15], np.array(x[16:19])
+            ixx, ixy, ixz, iyy, iyz, izz = x[19:25]
+            ic = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+            unit = [k for k in range(3) if np.array_equal(axis, np.eye(3)[k])]
+            if kind == "R":
+                jm = [pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ][unit[0]]() if unit else pin.JointModelRevoluteUnaligned(axis)
+            else:
+                jm = [pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ][unit[0]]() if unit else pin.JointModelPrismaticUnaligned(axis)
+            jid = model.addJoint(parent + 1, jm, pin.SE3(rot, p), name)
+            model.appendBodyToJoint(jid, pin.Inertia(mass, com, ic), pin.SE3.Identity())
+        elif t[0] == "frame":
+            x = [float(v) for v in t[3:]]
+            pl = pin.SE3(np.array(x[0:9]).reshape(3, 3), np.array(x[9:12]))
+            frames.append(model.addFrame(pin.Frame(t[1], int(t[2]) + 1, pl, pin.FrameType.OP_FRAME)))
+        elif t[0] == "ee":
+            ee = frames[int(t[1])]
+    return model, ee
+
+
+def denavit_robot(name: str):
+    import denavit
+
+    if name == "puma560":
+        return denavit.Robot.builtin("puma560")
+    rd = robots_dir()
+    rel = {
+        "ur5": "ur_description/urdf/ur5_robot.urdf",
+        "panda7": "panda_description/urdf/panda.urdf",
+        "panda9": "panda_description/urdf/panda.urdf",
+        "talos": "talos_data/robots/talos_reduced.urdf",
+    }[name]
+    xml = (rd / rel).read_text()
+    if name == "panda7":  # the same edit as benches/common/mod.rs
+        for j in ("panda_finger_joint1", "panda_finger_joint2"):
+            xml = xml.replace(f'name="{j}" type="prismatic"', f'name="{j}" type="fixed"')
+    return denavit.Robot.from_urdf_string(xml)
+
+
+def first_attr(obj, names):
+    for n in names:
+        if hasattr(obj, n):
+            return getattr(obj, n)
+    return None
+
+
+def time_py(f, k: int, number: int = 2000, repeat: int = 15) -> float:
+    """Median ns per call of f(i) over `repeat` loops of `number` calls."""
+    for i in range(200):
+        f(i % k)
+    samples = []
+    for _ in range(repeat):
+        t = time.perf_counter_ns()
+        for i in range(number):
+            f(i % k)
+        samples.append((time.perf_counter_ns() - t) / number)
+    samples.sort()
+    return samples[len(samples) // 2]
+
+
+def python_rows(name: str) -> dict:
+    """ns per single call from Python, denavit and pinocchio, per op (None where missing)."""
+    import pinocchio as pin
+
+    Q, V, A = read_conf(OUT / f"{name}.conf")
+    k = len(Q)
+    Ql, Vl, Al = list(Q), list(V), list(A)
+    model, ee = pin_model_from_dump(OUT / f"{name}.model")
+    data = model.createData()
+    robot = denavit_robot(name)
+    pin_calls = {
+        "fk_all": lambda i: pin.framesForwardKinematics(model, data, Ql[i]),
+        "jacobian": lambda i: pin.computeFrameJacobian(model, data, Ql[i], ee, pin.LOCAL_WORLD_ALIGNED),
+        "rnea": lambda i: pin.rnea(model, data, Ql[i], Vl[i], Al[i]),
+        "crba": lambda i: pin.crba(model, data, Ql[i]),
+        "aba": lambda i: pin.aba(model, data, Ql[i], Vl[i], Al[i]),
+        "coriolis": lambda i: pin.computeCoriolisMatrix(model, data, Ql[i], Vl[i]),
+        "christoffel": None,  # no Python binding of ComputeRNEASecondOrderDerivatives in pin 4.1
+    }
+    den = {
+        "fk_all": first_attr(robot, ["fk_all"]),
+        "jacobian": first_attr(robot, ["jacobian", "frame_jacobian"]),
+        "rnea": first_attr(robot, ["inverse_dynamics", "rnea"]),
+        "crba": first_attr(robot, ["mass_matrix", "crba"]),
+        "aba": first_attr(robot, ["forward_dynamics", "aba"]),
+        "coriolis": first_attr(robot, ["coriolis_matrix", "coriolis"]),
+        "christoffel": first_attr(robot, ["christoffel_symbols", "christoffel"]),
+    }
+    args = {
+        "fk_all": lambda i: (Ql[i],),
+        "jacobian": lambda i: (Ql[i],),
+        "rnea": lambda i: (Ql[i], Vl[i], Al[i]),
+        "crba": lambda i: (Ql[i],),
+        "aba": lambda i: (Ql[i], Vl[i], Al[i]),
+        "coriolis": lambda i: (Ql[i], Vl[i]),
+        "christoffel": lambda i: (Ql[i],),
+    }
+    out = {}
+    for op in OPS:
+        pc, dc = pin_calls[op], den[op]
+        p_ns = time_py(pc, k) if pc else None
+        d_ns = None
+        if dc is not None:
+            pre = [args[op](i) for i in range(k)]
+            try:
+                dc(*pre[0])
+                d_ns = time_py(lambda i: dc(*pre[i]), k)
+            except Exception as e:  # an op whose signature differs is reported, not fatal
+                print(f"python {name} {op}: {e}", file=sys.stderr)
+        out[op] = {"denavit": d_ns, "pinocchio": p_ns}
+    return out
+
+
+def batch_rows(name: str, n: int) -> dict:
+    """Batch path: wall time per configuration for N rows, plus peak-memory growth."""
+    import numpy as np
+    import pinocchio as pin
+
+    Q0, V0, A0 = read_conf(OUT / f"{name}.conf")
+    reps = -(-n // len(Q0))
+    Q = np.ascontiguousarray(np.tile(Q0, (reps, 1))[:n])
+    V = np.ascontiguousarray(np.tile(V0, (reps, 1))[:n])
+    A = np.ascontiguousarray(np.tile(A0, (reps, 1))[:n])
+    model, _ = pin_model_from_dump(OUT / f"{name}.model")
+    robot = denavit_robot(name)
+    out = {}
+
+    def best(f, r=3):
+        ts = []
+        for _ in range(r):
+            t = time.perf_counter()
+            f()
+            ts.append(time.perf_counter() - t)
+        return min(ts) * 1e9 / n
+
+    pool = pin.ModelPool(model, 2)
+    QT, VT, AT = np.asfortranarray(Q.T), np.asfortranarray(V.T), np.asfortranarray(A.T)
+    TAU = np.zeros((model.nv, n), order="F")
+    out["pin_rnea_parallel2"] = best(lambda: pin.rneaInParallel(2, pool, QT, VT, AT, TAU))
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    idyn = first_attr(robot, ["inverse_dynamics", "rnea"])
+    if idyn is not None:
+        tau = idyn(Q, V, A)
+        err = float(np.abs(tau - TAU.T).max())
+        out["rnea_max_abs_diff"] = err
+        out["denavit_rnea"] = best(lambda: idyn(Q, V, A))
+    out["denavit_fk"] = best(lambda: robot.fk(Q))
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    out["peak_rss_growth_mb"] = (rss1 - rss0) / 1024
+    out["inputs_mb"] = 3 * Q.nbytes / 2**20
+    return out
+
+
+# --- table --------------------------------------------------------------------------------------
+
+
+def ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def fmt(r, goal):
+    if r is None:
+        return "n/a", ""
+    return f"{r:.2f}", ("yes" if r <= goal else "**no**")
+
+
+def machine() -> str:
+    cpu = "unknown CPU"
+    try:
+        for ln in Path("/proc/cpuinfo").read_text().splitlines():
+            if ln.startswith("model name"):
+                cpu = ln.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, nproc = {os.cpu_count()}, {platform.system()} {platform.machine()}"
+
+
+def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> str:
+    lines = [
+        f"Measured {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC on {machine()}; "
+        "native rows pinned to one core. Ratio = denavit time / Pinocchio time (lower is better; "
+        f"goals: native <= {NATIVE_GOAL}, Python <= {PYTHON_GOAL}).",
+        "",
+        "| robot | operation | native ratio (vs Pinocchio C++) | goal met | Python ratio (vs Pinocchio Python) | goal met |",
+        "|---|---|---:|:-:|---:|:-:|",
+    ]
+    for robot in native:
+        dof = native[robot]["dof"]
+        title = ROBOT_TITLES.get(robot, robot).format(dof=dof)
+        for op in OPS:
+            n_ns = native[robot]["ops"].get(op, {}).get("ns")
+            p_ns = pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns")
+            rn, gn = fmt(ratio(n_ns, p_ns), NATIVE_GOAL)
+            pr = py.get(robot, {}).get(op, {})
+            rp, gp = fmt(ratio(pr.get("denavit"), pr.get("pinocchio")), PYTHON_GOAL)
+            lines.append(f"| {title} | {OP_TITLES[op]} | {rn} | {gn} | {rp} | {gp} |")
+    if batch:
+        lines += [
+            "",
+            "Batches from Python (N rows, 2 threads): time per row relative to "
+            "`pin.rneaInParallel(2, pin.ModelPool(model, 2), ...)` (goal <= 0.8), and throughput "
+            "relative to the single-core native rate (goal >= 1.6).",
+            "",
+            "| robot | N | batched inverse_dynamics / rneaInParallel | goal met | speed-up over 1-core native RNEA | goal met | batched fk / rneaInParallel | peak RSS growth / inputs |",
+            "|---|---:|---:|:-:|---:|:-:|---:|---:|",
+        ]
+        for robot, b in batch.items():
+            d = b.get("denavit_rnea")
+            rb, gb = fmt(ratio(d, b["pin_rnea_parallel2"]), BATCH_GOAL)
+            single = native.get(robot, {}).get("ops", {}).get("rnea", {}).get("ns")
+            sp = None if d is None or single is None else single / d
+            sps = "n/a" if sp is None else f"{sp:.2f}"
+            gs = "" if sp is None else ("yes" if sp >= 1.6 else "**no**")
+            rf = ratio(b.get("denavit_fk"), b["pin_rnea_parallel2"])
+            mem = f"{b['peak_rss_growth_mb']:.0f} / {b['inputs_mb']:.0f} MB"
+            lines.append(f"| {robot} | {b['n']} | {rb} | {gb} | {sps} | {gs} | {'n/a' if rf is None else f'{rf:.2f}'} | {mem} |")
+    if mism:
+        lines += ["", "Check vectors that disagree (denavit vs Pinocchio at configuration 0): " + ", ".join(mism)]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--robots", default=",".join(ROBOTS))
+    ap.add_argument("--rounds", type=int, default=3, help="alternating native rounds (best median counts)")
+    ap.add_argument("--batch-n", type=int, default=100_000)
+    ap.add_argument("--batch-robots", default="ur5,panda9")
+    ap.add_argument("--skip-python", action="store_true")
+    ap.add_argument("--skip-batch", action="store_true")
+    ap.add_argument("--readme", action="store_true", help="rewrite the table between the markers in README.md")
+    ap.add_argument("--json", type=Path, default=OUT / "results.json")
+    a = ap.parse_args()
+    robots = a.robots.split(",")
+    env = dict(os.environ, DENAVIT_ROBOTS=str(robots_dir()))
+    cpp = build_cpp()
+    nat = native_exe()
+    # the first native run also dumps the models and configurations for the C++ side
+    native_runs = [run_json(pin_cmd([str(nat), "--dump", str(OUT), "--robots", a.robots]), env)]
+    present = [r for r in robots if r in native_runs[0]]
+    pin_runs = []
+    for k in range(a.rounds):
+        pin_runs.append(run_json(pin_cmd([str(cpp), str(OUT), *present])))
+        if k + 1 < a.rounds:
+            native_runs.append(run_json(pin_cmd([str(nat), "--robots", a.robots]), env))
+    native, pinc = best_of(native_runs), best_of(pin_runs)
+    mism = []
+    for r in present:
+        for op, v in native[r]["ops"].items():
+            pv = pinc[r]["ops"].get(op)
+            if pv is not None and not close(v["check"], pv["check"]):
+                mism.append(f"{r}/{op}")
+    py = {} if a.skip_python else {r: python_rows(r) for r in present}
+    batch = {}
+    if not a.skip_batch:
+        for r in a.batch_robots.split(","):
+            if r in present:
+                batch[r] = dict(batch_rows(r, a.batch_n), n=a.batch_n)
+    t = table(native, pinc, py, batch, mism)
+    print(t)
+    a.json.parent.mkdir(parents=True, exist_ok=True)
+    a.json.write_text(json.dumps({"native": native, "pinocchio_cpp": pinc, "python": py, "batch": batch, "mismatch": mism}, indent=1))
+    if a.readme:
+        readme = ROOT / "README.md"
+        s = readme.read_text()
+        begin, end = "<!-- compare-table-begin -->", "<!-- compare-table-end -->"
+        if begin in s and end in s:
+            s = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: f"{begin}\n{t}\n{end}", s, flags=re.S)
+            readme.write_text(s)
+
+
+if __name__ == "__main__":
+    main()

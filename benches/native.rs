@@ -1,0 +1,111 @@
+//! The native half of the side-by-side benchmark (`benches/compare.py` drives it).
+//!
+//! `cargo bench --bench native -- [--dump DIR] [--robots ur5,panda7] [--ops fk_all,rnea]`
+//! times each operation on each robot (median ns per call over many batches, cycling through
+//! 64 fixed configurations) and prints one JSON object on stdout. `--dump DIR` also writes
+//! `DIR/<robot>.model` and `DIR/<robot>.conf` for `benches/pinocchio_cpp`, which then times
+//! Pinocchio on exactly the same model and configurations. Each result carries a `check`
+//! vector (outputs at configuration 0) so the driver can confirm both libraries computed the
+//! same thing.
+
+mod common;
+
+use denavit::algorithm as alg;
+use denavit::{Data, Model};
+use std::hint::black_box;
+use std::time::Instant;
+
+type Conf = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// One operation: runs on (model, data, configuration) and returns a check vector when asked.
+struct Op {
+    name: &'static str,
+    run: fn(&Model, &mut Data, &Conf),
+    check: fn(&Model, &mut Data, &Conf) -> Vec<f64>,
+}
+
+fn fk_all(m: &Model, d: &mut Data, c: &Conf) {
+    alg::kinematics::forward_kinematics_unchecked(m, d, &c.0);
+    alg::update_frames(m, d);
+}
+
+fn fk_all_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    fk_all(m, d, c);
+    d.world_from_frame.iter().flat_map(|t| t.trans.iter().copied().collect::<Vec<_>>()).collect()
+}
+
+fn ops() -> Vec<Op> {
+    vec![Op { name: "fk_all", run: fk_all, check: fk_all_check }]
+}
+
+/// Median ns per call of `f` over 31 batches of calls, each batch about 1 ms.
+fn time(mut f: impl FnMut(usize)) -> f64 {
+    for i in 0..200 {
+        f(i);
+    }
+    let mut reps = 16usize;
+    loop {
+        let t = Instant::now();
+        for i in 0..reps {
+            f(i);
+        }
+        if t.elapsed().as_secs_f64() > 1e-3 || reps > 1 << 24 {
+            break;
+        }
+        reps *= 2;
+    }
+    let mut samples: Vec<f64> = (0..31)
+        .map(|_| {
+            let t = Instant::now();
+            for i in 0..reps {
+                f(i);
+            }
+            t.elapsed().as_secs_f64() * 1e9 / reps as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+fn arg_list(args: &[String], flag: &str) -> Vec<String> {
+    args.iter()
+        .position(|a| a == flag)
+        .and_then(|i| args.get(i + 1))
+        .map(|s| s.split(',').map(str::to_string).collect())
+        .unwrap_or_default()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let robots = common::robots(&arg_list(&args, "--robots"));
+    let want_ops = arg_list(&args, "--ops");
+    let dump = arg_list(&args, "--dump").into_iter().next();
+    let mut out = Vec::new();
+    for bot in &robots {
+        let m = &bot.model;
+        let confs = common::configs(m, 64);
+        if let Some(dir) = &dump {
+            let _ = std::fs::create_dir_all(dir);
+            let _ = std::fs::write(format!("{dir}/{}.model", bot.name), common::dump_model(m));
+            let _ = std::fs::write(format!("{dir}/{}.conf", bot.name), common::dump_configs(&confs));
+        }
+        let mut data = Data::new(m);
+        let mut res = Vec::new();
+        for op in ops().into_iter().filter(|o| want_ops.is_empty() || want_ops.iter().any(|w| w == o.name)) {
+            let check = (op.check)(m, &mut data, &confs[0]);
+            let ns = time(|i| {
+                (op.run)(black_box(m), &mut data, black_box(&confs[i & 63]));
+            });
+            let check: Vec<String> = check.iter().map(|x| format!("{x:e}")).collect();
+            res.push(format!("\"{}\": {{\"ns\": {ns:.1}, \"check\": [{}]}}", op.name, check.join(", ")));
+        }
+        out.push(format!(
+            "\"{}\": {{\"dof\": {}, \"nframes\": {}, \"ops\": {{{}}}}}",
+            bot.name,
+            m.dof(),
+            m.nframes(),
+            res.join(", ")
+        ));
+    }
+    println!("{{{}}}", out.join(", "));
+}

@@ -1,0 +1,85 @@
+//! No heap allocation per call on the workspace path: a counting global allocator (this test
+//! binary only) counts the allocations made by the current thread while each algorithm runs on
+//! a warmed-up `Data`, and every count must be zero.
+
+use denavit::algorithm as alg;
+use denavit::{Data, Model};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ACTIVE: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        bump();
+        System.alloc(l)
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        bump();
+        System.alloc_zeroed(l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        bump();
+        System.realloc(p, l, n)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+}
+
+fn bump() {
+    let _ = ACTIVE.try_with(|a| {
+        if a.get() {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        }
+    });
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    COUNT.with(|c| c.set(0));
+    ACTIVE.with(|a| a.set(true));
+    f();
+    ACTIVE.with(|a| a.set(false));
+    COUNT.with(|c| c.get())
+}
+
+fn models() -> Vec<Model> {
+    let mut v = vec![denavit::models::ur5().unwrap(), denavit::models::puma560().unwrap()];
+    // a branching tree with prismatic joints and general axes
+    let xml = include_str!("data/alloc_tree.urdf");
+    v.push(denavit::model::urdf::from_str(xml).unwrap());
+    v
+}
+
+fn conf(n: usize, s: f64) -> Vec<f64> {
+    (0..n).map(|i| s * (0.3 + 0.17 * i as f64).sin()).collect()
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    assert!(allocations(|| drop(std::hint::black_box(vec![1.0f64; 8]))) >= 1);
+}
+
+#[test]
+fn forward_kinematics_does_not_allocate() {
+    for m in models() {
+        let mut d = Data::new(&m);
+        let q = conf(m.dof(), 1.0);
+        alg::forward_kinematics(&m, &mut d, &q).unwrap();
+        let n = allocations(|| {
+            alg::forward_kinematics(&m, &mut d, &q).unwrap();
+            alg::update_frames(&m, &mut d);
+            std::hint::black_box(alg::frame_placement(&m, &d, m.end_effector));
+        });
+        assert_eq!(n, 0, "{}: forward kinematics allocated {n} times", m.name);
+    }
+}
