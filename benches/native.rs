@@ -31,11 +31,137 @@ fn fk_all(m: &Model, d: &mut Data, c: &Conf) {
 
 fn fk_all_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
     fk_all(m, d, c);
-    d.world_from_frame.iter().flat_map(|t| t.trans.iter().copied().collect::<Vec<_>>()).collect()
+    d.world_from_frame
+        .iter()
+        .flat_map(|t| t.trans.iter().copied().collect::<Vec<_>>())
+        .collect()
+}
+
+fn jac(m: &Model, d: &mut Data, c: &Conf) {
+    // the same work as Pinocchio's computeFrameJacobian: kinematics, then the columns
+    let mut j = std::mem::replace(&mut d.jacobian, nalgebra::Matrix6xX::zeros(0));
+    alg::kinematics::forward_kinematics_unchecked(m, d, &c.0);
+    alg::jacobian::frame_jacobian_unchecked(
+        m,
+        d,
+        m.end_effector,
+        alg::jacobian::Reference::World,
+        &mut j,
+    );
+    d.jacobian = j;
+}
+
+fn jac_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    jac(m, d, c);
+    let j = &d.jacobian;
+    (0..6)
+        .flat_map(|r| (0..m.dof()).map(move |k| j[(r, k)]))
+        .collect()
+}
+
+fn rnea(m: &Model, d: &mut Data, c: &Conf) {
+    alg::rnea::rnea_unchecked(m, d, &c.0, Some(&c.1), Some(&c.2), None);
+}
+
+fn rnea_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    rnea(m, d, c);
+    d.tau.iter().copied().collect()
+}
+
+fn crba(m: &Model, d: &mut Data, c: &Conf) {
+    alg::crba::crba_unchecked(m, d, &c.0);
+}
+
+fn crba_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    crba(m, d, c);
+    let n = m.dof();
+    (0..n)
+        .flat_map(|r| (0..n).map(move |k| (r, k)))
+        .map(|(r, k)| d.mass_matrix[(r, k)])
+        .collect()
+}
+
+fn aba(m: &Model, d: &mut Data, c: &Conf) {
+    let _ = alg::aba::aba_unchecked(m, d, &c.0, &c.1, &c.2, None);
+}
+
+fn aba_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    aba(m, d, c);
+    d.ddq.iter().copied().collect()
+}
+
+fn coriolis(m: &Model, d: &mut Data, c: &Conf) {
+    alg::lagrange::coriolis_matrix_unchecked(m, d, &c.0, &c.1);
+}
+
+fn coriolis_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    coriolis(m, d, c);
+    let n = m.dof();
+    (0..n)
+        .map(|r| (0..n).map(|k| d.coriolis[(r, k)] * c.1[k]).sum())
+        .collect()
+}
+
+fn christoffel(m: &Model, d: &mut Data, c: &Conf) {
+    alg::lagrange::christoffel_unchecked(m, d, &c.0);
+}
+
+/// `sum_ij c_ijk v_i v_j = (C v)_k`.
+fn christoffel_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    christoffel(m, d, c);
+    let n = m.dof();
+    let g = &d.christoffel;
+    (0..n)
+        .map(|k| {
+            let mut s = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    s += g[i * n * n + j * n + k] * c.1[i] * c.1[j];
+                }
+            }
+            s
+        })
+        .collect()
 }
 
 fn ops() -> Vec<Op> {
-    vec![Op { name: "fk_all", run: fk_all, check: fk_all_check }]
+    vec![
+        Op {
+            name: "fk_all",
+            run: fk_all,
+            check: fk_all_check,
+        },
+        Op {
+            name: "jacobian",
+            run: jac,
+            check: jac_check,
+        },
+        Op {
+            name: "rnea",
+            run: rnea,
+            check: rnea_check,
+        },
+        Op {
+            name: "crba",
+            run: crba,
+            check: crba_check,
+        },
+        Op {
+            name: "aba",
+            run: aba,
+            check: aba_check,
+        },
+        Op {
+            name: "coriolis",
+            run: coriolis,
+            check: coriolis_check,
+        },
+        Op {
+            name: "christoffel",
+            run: christoffel,
+            check: christoffel_check,
+        },
+    ]
 }
 
 /// Median ns per call of `f` over 31 batches of calls, each batch about 1 ms.
@@ -87,17 +213,27 @@ fn main() {
         if let Some(dir) = &dump {
             let _ = std::fs::create_dir_all(dir);
             let _ = std::fs::write(format!("{dir}/{}.model", bot.name), common::dump_model(m));
-            let _ = std::fs::write(format!("{dir}/{}.conf", bot.name), common::dump_configs(&confs));
+            let _ = std::fs::write(
+                format!("{dir}/{}.conf", bot.name),
+                common::dump_configs(&confs),
+            );
         }
         let mut data = Data::new(m);
         let mut res = Vec::new();
-        for op in ops().into_iter().filter(|o| want_ops.is_empty() || want_ops.iter().any(|w| w == o.name)) {
+        for op in ops()
+            .into_iter()
+            .filter(|o| want_ops.is_empty() || want_ops.iter().any(|w| w == o.name))
+        {
             let check = (op.check)(m, &mut data, &confs[0]);
             let ns = time(|i| {
                 (op.run)(black_box(m), &mut data, black_box(&confs[i & 63]));
             });
             let check: Vec<String> = check.iter().map(|x| format!("{x:e}")).collect();
-            res.push(format!("\"{}\": {{\"ns\": {ns:.1}, \"check\": [{}]}}", op.name, check.join(", ")));
+            res.push(format!(
+                "\"{}\": {{\"ns\": {ns:.1}, \"check\": [{}]}}",
+                op.name,
+                check.join(", ")
+            ));
         }
         out.push(format!(
             "\"{}\": {{\"dof\": {}, \"nframes\": {}, \"ops\": {{{}}}}}",

@@ -17,7 +17,9 @@ pub fn robots_dir() -> Option<PathBuf> {
     let venv = root.join(".venv/lib");
     if let Ok(rd) = std::fs::read_dir(&venv) {
         for e in rd.flatten() {
-            let p = e.path().join("site-packages/cmeel.prefix/share/example-robot-data/robots");
+            let p = e
+                .path()
+                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
             if p.is_dir() {
                 return Some(p);
             }
@@ -56,15 +58,30 @@ pub fn robots(filter: &[String]) -> Vec<Bot> {
     let fixed_fingers = |s: String| {
         let mut t = s;
         for j in ["panda_finger_joint1", "panda_finger_joint2"] {
-            t = t.replace(&format!("name=\"{j}\" type=\"prismatic\""), &format!("name=\"{j}\" type=\"fixed\""));
+            t = t.replace(
+                &format!("name=\"{j}\" type=\"prismatic\""),
+                &format!("name=\"{j}\" type=\"fixed\""),
+            );
         }
         t
     };
     let list: [(&'static str, Box<dyn Fn() -> Option<Model>>); 5] = [
-        ("ur5", Box::new(|| urdf("ur_description/urdf/ur5_robot.urdf", &id))),
-        ("panda7", Box::new(|| urdf("panda_description/urdf/panda.urdf", &fixed_fingers))),
-        ("panda9", Box::new(|| urdf("panda_description/urdf/panda.urdf", &id))),
-        ("talos", Box::new(|| urdf("talos_data/robots/talos_reduced.urdf", &id))),
+        (
+            "ur5",
+            Box::new(|| urdf("ur_description/urdf/ur5_robot.urdf", &id)),
+        ),
+        (
+            "panda7",
+            Box::new(|| urdf("panda_description/urdf/panda.urdf", &fixed_fingers)),
+        ),
+        (
+            "panda9",
+            Box::new(|| urdf("panda_description/urdf/panda.urdf", &id)),
+        ),
+        (
+            "talos",
+            Box::new(|| urdf("talos_data/robots/talos_reduced.urdf", &id)),
+        ),
         ("puma560", Box::new(|| denavit::models::puma560().ok())),
     ];
     for (name, load) in list.iter() {
@@ -127,13 +144,26 @@ pub fn dump_model(m: &Model) -> String {
         let _ = write!(s, "joint {} {t} {p}", m.joint_names[i].replace(' ', "_"));
         nums(&mut s, m.joint_axes[i].iter().copied());
         let pl = &m.joint_placements[i];
-        nums(&mut s, (0..3).flat_map(|r| (0..3).map(move |c| pl.rot[(r, c)])));
+        nums(
+            &mut s,
+            (0..3).flat_map(|r| (0..3).map(move |c| pl.rot[(r, c)])),
+        );
         nums(&mut s, pl.trans.iter().copied());
         let y = &m.inertias[i];
         nums(&mut s, [y.mass]);
         nums(&mut s, y.com.iter().copied());
         let ic = &y.inertia_com;
-        nums(&mut s, [ic[(0, 0)], ic[(0, 1)], ic[(0, 2)], ic[(1, 1)], ic[(1, 2)], ic[(2, 2)]]);
+        nums(
+            &mut s,
+            [
+                ic[(0, 0)],
+                ic[(0, 1)],
+                ic[(0, 2)],
+                ic[(1, 1)],
+                ic[(1, 2)],
+                ic[(2, 2)],
+            ],
+        );
         s.push('\n');
     }
     let _ = writeln!(s, "nframes {}", m.nframes());
@@ -141,7 +171,10 @@ pub fn dump_model(m: &Model) -> String {
         let p = f.parent.map_or(-1, |p| p as i64);
         let _ = write!(s, "frame {} {p}", f.name.replace(' ', "_"));
         let pl = &f.placement;
-        nums(&mut s, (0..3).flat_map(|r| (0..3).map(move |c| pl.rot[(r, c)])));
+        nums(
+            &mut s,
+            (0..3).flat_map(|r| (0..3).map(move |c| pl.rot[(r, c)])),
+        );
         nums(&mut s, pl.trans.iter().copied());
         s.push('\n');
     }
