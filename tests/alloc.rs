@@ -53,7 +53,10 @@ fn allocations(f: impl FnOnce()) -> usize {
 }
 
 fn models() -> Vec<Model> {
-    let mut v = vec![denavit::models::ur5().unwrap(), denavit::models::puma560().unwrap()];
+    let mut v = vec![
+        denavit::models::ur5().unwrap(),
+        denavit::models::puma560().unwrap(),
+    ];
     // a branching tree with prismatic joints and general axes
     let xml = include_str!("data/alloc_tree.urdf");
     v.push(denavit::model::urdf::from_str(xml).unwrap());
@@ -81,5 +84,35 @@ fn forward_kinematics_does_not_allocate() {
             std::hint::black_box(alg::frame_placement(&m, &d, m.end_effector));
         });
         assert_eq!(n, 0, "{}: forward kinematics allocated {n} times", m.name);
+    }
+}
+
+#[test]
+fn jacobian_and_dynamics_do_not_allocate() {
+    use alg::jacobian::Reference;
+    for m in models() {
+        let n = m.dof();
+        let mut d = Data::new(&m);
+        let (q, v, a) = (conf(n, 1.0), conf(n, -0.7), conf(n, 0.4));
+        let mut j = nalgebra::Matrix6xX::zeros(n);
+        let mut run = |d: &mut Data| {
+            for r in [Reference::World, Reference::Local, Reference::Spatial] {
+                alg::frame_jacobian(&m, d, &q, m.end_effector, r, &mut j).unwrap();
+            }
+            alg::rnea(&m, d, &q, &v, &a).unwrap();
+            alg::nonlinear_effects(&m, d, &q, &v).unwrap();
+            alg::gravity_torques(&m, d, &q).unwrap();
+            alg::crba(&m, d, &q).unwrap();
+            alg::aba(&m, d, &q, &v, &a).unwrap();
+            alg::lagrange::coriolis_matrix(&m, d, &q, &v).unwrap();
+            alg::lagrange::christoffel(&m, d, &q).unwrap();
+        };
+        run(&mut d);
+        let count = allocations(|| run(&mut d));
+        assert_eq!(
+            count, 0,
+            "{}: the workspace path allocated {count} times",
+            m.name
+        );
     }
 }

@@ -30,7 +30,11 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 #[inline]
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.dof() {
-        let lmi = model.joint_types[i].compose_after(&model.joint_placements[i], &model.joint_axes[i], q[i]);
+        let lmi = model.joint_types[i].compose_after(
+            &model.joint_placements[i],
+            &model.joint_axes[i],
+            q[i],
+        );
         data.parent_from_joint[i] = lmi;
         data.world_from_joint[i] = match model.parents[i] {
             Some(p) => data.world_from_joint[p] * lmi,

@@ -47,7 +47,12 @@ impl JointType {
                 let (s, c) = q.sin_cos();
                 let (k, sign) = match unit_axis(axis) {
                     Some(ks) => ks,
-                    None => return SE3 { rot: r * axis_angle(axis, q), trans: placement.trans },
+                    None => {
+                        return SE3 {
+                            rot: r * axis_angle(axis, q),
+                            trans: placement.trans,
+                        }
+                    }
                 };
                 let s = sign * s;
                 // columns (a, b) of R mix as R Rk(q): x -> (1, 2), y -> (2, 0), z -> (0, 1)
@@ -57,11 +62,20 @@ impl JointType {
                 let mut rot = *r;
                 rot.set_column(ia, &(ca * c + cb * s));
                 rot.set_column(ib, &(cb * c - ca * s));
-                SE3 { rot, trans: placement.trans }
+                SE3 {
+                    rot,
+                    trans: placement.trans,
+                }
             }
             JointType::Prismatic => match unit_axis(axis) {
-                Some((k, sign)) => SE3 { rot: *r, trans: placement.trans + r.column(k) * (sign * q) },
-                None => SE3 { rot: *r, trans: placement.trans + r * (axis * q) },
+                Some((k, sign)) => SE3 {
+                    rot: *r,
+                    trans: placement.trans + r.column(k) * (sign * q),
+                },
+                None => SE3 {
+                    rot: *r,
+                    trans: placement.trans + r * (axis * q),
+                },
             },
         }
     }
