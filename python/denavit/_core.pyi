@@ -233,6 +233,14 @@ class Robot:
         """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
     def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
         """World pose of every frame: name -> (4, 4), or (N, 4, 4) when batched."""
+    @property
+    def frame_parents(self) -> list[int]:
+        """The joint carrying each frame (index into joint_names), -1 for world-fixed frames."""
+    @property
+    def joint_axes(self) -> FloatArray:
+        """Joint axes (dof, 3), unit vectors in each joint's own frame (DH joints: z)."""
+    def joint_poses(self, q: ArrayLike) -> FloatArray:
+        """World pose of every joint frame, (dof, 4, 4), or (N, dof, 4, 4) for q of shape (N, dof)."""
     def to_urdf(self, path: Union[str, PathLike[str], None] = None) -> str:
         """The robot as URDF text (also written to ``path`` when given). Moving links' frames are
         their joint frames and carry the inertias; other frames are massless links on fixed

@@ -1,7 +1,10 @@
-//! `Robot.to_urdf`: the model as URDF text (see `crate::model::urdf_export`).
+//! `Robot.to_urdf` (the model as URDF text, see `crate::model::urdf_export`) and the tree's
+//! structure for drawing (`frame_parents`, `joint_poses`).
 
+use super::convert;
 use super::errors::{guard, IntoPyResult};
 use super::robot::PyRobot;
+use crate::algorithm::kinematics;
 use pyo3::prelude::*;
 
 #[pymethods]
@@ -25,5 +28,47 @@ impl PyRobot {
                 .py()?;
         }
         Ok(xml)
+    }
+}
+
+/// The tree's structure, for drawing and for tools that rebuild the model elsewhere.
+#[pymethods]
+impl PyRobot {
+    /// The joint whose body carries each frame (index into `joint_names`), -1 for frames fixed
+    /// to the world; in `frame_names` order.
+    #[getter]
+    fn frame_parents(&self) -> Vec<i64> {
+        self.model()
+            .frames
+            .iter()
+            .map(|f| f.parent.map_or(-1, |j| j as i64))
+            .collect()
+    }
+
+    /// Joint axes (dof, 3): unit vectors in each joint's own frame (DH joints: z).
+    #[getter]
+    fn joint_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = self.model();
+        let data: Vec<f64> = m.joint_axes.iter().flat_map(|a| [a.x, a.y, a.z]).collect();
+        convert::array(py, &[m.dof(), 3], data)
+    }
+
+    /// World pose (4, 4) of every joint frame at `q`, shape (dof, 4, 4), or (N, dof, 4, 4) for q
+    /// of shape (N, dof). Joint `i` moves about / along its axis at the origin of its frame.
+    fn joint_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let n = model.dof();
+        let q = convert::rows(q, "q", n)?;
+        self.map_rows(py, &[&q], &[n, 4, 4], |m, d, ins, out| {
+            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+            for (k, t) in d.world_from_joint.iter().enumerate() {
+                convert::write_row_major(&t.to_homogeneous(), &mut out[16 * k..16 * (k + 1)]);
+            }
+            Ok(())
+        })
     }
 }
