@@ -772,3 +772,33 @@ fn bad_inputs_are_errors() {
     .is_err());
     assert_eq!(plant.coordinates(), 2);
 }
+
+#[test]
+fn drive_comparison_uses_the_same_link_motion() {
+    use denavit::lagrangian::planar_elbow::{compare_drives, default_motion};
+    let motion = default_motion().unwrap();
+    let arms: Vec<PlanarElbow> = Drive::ALL.iter().map(|&d| PlanarElbow::default_arm(d)).collect();
+    let out = compare_drives(&arms, &motion, 201).unwrap();
+    assert_eq!(out.len(), 3);
+    // the link angles are the same for all three: direct q2 = theta2 - theta1, parallelogram
+    // crank = theta2 - pi
+    for s in [0, 57, 200] {
+        let (d, r, p) = (out[0].q[s], out[1].q[s], out[2].q[s]);
+        assert!((d[0] - r[0]).abs() < 1e-15 && (d[0] + d[1] - r[1]).abs() < 1e-14);
+        assert!((p[1] + std::f64::consts::PI - r[1]).abs() < 1e-14);
+    }
+    // at rest at both ends the torque holds the arm against gravity
+    for o in &out {
+        let arm = arms.iter().find(|a| a.drive() == o.drive).unwrap();
+        let g = arm.gravity_torques(&o.q[0]).unwrap();
+        assert!((o.tau[0][0] - g[0]).abs() < 1e-12 && (o.tau[0][1] - g[1]).abs() < 1e-12);
+        for k in 0..2 {
+            assert!(o.rms[k] <= o.peak[k] && o.rms[k] > 0.0);
+        }
+    }
+    // the default parallelogram is decoupled: D stays diagonal along the motion
+    let p = &out[2];
+    let arm = &arms[2];
+    let d = arm.try_mass_matrix(&p.q[50]).unwrap();
+    assert!(d[(0, 1)].abs() < 1e-15);
+}

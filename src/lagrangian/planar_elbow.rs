@@ -428,3 +428,66 @@ impl LagrangianSystem for PlanarElbow {
         }
     }
 }
+
+/// The torques one drive arrangement needs for a motion of the two links (see
+/// [`compare_drives`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveTorques {
+    /// The arrangement.
+    pub drive: Drive,
+    /// Sample times (s), uniform.
+    pub t: Vec<f64>,
+    /// The arrangement's joint coordinates at the samples (rad).
+    pub q: Vec<[f64; 2]>,
+    /// Motor torques at the samples (N m): motor 1 drives `q1`, motor 2 drives `q2`.
+    pub tau: Vec<[f64; 2]>,
+    /// Peak `max |tau_k|` per motor (N m).
+    pub peak: [f64; 2],
+    /// Root mean square `sqrt(1/T int tau_k^2 dt)` per motor (N m; trapezoidal rule).
+    pub rms: [f64; 2],
+}
+
+/// The default motion of [`compare_drives`] (and of `denavit drives`): a rest-to-rest quintic
+/// in 1 s of the absolute link angles, upper arm from -45 deg to +90 deg and forearm from
+/// -90 deg (hanging) to 0 deg (horizontal).
+pub fn default_motion() -> Result<super::simulate::JointTrajectory> {
+    super::simulate::JointTrajectory::quintic(&[-PI / 4.0, -PI / 2.0], &[PI / 2.0, 0.0], 0.0, 1.0)
+}
+
+/// The torques each arm needs to move its two links along the same `motion` of their absolute
+/// link angles (upper arm, forearm tool-side direction; see
+/// [`PlanarElbow::joint_from_link_angles`]), sampled at `samples` uniform times over the
+/// motion's interval, with the peak and RMS torque of each motor.
+pub fn compare_drives(arms: &[PlanarElbow], motion: &super::simulate::JointTrajectory, samples: usize) -> Result<Vec<DriveTorques>> {
+    if motion.dof() != 2 {
+        return Err(Error::SizeMismatch { what: "motion joints (two link angles)".into(), expected: 2, got: motion.dof() });
+    }
+    if samples < 2 {
+        return Err(Error::InvalidParameter { what: "samples".into(), message: "need at least 2".into() });
+    }
+    let (t0, t1) = motion.interval();
+    let times: Vec<f64> = (0..samples).map(|s| t0 + (t1 - t0) * s as f64 / (samples - 1) as f64).collect();
+    arms.iter()
+        .map(|arm| {
+            let mut q_out = Vec::with_capacity(samples);
+            let mut tau_out = Vec::with_capacity(samples);
+            let (mut th, mut thd, mut thdd) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+            for &t in &times {
+                motion.evaluate(t, &mut th, &mut thd, &mut thdd);
+                let j = arm.joint_from_link_angles([th[0], th[1], thd[0], thd[1], thdd[0], thdd[1]]);
+                let tau = arm.inverse_dynamics(&j[0..2], &j[2..4], &j[4..6])?;
+                q_out.push([j[0], j[1]]);
+                tau_out.push([tau[0], tau[1]]);
+            }
+            let mut peak = [0.0f64; 2];
+            let mut rms = [0.0f64; 2];
+            for k in 0..2 {
+                peak[k] = tau_out.iter().map(|x| x[k].abs()).fold(0.0, f64::max);
+                let h = (t1 - t0) / (samples - 1) as f64;
+                let integral: f64 = tau_out.windows(2).map(|w| 0.5 * h * (w[0][k].powi(2) + w[1][k].powi(2))).sum();
+                rms[k] = (integral / (t1 - t0)).sqrt();
+            }
+            Ok(DriveTorques { drive: arm.drive(), t: times.clone(), q: q_out, tau: tau_out, peak, rms })
+        })
+        .collect()
+}

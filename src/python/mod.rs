@@ -11,6 +11,7 @@ mod dynamics;
 mod errors;
 mod export;
 mod jacobian;
+mod lagrangian;
 mod robot;
 
 use pyo3::prelude::*;
@@ -22,5 +23,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     robot::register(m)?;
     jacobian::register(m)?;
+    lagrangian::register(m)?;
     Ok(())
 }
