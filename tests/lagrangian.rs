@@ -801,4 +801,12 @@ fn drive_comparison_uses_the_same_link_motion() {
     let arm = &arms[2];
     let d = arm.try_mass_matrix(&p.q[50]).unwrap();
     assert!(d[(0, 1)].abs() < 1e-15);
+    assert!(p.interaction_peak[0] < 1e-12 && p.interaction_peak[1] < 1e-12, "{:?}", p.interaction_peak);
+    assert!(out[0].interaction_peak[0] > 1.0 && out[1].interaction_peak[0] > 1.0);
+    // virtual work: with q_direct = (theta1, theta2 - theta1) and q_remote = theta, the same
+    // motion of the same two links needs tau_remote = (tau_d1 - tau_d2, tau_d2)
+    for s in 0..201 {
+        let (d, r) = (out[0].tau[s], out[1].tau[s]);
+        assert!((r[0] - (d[0] - d[1])).abs() < 1e-10 && (r[1] - d[1]).abs() < 1e-10, "{d:?} vs {r:?}");
+    }
 }

@@ -23,8 +23,15 @@ from ._core import (
     NumericalError,
     UnknownNameError,
     DenavitIOError,
+    PlanarElbow,
+    Coupling,
+    JointTrajectory,
+    SimulationResult,
+    simulate,
+    compare_drives,
 )
 from . import models
+from .lagrangian import LagrangianSystem, ComputedTorque
 
 __version__ = _core.__version__
 
@@ -57,4 +64,12 @@ __all__ = [
     "NumericalError",
     "UnknownNameError",
     "DenavitIOError",
+    "PlanarElbow",
+    "Coupling",
+    "JointTrajectory",
+    "SimulationResult",
+    "simulate",
+    "compare_drives",
+    "LagrangianSystem",
+    "ComputedTorque",
 ]

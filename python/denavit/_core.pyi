@@ -314,3 +314,190 @@ def model_puma560() -> Robot: ...
 def model_stanford() -> Robot: ...
 def model_ur5() -> Robot: ...
 def model_planar_2r(l1: float, l2: float, m1: float, m2: float) -> Robot: ...
+
+
+# --- Lagrangian systems, planar elbow drives, coupling, simulation (src/python/lagrangian.rs) ---
+
+class PlanarElbow:
+    """A planar elbow arm (vertical plane, gravity along -y) in one drive arrangement:
+    ``"direct"`` (relative angles), ``"remote"`` (absolute angles, link 2 driven from the base) or
+    ``"parallelogram"`` (five-bar linkage, absolute angles of the two driven links). ``m``, ``l``,
+    ``lc``, ``I`` have 2 entries (4 for the parallelogram); all None gives the default arm."""
+    def __init__(
+        self,
+        drive: str,
+        m: Optional[ArrayLike] = None,
+        l: Optional[ArrayLike] = None,
+        lc: Optional[ArrayLike] = None,
+        I: Optional[ArrayLike] = None,
+        g: float = 9.81,
+    ) -> None: ...
+    @property
+    def drive(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def m(self) -> list[float]: ...
+    @property
+    def l(self) -> list[float]: ...
+    @property
+    def lc(self) -> list[float]: ...
+    @property
+    def I(self) -> list[float]: ...
+    @property
+    def g(self) -> float: ...
+    @property
+    def decoupling_condition(self) -> Optional[float]:
+        """Parallelogram: m3 l2 lc3 - m4 l1 lc4 (kg m^2, zero = decoupled); else None."""
+    def balancing_parameters(self) -> dict[str, float]:
+        """Parallelogram: single parameter values that make the condition hold."""
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """D(q), (2, 2) or (N, 2, 2)."""
+    def christoffel(self, q: ArrayLike) -> FloatArray:
+        """c[i, j, k] = c_ijk (exact, dual numbers), (2, 2, 2) or (N, 2, 2, 2)."""
+    def coriolis_matrix(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """C(q, v), C[k, j] = sum_i c_ijk v_i."""
+    def gravity_torques(self, q: ArrayLike) -> FloatArray:
+        """g(q) = dV/dq."""
+    def potential_hessian(self, q: ArrayLike) -> FloatArray:
+        """H[k, j] = d phi_k / d q_j."""
+    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
+        """D a + C v + g."""
+    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
+        """D^-1 (tau - C v - g)."""
+    def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> Union[float, FloatArray]:
+        """1/2 v^T D v (J)."""
+    def potential_energy(self, q: ArrayLike) -> Union[float, FloatArray]:
+        """V(q) (J), zero at the base height."""
+    def coupling(self, samples: int = 32, tol: float = 1e-9, seed: int = 0) -> Coupling:
+        """Sampled coupling analysis (relative tolerance tol)."""
+    def joint_from_link_angles(
+        self, theta: ArrayLike, theta_dot: ArrayLike, theta_ddot: ArrayLike
+    ) -> tuple[list[float], list[float], list[float]]:
+        """(q, qd, qdd) of this drive for absolute link angles (upper arm, forearm)."""
+    def elbow_and_tool(self, q: ArrayLike) -> tuple[tuple[float, float], tuple[float, float]]:
+        """Elbow and tool positions (m)."""
+
+class Coupling:
+    """Result of a coupling analysis (indices 0-based; str() gives a summary)."""
+    @property
+    def has_coriolis(self) -> bool: ...
+    @property
+    def has_centrifugal(self) -> bool: ...
+    @property
+    def inertia_diagonal(self) -> bool: ...
+    @property
+    def inertia_constant(self) -> bool: ...
+    @property
+    def gravity_coupled(self) -> bool: ...
+    @property
+    def decoupled(self) -> bool:
+        """Each equation involves only its own joint."""
+    @property
+    def nonzero_christoffel(self) -> list[tuple[int, int, int]]: ...
+    @property
+    def tol(self) -> float: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def decoupling_condition(self) -> Optional[float]:
+        """Parallelogram: m3 l2 lc3 - m4 l1 lc4; else None."""
+    @property
+    def balancing(self) -> dict[str, float]: ...
+    @property
+    def coriolis_in_equation(self) -> list[bool]: ...
+    @property
+    def centrifugal_in_equation(self) -> list[bool]: ...
+    @property
+    def inertia_coupling(self) -> list[tuple[int, int]]: ...
+    @property
+    def gravity_coupling(self) -> list[tuple[int, int]]: ...
+    @property
+    def max_abs_christoffel(self) -> FloatArray: ...
+    @property
+    def dof(self) -> int: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+class JointTrajectory:
+    """Cubic or quintic joint-space polynomial from t0 to tf (holds its end values outside)."""
+    @staticmethod
+    def cubic(
+        q0: ArrayLike, q1: ArrayLike, t0: float, tf: float, v0: Optional[ArrayLike] = None, v1: Optional[ArrayLike] = None
+    ) -> JointTrajectory: ...
+    @staticmethod
+    def quintic(
+        q0: ArrayLike,
+        q1: ArrayLike,
+        t0: float,
+        tf: float,
+        v0: Optional[ArrayLike] = None,
+        v1: Optional[ArrayLike] = None,
+        a0: Optional[ArrayLike] = None,
+        a1: Optional[ArrayLike] = None,
+    ) -> JointTrajectory: ...
+    def evaluate(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """(q, qd, qdd): (n,) each for scalar t, (N, n) for N times."""
+    @property
+    def t0(self) -> float: ...
+    @property
+    def tf(self) -> float: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def coefficients(self) -> FloatArray:
+        """(n, 6), in s = t - t0, lowest degree first."""
+
+class SimulationResult:
+    """t (S,), q, v, tau (S, n), energy K + V (S,)."""
+    @property
+    def t(self) -> FloatArray: ...
+    @property
+    def q(self) -> FloatArray: ...
+    @property
+    def v(self) -> FloatArray: ...
+    @property
+    def tau(self) -> FloatArray: ...
+    @property
+    def energy(self) -> FloatArray: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def rejected(self) -> int: ...
+    @property
+    def method(self) -> str: ...
+    def __len__(self) -> int: ...
+
+def simulate(
+    system: Any,
+    q0: ArrayLike,
+    v0: ArrayLike,
+    t1: float,
+    torque: Optional[Any] = None,
+    method: str = "dopri5",
+    dt: float = 1e-3,
+    t0: float = 0.0,
+    rtol: float = 1e-9,
+    atol: float = 1e-12,
+    h_max: Optional[float] = None,
+    max_steps: int = 1000000,
+) -> SimulationResult:
+    """Integrate the forward dynamics of a PlanarElbow, Robot or any object with dof,
+    forward_dynamics, inverse_dynamics, kinetic_energy, potential_energy, under torque(t, q, v)
+    (None: zero), with "rk4" (fixed step dt) or "dopri5" (adaptive Dormand-Prince 5(4))."""
+
+def compare_drives(
+    arms: Optional[Sequence[PlanarElbow]] = None, motion: Optional[JointTrajectory] = None, samples: int = 501
+) -> list[dict[str, Any]]:
+    """Torques of each arm for the same link motion: dicts with drive, t, q, tau, peak, rms,
+    interaction_peak."""
+
+def drives_default_motion() -> JointTrajectory:
+    """The drive comparison's default motion (link angles, quintic over 1 s)."""
+
+def coupling_points(dof: int, samples: int = 32, seed: int = 0, low: float = ..., high: float = ...) -> FloatArray:
+    """The coupling analysis's sampled configurations, (samples, dof)."""
+
+def coupling_from_samples(
+    mass_matrix: ArrayLike, christoffel: ArrayLike, gravity: ArrayLike, gravity_jacobian: ArrayLike, tol: float = 1e-9
+) -> Coupling:
+    """Coupling analysis of sampled D (S, n, n), c (S, n, n, n), phi (S, n), dphi/dq (S, n, n)."""

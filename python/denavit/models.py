@@ -40,9 +40,40 @@ def planar_2r(l1: float = 1.0, l2: float = 1.0, m1: float = 1.0, m2: float = 1.0
     return _core.model_planar_2r(l1, l2, m1, m2)
 
 
+def planar_elbow(drive: str = "direct", m=None, l=None, lc=None, I=None, g: float = 9.81) -> _core.PlanarElbow:
+    """The planar elbow arm of the notes (sections 7, 8) in a vertical plane (x horizontal, y up,
+    gravity ``g`` along -y), as a Lagrangian system with two coordinates:
+
+    * ``"direct"``: motor 2 at the elbow; ``q1`` absolute, ``q2`` relative to link 1. Two links.
+    * ``"remote"``: motor 2 at the base drives link 2 (chain/belt); ``q1``, ``q2`` absolute.
+    * ``"parallelogram"``: the five-bar linkage of Spong's *Robot Modeling and Control*: link 1
+      (upper arm) and link 2 (crank) both turn about the base by the absolute angles ``q1``,
+      ``q2``; link 3 (coupler, length ``l3 = l1``) stays parallel to link 1, link 4 (forearm,
+      pivoting at the elbow, its tool side pointing along ``q2 + pi``) parallel to link 2.
+      Decoupled exactly when ``m3 l2 lc3 = m4 l1 lc4``.
+
+    Per link (length 2, or 4 for the parallelogram): masses ``m`` (kg), lengths ``l`` (m),
+    centre-of-mass distances ``lc`` from the link's proximal joint (m; ``lc4`` from the elbow
+    toward the tool, ``lc3`` from the crank end), inertias ``I`` about the centre of mass (kg m^2).
+    Give all four or none (``None``: the documented default arm, see ``PlanarElbow``; for
+    example direct/remote: ``m = [2, 1]``, ``l = [1, 1]``, uniform rods). Angles from +x,
+    counter-clockwise; the derivation of D(q) and V(q) is in the Rust docs
+    (``denavit::lagrangian::planar_elbow``)::
+
+        direct: q2 from link 1's line          remote / parallelogram: q2 from +x
+              o tool                                  o tool
+              |   . (link 1 extended)                 |
+              | q2                                    | q2
+        elbow o                                 elbow o - - - (+x)
+             / q1                                    / q1
+        ====o - - -> x                          ====o - - -> x
+    """
+    return _core.PlanarElbow(drive, m, l, lc, I, g)
+
+
 def by_name(name: str) -> Robot:
     """A built-in robot by name (one of ``NAMES``), with default parameters."""
     return Robot.builtin(name)
 
 
-__all__ = ["NAMES", "cartesian", "elbow_spherical_wrist", "puma560", "stanford", "ur5", "planar_2r", "by_name"]
+__all__ = ["NAMES", "cartesian", "elbow_spherical_wrist", "puma560", "stanford", "ur5", "planar_2r", "planar_elbow", "by_name"]

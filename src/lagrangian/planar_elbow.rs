@@ -445,6 +445,11 @@ pub struct DriveTorques {
     pub peak: [f64; 2],
     /// Root mean square `sqrt(1/T int tau_k^2 dt)` per motor (N m; trapezoidal rule).
     pub rms: [f64; 2],
+    /// Peak interaction torque per motor (N m): the part of `tau_k` caused by the other joint,
+    /// `tau_k - d_kk qdd_k - c_kkk qd_k^2 - phi_k` (inertial coupling `d_kj qdd_j`, Coriolis and
+    /// centrifugal terms of the other joint, and `phi_k`'s dependence on it is kept in
+    /// `phi_k`). Zero for a decoupled arm.
+    pub interaction_peak: [f64; 2],
 }
 
 /// The default motion of [`compare_drives`] (and of `denavit drives`): a rest-to-rest quintic
@@ -471,11 +476,19 @@ pub fn compare_drives(arms: &[PlanarElbow], motion: &super::simulate::JointTraje
         .map(|arm| {
             let mut q_out = Vec::with_capacity(samples);
             let mut tau_out = Vec::with_capacity(samples);
+            let mut interaction = [0.0f64; 2];
             let (mut th, mut thd, mut thdd) = ([0.0; 2], [0.0; 2], [0.0; 2]);
             for &t in &times {
                 motion.evaluate(t, &mut th, &mut thd, &mut thdd);
                 let j = arm.joint_from_link_angles([th[0], th[1], thd[0], thd[1], thdd[0], thdd[1]]);
                 let tau = arm.inverse_dynamics(&j[0..2], &j[2..4], &j[4..6])?;
+                let d = arm.try_mass_matrix(&j[0..2])?;
+                let c = arm.christoffel(&j[0..2])?;
+                let g = arm.gravity_torques(&j[0..2])?;
+                for k in 0..2 {
+                    let own = d[(k, k)] * j[4 + k] + c.get(k, k, k) * j[2 + k] * j[2 + k] + g[k];
+                    interaction[k] = interaction[k].max((tau[k] - own).abs());
+                }
                 q_out.push([j[0], j[1]]);
                 tau_out.push([tau[0], tau[1]]);
             }
@@ -487,7 +500,7 @@ pub fn compare_drives(arms: &[PlanarElbow], motion: &super::simulate::JointTraje
                 let integral: f64 = tau_out.windows(2).map(|w| 0.5 * h * (w[0][k].powi(2) + w[1][k].powi(2))).sum();
                 rms[k] = (integral / (t1 - t0)).sqrt();
             }
-            Ok(DriveTorques { drive: arm.drive(), t: times.clone(), q: q_out, tau: tau_out, peak, rms })
+            Ok(DriveTorques { drive: arm.drive(), t: times.clone(), q: q_out, tau: tau_out, peak, rms, interaction_peak: interaction })
         })
         .collect()
 }

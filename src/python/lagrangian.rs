@@ -496,7 +496,11 @@ impl PyJointTrajectory {
     }
     /// (q, qd, qdd) at time(s) t: each (n,) for a scalar t, (N, n) for an array of N times.
     fn evaluate<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
-        let (ts, shape) = convert::to_f64_array(t, "t")?;
+        // a Python or numpy scalar is read first: numpy's ascontiguousarray makes 0-d arrays 1-d
+        let (ts, shape) = match t.extract::<f64>() {
+            Ok(x) => (vec![x], vec![]),
+            Err(_) => convert::to_f64_array(t, "t")?,
+        };
         if shape.len() > 1 {
             return Err(DimensionError::new_err("t: expected a scalar or a 1-D array"));
         }
@@ -759,7 +763,8 @@ fn simulate(
 /// The drive comparison: for each arm (default: the three documented default arms) the torques
 /// that move its links along ``motion`` (a 2-joint JointTrajectory of absolute link angles;
 /// default: the documented quintic), sampled at ``samples`` times. Returns a list of dicts with
-/// ``drive``, ``t`` (S,), ``q`` (S, 2), ``tau`` (S, 2), ``peak`` (2,), ``rms`` (2,).
+/// ``drive``, ``t`` (S,), ``q`` (S, 2), ``tau`` (S, 2), ``peak`` (2,), ``rms`` (2,), ``interaction_peak`` (2,) (the part of each motor's torque
+/// caused by the other joint's motion).
 #[pyfunction]
 #[pyo3(signature = (arms=None, motion=None, samples=501))]
 fn compare_drives<'py>(py: Python<'py>, arms: Option<Vec<Bound<'py, PyPlanarElbow>>>, motion: Option<Bound<'py, PyJointTrajectory>>, samples: usize) -> PyResult<Bound<'py, PyList>> {
@@ -782,6 +787,7 @@ fn compare_drives<'py>(py: Python<'py>, arms: Option<Vec<Bound<'py, PyPlanarElbo
         dict.set_item("tau", convert::array(py, &[s, 2], d.tau.concat())?)?;
         dict.set_item("peak", convert::array(py, &[2], d.peak.to_vec())?)?;
         dict.set_item("rms", convert::array(py, &[2], d.rms.to_vec())?)?;
+        dict.set_item("interaction_peak", convert::array(py, &[2], d.interaction_peak.to_vec())?)?;
         list.append(dict)?;
     }
     Ok(list)
