@@ -810,3 +810,54 @@ fn drive_comparison_uses_the_same_link_motion() {
         assert!((r[0] - (d[0] - d[1])).abs() < 1e-10 && (r[1] - d[1]).abs() < 1e-10, "{d:?} vs {r:?}");
     }
 }
+
+/// The built-in `planar_2r` Robot is the direct-drive arm with uniform rods (relative angles,
+/// lc = l/2, I = m l^2/12, gravity along -y, V = 0 at y = 0): all three must agree.
+#[test]
+fn direct_drive_equals_robot_planar_2r() {
+    use denavit::algorithm;
+    use denavit::lagrangian::coupling::analyze_model;
+    use denavit::lagrangian::simulate::ModelPlant;
+    let (m, l) = ([1.3, 0.8], [0.9, 0.7]);
+    let lc = [l[0] / 2.0, l[1] / 2.0];
+    let i = [m[0] * l[0] * l[0] / 12.0, m[1] * l[1] * l[1] / 12.0];
+    let model = denavit::models::planar_2r(l[0], l[1], m[0], m[1]).unwrap();
+    let mut data = denavit::Data::new(&model);
+    let arm = PlanarElbow::new(Drive::Direct, &m, &l, &lc, &i, G).unwrap();
+    let user = UserDirect { m, l, lc, i };
+    let (qd, qdd) = ([0.4, -0.9], [1.5, 0.2]);
+    for q in sample_qs() {
+        let d = algorithm::crba(&model, &mut data, &q).unwrap().clone();
+        assert!((d - arm.try_mass_matrix(&q).unwrap()).amax() < 1e-12);
+        let c = algorithm::christoffel(&model, &mut data, &q).unwrap().to_vec();
+        for (a, b) in c.iter().zip(arm.christoffel(&q).unwrap().as_slice()) {
+            assert!((a - b).abs() < 1e-12, "{c:?}");
+        }
+        let g = algorithm::gravity_torques(&model, &mut data, &q).unwrap().clone();
+        assert!((g - user.gravity_torques(&q).unwrap()).amax() < 1e-12);
+        let tau = algorithm::rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+        assert!((&tau - user.inverse_dynamics(&q, &qd, &qdd).unwrap()).amax() < 1e-12);
+        assert!((&tau - arm.inverse_dynamics(&q, &qd, &qdd).unwrap()).amax() < 1e-12);
+        let a = algorithm::aba(&model, &mut data, &q, &qd, tau.as_slice()).unwrap().clone();
+        assert!((a - user.forward_dynamics(&q, &qd, tau.as_slice()).unwrap()).amax() < 1e-11);
+        let k = algorithm::kinetic_energy(&model, &mut data, &q, &qd).unwrap();
+        assert!((k - user.kinetic_energy(&q, &qd).unwrap()).abs() < 1e-12);
+        let v = algorithm::potential_energy(&model, &mut data, &q).unwrap();
+        assert!((v - user.potential_energy(&q).unwrap()).abs() < 1e-12);
+    }
+    // the same coupling analysis
+    let a = analyze_model(&model, &CouplingOptions::default()).unwrap();
+    let b = arm.coupling(&CouplingOptions::default()).unwrap();
+    assert_eq!((a.nonzero_christoffel, a.has_coriolis, a.has_centrifugal), (b.nonzero_christoffel, b.has_coriolis, b.has_centrifugal));
+    assert_eq!((a.inertia_diagonal, a.gravity_coupling, a.decoupled), (b.inertia_diagonal, b.gravity_coupling, b.decoupled));
+    // the same simulated motion, and energy conserved by the Robot plant too
+    let (q0, v0) = ([0.2, 1.1], [1.5, -2.0]);
+    let mut robot = ModelPlant::new(&model);
+    let ra = rk4(&mut robot, &mut no_torque, &q0, &v0, 0.0, 1.0, 1e-3).unwrap();
+    let mut plant = arm.clone();
+    let rb = rk4(&mut plant, &mut no_torque, &q0, &v0, 0.0, 1.0, 1e-3).unwrap();
+    for s in 0..ra.len() {
+        assert!((ra.q_at(s)[0] - rb.q_at(s)[0]).abs() < 1e-9 && (ra.q_at(s)[1] - rb.q_at(s)[1]).abs() < 1e-9);
+        assert!((ra.energy[s] - ra.energy[0]).abs() < 1e-7 * 20.0);
+    }
+}

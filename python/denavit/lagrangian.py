@@ -354,8 +354,8 @@ class LagrangianSystem:
                 defs.append((rf"\phi_{{{k + 1}}} = {sp.latex(phi[k])}", f"phi_{k + 1} = {phi[k]}"))
             if latex:
                 rhs = " + ".join(t[0] for t in terms) or "0"
-                lines.append(rf"\tau_{{{k + 1}}} = {rhs}")
-                lines.extend(rf"\quad {d[0]}" for d in defs)
+                lines.append(rf"\tau_{{{k + 1}}} &= {rhs}")
+                lines.extend(rf"&\quad {d[0]}" for d in defs)
             else:
                 rhs = " + ".join(t[1] for t in terms) or "0"
                 lines.append(f"tau_{k + 1} = {rhs}")

@@ -17,11 +17,13 @@
 //! `k` is one with `i != j` (`qd_i qd_j`), a **centrifugal** term one with `i = j` (`qd_i^2`).
 //!
 //! What lives here: the analysis given sampled `D`, `c_ijk`, `phi` and `d phi / d q`
-//! ([`analyze_samples`]) and its driver for any [`LagrangianSystem`] ([`analyze`]). A `Model`
-//! or a Python system samples its own terms and calls [`analyze_samples`].
+//! ([`analyze_samples`]), its driver for any [`LagrangianSystem`] ([`analyze`]) and for a
+//! rigid-body [`Model`] ([`analyze_model`]). A Python system samples its own terms and calls
+//! [`analyze_samples`].
 
 use super::{Christoffel, LagrangianSystem, PlanarElbow};
 use crate::error::{Error, Result};
+use crate::{algorithm, Data, Model};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::PI;
 use std::fmt;
@@ -373,4 +375,48 @@ impl fmt::Display for Coupling {
         }
         Ok(())
     }
+}
+
+/// The coupling analysis of a rigid-body [`Model`]: `D` by the CRBA, `c_ijk` from the analytic
+/// `dD/dq` (`crate::algorithm::christoffel`), `phi` by the RNEA, and `d phi / d q` by
+/// fourth-order central differences of `phi` (step `1e-3` rad or m; error about `1e-12`
+/// relative, far below the default `tol`). Each coordinate is sampled within its joint limits
+/// where both are finite, else within `opts.range`.
+pub fn analyze_model(model: &Model, opts: &CouplingOptions) -> Result<Coupling> {
+    let n = model.dof();
+    let unit = CouplingOptions { range: (0.0, 1.0), ..opts.clone() };
+    let raw = unit.points(n)?;
+    let mut data = Data::new(model);
+    let mut samples = Vec::with_capacity(raw.len());
+    for u in raw {
+        let q: Vec<f64> = (0..n)
+            .map(|i| {
+                let (lo, hi) = (model.lower_limits[i], model.upper_limits[i]);
+                let (a, b) = if lo.is_finite() && hi.is_finite() && lo < hi { (lo, hi) } else { opts.range };
+                a + (b - a) * u[i]
+            })
+            .collect();
+        let mass_matrix = algorithm::crba(model, &mut data, &q)?.clone();
+        let c = algorithm::christoffel(model, &mut data, &q)?.to_vec();
+        let mut christoffel = Christoffel::zeros(n);
+        for (e, v) in c.iter().enumerate() {
+            christoffel.set(e / (n * n), (e / n) % n, e % n, *v);
+        }
+        let gravity = algorithm::gravity_torques(model, &mut data, &q)?.clone();
+        let h = 1e-3;
+        let mut gravity_jacobian = DMatrix::zeros(n, n);
+        let mut x = q.clone();
+        for j in 0..n {
+            let mut at = |s: f64| -> Result<DVector<f64>> {
+                x[j] = q[j] + s * h;
+                Ok(algorithm::gravity_torques(model, &mut data, &x)?.clone())
+            };
+            let (m2, m1, p1, p2) = (at(-2.0)?, at(-1.0)?, at(1.0)?, at(2.0)?);
+            x[j] = q[j];
+            let col = (m2 - m1 * 8.0 + p1 * 8.0 - p2) / (12.0 * h);
+            gravity_jacobian.set_column(j, &col);
+        }
+        samples.push(CouplingSample { mass_matrix, christoffel, gravity, gravity_jacobian });
+    }
+    analyze_samples(&samples, opts.tol)
 }

@@ -659,3 +659,36 @@ impl<M: Plant> ComputedTorque<M> {
         self.model.torques(q, qd, a, tau)
     }
 }
+
+/// A rigid-body [`Model`](crate::Model) as a [`Plant`]: forward dynamics by the articulated-body
+/// algorithm, inverse dynamics by the RNEA, energy `K + V` from `crate::algorithm`, with its own
+/// [`Data`](crate::Data) workspace.
+pub struct ModelPlant<'a> {
+    model: &'a crate::Model,
+    data: crate::Data,
+}
+
+impl<'a> ModelPlant<'a> {
+    /// A plant for `model` (allocates one workspace).
+    pub fn new(model: &'a crate::Model) -> Self {
+        Self { model, data: crate::Data::new(model) }
+    }
+}
+
+impl Plant for ModelPlant<'_> {
+    fn coordinates(&self) -> usize {
+        self.model.dof()
+    }
+    fn accelerations(&mut self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> Result<()> {
+        out.copy_from_slice(crate::algorithm::aba(self.model, &mut self.data, q, qd, tau)?.as_slice());
+        Ok(())
+    }
+    fn torques(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()> {
+        out.copy_from_slice(crate::algorithm::rnea(self.model, &mut self.data, q, qd, qdd)?.as_slice());
+        Ok(())
+    }
+    fn total_energy(&mut self, q: &[f64], qd: &[f64]) -> Result<f64> {
+        Ok(crate::algorithm::kinetic_energy(self.model, &mut self.data, q, qd)?
+            + crate::algorithm::potential_energy(self.model, &mut self.data, q)?)
+    }
+}

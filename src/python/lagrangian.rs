@@ -5,9 +5,10 @@
 
 use super::convert::{self, Rows};
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
-use crate::lagrangian::coupling::{analyze_samples, CouplingOptions, CouplingSample};
+use super::robot::PyRobot;
+use crate::lagrangian::coupling::{analyze_model, analyze_samples, CouplingOptions, CouplingSample};
 use crate::lagrangian::planar_elbow::{compare_drives as compare, default_motion};
-use crate::lagrangian::simulate::{dopri5, rk4, AdaptiveOptions, JointTrajectory, Plant, Trajectory};
+use crate::lagrangian::simulate::{dopri5, rk4, AdaptiveOptions, JointTrajectory, ModelPlant, Plant, Trajectory};
 use crate::lagrangian::{Christoffel, Coupling, Drive, LagrangianSystem, PlanarElbow};
 use nalgebra::{DMatrix, DVector};
 use pyo3::prelude::*;
@@ -708,7 +709,7 @@ fn integrate<P: Plant + ?Sized>(
     (r, err)
 }
 
-/// Integrate the forward dynamics of ``system`` (a ``PlanarElbow``, or any object with ``dof``,
+/// Integrate the forward dynamics of ``system`` (a ``PlanarElbow``, a ``Robot`` (ABA, RNEA), or any object with ``dof``,
 /// ``forward_dynamics``, ``inverse_dynamics``, ``kinetic_energy``, ``potential_energy`` such as
 /// ``denavit.LagrangianSystem``) from (q0, v0) at t0 to t1 under ``torque(t, q, v)`` (None:
 /// zero). ``method="rk4"`` takes fixed steps of at most ``dt``; ``"dopri5"`` (Dormand-Prince
@@ -748,6 +749,10 @@ fn simulate(
     let v0 = convert::vector(v0, "v0", n)?;
     let (r, err) = if let Ok(arm) = system.cast::<PyPlanarElbow>() {
         let mut plant = arm.get().arm.clone();
+        integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
+    } else if let Ok(robot) = system.cast::<PyRobot>() {
+        let model = robot.get().model();
+        let mut plant = ModelPlant::new(&model);
         integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
     } else {
         let mut plant = PyPlant { obj: system.clone(), n, err: None };
@@ -810,4 +815,19 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare_drives, m)?)?;
     m.add_function(wrap_pyfunction!(drives_default_motion, m)?)?;
     Ok(())
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Coupling analysis of the robot's equations of motion: ``D`` (CRBA), ``c_ijk`` (analytic
+    /// dD/dq), ``phi`` (RNEA) and ``dphi/dq`` (4th-order differences, ~1e-12) sampled at
+    /// ``samples`` seeded configurations within the joint limits (``[-pi, pi]`` where a joint is
+    /// unlimited), relative tolerance ``tol``.
+    #[pyo3(signature = (samples=32, tol=1e-9, seed=0))]
+    fn coupling(&self, py: Python<'_>, samples: usize, tol: f64, seed: u64) -> PyResult<PyCoupling> {
+        let model = self.model();
+        let opts = CouplingOptions { samples, tol, seed, ..Default::default() };
+        let c = py.detach(|| guard(|| analyze_model(&model, &opts).py()))?;
+        Ok(PyCoupling { c })
+    }
 }

@@ -294,3 +294,28 @@ def test_bad_inputs():
     singular = dv.LagrangianSystem(lambda q: np.zeros((2, 2)), lambda q: 0.0, dof=2)
     with pytest.raises(dv.NotPositiveDefiniteError):
         singular.forward_dynamics([0, 0], [0, 0], [0, 0])
+
+
+def test_robot_coupling_and_simulation():
+    robot = dv.models.planar_2r(L[0], L[1], M[0], M[1])
+    arm = dv.models.planar_elbow("direct", M, L, LC, II)
+    c, ref = robot.coupling(), arm.coupling()
+    assert sorted(c.nonzero_christoffel) == sorted(ref.nonzero_christoffel)
+    for name in ("has_coriolis", "has_centrifugal", "inertia_diagonal", "inertia_constant", "gravity_coupled", "decoupled"):
+        assert getattr(c, name) == getattr(ref, name), name
+    assert c.decoupling_condition is None
+    q0, v0 = [0.2, 1.1], [1.5, -2.0]
+    a = dv.simulate(robot, q0, v0, 1.0, method="rk4", dt=1e-3)
+    b = dv.simulate(arm, q0, v0, 1.0, method="rk4", dt=1e-3)
+    np.testing.assert_allclose(a.q, b.q, atol=1e-9)
+    np.testing.assert_allclose(a.energy, b.energy, atol=1e-9)
+    assert np.abs(a.energy - a.energy[0]).max() < 1e-6
+    g = arm.gravity_torques(q0)
+    held = dv.simulate(robot, q0, [0, 0], 1.0, torque=lambda t, q, v: g, method="rk4", dt=1e-2)
+    assert np.abs(held.q - q0).max() < 1e-12
+    # the Cartesian PPP arm: constant diagonal D, constant gravity, fully decoupled
+    ppp = dv.models.cartesian().coupling(samples=8)
+    assert ppp.decoupled and ppp.inertia_constant and not ppp.has_coriolis and ppp.nonzero_christoffel == []
+    # the Puma 560: everything couples
+    puma = dv.models.puma560().coupling(samples=4)
+    assert puma.has_coriolis and puma.has_centrifugal and puma.gravity_coupled and not puma.decoupled
