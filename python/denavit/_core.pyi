@@ -229,6 +229,9 @@ class Robot:
     def dh_links(self) -> Optional[list[DHLink]]: ...
     def dh_a_matrices(self, q: ArrayLike) -> FloatArray:
         """Every A_i(q_i), shape (dof, 4, 4)."""
+    def coupling(self, samples: int = 32, tol: float = 1e-9, seed: int = 0) -> Coupling:
+        """Which terms of D qdd + C qd + g couple the joints (sampled within the joint limits,
+        relative tolerance tol): has_coriolis, has_centrifugal, inertia_diagonal, ..."""
     def fk(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray:
         """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
     def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
