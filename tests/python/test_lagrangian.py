@@ -319,3 +319,24 @@ def test_robot_coupling_and_simulation():
     # the Puma 560: everything couples
     puma = dv.models.puma560().coupling(samples=4)
     assert puma.has_coriolis and puma.has_centrifugal and puma.gravity_coupled and not puma.decoupled
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5"])
+def test_difference_scheme_accuracy_on_real_robots(name):
+    """The stated accuracy of the callable route (~1e-13 relative): a LagrangianSystem made from a
+    Robot's own D(q) and V(q) reproduces its analytic Christoffel symbols and g(q) to 1e-12."""
+    robot = dv.models.by_name(name)
+    sys = dv.LagrangianSystem(mass_matrix=robot.mass_matrix, potential=robot.potential_energy, dof=robot.dof)
+    for q in np.random.default_rng(3).uniform(-2, 2, size=(3, robot.dof)):
+        scale_d = np.abs(robot.mass_matrix(q)).max()
+        scale_v = max(abs(robot.potential_energy(q)), np.abs(robot.gravity_torques(q)).max())
+        assert np.abs(sys.christoffel(q) - robot.christoffel(q)).max() < 1e-12 * scale_d
+        assert np.abs(sys.gravity_torques(q) - robot.gravity_torques(q)).max() < 1e-12 * scale_v
+
+
+def test_computed_torque_on_a_robot():
+    robot = dv.models.planar_2r(L[0], L[1], M[0], M[1])
+    motion = dv.JointTrajectory.quintic([0.0, 0.0], [1.0, -0.6], 0.0, 1.0)
+    out = dv.simulate(robot, [0.0, 0.0], [0.0, 0.0], 1.2, torque=dv.ComputedTorque(robot, motion), method="rk4", dt=2e-3)
+    qr, _, _ = motion.evaluate(out.t)
+    assert np.abs(out.q - qr).max() < 1e-8
