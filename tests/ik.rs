@@ -420,3 +420,414 @@ fn a_custom_ur_like_table_with_offsets() {
         check_all_solutions(&model, &q, &t, &r);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Numeric IK
+// ---------------------------------------------------------------------------------------------
+
+use denavit::algorithm::ik::{ik, ik_batch, log3, IkAxes, IkOptions, IkStatus};
+
+/// A 7-DOF redundant arm (iiwa-like DH: alternating +-90 deg twists, offsets on joints 1, 3, 5, 7)
+/// with +-170 / +-120 deg limits.
+fn seven_dof() -> Model {
+    let deg = PI / 180.0;
+    let alpha = [
+        -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, 0.0,
+    ];
+    let d = [0.34, 0.0, 0.4, 0.0, 0.4, 0.0, 0.126];
+    let lim = [170.0, 120.0, 170.0, 120.0, 170.0, 120.0, 175.0];
+    let links = (0..7)
+        .map(|i| {
+            DhLink::revolute(0.0, alpha[i], d[i], 0.0).with_limits(-lim[i] * deg, lim[i] * deg)
+        })
+        .collect();
+    DhTable::new(DhConvention::Standard, links)
+        .to_model("iiwa_dh")
+        .unwrap()
+}
+
+fn limited_random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    (0..model.dof())
+        .map(|i| {
+            rng.random_range(
+                model.lower_limits[i].max(-2.0 * PI)..model.upper_limits[i].min(2.0 * PI),
+            )
+        })
+        .collect()
+}
+
+fn inside_limits(model: &Model, q: &[f64]) -> bool {
+    q.iter()
+        .enumerate()
+        .all(|(i, x)| *x >= model.lower_limits[i] && *x <= model.upper_limits[i])
+}
+
+#[test]
+fn round_trips_with_limits_several_robots() {
+    let robots = [
+        models::puma560().unwrap(),
+        models::ur5().unwrap(),
+        models::elbow_spherical_wrist(0.4, 0.4, 0.35, 0.1).unwrap(),
+        seven_dof(),
+        models::stanford().unwrap(),
+    ];
+    for model in &robots {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut data = Data::new(model);
+        let opt = IkOptions {
+            seed: 5,
+            ..IkOptions::default()
+        };
+        for _ in 0..25 {
+            let q = limited_random_q(model, &mut rng);
+            let t = fk(model, &q);
+            let r = ik(model, &mut data, &t, None, model.end_effector, &opt).unwrap();
+            assert_eq!(
+                r.report.status,
+                IkStatus::Converged,
+                "{}: q = {q:?}, {:?}",
+                model.name,
+                r.report
+            );
+            assert!(r.report.success());
+            let (ep, eo) = pose_error(&fk(model, &r.q), &t);
+            assert!(ep < 1e-9 && eo < 1e-9, "{}: {ep:e} {eo:e}", model.name);
+            assert!((ep - r.report.position_error).abs() < 1e-12);
+            assert!(
+                inside_limits(model, &r.q),
+                "{}: {:?} outside limits",
+                model.name,
+                r.q
+            );
+        }
+    }
+}
+
+#[test]
+fn batch_matches_single_solves_and_is_reproducible() {
+    let model = models::puma560().unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let targets: Vec<SE3> = (0..16)
+        .map(|_| fk(&model, &limited_random_q(&model, &mut rng)))
+        .collect();
+    let opt = IkOptions {
+        seed: 3,
+        ..IkOptions::default()
+    };
+    let a = ik_batch(&model, &targets, None, model.end_effector, &opt).unwrap();
+    let b = ik_batch(&model, &targets, None, model.end_effector, &opt).unwrap();
+    assert_eq!(a, b);
+    for (r, t) in a.iter().zip(&targets) {
+        assert!(r.report.success());
+        let (ep, eo) = pose_error(&fk(&model, &r.q), t);
+        assert!(ep < 1e-9 && eo < 1e-9);
+    }
+    // A different seed changes the random starts (so, in general, the branch found).
+    let c = ik_batch(
+        &model,
+        &targets,
+        None,
+        model.end_effector,
+        &IkOptions {
+            seed: 4,
+            ..opt.clone()
+        },
+    )
+    .unwrap();
+    assert!(a.iter().zip(&c).any(|(x, y)| x.q != y.q));
+    // q0 rows: starting at the answer converges at once.
+    let starts: Vec<f64> = a.iter().flat_map(|r| r.q.clone()).collect();
+    let d = ik_batch(&model, &targets, Some(&starts), model.end_effector, &opt).unwrap();
+    assert!(d
+        .iter()
+        .all(|r| r.report.iterations <= 1 && r.report.attempts == 1));
+}
+
+#[test]
+fn position_only_and_row_selection() {
+    let model = models::puma560().unwrap();
+    let mut data = Data::new(&model);
+    let q = [0.2, 0.6, -0.4, 0.1, 0.8, 0.3];
+    let t = fk(&model, &q);
+    // Any orientation: only the position is asked for.
+    let goal = SE3::new(SE3::rot_x(2.0).rot, t.trans);
+    let r = ik(
+        &model,
+        &mut data,
+        &goal,
+        None,
+        model.end_effector,
+        &IkOptions {
+            axes: IkAxes::Position,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(r.report.success());
+    assert!((fk(&model, &r.q).trans - t.trans).norm() < 1e-9);
+    // Rows x and z only.
+    let r = ik(
+        &model,
+        &mut data,
+        &goal,
+        None,
+        model.end_effector,
+        &IkOptions {
+            axes: IkAxes::Rows(vec![0, 2]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(r.report.success());
+    let p = fk(&model, &r.q).trans;
+    assert!((p.x - t.trans.x).abs() < 1e-9 && (p.z - t.trans.z).abs() < 1e-9);
+    // Orientation only.
+    let r = ik(
+        &model,
+        &mut data,
+        &goal,
+        None,
+        model.end_effector,
+        &IkOptions {
+            axes: IkAxes::Orientation,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(r.report.success());
+    assert!(pose_error(&fk(&model, &r.q), &goal).1 < 1e-9);
+    assert!(IkOptions {
+        axes: IkAxes::Rows(vec![7]),
+        ..Default::default()
+    }
+    .check()
+    .is_err());
+    assert!(IkOptions {
+        axes: IkAxes::Rows(vec![]),
+        ..Default::default()
+    }
+    .check()
+    .is_err());
+}
+
+#[test]
+fn unreachable_targets_are_never_a_success() {
+    let opt = IkOptions {
+        restarts: 5,
+        ..IkOptions::default()
+    };
+    // Beyond the reach bound.
+    for model in [
+        models::puma560().unwrap(),
+        models::ur5().unwrap(),
+        seven_dof(),
+    ] {
+        let mut data = Data::new(&model);
+        let t = SE3::translation(3.0, 1.0, 0.5);
+        let r = ik(&model, &mut data, &t, None, model.end_effector, &opt).unwrap();
+        assert_eq!(r.report.status, IkStatus::Unreachable, "{}", model.name);
+        assert!(!r.report.success());
+        assert!(r.q.iter().all(|x| x.is_finite()));
+        assert!(r.report.position_error.is_finite() && r.report.position_error > 1.0);
+        assert!(inside_limits(&model, &r.q));
+    }
+    // Within the reach bound but not reachable: a planar 2R arm asked for a point off its plane,
+    // and for a point inside its inner circle. The best least-squares pose is returned.
+    let model = models::planar_2r(1.0, 0.5, 1.0, 1.0).unwrap();
+    let mut data = Data::new(&model);
+    for p in [Vector3::new(1.0, 0.5, 0.3), Vector3::new(0.2, 0.0, 0.0)] {
+        let r = ik(
+            &model,
+            &mut data,
+            &SE3::translation(p.x, p.y, p.z),
+            None,
+            model.end_effector,
+            &IkOptions {
+                axes: IkAxes::Position,
+                ..opt.clone()
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            r.report.status,
+            IkStatus::Unreachable,
+            "{p}: {:?}",
+            r.report
+        );
+        let expected = if p.z != 0.0 { p.z } else { 0.3 };
+        assert!(
+            (r.report.position_error - expected).abs() < 1e-6,
+            "{p}: {:?}",
+            r.report
+        );
+    }
+    // The PPP arm behind its joint limits (0..1 m): unreachable, and the best pose is at the limit.
+    let model = models::cartesian().unwrap();
+    let mut data = Data::new(&model);
+    let r = ik(
+        &model,
+        &mut data,
+        &SE3::translation(0.5, 0.5, 1.5),
+        None,
+        model.end_effector,
+        &IkOptions {
+            axes: IkAxes::Position,
+            ..opt.clone()
+        },
+    )
+    .unwrap();
+    assert_eq!(r.report.status, IkStatus::Unreachable, "{:?}", r.report);
+    assert!((r.q[0] - 1.0).abs() < 1e-9 && (r.report.position_error - 0.5).abs() < 1e-9);
+}
+
+#[test]
+fn a_singular_target_is_reached_or_reported() {
+    // Exactly stretched 2R: reachable only through the singular configuration q2 = 0.
+    let model = models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+    let mut data = Data::new(&model);
+    let t = SE3::translation(0.0, 2.0, 0.0);
+    let r = ik(
+        &model,
+        &mut data,
+        &t,
+        None,
+        model.end_effector,
+        &IkOptions {
+            axes: IkAxes::Position,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(r.q.iter().all(|x| x.is_finite()));
+    match r.report.status {
+        IkStatus::Converged => assert!(r.report.position_error <= 1e-10),
+        IkStatus::Singular => assert!(r.report.position_error < 1e-6),
+        s => panic!("stretched arm gave {s:?}: {:?}", r.report),
+    }
+    // Just beyond the stretched arm: unreachable (by the reach bound), never singular or success.
+    let r = ik(
+        &model,
+        &mut data,
+        &SE3::translation(0.0, 2.0 + 1e-4, 0.0),
+        None,
+        model.end_effector,
+        &IkOptions {
+            axes: IkAxes::Position,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(r.report.status, IkStatus::Unreachable);
+    assert!((r.report.position_error - 1e-4).abs() < 1e-8);
+    // A 6R target at a wrist singularity (q5 = 0) is still solved to tolerance.
+    let model = models::puma560().unwrap();
+    let mut data = Data::new(&model);
+    let t = fk(&model, &[0.3, 0.7, -0.6, 0.0, 0.0, 0.0]);
+    let r = ik(
+        &model,
+        &mut data,
+        &t,
+        None,
+        model.end_effector,
+        &IkOptions::default(),
+    )
+    .unwrap();
+    assert!(r.report.success(), "{:?}", r.report);
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let model = models::puma560().unwrap();
+    let mut data = Data::new(&model);
+    let t = SE3::translation(0.4, 0.1, 0.3);
+    assert!(ik(
+        &model,
+        &mut data,
+        &t,
+        Some(&[0.0; 5]),
+        model.end_effector,
+        &IkOptions::default()
+    )
+    .is_err());
+    assert!(ik(
+        &model,
+        &mut data,
+        &t,
+        Some(&[f64::NAN; 6]),
+        model.end_effector,
+        &IkOptions::default()
+    )
+    .is_err());
+    assert!(ik(&model, &mut data, &t, None, 999, &IkOptions::default()).is_err());
+    assert!(ik(
+        &model,
+        &mut data,
+        &SE3::translation(f64::NAN, 0.0, 0.0),
+        None,
+        model.end_effector,
+        &IkOptions::default()
+    )
+    .is_err());
+    let mut skew = t;
+    skew.rot[(0, 1)] = 0.5;
+    assert!(ik(
+        &model,
+        &mut data,
+        &skew,
+        None,
+        model.end_effector,
+        &IkOptions::default()
+    )
+    .is_err());
+    assert!(ik(
+        &model,
+        &mut data,
+        &t,
+        None,
+        model.end_effector,
+        &IkOptions {
+            position_tolerance: 0.0,
+            ..Default::default()
+        }
+    )
+    .is_err());
+    assert!(ik(
+        &model,
+        &mut data,
+        &t,
+        None,
+        model.end_effector,
+        &IkOptions {
+            max_iterations: 0,
+            ..Default::default()
+        }
+    )
+    .is_err());
+}
+
+#[test]
+fn log3_is_the_inverse_of_exp() {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    for k in 0..200 {
+        let axis = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        )
+        .normalize();
+        // Include tiny angles and angles within 1e-6 of pi.
+        let angle = match k % 4 {
+            0 => rng.random_range(0.0..1e-6),
+            1 => PI - rng.random_range(0.0..1e-6),
+            _ => rng.random_range(0.0..PI),
+        };
+        let r = SE3::rotation(&nalgebra::Unit::new_normalize(axis), angle).rot;
+        let w = log3(&r);
+        assert!(
+            (w - axis * angle).norm() < 1e-7
+                || (angle > PI - 1e-6 && (w + axis * angle).norm() < 1e-7),
+            "{k}: {w} vs {}",
+            axis * angle
+        );
+    }
+}

@@ -7,6 +7,7 @@
 pub mod aba;
 pub mod batch;
 pub mod crba;
+pub mod ik;
 pub mod ik_closed;
 pub mod jacobian;
 pub mod kinematics;

@@ -12,6 +12,7 @@ mod errors;
 mod export;
 mod jacobian;
 mod lagrangian;
+mod ik;
 mod robot;
 
 use pyo3::prelude::*;
@@ -24,5 +25,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     jacobian::register(m)?;
     lagrangian::register(m)?;
+    ik::register(m)?;
     Ok(())
 }

@@ -1,0 +1,394 @@
+//! `Robot.ik` (numeric, single or batched with the GIL released) and `Robot.ik_all` (closed
+//! forms), with their result classes `IkResult` and `IkSolutions`.
+
+use super::convert;
+use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
+use super::robot::PyRobot;
+use crate::algorithm::ik::{ik_batch, IkAxes, IkOptions, IkResult};
+use crate::algorithm::ik_closed::{ik_closed_form, ClosedFormTarget};
+use crate::spatial::SE3;
+use nalgebra::{Matrix3, Vector3};
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+
+/// The result of `Robot.ik`: scalars for one target, arrays (and a list of statuses) for N.
+#[pyclass(name = "IkResult", module = "denavit._core", frozen)]
+pub struct PyIkResult {
+    /// The solution or the best pose found: (dof,) or (N, dof).
+    #[pyo3(get)]
+    q: Py<PyAny>,
+    /// Whether the solve converged: bool or (N,) bool array.
+    #[pyo3(get)]
+    success: Py<PyAny>,
+    /// "converged", "not_converged", "unreachable" or "singular" (a list of N for a batch).
+    #[pyo3(get)]
+    status: Py<PyAny>,
+    /// Iterations over all attempts: int or (N,) int array.
+    #[pyo3(get)]
+    iterations: Py<PyAny>,
+    /// Attempts made (1 + restarts used): int or (N,) int array.
+    #[pyo3(get)]
+    attempts: Py<PyAny>,
+    /// |p* - p(q)| in m: float or (N,) array.
+    #[pyo3(get)]
+    position_error: Py<PyAny>,
+    /// Rotation angle of R* R(q)^T in rad: float or (N,) array.
+    #[pyo3(get)]
+    orientation_error: Py<PyAny>,
+    batched: bool,
+}
+
+#[pymethods]
+impl PyIkResult {
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        if self.batched {
+            let n = self.status.bind(py).len()?;
+            let ok: usize = self.success.bind(py).call_method0("sum")?.extract()?;
+            return Ok(format!("IkResult(N={n}, converged={ok})"));
+        }
+        Ok(format!(
+            "IkResult(status='{}', q={}, iterations={}, position_error={:.3e}, orientation_error={:.3e})",
+            self.status.bind(py).str()?,
+            self.q.bind(py).str()?,
+            self.iterations.bind(py).str()?,
+            self.position_error.bind(py).extract::<f64>()?,
+            self.orientation_error.bind(py).extract::<f64>()?,
+        ))
+    }
+}
+
+/// The result of `Robot.ik_all`: every closed-form solution.
+#[pyclass(name = "IkSolutions", module = "denavit._core", frozen)]
+pub struct PyIkSolutions {
+    /// (k, dof) array of solutions (k = 0 when unreachable).
+    #[pyo3(get)]
+    solutions: Py<PyAny>,
+    /// (k,) bool array: each solution inside every joint limit.
+    #[pyo3(get)]
+    within_limits: Py<PyAny>,
+    /// "ok", "singular" or "unreachable".
+    #[pyo3(get)]
+    status: String,
+    /// For a family of solutions, which combination is determined and which is free; else None.
+    #[pyo3(get)]
+    free: Option<String>,
+    /// A sentence on the singularity or the reason the target is unreachable ("" when ok).
+    #[pyo3(get)]
+    detail: String,
+    /// The closed form used: "cartesian", "planar_2r", "spherical_wrist" or "ur".
+    #[pyo3(get)]
+    solver: String,
+}
+
+#[pymethods]
+impl PyIkSolutions {
+    fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
+        self.solutions.bind(py).len()
+    }
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "IkSolutions(status='{}', solver='{}', k={}, free={:?})",
+            self.status,
+            self.solver,
+            self.__len__(py)?,
+            self.free
+        ))
+    }
+}
+
+const OPTION_NAMES: [&str; 9] = [
+    "max_iterations",
+    "restarts",
+    "seed",
+    "position_tolerance",
+    "orientation_tolerance",
+    "tol",
+    "respect_limits",
+    "initial_damping",
+    "unreachable_residual",
+];
+
+fn parse_axes(axes: &Bound<'_, PyAny>) -> PyResult<IkAxes> {
+    if let Ok(s) = axes.cast::<PyString>() {
+        return IkAxes::parse(s.to_str()?).py();
+    }
+    match axes.extract::<Vec<usize>>() {
+        Ok(rows) => Ok(IkAxes::Rows(rows)),
+        Err(_) => Err(InvalidParameterError::new_err(
+            "axes: expected 'all', 'position', 'orientation' or a list of rows 0..5",
+        )),
+    }
+}
+
+fn parse_options(
+    axes: &Bound<'_, PyAny>,
+    kwargs: Option<&Bound<'_, PyDict>>,
+) -> PyResult<IkOptions> {
+    let mut o = IkOptions {
+        axes: parse_axes(axes)?,
+        ..IkOptions::default()
+    };
+    if let Some(kw) = kwargs {
+        for (k, v) in kw.iter() {
+            let key: String = k.extract()?;
+            match key.as_str() {
+                "max_iterations" => o.max_iterations = v.extract()?,
+                "restarts" => o.restarts = v.extract()?,
+                "seed" => o.seed = v.extract()?,
+                "position_tolerance" => o.position_tolerance = v.extract()?,
+                "orientation_tolerance" => o.orientation_tolerance = v.extract()?,
+                "tol" => {
+                    let t: f64 = v.extract()?;
+                    o.position_tolerance = t;
+                    o.orientation_tolerance = t;
+                }
+                "respect_limits" => o.respect_limits = v.extract()?,
+                "initial_damping" => o.initial_damping = v.extract()?,
+                "unreachable_residual" => o.unreachable_residual = v.extract()?,
+                _ => {
+                    let near = crate::error::close_matches(&key, OPTION_NAMES.iter().copied());
+                    let hint = if near.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" (did you mean: {}?)", near.join(", "))
+                    };
+                    return Err(InvalidParameterError::new_err(format!(
+                        "ik: unknown option '{key}'{hint}; options are {}",
+                        OPTION_NAMES.join(", ")
+                    )));
+                }
+            }
+        }
+    }
+    o.check().py()?;
+    Ok(o)
+}
+
+/// Targets as poses, and whether the input was a stack. A 3-vector (or (N, 3)) is a position
+/// with identity rotation; `position_ok` says whether that is allowed.
+fn parse_targets(target: &Bound<'_, PyAny>, position_ok: bool) -> PyResult<(Vec<SE3>, bool, bool)> {
+    let src = if !target.hasattr("shape")? && target.hasattr("A")? {
+        target.getattr("A")?
+    } else {
+        target.clone()
+    };
+    let (d, shape) = convert::to_f64_array(&src, "target")?;
+    if let Some(k) = d.iter().position(|x| !x.is_finite()) {
+        return Err(super::errors::NonFiniteError::new_err(format!(
+            "target: element {k} is not finite ({})",
+            d[k]
+        )));
+    }
+    let pose = |c: &[f64]| {
+        SE3::new(
+            Matrix3::new(c[0], c[1], c[2], c[4], c[5], c[6], c[8], c[9], c[10]),
+            Vector3::new(c[3], c[7], c[11]),
+        )
+    };
+    let position = |c: &[f64]| SE3::new(Matrix3::identity(), Vector3::new(c[0], c[1], c[2]));
+    let need_position = || {
+        if position_ok {
+            Ok(())
+        } else {
+            Err(DimensionError::new_err("target: a position (3,) needs axes='position' (or rows within 0..2); give a (4, 4) pose otherwise"))
+        }
+    };
+    match shape.as_slice() {
+        [4, 4] => Ok((vec![pose(&d)], false, false)),
+        [n, 4, 4] => Ok((d.chunks(16).take(*n).map(pose).collect(), true, false)),
+        [3] => {
+            need_position()?;
+            Ok((vec![position(&d)], false, true))
+        }
+        [n, 3] => {
+            need_position()?;
+            Ok((d.chunks(3).take(*n).map(position).collect(), true, true))
+        }
+        _ => Err(DimensionError::new_err(format!(
+            "target: expected a (4, 4) pose, (N, 4, 4) poses, or with axes='position' (3,) / (N, 3) positions, got {}",
+            convert::shape_str(&shape)
+        ))),
+    }
+}
+
+fn position_only(axes: &IkAxes) -> bool {
+    match axes {
+        IkAxes::Position => true,
+        IkAxes::Rows(r) => r.iter().all(|i| *i < 3),
+        _ => false,
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Numeric inverse kinematics (Levenberg-Marquardt with adaptive damping, joint limits and
+    /// seeded random restarts). `target`: a (4, 4) pose, an object with a 4x4 `.A`
+    /// (spatialmath SE3), a (3,) position with `axes="position"`, or a stack (N, 4, 4) / (N, 3)
+    /// solved in parallel. `q0`: (dof,) or (N, dof) starts; None starts at random. Options
+    /// (keywords): max_iterations=100, restarts=50, seed=0, position_tolerance=1e-10,
+    /// orientation_tolerance=1e-10 (or tol=...), respect_limits=True, initial_damping=1e-3,
+    /// unreachable_residual=1e-6.
+    #[pyo3(signature = (target, q0=None, frame=None, axes=None, **options))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        target: &Bound<'py, PyAny>,
+        q0: Option<&Bound<'py, PyAny>>,
+        frame: Option<&str>,
+        axes: Option<&Bound<'py, PyAny>>,
+        options: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<PyIkResult> {
+        let model = self.model();
+        let all = PyString::new(py, "all").into_any();
+        let opt = parse_options(axes.unwrap_or(&all), options)?;
+        let (targets, batched, _) = parse_targets(target, position_only(&opt.axes))?;
+        let f = model.frame_or_ee(frame).py()?;
+        let n = model.dof();
+        let starts = match q0 {
+            Some(q) if !q.is_none() => {
+                let r = convert::rows(q, "q0", n)?;
+                if r.batched && (!batched || r.rows != targets.len()) {
+                    return Err(DimensionError::new_err(format!(
+                        "q0: {} rows for {} targets",
+                        r.rows,
+                        targets.len()
+                    )));
+                }
+                Some(r.data)
+            }
+            _ => None,
+        };
+        let m: &crate::Model = &model;
+        let results: Vec<IkResult> = if batched {
+            py.detach(|| guard(|| ik_batch(m, &targets, starts.as_deref(), f, &opt).py()))?
+        } else {
+            guard(|| {
+                self.with_data(m, |d| {
+                    crate::algorithm::ik::ik(m, d, &targets[0], starts.as_deref(), f, &opt)
+                        .map(|r| vec![r])
+                })
+                .py()
+            })?
+        };
+        if !batched {
+            let r = &results[0];
+            return Ok(PyIkResult {
+                q: convert::array(py, &[n], r.q.clone())?.unbind(),
+                success: r
+                    .report
+                    .success()
+                    .into_pyobject(py)?
+                    .to_owned()
+                    .into_any()
+                    .unbind(),
+                status: PyString::new(py, r.report.status.as_str())
+                    .into_any()
+                    .unbind(),
+                iterations: r.report.iterations.into_pyobject(py)?.into_any().unbind(),
+                attempts: r.report.attempts.into_pyobject(py)?.into_any().unbind(),
+                position_error: r
+                    .report
+                    .position_error
+                    .into_pyobject(py)?
+                    .into_any()
+                    .unbind(),
+                orientation_error: r
+                    .report
+                    .orientation_error
+                    .into_pyobject(py)?
+                    .into_any()
+                    .unbind(),
+                batched: false,
+            });
+        }
+        let k = results.len();
+        let q: Vec<f64> = results.iter().flat_map(|r| r.q.iter().copied()).collect();
+        let statuses = PyList::new(py, results.iter().map(|r| r.report.status.as_str()))?;
+        Ok(PyIkResult {
+            q: convert::array(py, &[k, n], q)?.unbind(),
+            success: PyArray1::from_vec(py, results.iter().map(|r| r.report.success()).collect())
+                .into_any()
+                .unbind(),
+            status: statuses.into_any().unbind(),
+            iterations: results
+                .iter()
+                .map(|r| r.report.iterations as i64)
+                .collect::<Vec<_>>()
+                .into_pyarray(py)
+                .into_any()
+                .unbind(),
+            attempts: results
+                .iter()
+                .map(|r| r.report.attempts as i64)
+                .collect::<Vec<_>>()
+                .into_pyarray(py)
+                .into_any()
+                .unbind(),
+            position_error: results
+                .iter()
+                .map(|r| r.report.position_error)
+                .collect::<Vec<_>>()
+                .into_pyarray(py)
+                .into_any()
+                .unbind(),
+            orientation_error: results
+                .iter()
+                .map(|r| r.report.orientation_error)
+                .collect::<Vec<_>>()
+                .into_pyarray(py)
+                .into_any()
+                .unbind(),
+            batched: true,
+        })
+    }
+
+    /// Every closed-form IK solution of `frame` (default: the end effector) for `target`: a (4, 4)
+    /// pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. The solver is
+    /// chosen from the DH geometry (PPP, planar 2R, spherical wrist by Pieper, UR family);
+    /// InvalidParameterError when none applies.
+    #[pyo3(signature = (target, frame=None))]
+    fn ik_all<'py>(
+        &self,
+        py: Python<'py>,
+        target: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<PyIkSolutions> {
+        let model = self.model();
+        let (t, batched, is_position) = parse_targets(target, true)?;
+        if batched {
+            return Err(DimensionError::new_err(
+                "ik_all takes one target; loop over a stack",
+            ));
+        }
+        let f = model.frame_or_ee(frame).py()?;
+        let goal = if is_position {
+            ClosedFormTarget::Position(t[0].trans)
+        } else {
+            ClosedFormTarget::Pose(t[0])
+        };
+        let r = guard(|| {
+            self.with_data(&model, |d| ik_closed_form(&model, d, &goal, f))
+                .py()
+        })?;
+        let n = model.dof();
+        let k = r.solutions.len();
+        let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
+        Ok(PyIkSolutions {
+            solutions: convert::array(py, &[k, n], flat)?.unbind(),
+            within_limits: PyArray1::from_vec(py, r.within_limits.clone())
+                .into_any()
+                .unbind(),
+            status: r.status.as_str().to_string(),
+            free: r.free.clone(),
+            detail: r.detail.clone(),
+            solver: r.solver.as_str().to_string(),
+        })
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyIkResult>()?;
+    m.add_class::<PyIkSolutions>()?;
+    Ok(())
+}
