@@ -591,22 +591,51 @@ fn attempt(
         if projected_gradient(ws, &ws.x) <= 1e-14 * (1.0 + e.norm()) {
             return (End::Stationary, it - 1, f);
         }
+        // Active set: a joint at a bound whose descent direction (+g) points out of the box is
+        // held fixed, so the step of the others accounts for it (projected Newton).
         ws.chol.copy_from(&ws.jtj);
+        ws.dq.copy_from(&ws.g);
         for i in 0..n {
-            ws.chol[(i, i)] += lambda;
+            let gi = ws.g[i];
+            if (gi < 0.0 && ws.x[i] <= ws.lo[i]) || (gi > 0.0 && ws.x[i] >= ws.hi[i]) {
+                ws.chol.row_mut(i).fill(0.0);
+                ws.chol.column_mut(i).fill(0.0);
+                ws.chol[(i, i)] = 1.0;
+                ws.dq[i] = 0.0;
+            } else {
+                ws.chol[(i, i)] += lambda;
+            }
         }
         if !cholesky_in_place(&mut ws.chol) {
             lambda = lambda * 10.0 + 1e-12;
             continue;
         }
-        ws.dq.copy_from(&ws.g);
         cholesky_solve(&ws.chol, &mut ws.dq);
         let mut step2 = 0.0;
         let mut x2 = 0.0;
         for i in 0..n {
-            let t = (ws.x[i] + ws.dq[i]).clamp(ws.lo[i], ws.hi[i]);
-            ws.trial[i] = t;
-            ws.dq[i] = t - ws.x[i];
+            let t = ws.x[i] + ws.dq[i];
+            if t < ws.lo[i] || t > ws.hi[i] {
+                // A revolute joint may reach the same angle 2 pi away inside its limits: same
+                // pose, same predicted decrease, no clamping.
+                let wrapped = if model.joint_types[i] == JointType::Revolute {
+                    [t - 2.0 * PI, t + 2.0 * PI]
+                        .into_iter()
+                        .find(|w| *w >= ws.lo[i] && *w <= ws.hi[i])
+                } else {
+                    None
+                };
+                match wrapped {
+                    Some(w) => ws.trial[i] = w,
+                    None => {
+                        let c = t.clamp(ws.lo[i], ws.hi[i]);
+                        ws.trial[i] = c;
+                        ws.dq[i] = c - ws.x[i];
+                    }
+                }
+            } else {
+                ws.trial[i] = t;
+            }
             step2 += ws.dq[i] * ws.dq[i];
             x2 += ws.x[i] * ws.x[i];
         }
@@ -707,12 +736,19 @@ pub fn ik_unchecked(
         }
         None => random_start(ws),
     }
+    // Beyond the reach bound no start can succeed: one attempt finds the least-squares pose.
+    let (anchor, bound) = reach_bound(model, frame);
+    let beyond_reach = mask[0]
+        && mask[1]
+        && mask[2]
+        && (target.trans - anchor).norm() > bound * (1.0 + 1e-9) + 1e-12;
+    let restarts = if beyond_reach { 0 } else { options.restarts };
     let mut iterations = 0;
     let mut attempts = 0;
     let mut best_f = f64::INFINITY;
     let mut best_end = End::Stalled;
     let mut converged = false;
-    for a in 0..=options.restarts {
+    for a in 0..=restarts {
         if a > 0 {
             random_start(ws);
         }
@@ -739,11 +775,6 @@ pub fn ik_unchecked(
             break;
         }
     }
-    let (anchor, bound) = reach_bound(model, frame);
-    let beyond_reach = mask[0]
-        && mask[1]
-        && mask[2]
-        && (target.trans - anchor).norm() > bound * (1.0 + 1e-9) + 1e-12;
     // Polish the best pose down to its least-squares minimum so that the reported pose and the
     // verdict are the minimum's, not wherever an attempt stalled.
     if !converged && best_end == End::Stalled {

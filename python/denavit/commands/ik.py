@@ -1,0 +1,107 @@
+"""``denavit ik``: inverse kinematics of a robot for a target position or pose, numeric
+(one solution, with limits and restarts) or closed form (``--all``: every solution)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .common import add_robot_args, dump_json, fmt_vector, load_robot
+
+HELP = """Inverse kinematics for a target given as x y z (position only) or x y z roll pitch yaw
+(a full pose; rpy in the URDF convention R = Rz(yaw) Ry(pitch) Rx(roll), radians unless --deg).
+
+Numeric (default): Levenberg-Marquardt with adaptive damping, joint limits honoured, seeded
+random restarts; prints q, the status (converged / not_converged / unreachable / singular) and
+the position and orientation errors. Exit status 0 when it converged, 1 otherwise.
+
+--all: every closed-form solution (PPP, planar 2R, spherical-wrist 6R arms such as the Puma 560
+and the notes' elbow arm, UR-type arms), each marked inside or outside the joint limits, with the
+status ok / singular / unreachable and, for a singular family, the free joint combination."""
+
+
+def register(sub) -> None:
+    p = sub.add_parser("ik", help="inverse kinematics (numeric, or every closed-form solution with --all)", description=HELP)
+    add_robot_args(p, q=False)
+    p.add_argument("--target", nargs="+", type=float, required=True, metavar="V", help="x y z [roll pitch yaw] (m, rad)")
+    p.add_argument("--deg", action="store_true", help="roll pitch yaw (and printed angles) in degrees")
+    p.add_argument("--all", action="store_true", help="every closed-form solution")
+    p.add_argument("--frame", default=None, help="the frame to place (default: the end effector)")
+    p.add_argument("--q0", nargs="+", type=float, default=None, help="initial guess (rad / m)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random restarts (default 0)")
+    p.set_defaults(func=run)
+
+
+def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    return rz @ ry @ rx
+
+
+def parse_target(values, deg: bool):
+    v = list(values)
+    if len(v) == 3:
+        return np.array(v, dtype=float), True
+    if len(v) == 6:
+        rpy = np.radians(v[3:]) if deg else np.array(v[3:], dtype=float)
+        t = np.eye(4)
+        t[:3, :3] = rpy_matrix(*rpy)
+        t[:3, 3] = v[:3]
+        return t, False
+    raise ValueError(f"--target takes 3 (x y z) or 6 (x y z roll pitch yaw) values, got {len(v)}")
+
+
+def _angles(robot, q, deg):
+    if not deg:
+        return q
+    rev = np.array([t == "revolute" for t in robot.joint_types])
+    return np.where(rev, np.degrees(q), q)
+
+
+def run(args) -> int:
+    robot = load_robot(args.robot)
+    target, is_position = parse_target(args.target, args.deg)
+    unit = "deg / m" if args.deg else "rad / m"
+    if args.all:
+        sol = robot.ik_all(target, frame=args.frame)
+        out = {
+            "robot": robot.name,
+            "solver": sol.solver,
+            "status": sol.status,
+            "solutions": sol.solutions,
+            "within_limits": sol.within_limits,
+            "free": sol.free,
+            "detail": sol.detail,
+        }
+        if args.json:
+            print(dump_json(out))
+        else:
+            print(f"{robot.name}: closed form '{sol.solver}', status {sol.status}, {len(sol)} solution(s)  ({unit})")
+            for k, (s, w) in enumerate(zip(sol.solutions, sol.within_limits)):
+                print(f"  {k + 1}: {fmt_vector(_angles(robot, s, args.deg))}{'' if w else '  (outside the joint limits)'}")
+            if sol.free:
+                print(f"  family: {sol.free}")
+            if sol.detail:
+                print(f"  {sol.detail}")
+        return 0 if sol.status != "unreachable" else 1
+    q0 = None if args.q0 is None else np.asarray(args.q0, dtype=float)
+    axes = "position" if is_position else "all"
+    res = robot.ik(target, q0=q0, frame=args.frame, axes=axes, seed=args.seed)
+    out = {
+        "robot": robot.name,
+        "q": res.q,
+        "success": res.success,
+        "status": res.status,
+        "iterations": res.iterations,
+        "attempts": res.attempts,
+        "position_error": res.position_error,
+        "orientation_error": res.orientation_error,
+    }
+    if args.json:
+        print(dump_json(out))
+    else:
+        print(f"{robot.name}: {res.status} after {res.iterations} iterations ({res.attempts} attempt(s))")
+        print(f"  q = {fmt_vector(_angles(robot, res.q, args.deg), prec=6)}  ({unit})")
+        print(f"  position error {res.position_error:.3e} m, orientation error {res.orientation_error:.3e} rad")
+    return 0 if res.success else 1
