@@ -9,8 +9,9 @@ model): position error <= 1e-9 m AND rotation angle <= 1e-9 rad AND the answer i
 limits. A solver's own success flag is reported alongside but never counted.
 
 Robots: UR5 (``denavit.models.ur5()``; the Toolbox gets a DHRobot built from the same DH table),
-Puma 560 (likewise), and the Franka Panda (7 arm joints; fingers welded) and KUKA iiwa from the
-example-robot-data URDFs, which both libraries load from the same file.
+Puma 560 (likewise), the Franka Panda (7 arm joints, fingers welded; example-robot-data URDF) and
+the KUKA LBR iiwa 14 (the URDF in the Toolbox's ``rtbdata``, as example-robot-data 6.0 has none);
+both libraries load the same file.
 
 Usage: ``python benches/ik_compare.py [N]`` (default N = 2000 targets per robot). Build denavit
 with ``maturin develop --release`` first; time per solve is wall time of one Python call per
@@ -77,9 +78,16 @@ def robots():
     panda_path = welded_urdf(os.path.join(ERD, "panda_description/urdf/panda.urdf"))
     panda = denavit.Robot.from_urdf(panda_path)
     out.append(("Panda (7)", panda, "panda_link8", lambda: (rtb.Robot.URDF(panda_path), "panda_link8")))
-    iiwa_path = os.path.join(ERD, "iiwa_description/urdf/iiwa.urdf")
-    iiwa = denavit.Robot.from_urdf(iiwa_path)
-    out.append(("KUKA iiwa", iiwa, iiwa.end_effector, lambda: (rtb.Robot.URDF(iiwa_path), iiwa.end_effector)))
+    # example-robot-data 6.0 has no iiwa; the Toolbox's own data package (rtbdata) ships a plain
+    # URDF of the LBR iiwa 14 R820.
+    try:
+        import rtbdata
+
+        iiwa_path = os.path.join(os.path.dirname(rtbdata.__file__), "xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf")
+        iiwa = denavit.Robot.from_urdf(iiwa_path)
+        out.append(("KUKA iiwa", iiwa, "tool0", lambda: (rtb.Robot.URDF(iiwa_path), "tool0")))
+    except Exception as e:  # pragma: no cover - reported in the output
+        print(f"KUKA iiwa skipped: no URDF ({type(e).__name__}: {e})")
     return out
 
 

@@ -310,6 +310,76 @@ class Robot:
         ((grid,) or (grid, grid), first joint on axis 0), "loci" ((L, len(joints)) singular
         configurations found on the grid lines)}. ``progress(done, total)`` after each grid row."""
 
+    # --- inverse kinematics ---
+    def ik(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None,
+           axes: Union[str, Sequence[int], None] = "all", *, max_iterations: int = 100, restarts: int = 50,
+           seed: int = 0, position_tolerance: float = 1e-10, orientation_tolerance: float = 1e-10,
+           tol: Optional[float] = None, respect_limits: bool = True, initial_damping: float = 1e-3,
+           unreachable_residual: float = 1e-6) -> IkResult:
+        """Numeric IK: Levenberg-Marquardt on e = [p* - p; log(R* R^T)] (world axes) with Nielsen's
+        adaptive damping, joint limits held by an active-set projection, and seeded random restarts
+        inside the limits. ``target``: a (4, 4) pose, an object with a 4x4 ``.A`` (spatialmath
+        SE3), a (3,) position with ``axes="position"``; a stack (N, 4, 4) / (N, 3) is solved in
+        parallel with the GIL released and gives arrays. ``q0``: (dof,) or (N, dof); None starts
+        at random. ``axes``: "all", "position", "orientation" or rows 0-5 of [x, y, z, rx, ry, rz].
+        ``tol`` sets both tolerances. Status "unreachable" when the target is beyond the reach
+        bound or every attempt ends at a least-squares minimum with residual > unreachable_residual
+        (q is then the best least-squares pose); "singular" when the best pose is within that
+        residual at a singular Jacobian; never success unless converged."""
+    def ik_all(self, target: Any, frame: Optional[str] = None) -> IkSolutions:
+        """Every closed-form IK solution, the solver chosen from the DH geometry: 3 prismatic
+        joints, planar 2R (both elbows), 6R with a spherical wrist by Pieper's decoupling (Puma 560,
+        the notes' elbow arm: up to 8), UR family (up to 8). ``target``: a (4, 4) pose (or ``.A``),
+        or a (3,) position for PPP / 2R arms. InvalidParameterError when no closed form applies."""
+
+
+class IkResult:
+    """Result of ``Robot.ik``: scalars for one target, arrays (and a list of statuses) for N."""
+    @property
+    def q(self) -> FloatArray:
+        """The solution, or the best pose found: (dof,) or (N, dof)."""
+    @property
+    def success(self) -> Any:
+        """True when converged within both tolerances: bool, or (N,) bool array."""
+    @property
+    def status(self) -> Any:
+        """"converged", "not_converged", "unreachable" or "singular" (a list of N for a batch)."""
+    @property
+    def iterations(self) -> Any:
+        """Iterations over all attempts: int, or (N,) int array."""
+    @property
+    def attempts(self) -> Any:
+        """Attempts made (1 + restarts used): int, or (N,) int array."""
+    @property
+    def position_error(self) -> Any:
+        """|p* - p(q)| in m: float, or (N,) array."""
+    @property
+    def orientation_error(self) -> Any:
+        """Rotation angle of R* R(q)^T in rad: float, or (N,) array."""
+
+class IkSolutions:
+    """Result of ``Robot.ik_all``: every closed-form solution."""
+    @property
+    def solutions(self) -> FloatArray:
+        """(k, dof) solutions; k = 0 when unreachable; one representative per branch at a family."""
+    @property
+    def within_limits(self) -> npt.NDArray[np.bool_]:
+        """(k,) whether each solution is inside every joint limit."""
+    @property
+    def status(self) -> str:
+        """"ok", "singular" or "unreachable"."""
+    @property
+    def free(self) -> Optional[str]:
+        """For a family (e.g. a wrist singularity), which combination is fixed (q4 + q6 or
+        q4 - q6) and which joint is free; None otherwise."""
+    @property
+    def detail(self) -> str:
+        """The singularity, or why the target is unreachable; "" when ok."""
+    @property
+    def solver(self) -> str:
+        """"cartesian", "planar_2r", "spherical_wrist" or "ur"."""
+    def __len__(self) -> int: ...
+
 
 def model_cartesian() -> Robot: ...
 def model_elbow_spherical_wrist(d1: float, a2: float, a3: float, d6: float) -> Robot: ...

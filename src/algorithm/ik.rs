@@ -4,8 +4,10 @@
 //! Residual (6, world axes, rows `[linear; angular]`): `e(q) = [p* - p(q); log(R* R(q)^T)]`, whose
 //! derivative is `-J(q)` (the `World` frame Jacobian, 6 x n) to first order in `|e|`. Only the rows
 //! chosen by [`IkAxes`] enter. Each iteration solves the n x n system
-//! `(J^T J + lambda I) dq = J^T e` (Cholesky, in place), projects `q + dq` onto the joint
-//! limits, and accepts the step when the cost `F = |e|^2 / 2` decreases; the damping `lambda`
+//! `(J^T J + lambda I) dq = J^T e` (Cholesky, in place) with the joints that sit at a limit and
+//! are pushed out of it held fixed (an active set), takes a revolute joint that would leave its
+//! limits to the same angle `2 pi` away when that is inside them, clamps the rest, and accepts
+//! the step when the cost `F = |e|^2 / 2` decreases; the damping `lambda`
 //! follows Nielsen's gain-ratio rule (`rho = actual / predicted decrease`: accepted steps scale
 //! `lambda` by `max(1/3, 1 - (2 rho - 1)^3)`, rejected ones by `nu = 2, 4, 8, ...`), which makes
 //! the method Gauss-Newton near a regular solution and gradient descent near singularities.
@@ -869,7 +871,7 @@ fn selected_condition(
             m.column_mut(i).fill(0.0);
         }
     }
-    let mut ev: Vec<f64> = SymmetricEigen::new(m).eigenvalues.iter().copied().collect();
+    let mut ev: [f64; 6] = SymmetricEigen::new(m).eigenvalues.into();
     ev.sort_by(|a, b| b.total_cmp(a));
     let max = ev[0].max(0.0).sqrt();
     if max == 0.0 || k == 0 {

@@ -101,13 +101,10 @@ def test_unreachable_is_never_success():
     assert res.status == ["converged", "unreachable"]
 
 
-@pytest.mark.parametrize("name,tip", [("panda", "panda_link8"), ("iiwa", None)])
+@pytest.mark.parametrize("name,tip", [("panda", "panda_link8"), ("xarm7", None)])
 def test_urdf_arms_against_pinocchio(name, tip):
     pin = pytest.importorskip("pinocchio")
-    if name == "iiwa":
-        path = erd_urdf("iiwa_description/urdf/iiwa.urdf")
-    else:
-        path = erd_urdf("panda")
+    path = erd_urdf(name)
     robot = denavit.Robot.from_urdf(path)
     pm = pin.buildModelFromUrdf(path)
     pd = pm.createData()

@@ -70,7 +70,7 @@ def run(args) -> int:
             "solver": sol.solver,
             "status": sol.status,
             "solutions": sol.solutions,
-            "within_limits": sol.within_limits,
+            "within_limits": sol.within_limits.tolist(),
             "free": sol.free,
             "detail": sol.detail,
         }
