@@ -26,6 +26,7 @@ import sys
 import sysconfig
 import tempfile
 import time
+import warnings
 
 import numpy as np
 
@@ -50,10 +51,13 @@ def pose_error(a, b):
     return np.linalg.norm(a[:3, 3] - b[:3, 3]), np.arctan2(0.5 * np.linalg.norm(v), 0.5 * (np.trace(r) - 1.0))
 
 
-def welded_urdf(path: str, keep_prefix: str | None = None) -> str:
-    """The URDF with its finger joints made fixed, written to a temporary file."""
+def plain_urdf(path: str) -> str:
+    """The URDF with finger joints made fixed and visual/collision elements dropped (the Toolbox
+    resolves mesh packages through xacro and fails on ones it cannot find), as a temporary file
+    that both libraries load."""
     xml = open(path).read()
     xml = re.sub(r'(<joint\s+name="[^"]*finger[^"]*"\s+type=)"prismatic"', r'\1"fixed"', xml)
+    xml = re.sub(r"<visual[\s>].*?</visual>|<collision[\s>].*?</collision>", "", xml, flags=re.S)
     f = tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False)
     f.write(xml)
     f.close()
@@ -75,7 +79,7 @@ def robots():
     out.append(("UR5", ur5, None, lambda: (rtb_from_dh(ur5), None)))
     puma = denavit.models.puma560()
     out.append(("Puma 560", puma, None, lambda: (rtb_from_dh(puma), None)))
-    panda_path = welded_urdf(os.path.join(ERD, "panda_description/urdf/panda.urdf"))
+    panda_path = plain_urdf(os.path.join(ERD, "panda_description/urdf/panda.urdf"))
     panda = denavit.Robot.from_urdf(panda_path)
     out.append(("Panda (7)", panda, "panda_link8", lambda: (rtb.Robot.URDF(panda_path), "panda_link8")))
     # example-robot-data 6.0 has no iiwa; the Toolbox's own data package (rtbdata) ships a plain
@@ -83,7 +87,9 @@ def robots():
     try:
         import rtbdata
 
-        iiwa_path = os.path.join(os.path.dirname(rtbdata.__file__), "xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf")
+        iiwa_path = plain_urdf(
+            os.path.join(os.path.dirname(rtbdata.__file__), "xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf")
+        )
         iiwa = denavit.Robot.from_urdf(iiwa_path)
         out.append(("KUKA iiwa", iiwa, "tool0", lambda: (rtb.Robot.URDF(iiwa_path), "tool0")))
     except Exception as e:  # pragma: no cover - reported in the output
@@ -93,6 +99,7 @@ def robots():
 
 
 def main() -> None:
+    warnings.simplefilter("ignore", DeprecationWarning)
     print(f"denavit {denavit.__version__}; N = {N} targets per robot; success = pose error <= {TOL:g} m and <= {TOL:g} rad, inside the limits")
     if rtb is None:
         print(f"roboticstoolbox-python could not be imported ({RTB_ERROR}); only denavit is measured")
@@ -148,8 +155,8 @@ def main() -> None:
                     flag = 0
                     for t, s in zip(targets, q0):
                         sol = rr.ik_LM(t, end=end, q0=s, tol=tol) if end else rr.ik_LM(t, q0=s, tol=tol)
-                        rq.append(np.asarray(sol[0], dtype=float))
-                        flag += bool(sol[1])
+                        rq.append(np.asarray(sol.q, dtype=float))
+                        flag += bool(sol.success)
                     row[name + "_us"] = (time.perf_counter() - t0) / N * 1e6
                     row[name + "_ok"] = score(rq)
                     row[name + "_flag"] = flag
