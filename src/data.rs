@@ -71,10 +71,11 @@ pub struct Data {
     pub world_coriolis_b: Vec<Matrix6<f64>>,
     /// (n x n) Christoffel-consistent Coriolis matrix C(q, qdot): `C_kj = sum_i c_ijk qdot_i`.
     pub coriolis: DMatrix<f64>,
-    /// (n^3, flat) `dD/dq`: entry `i*n*n + j*n + k` is `d D_jk / d q_i`.
+    /// (n^3, flat) `dD/dq`: entry `i*n*n + j*n + k` is `d D_jk / d q_i`. Empty until the first
+    /// call that needs it (see [`Data::ensure_cubic`]): n^3 is 64 GB for a 2000-joint chain.
     pub mass_matrix_derivative: Vec<f64>,
     /// (n^3, flat) Christoffel symbols of the first kind: entry `i*n*n + j*n + k` is
-    /// `c_ijk = 1/2 (d D_kj/dq_i + d D_ki/dq_j - d D_ij/dq_k)`.
+    /// `c_ijk = 1/2 (d D_kj/dq_i + d D_ki/dq_j - d D_ij/dq_k)`. Empty until first needed.
     pub christoffel: Vec<f64>,
     /// (3) centre of mass of the moving bodies, world frame, m.
     pub com: Vector3<f64>,
@@ -117,11 +118,32 @@ impl Data {
             world_ycrb: vec![Matrix6::zeros(); n],
             world_coriolis_b: vec![Matrix6::zeros(); n],
             coriolis: DMatrix::zeros(n, n),
-            mass_matrix_derivative: vec![0.0; n * n * n],
-            christoffel: vec![0.0; n * n * n],
+            mass_matrix_derivative: Vec::new(),
+            christoffel: Vec::new(),
             com: Vector3::zeros(),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
         }
+    }
+
+    /// Size `mass_matrix_derivative` and `christoffel` (n^3 each) for a model with `n` joints,
+    /// once; an error instead of an abort when they cannot be allocated.
+    pub fn ensure_cubic(&mut self, n: usize) -> crate::Result<()> {
+        let len = n.checked_mul(n).and_then(|x| x.checked_mul(n));
+        let fail = || {
+            crate::Error::InvalidParameter {
+            what: "model size".into(),
+            message: format!("{n} joints need n^3 = {n}^3 numbers for dD/dq and the Christoffel symbols, which cannot be allocated"),
+        }
+        };
+        let len = len.ok_or_else(fail)?;
+        for buf in [&mut self.mass_matrix_derivative, &mut self.christoffel] {
+            if buf.len() != len {
+                buf.clear();
+                buf.try_reserve_exact(len).map_err(|_| fail())?;
+                buf.resize(len, 0.0);
+            }
+        }
+        Ok(())
     }
 }

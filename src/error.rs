@@ -126,6 +126,43 @@ fn detail_suffix(s: &str) -> String {
     }
 }
 
+impl Error {
+    /// The same error, saying which row of a batch it came from (prefixes `what` or the message
+    /// with `row N: `).
+    pub fn in_row(self, row: usize) -> Error {
+        let tag = |s: String| format!("row {row}: {s}");
+        match self {
+            Error::SizeMismatch {
+                what,
+                expected,
+                got,
+            } => Error::SizeMismatch {
+                what: tag(what),
+                expected,
+                got,
+            },
+            Error::NonFinite { what, index, value } => Error::NonFinite {
+                what: tag(what),
+                index,
+                value,
+            },
+            Error::InvalidParameter { what, message } => Error::InvalidParameter {
+                what: tag(what),
+                message,
+            },
+            Error::NotPositiveDefinite { what, detail } => Error::NotPositiveDefinite {
+                what: tag(what),
+                detail,
+            },
+            Error::Numerical { what, message } => Error::Numerical {
+                what: tag(what),
+                message,
+            },
+            other => other,
+        }
+    }
+}
+
 /// The crate's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 

@@ -63,7 +63,7 @@ where
             } else {
                 &mut [][..]
             };
-            f(model, &mut data, &row_inputs, o)?;
+            f(model, &mut data, &row_inputs, o).map_err(|e| e.in_row(row))?;
         }
         Ok(())
     };

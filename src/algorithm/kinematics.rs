@@ -9,7 +9,7 @@ use crate::model::Model;
 use crate::spatial::SE3;
 
 /// Forward kinematics of every joint: fills `data.parent_from_joint` and `data.world_from_joint`
-/// (n each). Checks `q` (dof, finite).
+/// (n each). Checks `q` (dof, finite) and that no pose overflowed ([`crate::Error::Numerical`]).
 ///
 /// # Example
 /// ```
@@ -23,6 +23,17 @@ use crate::spatial::SE3;
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     model.check_q("q", q)?;
     forward_kinematics_unchecked(model, data, q);
+    // Finite q can still overflow (two prismatic coordinates of 1e308); say so, never return inf.
+    let overflowed = data
+        .world_from_joint
+        .iter()
+        .any(|t| t.trans.iter().chain(t.rot.iter()).any(|x| !x.is_finite()));
+    if overflowed {
+        return Err(crate::Error::Numerical {
+            what: "forward kinematics".into(),
+            message: "a joint pose overflowed (q is too large for this chain)".into(),
+        });
+    }
     Ok(())
 }
 

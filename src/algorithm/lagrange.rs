@@ -141,13 +141,19 @@ pub fn mass_matrix_derivative<'a>(
     q: &[f64],
 ) -> Result<&'a [f64]> {
     model.check_q("q", q)?;
+    data.ensure_cubic(model.dof())?;
     mass_matrix_derivative_unchecked(model, data, q);
     Ok(&data.mass_matrix_derivative)
 }
 
-/// [`mass_matrix_derivative`] without the checks.
+/// [`mass_matrix_derivative`] without the checks (sizes the n^3 buffers on first use; call
+/// [`Data::ensure_cubic`] first to get an error rather than an abort if they cannot be had).
 pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
+    if data.mass_matrix_derivative.len() != n * n * n || data.christoffel.len() != n * n * n {
+        data.mass_matrix_derivative.resize(n * n * n, 0.0);
+        data.christoffel.resize(n * n * n, 0.0);
+    }
     // Forward pass: world axes and inertias.
     world_forward_pass(model, data, q, None);
     // Backward pass: composite inertias of every subtree, world frame.
@@ -220,6 +226,7 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
 /// ```
 pub fn christoffel<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a [f64]> {
     model.check_q("q", q)?;
+    data.ensure_cubic(model.dof())?;
     christoffel_unchecked(model, data, q);
     Ok(&data.christoffel)
 }

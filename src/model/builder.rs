@@ -87,7 +87,7 @@ impl ModelBuilder {
         if lo.is_nan() || hi.is_nan() || lo > hi {
             return Err(Error::InvalidParameter {
                 what: format!("limits of joint '{name}'"),
-                message: format!("lower {lo} must not exceed upper {hi}"),
+                message: format!("need lower <= upper and no NaN, got lower {lo}, upper {hi}"),
             });
         }
         m.joint_names.push(name.to_string());
@@ -186,6 +186,25 @@ impl ModelBuilder {
                     what: format!("placement of joint '{}'", m.joint_names[i]),
                     message: "not finite".into(),
                 });
+            }
+        }
+        // Single links may carry placeholder inertias, but what the dynamics sees must be
+        // physical: a body whose merged rotational inertia is not PSD can have negative kinetic
+        // energy (none of the 69 example-robot-data URDFs has one).
+        for (i, inertia) in m.inertias.iter().enumerate() {
+            let ic = inertia.inertia_com;
+            let scale = ic.amax();
+            if scale > 0.0 {
+                let eig = ((ic + ic.transpose()) * 0.5).symmetric_eigenvalues();
+                if eig.iter().any(|&e| e < -1e-9 * scale) {
+                    return Err(Error::InvalidParameter {
+                        what: format!("inertia of the body moved by joint '{}'", m.joint_names[i]),
+                        message: format!(
+                            "its rotational inertia (welded links merged) is not positive semi-definite (eigenvalues {:?}), so its kinetic energy could be negative",
+                            eig.as_slice()
+                        ),
+                    });
+                }
             }
         }
         for f in &m.frames {

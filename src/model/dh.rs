@@ -48,6 +48,10 @@ use crate::spatial::{Inertia, SE3};
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 
+/// Largest magnitude accepted for DH lengths (m), angles (rad), masses (kg) and inertias
+/// (kg m^2): larger finite numbers are surely an error and overflow in the algorithms.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
 /// Which DH convention a table uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DhConvention {
@@ -213,12 +217,28 @@ impl DhTable {
             .collect())
     }
 
-    /// Build the model (frames `base`, `link1`..`linkN`, `tool`).
+    /// Build the model (frames `base`, `link1`..`linkN`, `tool`). Refused with
+    /// [`Error::DhTable`]: no links, non-finite or huge (beyond [`MAX_MAGNITUDE`]) parameters,
+    /// NaN or non-positive velocity/effort limits, a non-finite base or tool; refused with
+    /// [`Error::InvalidParameter`]: NaN or reversed position limits, negative mass, a non-PSD
+    /// inertia.
     pub fn to_model(&self, name: &str) -> Result<Model> {
         if self.links.is_empty() {
             return Err(Error::DhTable {
                 message: "the table has no links".into(),
             });
+        }
+        for (what, t) in [("base", &self.base), ("tool", &self.tool)] {
+            if let Some(x) = t
+                .rot
+                .iter()
+                .chain(t.trans.iter())
+                .find(|x| !x.is_finite() || x.abs() > MAX_MAGNITUDE)
+            {
+                return Err(Error::DhTable {
+                    message: format!("the {what} transform has a non-finite or huge entry ({x})"),
+                });
+            }
         }
         let mut b = ModelBuilder::new(name);
         b.add_frame("base", None, self.base, FrameKind::Base)?;
@@ -237,6 +257,37 @@ impl DhTable {
                     return Err(Error::DhTable {
                         message: format!("link {i}: {what} = {v} is not finite"),
                     });
+                }
+                if v.abs() > MAX_MAGNITUDE {
+                    return Err(Error::DhTable {
+                        message: format!(
+                            "link {i}: {what} = {v:e} is huge (the limit is {MAX_MAGNITUDE:e})"
+                        ),
+                    });
+                }
+            }
+            let physical = std::iter::once(l.mass)
+                .chain(l.com.iter().copied())
+                .chain(l.inertia.iter().copied());
+            if let Some(x) = physical
+                .clone()
+                .find(|x| x.is_finite() && x.abs() > MAX_MAGNITUDE)
+            {
+                return Err(Error::DhTable {
+                    message: format!("link {i}: mass/com/inertia entry {x:e} is huge (the limit is {MAX_MAGNITUDE:e})"),
+                });
+            }
+            for (what, v) in [
+                ("velocity_limit", l.velocity_limit),
+                ("effort_limit", l.effort_limit),
+            ] {
+                match v {
+                    Some(v) if v.is_nan() || v <= 0.0 => {
+                        return Err(Error::DhTable {
+                            message: format!("link {i}: {what} = {v} must be positive"),
+                        })
+                    }
+                    _ => {}
                 }
             }
             let (pre, post) = match self.convention {

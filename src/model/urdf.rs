@@ -12,7 +12,14 @@
 //! joints that name a missing joint (a mimic involving a fixed joint is void and ignored, with a
 //! note in [`Model::warnings`]). Physically inconsistent inertias (not positive
 //! semi-definite, triangle inequality broken, inertia without mass) are accepted with a note in
-//! [`Model::warnings`], or refused with [`UrdfOptions::strict_inertia`].
+//! [`Model::warnings`], or refused with [`UrdfOptions::strict_inertia`]; but a moving body
+//! whose merged inertia (its link plus the links welded to it) is not positive semi-definite is
+//! always refused, since its kinetic energy could be negative.
+//!
+//! Also refused: elements nested deeper than [`MAX_DEPTH`] (checked before parsing, as the XML
+//! parsers recurse and would overflow the stack), numbers beyond [`MAX_MAGNITUDE`] in origins,
+//! masses and inertias (surely a typing or unit error; they overflow in the algorithms), NaN or
+//! negative velocity and effort limits, a joint that mimics itself and mimic cycles.
 //!
 //! Joint order (= coordinate order): depth first from the root, a link's child joints in the
 //! order the document lists them. A revolute or prismatic joint whose `<limit>` gives
@@ -23,6 +30,16 @@ use crate::error::{Error, Result};
 use crate::spatial::{Inertia, SE3};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
+
+/// Deepest element nesting accepted (real URDFs nest about 6 deep). The XML parsers recurse, so
+/// a document nested thousands deep would overflow the stack and abort the process; it is
+/// refused before parsing.
+pub const MAX_DEPTH: usize = 128;
+
+/// Largest magnitude accepted for origin coordinates (m, rad), masses (kg) and inertia entries
+/// (kg m^2). Larger finite numbers are surely a unit or typing error and overflow in the
+/// algorithms (1e300 squared is infinite), so they are refused.
+pub const MAX_MAGNITUDE: f64 = 1e9;
 
 fn urdf_err(element: impl Into<String>, message: impl Into<String>) -> Error {
     Error::Urdf {
@@ -48,6 +65,7 @@ pub fn from_str(xml: &str) -> Result<Model> {
 
 /// Parse URDF text into a model.
 pub fn from_str_with(xml: &str, options: UrdfOptions) -> Result<Model> {
+    check_nesting(xml)?;
     let robot = urdf_rs::read_from_string(xml).map_err(|e| urdf_err("document", e.to_string()))?;
     convert(&robot, options)
 }
@@ -66,17 +84,84 @@ pub fn from_file_with(path: &std::path::Path, options: UrdfOptions) -> Result<Mo
     from_str_with(&text, options)
 }
 
-fn pose(p: &urdf_rs::Pose, element: &str) -> Result<SE3> {
-    let v: Vec<f64> = p.xyz.0.iter().chain(p.rpy.0.iter()).copied().collect();
-    if v.iter().any(|x| !x.is_finite()) {
+/// Refuse documents nested deeper than [`MAX_DEPTH`] with a scan that never recurses. Comments,
+/// CDATA, processing instructions, declarations and quoted attribute values are skipped; the
+/// scan is only a guard, the parser still judges well-formedness.
+fn check_nesting(xml: &str) -> Result<()> {
+    let b = xml.as_bytes();
+    let skip_to = |from: usize, pat: &[u8]| -> usize {
+        b.get(from..)
+            .and_then(|rest| rest.windows(pat.len()).position(|w| w == pat))
+            .map_or(b.len(), |p| from + p + pat.len())
+    };
+    let (mut i, mut depth) = (0usize, 0usize);
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i + 1..];
+        if rest.starts_with(b"!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"!") || rest.starts_with(b"/") {
+            depth = depth.saturating_sub(usize::from(rest.starts_with(b"/")));
+            i = skip_to(i + 1, b">");
+        } else {
+            // An opening tag: find its end outside quotes; `/>` closes it at once.
+            let mut j = i + 1;
+            let mut quote = 0u8;
+            while j < b.len() {
+                let c = b[j];
+                if quote != 0 {
+                    if c == quote {
+                        quote = 0;
+                    }
+                } else if c == b'"' || c == b'\'' {
+                    quote = c;
+                } else if c == b'>' {
+                    break;
+                }
+                j += 1;
+            }
+            if j >= b.len() || b[j - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return Err(urdf_err(
+                        "document",
+                        format!("elements are nested more than {MAX_DEPTH} deep"),
+                    ));
+                }
+            }
+            i = j + 1;
+        }
+    }
+    Ok(())
+}
+
+/// Every number finite and within [`MAX_MAGNITUDE`].
+fn check_numbers(element: &str, what: &str, v: &[f64]) -> Result<()> {
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(urdf_err(
             element,
-            format!(
-                "origin has non-finite numbers (xyz {:?}, rpy {:?})",
-                p.xyz.0, p.rpy.0
-            ),
+            format!("{what} has a non-finite number ({x}) in {v:?}"),
         ));
     }
+    if let Some(x) = v.iter().find(|x| x.abs() > MAX_MAGNITUDE) {
+        return Err(urdf_err(
+            element,
+            format!("{what} has a huge number ({x:e}; the limit is {MAX_MAGNITUDE:e}) in {v:?}"),
+        ));
+    }
+    Ok(())
+}
+
+fn pose(p: &urdf_rs::Pose, element: &str) -> Result<SE3> {
+    check_numbers(element, "origin xyz", &p.xyz.0)?;
+    check_numbers(element, "origin rpy", &p.rpy.0)?;
     Ok(SE3::from_rpy_xyz(p.rpy.0, p.xyz.0))
 }
 
@@ -84,6 +169,8 @@ fn link_inertia(l: &urdf_rs::Link, options: UrdfOptions, b: &mut ModelBuilder) -
     let el = format!("link '{}' <inertial>", l.name);
     let o = pose(&l.inertial.origin, &el)?;
     let i = &l.inertial.inertia;
+    check_numbers(&el, "mass", &[l.inertial.mass.value])?;
+    check_numbers(&el, "inertia", &[i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz])?;
     let m = Matrix3::new(
         i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
     );
@@ -250,7 +337,13 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                     {
                         None
                     } else {
-                        if lim.lower.is_nan() || lim.upper.is_nan() || lim.lower > lim.upper {
+                        if lim.lower.is_nan() || lim.upper.is_nan() {
+                            return Err(urdf_err(
+                                &el,
+                                format!("limit lower {} / upper {} is NaN", lim.lower, lim.upper),
+                            ));
+                        }
+                        if lim.lower > lim.upper {
                             return Err(urdf_err(
                                 &el,
                                 format!("limit lower {} exceeds upper {}", lim.lower, lim.upper),
@@ -261,6 +354,15 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                     let ji = b
                         .add_joint(&j.name, pjoint, placement, jt, axis, limits)
                         .map_err(|e| urdf_err(&el, e.to_string()))?;
+                    for (what, v) in [("velocity", lim.velocity), ("effort", lim.effort)] {
+                        if v.is_nan() || v < 0.0 {
+                            return Err(urdf_err(
+                                &el,
+                                format!("limit {what} {v} must be a non-negative number"),
+                            ));
+                        }
+                    }
+                    // 0 (what an omitted attribute reads as) means unknown.
                     let vel = if lim.velocity > 0.0 {
                         lim.velocity
                     } else {
@@ -294,6 +396,7 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                 ),
             ));
         }
+        let mut mimic_of: std::collections::BTreeMap<usize, usize> = Default::default();
         for (k, j) in robot.joints.iter().enumerate() {
             if let Some(m) = &j.mimic {
                 let el = format!("joint '{}' <mimic>", j.name);
@@ -303,6 +406,9 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                         format!("names joint '{}', which does not exist", m.joint),
                     )
                 })?;
+                if target == k {
+                    return Err(urdf_err(&el, "a joint cannot mimic itself"));
+                }
                 let (Some(&ji), Some(&ti)) = (urdf_to_joint.get(&k), urdf_to_joint.get(&target))
                 else {
                     // A fixed joint cannot follow or be followed: nothing moves, so the relation
@@ -316,8 +422,12 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                 let multiplier = m.multiplier.unwrap_or(1.0);
                 let offset = m.offset.unwrap_or(0.0);
                 if !multiplier.is_finite() || !offset.is_finite() {
-                    return Err(urdf_err(&el, "multiplier and offset must be finite"));
+                    return Err(urdf_err(
+                        &el,
+                        format!("multiplier {multiplier} and offset {offset} must be finite"),
+                    ));
                 }
+                mimic_of.insert(k, target);
                 b.add_mimic(Mimic {
                     joint: ji,
                     mimicked: ti,
@@ -326,6 +436,29 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                 });
             }
         }
-        b.build()
+        // Mimic chains must end: a -> b -> a is contradictory.
+        for &start in mimic_of.keys() {
+            let mut cur = start;
+            for _ in 0..mimic_of.len() {
+                match mimic_of.get(&cur) {
+                    Some(&next) if next == start => {
+                        return Err(urdf_err(
+                            format!("joint '{}' <mimic>", robot.joints[start].name),
+                            "mimic relations form a cycle",
+                        ))
+                    }
+                    Some(&next) => cur = next,
+                    None => break,
+                }
+            }
+        }
+        b.build().map_err(|e| match e {
+            Error::InvalidParameter { what, message }
+                if what.starts_with("inertia of the body") =>
+            {
+                urdf_err(what, message)
+            }
+            e => e,
+        })
     }
 }

@@ -6,6 +6,7 @@ use super::errors::{DTypeError, DimensionError, NonFiniteError};
 use nalgebra::{DMatrix, Matrix4};
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
 /// A row-major buffer of `rows x cols` values; `batched` says whether the input had a leading
@@ -26,22 +27,32 @@ impl Rows {
 /// Any array-like as an `f64` array of any shape, with the shape.
 pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, Vec<usize>)> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        let ro = a.readonly();
+        let ro = a
+            .try_readonly()
+            .map_err(|e| DTypeError::new_err(format!("{what}: cannot be read ({e})")))?;
         let view = ro.as_array();
         let shape = view.shape().to_vec();
-        let data = match view.as_slice() {
-            Some(s) => s.to_vec(),
-            None => view.iter().copied().collect(),
-        };
+        // A broadcast view can be far larger than its memory: size the copy before making it.
+        let mut data = alloc(view.len(), what)?;
+        match view.as_slice() {
+            Some(s) => data.copy_from_slice(s),
+            None => data.iter_mut().zip(view.iter()).for_each(|(d, s)| *d = *s),
+        }
         return Ok((data, shape));
     }
     let py = obj.py();
     let np = py.import("numpy")?;
     let arr = np.call_method1("asarray", (obj,)).map_err(|e| {
-        DTypeError::new_err(format!(
-            "{what}: cannot be read as an array of numbers ({})",
-            e.value(py)
-        ))
+        // Only "not numbers" failures are dtype errors; MemoryError, KeyboardInterrupt and the
+        // like pass through unchanged.
+        if e.is_instance_of::<PyValueError>(py) || e.is_instance_of::<PyTypeError>(py) {
+            DTypeError::new_err(format!(
+                "{what}: cannot be read as an array of numbers ({})",
+                e.value(py)
+            ))
+        } else {
+            e
+        }
     })?;
     let kind: String = arr.getattr("dtype")?.getattr("kind")?.extract()?;
     if !matches!(kind.as_str(), "f" | "i" | "u" | "b") {
@@ -50,11 +61,45 @@ pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, V
             "{what}: dtype {dt} is not real numbers (use float64)"
         )));
     }
-    let arr = np.call_method1("ascontiguousarray", (arr, "float64"))?;
+    let size: usize = arr.getattr("size")?.extract()?;
+    check_size(size, what)?;
+    // Not `ascontiguousarray`: it turns a 0-d array into shape (1,), hiding a scalar passed for q.
+    let kwargs = pyo3::types::PyDict::new(py);
+    kwargs.set_item("dtype", "float64")?;
+    kwargs.set_item("order", "C")?;
+    let arr = np.call_method("asarray", (arr,), Some(&kwargs))?;
     let a = arr.cast::<PyArrayDyn<f64>>()?;
-    let ro = a.readonly();
+    let ro = a
+        .try_readonly()
+        .map_err(|e| DTypeError::new_err(format!("{what}: cannot be read ({e})")))?;
     let view = ro.as_array();
-    Ok((view.iter().copied().collect(), view.shape().to_vec()))
+    let mut data = alloc(view.len(), what)?;
+    data.iter_mut().zip(view.iter()).for_each(|(d, s)| *d = *s);
+    Ok((data, view.shape().to_vec()))
+}
+
+/// Most elements one input or output buffer may have (2^31 doubles, 16 GiB). Bigger requests
+/// (typically a broadcast view of 10^12 rows) are refused with `MemoryError` instead of letting
+/// the allocator abort the process.
+pub const MAX_ELEMENTS: usize = 1 << 31;
+
+fn check_size(n: usize, what: &str) -> PyResult<()> {
+    if n > MAX_ELEMENTS {
+        return Err(PyMemoryError::new_err(format!(
+            "{what}: {n} elements is more than denavit handles in one call ({MAX_ELEMENTS}); split the batch"
+        )));
+    }
+    Ok(())
+}
+
+/// A zeroed buffer of `n` doubles, or `MemoryError` (never an abort) when it cannot be had.
+pub fn alloc(n: usize, what: &str) -> PyResult<Vec<f64>> {
+    check_size(n, what)?;
+    let mut v: Vec<f64> = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| PyMemoryError::new_err(format!("{what}: cannot allocate {n} elements")))?;
+    v.resize(n, 0.0);
+    Ok(v)
 }
 
 fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {

@@ -11,67 +11,67 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 pyo3::create_exception!(
-    _core,
+    denavit,
     DenavitError,
     PyValueError,
     "Base of every denavit error (a ValueError)."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     DimensionError,
     DenavitError,
     "An input has the wrong shape or size."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     NonFiniteError,
     DenavitError,
     "An input contains NaN or infinity."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     DTypeError,
     DenavitError,
     "An input's dtype cannot be converted to float64 (complex, object, str)."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     UrdfError,
     DenavitError,
     "A URDF document cannot be turned into a model."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     UnsupportedJointError,
     UrdfError,
     "A joint type denavit does not model (floating, planar, ...)."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     DHTableError,
     DenavitError,
     "A DH table (in code or in a file) is not valid."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     InvalidParameterError,
     DenavitError,
     "A parameter outside its valid range."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     NotPositiveDefiniteError,
     DenavitError,
     "A matrix that must be positive definite is not."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     NotConvergedError,
     DenavitError,
     "An iterative method stopped before meeting its tolerance."
 );
 pyo3::create_exception!(
-    _core,
+    denavit,
     NumericalError,
     DenavitError,
     "A computation produced a non-finite result."

@@ -82,12 +82,13 @@ impl PyRobot {
         let out_len: usize = item.iter().product();
         let batched = inputs.iter().any(|r| r.batched);
         if !batched {
-            let mut out = vec![0.0; out_len];
+            let mut out = convert::alloc(out_len, "output")?;
             let rows: Vec<&[f64]> = inputs.iter().map(|r| r.row(0)).collect();
             guard(|| {
                 self.with_data(&model, |d| f(&model, d, &rows, &mut out))
                     .py()
             })?;
+            check_no_nan(&out, out_len, false)?;
             return convert::array(py, item, out);
         }
         let n = inputs
@@ -106,14 +107,18 @@ impl PyRobot {
         }
         let expanded: Vec<Vec<f64>> = inputs
             .iter()
-            .map(|r| {
+            .map(|r| -> PyResult<Vec<f64>> {
                 if r.batched {
-                    Vec::new()
+                    Ok(Vec::new())
                 } else {
-                    r.row(0).repeat(n)
+                    let mut v = convert::alloc(n.saturating_mul(r.cols), "broadcast input")?;
+                    for chunk in v.chunks_exact_mut(r.cols.max(1)) {
+                        chunk.copy_from_slice(&r.row(0)[..chunk.len()]);
+                    }
+                    Ok(v)
                 }
             })
-            .collect();
+            .collect::<PyResult<_>>()?;
         let bufs: Vec<(&[f64], usize)> = inputs
             .iter()
             .zip(&expanded)
@@ -125,7 +130,7 @@ impl PyRobot {
                 }
             })
             .collect();
-        let mut out = vec![0.0; n * out_len];
+        let mut out = convert::alloc(n.saturating_mul(out_len), "output")?;
         let m: &Model = &model;
         py.detach(|| {
             guard(|| {
@@ -133,7 +138,39 @@ impl PyRobot {
                     .py()
             })
         })?;
+        check_no_nan(&out, out_len, true)?;
         convert::array(py, &convert::out_shape(true, n, item), out)
+    }
+}
+
+/// The last check before results reach Python: no NaN leaves silently. (Infinity may be a
+/// meaningful output, e.g. a condition number at an exact singularity; bindings whose outputs
+/// must be finite check that themselves, as `fk` does.)
+fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
+    if let Some(k) = out.iter().position(|x| x.is_nan()) {
+        let at = if batched {
+            format!("row {}, element {}", k / out_len.max(1), k % out_len.max(1))
+        } else {
+            format!("element {k}")
+        };
+        return Err(super::errors::to_py(crate::Error::Numerical {
+            what: "result".into(),
+            message: format!("{at} is NaN (the input is outside what this computation can handle)"),
+        }));
+    }
+    Ok(())
+}
+
+/// Fail with `NumericalError` if a pose overflowed (finite q can still overflow: a prismatic
+/// coordinate of 1e308 twice is infinite).
+fn check_pose_finite(out: &[f64]) -> crate::Result<()> {
+    if out.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(crate::Error::Numerical {
+            what: "forward kinematics".into(),
+            message: "the pose overflowed (q is too large for this chain)".into(),
+        })
     }
 }
 
@@ -204,96 +241,104 @@ impl PyDHLink {
         velocity_limit: Option<f64>,
         effort_limit: Option<f64>,
     ) -> PyResult<Self> {
-        for (w, v) in [
-            ("a", a),
-            ("alpha", alpha),
-            ("d", d),
-            ("theta", theta),
-            ("mass", mass),
-        ] {
-            if !v.is_finite() {
-                return Err(super::errors::NonFiniteError::new_err(format!(
-                    "{w} = {v} is not finite"
-                )));
+        guard(|| {
+            for (w, v) in [
+                ("a", a),
+                ("alpha", alpha),
+                ("d", d),
+                ("theta", theta),
+                ("mass", mass),
+            ] {
+                if !v.is_finite() {
+                    return Err(super::errors::NonFiniteError::new_err(format!(
+                        "{w} = {v} is not finite"
+                    )));
+                }
             }
-        }
-        let com = match com {
-            Some(c) if !c.is_none() => convert::vector(c, "com", 3)?,
-            _ => vec![0.0; 3],
-        };
-        Ok(Self {
-            link: DhLink {
-                a,
-                alpha,
-                d,
-                theta,
-                joint: parse_joint(joint)?,
-                name,
-                limits,
-                velocity_limit,
-                effort_limit,
-                mass,
-                com: Vector3::new(com[0], com[1], com[2]),
-                inertia: inertia_matrix(inertia)?,
-            },
+            let com = match com {
+                Some(c) if !c.is_none() => convert::vector(c, "com", 3)?,
+                _ => vec![0.0; 3],
+            };
+            Ok(Self {
+                link: DhLink {
+                    a,
+                    alpha,
+                    d,
+                    theta,
+                    joint: parse_joint(joint)?,
+                    name,
+                    limits,
+                    velocity_limit,
+                    effort_limit,
+                    mass,
+                    com: Vector3::new(com[0], com[1], com[2]),
+                    inertia: inertia_matrix(inertia)?,
+                },
+            })
         })
     }
 
     #[getter]
-    fn a(&self) -> f64 {
-        self.link.a
+    fn a(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.a))
     }
     #[getter]
-    fn alpha(&self) -> f64 {
-        self.link.alpha
+    fn alpha(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.alpha))
     }
     #[getter]
-    fn d(&self) -> f64 {
-        self.link.d
+    fn d(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.d))
     }
     #[getter]
-    fn theta(&self) -> f64 {
-        self.link.theta
+    fn theta(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.theta))
     }
     #[getter]
-    fn joint(&self) -> &'static str {
-        self.link.joint.as_str()
+    fn joint(&self) -> PyResult<&'static str> {
+        guard(|| Ok(self.link.joint.as_str()))
     }
     #[getter]
-    fn limits(&self) -> Option<(f64, f64)> {
-        self.link.limits
+    fn limits(&self) -> PyResult<Option<(f64, f64)>> {
+        guard(|| Ok(self.link.limits))
     }
     #[getter]
-    fn mass(&self) -> f64 {
-        self.link.mass
+    fn mass(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.mass))
     }
     #[getter]
     fn com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[3], self.link.com.as_slice().to_vec())
+        guard(|| convert::array(py, &[3], self.link.com.as_slice().to_vec()))
     }
     #[getter]
     fn inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::dmatrix(
-            py,
-            &nalgebra::DMatrix::from_iterator(3, 3, self.link.inertia.iter().copied()),
-        )
+        guard(|| {
+            convert::dmatrix(
+                py,
+                &nalgebra::DMatrix::from_iterator(3, 3, self.link.inertia.iter().copied()),
+            )
+        })
     }
     #[getter]
-    fn name(&self) -> Option<String> {
-        self.link.name.clone()
+    fn name(&self) -> PyResult<Option<String>> {
+        guard(|| Ok(self.link.name.clone()))
     }
 
-    fn __repr__(&self) -> String {
-        let l = &self.link;
-        format!(
-            "DHLink(a={}, alpha={}, d={}, theta={}, joint='{}', mass={})",
-            l.a,
-            l.alpha,
-            l.d,
-            l.theta,
-            l.joint.as_str(),
-            l.mass
-        )
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok({
+                let l = &self.link;
+                format!(
+                    "DHLink(a={}, alpha={}, d={}, theta={}, joint='{}', mass={})",
+                    l.a,
+                    l.alpha,
+                    l.d,
+                    l.theta,
+                    l.joint.as_str(),
+                    l.mass
+                )
+            })
+        })
     }
 }
 
@@ -329,30 +374,34 @@ impl PyRobot {
         tool: Option<&Bound<'_, PyAny>>,
         name: Option<String>,
     ) -> PyResult<Self> {
-        let mut table = DhTable::new(
-            DhConvention::parse(convention).py()?,
-            links.into_iter().map(|l| l.link).collect(),
-        );
-        table.base = pose_or_identity(base, "base")?;
-        table.tool = pose_or_identity(tool, "tool")?;
-        Ok(Self::new(
-            table.to_model(name.as_deref().unwrap_or("dh_robot")).py()?,
-        ))
+        guard(|| {
+            let mut table = DhTable::new(
+                DhConvention::parse(convention).py()?,
+                links.into_iter().map(|l| l.link).collect(),
+            );
+            table.base = pose_or_identity(base, "base")?;
+            table.tool = pose_or_identity(tool, "tool")?;
+            Ok(Self::new(
+                table.to_model(name.as_deref().unwrap_or("dh_robot")).py()?,
+            ))
+        })
     }
 
     /// A robot from a DH table file (TOML or JSON; see the docs for the format).
     #[staticmethod]
     fn from_dh_file(path: std::path::PathBuf) -> PyResult<Self> {
-        let (table, meta) = DhTable::from_file(&path).py()?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_else(|| "dh_robot".into());
-        let mut model = table.to_model(meta.name.as_deref().unwrap_or(&stem)).py()?;
-        if let Some(ee) = meta.end_effector {
-            model.set_end_effector(&ee).py()?;
-        }
-        Ok(Self::new(model))
+        guard(|| {
+            let (table, meta) = DhTable::from_file(&path).py()?;
+            let stem = path
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "dh_robot".into());
+            let mut model = table.to_model(meta.name.as_deref().unwrap_or(&stem)).py()?;
+            if let Some(ee) = meta.end_effector {
+                model.set_end_effector(&ee).py()?;
+            }
+            Ok(Self::new(model))
+        })
     }
 
     /// A robot from a URDF file. `strict=True` refuses physically inconsistent inertias
@@ -386,14 +435,14 @@ impl PyRobot {
 
     /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
     #[getter]
-    fn warnings(&self) -> Vec<String> {
-        self.model().warnings.clone()
+    fn warnings(&self) -> PyResult<Vec<String>> {
+        guard(|| Ok(self.model().warnings.clone()))
     }
 
     /// A built-in robot by name (see `denavit.models`).
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
-        match library::by_name(name) {
+        guard(|| match library::by_name(name) {
             Some(m) => Ok(Self::new(m.py()?)),
             None => Err(super::errors::to_py(crate::Error::InvalidParameter {
                 what: "robot name".into(),
@@ -402,145 +451,177 @@ impl PyRobot {
                     library::NAMES.join(", ")
                 ),
             })),
-        }
+        })
     }
 
     /// Number of degrees of freedom (length of q).
     #[getter]
-    fn dof(&self) -> usize {
-        self.model().dof()
+    fn dof(&self) -> PyResult<usize> {
+        guard(|| Ok(self.model().dof()))
     }
     /// The robot's name.
     #[getter]
-    fn name(&self) -> String {
-        self.model().name.clone()
+    fn name(&self) -> PyResult<String> {
+        guard(|| Ok(self.model().name.clone()))
     }
     /// Joint names in configuration order (q[i] moves joint_names[i]).
     #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.model().joint_names.clone()
+    fn joint_names(&self) -> PyResult<Vec<String>> {
+        guard(|| Ok(self.model().joint_names.clone()))
     }
     /// Joint types ("revolute" / "prismatic"), in configuration order.
     #[getter]
-    fn joint_types(&self) -> Vec<&'static str> {
-        self.model()
-            .joint_types
-            .iter()
-            .map(|t| t.as_str())
-            .collect()
+    fn joint_types(&self) -> PyResult<Vec<&'static str>> {
+        guard(|| {
+            Ok({
+                self.model()
+                    .joint_types
+                    .iter()
+                    .map(|t| t.as_str())
+                    .collect()
+            })
+        })
     }
     /// Frame names (fk_all's keys).
     #[getter]
-    fn frame_names(&self) -> Vec<String> {
-        self.model().frame_names()
+    fn frame_names(&self) -> PyResult<Vec<String>> {
+        guard(|| Ok(self.model().frame_names()))
     }
     /// Parent joint index of every joint (-1 for the world).
     #[getter]
-    fn parents(&self) -> Vec<i64> {
-        self.model()
-            .parents
-            .iter()
-            .map(|p| p.map_or(-1, |x| x as i64))
-            .collect()
+    fn parents(&self) -> PyResult<Vec<i64>> {
+        guard(|| {
+            Ok({
+                self.model()
+                    .parents
+                    .iter()
+                    .map(|p| p.map_or(-1, |x| x as i64))
+                    .collect()
+            })
+        })
     }
     /// The default end-effector frame (settable).
     #[getter]
-    fn get_end_effector(&self) -> String {
-        let m = self.model();
-        m.frames[m.end_effector].name.clone()
+    fn get_end_effector(&self) -> PyResult<String> {
+        guard(|| {
+            Ok({
+                let m = self.model();
+                m.frames[m.end_effector].name.clone()
+            })
+        })
     }
     #[setter]
     fn set_end_effector(&self, name: &str) -> PyResult<()> {
-        self.update_model(|m| m.set_end_effector(name))
+        guard(|| self.update_model(|m| m.set_end_effector(name)))
     }
     /// Gravity in world axes, m/s^2 (settable; default [0, 0, -9.81]).
     #[getter]
     fn get_gravity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[3], self.model().gravity.as_slice().to_vec())
+        guard(|| convert::array(py, &[3], self.model().gravity.as_slice().to_vec()))
     }
     #[setter]
     fn set_gravity(&self, g: &Bound<'_, PyAny>) -> PyResult<()> {
-        let g = convert::vector(g, "gravity", 3)?;
-        self.update_model(|m| m.set_gravity(Vector3::new(g[0], g[1], g[2])))
+        guard(|| {
+            let g = convert::vector(g, "gravity", 3)?;
+            self.update_model(|m| m.set_gravity(Vector3::new(g[0], g[1], g[2])))
+        })
     }
     /// Lower position limits (dof,), -inf where unlimited.
     #[getter]
     fn lower_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        convert::array(py, &[m.dof()], m.lower_limits.clone())
+        guard(|| {
+            let m = self.model();
+            convert::array(py, &[m.dof()], m.lower_limits.clone())
+        })
     }
     /// Upper position limits (dof,), +inf where unlimited.
     #[getter]
     fn upper_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        convert::array(py, &[m.dof()], m.upper_limits.clone())
+        guard(|| {
+            let m = self.model();
+            convert::array(py, &[m.dof()], m.upper_limits.clone())
+        })
     }
     /// Velocity limits (dof,), +inf where unknown.
     #[getter]
     fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        convert::array(py, &[m.dof()], m.velocity_limits.clone())
+        guard(|| {
+            let m = self.model();
+            convert::array(py, &[m.dof()], m.velocity_limits.clone())
+        })
     }
     /// Effort limits (dof,), +inf where unknown.
     #[getter]
     fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        convert::array(py, &[m.dof()], m.effort_limits.clone())
+        guard(|| {
+            let m = self.model();
+            convert::array(py, &[m.dof()], m.effort_limits.clone())
+        })
     }
     /// Mimic relations read from a URDF, as (joint, mimicked, multiplier, offset); the joints are
     /// independent coordinates in q.
     #[getter]
-    fn mimic_joints(&self) -> Vec<(String, String, f64, f64)> {
-        let m = self.model();
-        m.mimics
-            .iter()
-            .map(|x| {
-                (
-                    m.joint_names[x.joint].clone(),
-                    m.joint_names[x.mimicked].clone(),
-                    x.multiplier,
-                    x.offset,
-                )
+    fn mimic_joints(&self) -> PyResult<Vec<(String, String, f64, f64)>> {
+        guard(|| {
+            Ok({
+                let m = self.model();
+                m.mimics
+                    .iter()
+                    .map(|x| {
+                        (
+                            m.joint_names[x.joint].clone(),
+                            m.joint_names[x.mimicked].clone(),
+                            x.multiplier,
+                            x.offset,
+                        )
+                    })
+                    .collect()
             })
-            .collect()
+        })
     }
     /// Total mass of the moving links, kg.
     #[getter]
-    fn total_mass(&self) -> f64 {
-        self.model().total_mass()
+    fn total_mass(&self) -> PyResult<f64> {
+        guard(|| Ok(self.model().total_mass()))
     }
     /// "standard" or "modified" for DH robots, None otherwise.
     #[getter]
-    fn dh_convention(&self) -> Option<&'static str> {
-        self.model().dh.as_ref().map(|t| t.convention.as_str())
+    fn dh_convention(&self) -> PyResult<Option<&'static str>> {
+        guard(|| Ok(self.model().dh.as_ref().map(|t| t.convention.as_str())))
     }
 
     /// The DH table as a list of dicts (a, alpha, d, theta, joint, name), or None for URDF robots.
     fn dh_table<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyList>>> {
-        let m = self.model();
-        let Some(t) = &m.dh else { return Ok(None) };
-        let list = PyList::empty(py);
-        for (i, l) in t.links.iter().enumerate() {
-            let d = PyDict::new(py);
-            d.set_item("a", l.a)?;
-            d.set_item("alpha", l.alpha)?;
-            d.set_item("d", l.d)?;
-            d.set_item("theta", l.theta)?;
-            d.set_item("joint", l.joint.as_str())?;
-            d.set_item("name", &m.joint_names[i])?;
-            d.set_item("mass", l.mass)?;
-            list.append(d)?;
-        }
-        Ok(Some(list))
+        guard(|| {
+            let m = self.model();
+            let Some(t) = &m.dh else { return Ok(None) };
+            let list = PyList::empty(py);
+            for (i, l) in t.links.iter().enumerate() {
+                let d = PyDict::new(py);
+                d.set_item("a", l.a)?;
+                d.set_item("alpha", l.alpha)?;
+                d.set_item("d", l.d)?;
+                d.set_item("theta", l.theta)?;
+                d.set_item("joint", l.joint.as_str())?;
+                d.set_item("name", &m.joint_names[i])?;
+                d.set_item("mass", l.mass)?;
+                list.append(d)?;
+            }
+            Ok(Some(list))
+        })
     }
 
     /// The DH links as DHLink objects (None for URDF robots).
-    fn dh_links(&self) -> Option<Vec<PyDHLink>> {
-        self.model().dh.as_ref().map(|t| {
-            t.links
-                .iter()
-                .map(|l| PyDHLink { link: l.clone() })
-                .collect()
+    fn dh_links(&self) -> PyResult<Option<Vec<PyDHLink>>> {
+        guard(|| {
+            Ok({
+                self.model().dh.as_ref().map(|t| {
+                    t.links
+                        .iter()
+                        .map(|l| PyDHLink { link: l.clone() })
+                        .collect()
+                })
+            })
         })
     }
 
@@ -550,34 +631,40 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        let Some(t) = &m.dh else {
-            return Err(InvalidParameterError::new_err(
-                "dh_a_matrices: this robot was not built from a DH table",
-            ));
-        };
-        let q = convert::vector(q, "q", m.dof())?;
-        let a = t.a_matrices(&q).py()?;
-        let mut out = vec![0.0; 16 * a.len()];
-        for (k, ai) in a.iter().enumerate() {
-            se3_rows(ai, &mut out[16 * k..16 * (k + 1)]);
-        }
-        convert::array(py, &[a.len(), 4, 4], out)
+        guard(|| {
+            let m = self.model();
+            let Some(t) = &m.dh else {
+                return Err(InvalidParameterError::new_err(
+                    "dh_a_matrices: this robot was not built from a DH table",
+                ));
+            };
+            let q = convert::vector(q, "q", m.dof())?;
+            let a = t.a_matrices(&q).py()?;
+            let mut out = vec![0.0; 16 * a.len()];
+            for (k, ai) in a.iter().enumerate() {
+                se3_rows(ai, &mut out[16 * k..16 * (k + 1)]);
+            }
+            convert::array(py, &[a.len(), 4, 4], out)
+        })
     }
 
     /// The base transform of a DH robot (4, 4); identity for URDF robots.
     #[getter]
     fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.base);
-        convert::mat4(py, &b.to_homogeneous())
+        guard(|| {
+            let m = self.model();
+            let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.base);
+            convert::mat4(py, &b.to_homogeneous())
+        })
     }
     /// The tool transform of a DH robot (4, 4); identity for URDF robots.
     #[getter]
     fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.tool);
-        convert::mat4(py, &b.to_homogeneous())
+        guard(|| {
+            let m = self.model();
+            let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.tool);
+            convert::mat4(py, &b.to_homogeneous())
+        })
     }
 
     /// World pose (4, 4) of `frame` (default: the end effector); q of shape (N, dof) gives (N, 4, 4).
@@ -588,101 +675,111 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = self.model();
-        let q = convert::rows(q, "q", model.dof())?;
-        let f = model.frame_or_ee(frame).py()?;
-        self.map_rows(py, &[&q], &[4, 4], move |m, d, ins, out| {
-            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
-            se3_rows(&kinematics::frame_placement(m, d, f), out);
-            Ok(())
+        guard(|| {
+            let model = self.model();
+            let q = convert::rows(q, "q", model.dof())?;
+            let f = model.frame_or_ee(frame).py()?;
+            self.map_rows(py, &[&q], &[4, 4], move |m, d, ins, out| {
+                kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+                se3_rows(&kinematics::frame_placement(m, d, f), out);
+                check_pose_finite(out)
+            })
         })
     }
 
     /// World pose of every frame: dict frame name -> (4, 4), or (N, 4, 4) for q of shape (N, dof).
     fn fk_all<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-        let model = self.model();
-        let q = convert::rows(q, "q", model.dof())?;
-        let nf = model.nframes();
-        let all = self.map_rows(py, &[&q], &[nf, 4, 4], |m, d, ins, out| {
-            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
-            kinematics::update_frames(m, d);
-            for (k, t) in d.world_from_frame.iter().enumerate() {
-                se3_rows(t, &mut out[16 * k..16 * (k + 1)]);
+        guard(|| {
+            let model = self.model();
+            let q = convert::rows(q, "q", model.dof())?;
+            let nf = model.nframes();
+            let all = self.map_rows(py, &[&q], &[nf, 4, 4], |m, d, ins, out| {
+                kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+                kinematics::update_frames(m, d);
+                for (k, t) in d.world_from_frame.iter().enumerate() {
+                    se3_rows(t, &mut out[16 * k..16 * (k + 1)]);
+                }
+                check_pose_finite(out)
+            })?;
+            let dict = PyDict::new(py);
+            for (k, f) in model.frames.iter().enumerate() {
+                let item = if q.batched {
+                    all.get_item((pyo3::types::PySlice::full(py), k))?
+                } else {
+                    all.get_item(k)?
+                };
+                dict.set_item(&f.name, item)?;
             }
-            Ok(())
-        })?;
-        let dict = PyDict::new(py);
-        for (k, f) in model.frames.iter().enumerate() {
-            let item = if q.batched {
-                all.get_item((pyo3::types::PySlice::full(py), k))?
-            } else {
-                all.get_item(k)?
-            };
-            dict.set_item(&f.name, item)?;
-        }
-        Ok(dict)
+            Ok(dict)
+        })
     }
 
-    fn __repr__(&self) -> String {
-        let m = self.model();
-        let mut s = format!(
-            "Robot('{}', dof={}, end_effector='{}'",
-            m.name,
-            m.dof(),
-            m.frames[m.end_effector].name
-        );
-        if let Some(t) = &m.dh {
-            s.push_str(&format!(", {} DH)\n", t.convention.as_str()));
-            s.push_str("  link         a      alpha          d      theta  joint\n");
-            for (i, l) in t.links.iter().enumerate() {
-                s.push_str(&format!(
-                    "  {:>4} {:>9.4} {:>9.2}deg {:>9.4} {:>7.2}deg  {}{}\n",
-                    i + 1,
-                    l.a,
-                    l.alpha.to_degrees(),
-                    l.d,
-                    l.theta.to_degrees(),
-                    l.joint.as_str(),
-                    if l.joint == JointType::Revolute {
-                        " (q adds to theta)"
-                    } else {
-                        " (q adds to d)"
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok({
+                let m = self.model();
+                let mut s = format!(
+                    "Robot('{}', dof={}, end_effector='{}'",
+                    m.name,
+                    m.dof(),
+                    m.frames[m.end_effector].name
+                );
+                if let Some(t) = &m.dh {
+                    s.push_str(&format!(", {} DH)\n", t.convention.as_str()));
+                    s.push_str("  link         a      alpha          d      theta  joint\n");
+                    for (i, l) in t.links.iter().enumerate() {
+                        s.push_str(&format!(
+                            "  {:>4} {:>9.4} {:>9.2}deg {:>9.4} {:>7.2}deg  {}{}\n",
+                            i + 1,
+                            l.a,
+                            l.alpha.to_degrees(),
+                            l.d,
+                            l.theta.to_degrees(),
+                            l.joint.as_str(),
+                            if l.joint == JointType::Revolute {
+                                " (q adds to theta)"
+                            } else {
+                                " (q adds to d)"
+                            }
+                        ));
                     }
-                ));
-            }
-            s.pop();
-        } else {
-            s.push_str(&format!(", joints={:?})", m.joint_names));
-        }
-        s
+                    s.pop();
+                } else {
+                    s.push_str(&format!(", joints={:?})", m.joint_names));
+                }
+                s
+            })
+        })
     }
 }
 
 #[pyfunction]
 fn model_cartesian() -> PyResult<PyRobot> {
-    Ok(PyRobot::new(library::cartesian().py()?))
+    guard(|| Ok(PyRobot::new(library::cartesian().py()?)))
 }
 #[pyfunction]
 fn model_elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> PyResult<PyRobot> {
-    Ok(PyRobot::new(
-        library::elbow_spherical_wrist(d1, a2, a3, d6).py()?,
-    ))
+    guard(|| {
+        Ok(PyRobot::new(
+            library::elbow_spherical_wrist(d1, a2, a3, d6).py()?,
+        ))
+    })
 }
 #[pyfunction]
 fn model_puma560() -> PyResult<PyRobot> {
-    Ok(PyRobot::new(library::puma560().py()?))
+    guard(|| Ok(PyRobot::new(library::puma560().py()?)))
 }
 #[pyfunction]
 fn model_stanford() -> PyResult<PyRobot> {
-    Ok(PyRobot::new(library::stanford().py()?))
+    guard(|| Ok(PyRobot::new(library::stanford().py()?)))
 }
 #[pyfunction]
 fn model_ur5() -> PyResult<PyRobot> {
-    Ok(PyRobot::new(library::ur5().py()?))
+    guard(|| Ok(PyRobot::new(library::ur5().py()?)))
 }
 #[pyfunction]
 fn model_planar_2r(l1: f64, l2: f64, m1: f64, m2: f64) -> PyResult<PyRobot> {
-    Ok(PyRobot::new(library::planar_2r(l1, l2, m1, m2).py()?))
+    guard(|| Ok(PyRobot::new(library::planar_2r(l1, l2, m1, m2).py()?)))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
