@@ -122,7 +122,7 @@ pub fn aba_unchecked(
         let u_vec = ia * s;
         let d = s.dot(&u_vec);
         let scale = ia.amax();
-        if d.is_nan() || d <= 1e-12 * scale || !d.is_finite() {
+        if !d.is_finite() || d <= 1e-12 * scale {
             return Err(Error::NotPositiveDefinite {
                 what: "joint-space inertia D(q)".into(),
                 detail: format!(

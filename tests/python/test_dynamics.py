@@ -14,7 +14,7 @@ from conftest import erd_urdf
 
 pin = pytest.importorskip("pinocchio")
 
-URDF_ROBOTS = ["ur5", "panda", "talos", "solo12"]
+URDF_ROBOTS = ["ur5", "panda", "talos", "solo12", "romeo", "baxter", "tiago", "kinova", "xarm7", "z1", "double_pendulum_continuous", "allegro"]
 
 
 def assert_rel(ours, expect, tol=1e-9, what=""):
@@ -87,7 +87,7 @@ def compare_with_pinocchio(pair: PinPair, rng, trials=3):
 def test_urdf_dynamics_match_pinocchio(name):
     path = erd_urdf(name)
     pair = PinPair(dv.Robot.from_urdf(path), pin.buildModelFromUrdf(path))
-    compare_with_pinocchio(pair, np.random.default_rng(abs(hash(name)) % 2**32), trials=3)
+    compare_with_pinocchio(pair, np.random.default_rng(URDF_ROBOTS.index(name)), trials=3)
 
 
 def test_urdf_external_wrenches_match_pinocchio():
