@@ -5,13 +5,14 @@ Shapes: ``dof`` = number of joints; functions taking ``q`` accept ``(dof,)`` or 
 """
 
 from os import PathLike
-from typing import Any, Optional, Sequence, Union
+from typing import Any, Iterable, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
+
 
 __version__: str
 BUILTIN_NAMES: list[str]
@@ -60,6 +61,7 @@ class UnknownNameError(DenavitError, KeyError):
 class DenavitIOError(DenavitError, OSError):
     """A file could not be read or written."""
 
+@final
 class DHLink:
     """One row of a DH table with its joint, limits and inertia. Angles in radians, lengths in m.
 
@@ -67,8 +69,8 @@ class DHLink:
     ``[ixx, iyy, izz, ixy, ixz, iyz]``, or (3,) diagonal. ``com`` is in link frame i.
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         a: float = 0.0,
         alpha: float = 0.0,
         d: float = 0.0,
@@ -81,7 +83,7 @@ class DHLink:
         name: Optional[str] = None,
         velocity_limit: Optional[float] = None,
         effort_limit: Optional[float] = None,
-    ) -> None: ...
+    ) -> DHLink: ...
     @property
     def a(self) -> float: ...
     @property
@@ -103,6 +105,7 @@ class DHLink:
     @property
     def name(self) -> Optional[str]: ...
 
+@final
 class SingularityReport:
     """The singularity report of one configuration (``Robot.singularity``). Sizes: ``rows``
     selected task rows, ``k = min(rows, dof)``."""
@@ -155,6 +158,7 @@ class SingularityReport:
     def to_dict(self) -> dict[str, Any]:
         """The report as plain Python values (for JSON)."""
 
+@final
 class Robot:
     """A robot: an immutable model plus a pool of workspaces. Thread-safe."""
 
@@ -244,6 +248,9 @@ class Robot:
         """Joint axes (dof, 3), unit vectors in each joint's own frame (DH joints: z)."""
     def joint_poses(self, q: ArrayLike) -> FloatArray:
         """World pose of every joint frame, (dof, 4, 4), or (N, dof, 4, 4) for q of shape (N, dof)."""
+    def symbolic(self, numeric: bool = False, symbols: Iterable[str] = ..., frame: Optional[str] = None) -> Any:
+        """Symbolic A_i, T_0^i and J(q) in the notes' shorthand (a ``denavit.symbolic.SymbolicRobot``;
+        needs sympy). Defined in Python (``denavit/__init__.py``), attached to this class."""
     def to_urdf(self, path: Union[str, PathLike[str], None] = None) -> str:
         """The robot as URDF text (also written to ``path`` when given). Moving links' frames are
         their joint frames and carry the inertias; other frames are massless links on fixed
@@ -391,20 +398,21 @@ def model_planar_2r(l1: float, l2: float, m1: float, m2: float) -> Robot: ...
 
 # --- Lagrangian systems, planar elbow drives, coupling, simulation (src/python/lagrangian.rs) ---
 
+@final
 class PlanarElbow:
     """A planar elbow arm (vertical plane, gravity along -y) in one drive arrangement:
     ``"direct"`` (relative angles), ``"remote"`` (absolute angles, link 2 driven from the base) or
     ``"parallelogram"`` (five-bar linkage, absolute angles of the two driven links). ``m``, ``l``,
     ``lc``, ``I`` have 2 entries (4 for the parallelogram); all None gives the default arm."""
-    def __init__(
-        self,
+    def __new__(
+        cls,
         drive: str,
         m: Optional[ArrayLike] = None,
         l: Optional[ArrayLike] = None,
         lc: Optional[ArrayLike] = None,
         I: Optional[ArrayLike] = None,
         g: float = 9.81,
-    ) -> None: ...
+    ) -> PlanarElbow: ...
     @property
     def drive(self) -> str: ...
     @property
@@ -451,6 +459,7 @@ class PlanarElbow:
     def elbow_and_tool(self, q: ArrayLike) -> tuple[tuple[float, float], tuple[float, float]]:
         """Elbow and tool positions (m)."""
 
+@final
 class Coupling:
     """Result of a coupling analysis (indices 0-based; str() gives a summary)."""
     @property
@@ -491,6 +500,7 @@ class Coupling:
     def dof(self) -> int: ...
     def to_dict(self) -> dict[str, Any]: ...
 
+@final
 class JointTrajectory:
     """Cubic or quintic joint-space polynomial from t0 to tf (holds its end values outside)."""
     @staticmethod
@@ -520,6 +530,7 @@ class JointTrajectory:
     def coefficients(self) -> FloatArray:
         """(n, 6), in s = t - t0, lowest degree first."""
 
+@final
 class SimulationResult:
     """t (S,), q, v, tau (S, n), energy K + V (S,)."""
     @property

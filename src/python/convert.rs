@@ -174,13 +174,44 @@ pub fn fixed(obj: &Bound<'_, PyAny>, what: &str, shape: &[usize]) -> PyResult<Ve
     Ok(data)
 }
 
-/// A 4x4 pose, also from an object with a 4x4 `.A` (spatialmath `SE3`).
-pub fn pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix4<f64>> {
-    let src = if !obj.hasattr("shape")? && obj.hasattr("A")? {
-        obj.getattr("A")?
+/// The array-like behind a pose argument: numpy arrays and nested lists as they are; an object
+/// with a 4x4 `.A` (spatialmath / Robotics Toolbox `SE3`; `.A` is a list of arrays when the
+/// `SE3` holds several poses) or `.homogeneous` (Pinocchio `SE3`) gives that matrix; a list or
+/// tuple of such objects gives the list of their matrices (read as `(N, 4, 4)`). Every function
+/// that takes poses reads them through this.
+pub fn pose_source<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if obj.cast::<numpy::PyUntypedArray>().is_ok() {
+        return Ok(obj.clone());
+    }
+    for attr in ["A", "homogeneous"] {
+        if obj.hasattr(attr)? {
+            return obj.getattr(attr);
+        }
+    }
+    let items: Option<Vec<Bound<'py, PyAny>>> = if let Ok(l) = obj.cast::<pyo3::types::PyList>() {
+        Some(l.iter().collect())
+    } else if let Ok(t) = obj.cast::<pyo3::types::PyTuple>() {
+        Some(t.iter().collect())
     } else {
-        obj.clone()
+        None
     };
+    if let Some(items) = items {
+        if let Some(first) = items.first() {
+            if first.hasattr("A")? || first.hasattr("homogeneous")? {
+                let mats = items
+                    .iter()
+                    .map(pose_source)
+                    .collect::<PyResult<Vec<_>>>()?;
+                return Ok(pyo3::types::PyList::new(obj.py(), mats)?.into_any());
+            }
+        }
+    }
+    Ok(obj.clone())
+}
+
+/// A 4x4 pose: an array-like, a spatialmath `SE3` (`.A`) or a Pinocchio `SE3` (`.homogeneous`).
+pub fn pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix4<f64>> {
+    let src = pose_source(obj)?;
     let d = fixed(&src, what, &[4, 4])?;
     Ok(Matrix4::from_row_slice(&d))
 }
