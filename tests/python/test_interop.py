@@ -113,7 +113,7 @@ def test_docs_denavit_names_exist():
     missing = sorted(n for n in names if not hasattr(robot, n) and n not in pending)
     assert not missing, f"docs/conventions.md names Robot attributes that do not exist: {missing}"
     for cell in _table_cells(2):
-        for path in re.findall(r"dv\.([A-Za-z_.]+[A-Za-z_])", cell):
+        for path in re.findall(r"dv\.([A-Za-z_][A-Za-z0-9_.]*[A-Za-z0-9_])", cell):
             obj = dv
             for part in path.split("."):
                 obj = getattr(obj, part)
