@@ -221,7 +221,7 @@ impl PyRobot {
         let n = self.model().dof();
         let q = convert::rows(q, "q", n)?;
         self.map_rows(py, &[&q], &[n, n, n], |m: &Model, d, ins, out| {
-            lagrange::christoffel_unchecked(m, d, ins[0]);
+            lagrange::christoffel(m, d, ins[0])?;
             out.copy_from_slice(&d.christoffel);
             Ok(())
         })
