@@ -8,6 +8,36 @@ use denavit::{models, Data, Error, Force, Inertia, Model, Motion, SE3};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+/// Counts heap allocations per thread, to check that the algorithms allocate nothing per call.
+struct CountingAllocator;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 fn rvec(rng: &mut ChaCha8Rng, n: usize, r: f64) -> Vec<f64> {
     (0..n).map(|_| rng.random_range(-r..r)).collect()
@@ -594,4 +624,35 @@ fn planar_2r_matches_closed_form() {
             DMatrix::from_row_slice(2, 2, &[h * v[1], h * (v[0] + v[1]), -h * v[0], 0.0]);
         assert!((cm - expect_c).amax() < 1e-12);
     }
+}
+
+#[test]
+fn algorithms_do_not_allocate_per_call() {
+    let m = random_tree(6, 10);
+    let mut data = Data::new(&m);
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    let (q, v, a) = config(&m, &mut rng);
+    let f_ext = vec![Force::zero(); m.dof()];
+    let run = |data: &mut Data| {
+        algorithm::rnea(&m, data, &q, &v, &a).unwrap();
+        algorithm::rnea_with_external(&m, data, &q, &v, &a, &f_ext).unwrap();
+        algorithm::nonlinear_effects(&m, data, &q, &v).unwrap();
+        algorithm::gravity_torques(&m, data, &q).unwrap();
+        algorithm::crba(&m, data, &q).unwrap();
+        algorithm::aba(&m, data, &q, &v, &a).unwrap();
+        algorithm::coriolis_matrix(&m, data, &q, &v).unwrap();
+        lagrange::mass_matrix_derivative(&m, data, &q).unwrap();
+        algorithm::christoffel(&m, data, &q).unwrap();
+        algorithm::kinetic_energy(&m, data, &q, &v).unwrap();
+        algorithm::potential_energy(&m, data, &q).unwrap();
+        algorithm::center_of_mass(&m, data, &q).unwrap();
+    };
+    run(&mut data); // sizes the lazy n^3 buffers
+    let before = allocations();
+    run(&mut data);
+    assert_eq!(
+        allocations() - before,
+        0,
+        "an algorithm allocated on the heap"
+    );
 }
