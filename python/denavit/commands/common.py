@@ -54,7 +54,8 @@ def read_q(robot: Robot, args, default_deg=None) -> np.ndarray:
         return np.where(revolute, np.radians(default_deg), 0.0)
     # Any other robot: the middle of the limits where finite, else zero.
     lo, hi = robot.lower_limits, robot.upper_limits
-    return np.where(np.isfinite(lo) & np.isfinite(hi), 0.5 * (lo + hi), 0.0)
+    finite = np.isfinite(lo) & np.isfinite(hi)
+    return np.where(finite, 0.5 * (np.where(finite, lo, 0.0) + np.where(finite, hi, 0.0)), 0.0)
 
 
 def fmt_matrix(m, indent: str = "  ", prec: int = 4) -> str:
