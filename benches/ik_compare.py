@@ -65,11 +65,11 @@ def plain_urdf(path: str) -> str:
 
 
 def rtb_from_dh(robot: denavit.Robot):
-    links = []
-    for row in robot.dh_table():
-        links.append(
-            rtb.RevoluteDH(a=row["a"], alpha=row["alpha"], d=row["d"], offset=row["theta"], qlim=list(row["limits"]))
-        )
+    lo, hi = robot.lower_limits, robot.upper_limits
+    links = [
+        rtb.RevoluteDH(a=row["a"], alpha=row["alpha"], d=row["d"], offset=row["theta"], qlim=[lo[i], hi[i]])
+        for i, row in enumerate(robot.dh_table())
+    ]
     return rtb.DHRobot(links, name=robot.name)
 
 
