@@ -319,7 +319,7 @@ class Robot:
 
     # --- inverse kinematics ---
     def ik(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None,
-           axes: Union[str, Sequence[int], None] = "all", *, max_iterations: int = 100, restarts: int = 50,
+           axes: Union[str, Sequence[int], None] = None, *, max_iterations: int = 100, restarts: int = 50,
            seed: int = 0, position_tolerance: float = 1e-10, orientation_tolerance: float = 1e-10,
            tol: Optional[float] = None, respect_limits: bool = True, initial_damping: float = 1e-3,
            unreachable_residual: float = 1e-6) -> IkResult:
@@ -329,7 +329,7 @@ class Robot:
         SE3), a (3,) position with ``axes="position"``; a stack (N, 4, 4) / (N, 3) is solved in
         parallel with the GIL released and gives arrays. ``q0``: (dof,) or (N, dof); None starts
         at random. ``axes``: "all", "position", "orientation" or rows 0-5 of [x, y, z, rx, ry, rz].
-        ``tol`` sets both tolerances. Status "unreachable" when the target is beyond the reach
+        None means "all". ``tol`` sets both tolerances. Status "unreachable" when the target is beyond the reach
         bound or every attempt ends at a least-squares minimum with residual > unreachable_residual
         (q is then the best least-squares pose); "singular" when the best pose is within that
         residual at a singular Jacobian; never success unless converged."""
@@ -340,6 +340,7 @@ class Robot:
         or a (3,) position for PPP / 2R arms. InvalidParameterError when no closed form applies."""
 
 
+@final
 class IkResult:
     """Result of ``Robot.ik``: scalars for one target, arrays (and a list of statuses) for N."""
     @property
@@ -364,6 +365,7 @@ class IkResult:
     def orientation_error(self) -> Any:
         """Rotation angle of R* R(q)^T in rad: float, or (N,) array."""
 
+@final
 class IkSolutions:
     """Result of ``Robot.ik_all``: every closed-form solution."""
     @property

@@ -168,11 +168,7 @@ fn parse_options(
 /// Targets as poses, and whether the input was a stack. A 3-vector (or (N, 3)) is a position
 /// with identity rotation; `position_ok` says whether that is allowed.
 fn parse_targets(target: &Bound<'_, PyAny>, position_ok: bool) -> PyResult<(Vec<SE3>, bool, bool)> {
-    let src = if !target.hasattr("shape")? && target.hasattr("A")? {
-        target.getattr("A")?
-    } else {
-        target.clone()
-    };
+    let src = convert::pose_source(target)?;
     let (d, shape) = convert::to_f64_array(&src, "target")?;
     if let Some(k) = d.iter().position(|x| !x.is_finite()) {
         return Err(super::errors::NonFiniteError::new_err(format!(
