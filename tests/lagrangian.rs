@@ -14,11 +14,13 @@ use nalgebra::{DMatrix, DVector};
 const G: f64 = 9.81;
 
 /// A point on the plane for each link's centre of mass, and which joint rates turn each link.
+type ComFn = Box<dyn Fn(&[f64]) -> Vec<[f64; 2]>>;
+
 struct Geometry {
     m: Vec<f64>,
     inertia: Vec<f64>,
     /// r_ci(q) for each link.
-    com: Box<dyn Fn(&[f64]) -> Vec<[f64; 2]>>,
+    com: ComFn,
     /// omega_i = w[i] . qd.
     w: Vec<[f64; 2]>,
 }
@@ -77,7 +79,7 @@ fn geometry(arm: &PlanarElbow) -> Geometry {
     let (l, lc) = (arm.lengths().to_vec(), arm.com_distances().to_vec());
     let add = |a: [f64; 2], s: f64, b: [f64; 2]| [a[0] + s * b[0], a[1] + s * b[1]];
     let o = [0.0, 0.0];
-    let (com, w): (Box<dyn Fn(&[f64]) -> Vec<[f64; 2]>>, Vec<[f64; 2]>) = match arm.drive() {
+    let (com, w): (ComFn, Vec<[f64; 2]>) = match arm.drive() {
         Drive::Direct => (
             Box::new(move |q: &[f64]| {
                 vec![
@@ -414,7 +416,7 @@ fn parallelogram_decoupled_exactly_when_condition_holds() {
             !c.decoupled && c.has_centrifugal && !c.has_coriolis && !c.inertia_diagonal,
             "m4 = {m4}: {c}"
         );
-        assert!(!c.gravity_coupled && c.inertia_constant == false);
+        assert!(!c.gravity_coupled && !c.inertia_constant);
         // every suggested parameter change restores decoupling
         // with m4 = 0 the lc4 change is impossible (its divisor m4 l1 is 0)
         assert_eq!(
@@ -777,7 +779,10 @@ fn bad_inputs_are_errors() {
 fn drive_comparison_uses_the_same_link_motion() {
     use denavit::lagrangian::planar_elbow::{compare_drives, default_motion};
     let motion = default_motion().unwrap();
-    let arms: Vec<PlanarElbow> = Drive::ALL.iter().map(|&d| PlanarElbow::default_arm(d)).collect();
+    let arms: Vec<PlanarElbow> = Drive::ALL
+        .iter()
+        .map(|&d| PlanarElbow::default_arm(d))
+        .collect();
     let out = compare_drives(&arms, &motion, 201).unwrap();
     assert_eq!(out.len(), 3);
     // the link angles are the same for all three: direct q2 = theta2 - theta1, parallelogram
@@ -801,13 +806,20 @@ fn drive_comparison_uses_the_same_link_motion() {
     let arm = &arms[2];
     let d = arm.try_mass_matrix(&p.q[50]).unwrap();
     assert!(d[(0, 1)].abs() < 1e-15);
-    assert!(p.interaction_peak[0] < 1e-12 && p.interaction_peak[1] < 1e-12, "{:?}", p.interaction_peak);
+    assert!(
+        p.interaction_peak[0] < 1e-12 && p.interaction_peak[1] < 1e-12,
+        "{:?}",
+        p.interaction_peak
+    );
     assert!(out[0].interaction_peak[0] > 1.0 && out[1].interaction_peak[0] > 1.0);
     // virtual work: with q_direct = (theta1, theta2 - theta1) and q_remote = theta, the same
     // motion of the same two links needs tau_remote = (tau_d1 - tau_d2, tau_d2)
     for s in 0..201 {
         let (d, r) = (out[0].tau[s], out[1].tau[s]);
-        assert!((r[0] - (d[0] - d[1])).abs() < 1e-10 && (r[1] - d[1]).abs() < 1e-10, "{d:?} vs {r:?}");
+        assert!(
+            (r[0] - (d[0] - d[1])).abs() < 1e-10 && (r[1] - d[1]).abs() < 1e-10,
+            "{d:?} vs {r:?}"
+        );
     }
 }
 
@@ -829,16 +841,24 @@ fn direct_drive_equals_robot_planar_2r() {
     for q in sample_qs() {
         let d = algorithm::crba(&model, &mut data, &q).unwrap().clone();
         assert!((d - arm.try_mass_matrix(&q).unwrap()).amax() < 1e-12);
-        let c = algorithm::christoffel(&model, &mut data, &q).unwrap().to_vec();
+        let c = algorithm::christoffel(&model, &mut data, &q)
+            .unwrap()
+            .to_vec();
         for (a, b) in c.iter().zip(arm.christoffel(&q).unwrap().as_slice()) {
             assert!((a - b).abs() < 1e-12, "{c:?}");
         }
-        let g = algorithm::gravity_torques(&model, &mut data, &q).unwrap().clone();
+        let g = algorithm::gravity_torques(&model, &mut data, &q)
+            .unwrap()
+            .clone();
         assert!((g - user.gravity_torques(&q).unwrap()).amax() < 1e-12);
-        let tau = algorithm::rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+        let tau = algorithm::rnea(&model, &mut data, &q, &qd, &qdd)
+            .unwrap()
+            .clone();
         assert!((&tau - user.inverse_dynamics(&q, &qd, &qdd).unwrap()).amax() < 1e-12);
         assert!((&tau - arm.inverse_dynamics(&q, &qd, &qdd).unwrap()).amax() < 1e-12);
-        let a = algorithm::aba(&model, &mut data, &q, &qd, tau.as_slice()).unwrap().clone();
+        let a = algorithm::aba(&model, &mut data, &q, &qd, tau.as_slice())
+            .unwrap()
+            .clone();
         assert!((a - user.forward_dynamics(&q, &qd, tau.as_slice()).unwrap()).amax() < 1e-11);
         let k = algorithm::kinetic_energy(&model, &mut data, &q, &qd).unwrap();
         assert!((k - user.kinetic_energy(&q, &qd).unwrap()).abs() < 1e-12);
@@ -848,8 +868,14 @@ fn direct_drive_equals_robot_planar_2r() {
     // the same coupling analysis
     let a = analyze_model(&model, &CouplingOptions::default()).unwrap();
     let b = arm.coupling(&CouplingOptions::default()).unwrap();
-    assert_eq!((a.nonzero_christoffel, a.has_coriolis, a.has_centrifugal), (b.nonzero_christoffel, b.has_coriolis, b.has_centrifugal));
-    assert_eq!((a.inertia_diagonal, a.gravity_coupling, a.decoupled), (b.inertia_diagonal, b.gravity_coupling, b.decoupled));
+    assert_eq!(
+        (a.nonzero_christoffel, a.has_coriolis, a.has_centrifugal),
+        (b.nonzero_christoffel, b.has_coriolis, b.has_centrifugal)
+    );
+    assert_eq!(
+        (a.inertia_diagonal, a.gravity_coupling, a.decoupled),
+        (b.inertia_diagonal, b.gravity_coupling, b.decoupled)
+    );
     // the same simulated motion, and energy conserved by the Robot plant too
     let (q0, v0) = ([0.2, 1.1], [1.5, -2.0]);
     let mut robot = ModelPlant::new(&model);
@@ -857,7 +883,10 @@ fn direct_drive_equals_robot_planar_2r() {
     let mut plant = arm.clone();
     let rb = rk4(&mut plant, &mut no_torque, &q0, &v0, 0.0, 1.0, 1e-3).unwrap();
     for s in 0..ra.len() {
-        assert!((ra.q_at(s)[0] - rb.q_at(s)[0]).abs() < 1e-9 && (ra.q_at(s)[1] - rb.q_at(s)[1]).abs() < 1e-9);
+        assert!(
+            (ra.q_at(s)[0] - rb.q_at(s)[0]).abs() < 1e-9
+                && (ra.q_at(s)[1] - rb.q_at(s)[1]).abs() < 1e-9
+        );
         assert!((ra.energy[s] - ra.energy[0]).abs() < 1e-7 * 20.0);
     }
 }

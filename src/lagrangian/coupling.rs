@@ -384,7 +384,10 @@ impl fmt::Display for Coupling {
 /// where both are finite, else within `opts.range`.
 pub fn analyze_model(model: &Model, opts: &CouplingOptions) -> Result<Coupling> {
     let n = model.dof();
-    let unit = CouplingOptions { range: (0.0, 1.0), ..opts.clone() };
+    let unit = CouplingOptions {
+        range: (0.0, 1.0),
+        ..opts.clone()
+    };
     let raw = unit.points(n)?;
     let mut data = Data::new(model);
     let mut samples = Vec::with_capacity(raw.len());
@@ -392,7 +395,11 @@ pub fn analyze_model(model: &Model, opts: &CouplingOptions) -> Result<Coupling> 
         let q: Vec<f64> = (0..n)
             .map(|i| {
                 let (lo, hi) = (model.lower_limits[i], model.upper_limits[i]);
-                let (a, b) = if lo.is_finite() && hi.is_finite() && lo < hi { (lo, hi) } else { opts.range };
+                let (a, b) = if lo.is_finite() && hi.is_finite() && lo < hi {
+                    (lo, hi)
+                } else {
+                    opts.range
+                };
                 a + (b - a) * u[i]
             })
             .collect();
@@ -416,7 +423,12 @@ pub fn analyze_model(model: &Model, opts: &CouplingOptions) -> Result<Coupling> 
             let col = (m2 - m1 * 8.0 + p1 * 8.0 - p2) / (12.0 * h);
             gravity_jacobian.set_column(j, &col);
         }
-        samples.push(CouplingSample { mass_matrix, christoffel, gravity, gravity_jacobian });
+        samples.push(CouplingSample {
+            mass_matrix,
+            christoffel,
+            gravity,
+            gravity_jacobian,
+        });
     }
     analyze_samples(&samples, opts.tol)
 }

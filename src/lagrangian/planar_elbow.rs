@@ -463,15 +463,28 @@ pub fn default_motion() -> Result<super::simulate::JointTrajectory> {
 /// link angles (upper arm, forearm tool-side direction; see
 /// [`PlanarElbow::joint_from_link_angles`]), sampled at `samples` uniform times over the
 /// motion's interval, with the peak and RMS torque of each motor.
-pub fn compare_drives(arms: &[PlanarElbow], motion: &super::simulate::JointTrajectory, samples: usize) -> Result<Vec<DriveTorques>> {
+pub fn compare_drives(
+    arms: &[PlanarElbow],
+    motion: &super::simulate::JointTrajectory,
+    samples: usize,
+) -> Result<Vec<DriveTorques>> {
     if motion.dof() != 2 {
-        return Err(Error::SizeMismatch { what: "motion joints (two link angles)".into(), expected: 2, got: motion.dof() });
+        return Err(Error::SizeMismatch {
+            what: "motion joints (two link angles)".into(),
+            expected: 2,
+            got: motion.dof(),
+        });
     }
     if samples < 2 {
-        return Err(Error::InvalidParameter { what: "samples".into(), message: "need at least 2".into() });
+        return Err(Error::InvalidParameter {
+            what: "samples".into(),
+            message: "need at least 2".into(),
+        });
     }
     let (t0, t1) = motion.interval();
-    let times: Vec<f64> = (0..samples).map(|s| t0 + (t1 - t0) * s as f64 / (samples - 1) as f64).collect();
+    let times: Vec<f64> = (0..samples)
+        .map(|s| t0 + (t1 - t0) * s as f64 / (samples - 1) as f64)
+        .collect();
     arms.iter()
         .map(|arm| {
             let mut q_out = Vec::with_capacity(samples);
@@ -480,7 +493,8 @@ pub fn compare_drives(arms: &[PlanarElbow], motion: &super::simulate::JointTraje
             let (mut th, mut thd, mut thdd) = ([0.0; 2], [0.0; 2], [0.0; 2]);
             for &t in &times {
                 motion.evaluate(t, &mut th, &mut thd, &mut thdd);
-                let j = arm.joint_from_link_angles([th[0], th[1], thd[0], thd[1], thdd[0], thdd[1]]);
+                let j =
+                    arm.joint_from_link_angles([th[0], th[1], thd[0], thd[1], thdd[0], thdd[1]]);
                 let tau = arm.inverse_dynamics(&j[0..2], &j[2..4], &j[4..6])?;
                 let d = arm.try_mass_matrix(&j[0..2])?;
                 let c = arm.christoffel(&j[0..2])?;
@@ -497,10 +511,21 @@ pub fn compare_drives(arms: &[PlanarElbow], motion: &super::simulate::JointTraje
             for k in 0..2 {
                 peak[k] = tau_out.iter().map(|x| x[k].abs()).fold(0.0, f64::max);
                 let h = (t1 - t0) / (samples - 1) as f64;
-                let integral: f64 = tau_out.windows(2).map(|w| 0.5 * h * (w[0][k].powi(2) + w[1][k].powi(2))).sum();
+                let integral: f64 = tau_out
+                    .windows(2)
+                    .map(|w| 0.5 * h * (w[0][k].powi(2) + w[1][k].powi(2)))
+                    .sum();
                 rms[k] = (integral / (t1 - t0)).sqrt();
             }
-            Ok(DriveTorques { drive: arm.drive(), t: times.clone(), q: q_out, tau: tau_out, peak, rms, interaction_peak: interaction })
+            Ok(DriveTorques {
+                drive: arm.drive(),
+                t: times.clone(),
+                q: q_out,
+                tau: tau_out,
+                peak,
+                rms,
+                interaction_peak: interaction,
+            })
         })
         .collect()
 }

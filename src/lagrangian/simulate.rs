@@ -365,7 +365,7 @@ where
             message: "must be finite, >= 0 and not both 0".into(),
         });
     }
-    if !(opts.h_max > 0.0) || opts.h0.is_some_and(|h| !positive(h)) {
+    if opts.h_max.is_nan() || opts.h_max <= 0.0 || opts.h0.is_some_and(|h| !positive(h)) {
         return Err(Error::InvalidParameter {
             what: "h0, h_max".into(),
             message: "steps must be positive".into(),
@@ -485,7 +485,7 @@ impl JointTrajectory {
         check_vector("q_end", q1, q0.len())?;
         check_finite("q_start", q0)?;
         check_finite("t0, tf", &[t0, tf])?;
-        if !(tf > t0) {
+        if tf <= t0 {
             return Err(Error::InvalidParameter {
                 what: "tf".into(),
                 message: format!("end time {tf} must be after start time {t0}"),
@@ -671,7 +671,10 @@ pub struct ModelPlant<'a> {
 impl<'a> ModelPlant<'a> {
     /// A plant for `model` (allocates one workspace).
     pub fn new(model: &'a crate::Model) -> Self {
-        Self { model, data: crate::Data::new(model) }
+        Self {
+            model,
+            data: crate::Data::new(model),
+        }
     }
 }
 
@@ -680,15 +683,21 @@ impl Plant for ModelPlant<'_> {
         self.model.dof()
     }
     fn accelerations(&mut self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> Result<()> {
-        out.copy_from_slice(crate::algorithm::aba(self.model, &mut self.data, q, qd, tau)?.as_slice());
+        out.copy_from_slice(
+            crate::algorithm::aba(self.model, &mut self.data, q, qd, tau)?.as_slice(),
+        );
         Ok(())
     }
     fn torques(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()> {
-        out.copy_from_slice(crate::algorithm::rnea(self.model, &mut self.data, q, qd, qdd)?.as_slice());
+        out.copy_from_slice(
+            crate::algorithm::rnea(self.model, &mut self.data, q, qd, qdd)?.as_slice(),
+        );
         Ok(())
     }
     fn total_energy(&mut self, q: &[f64], qd: &[f64]) -> Result<f64> {
-        Ok(crate::algorithm::kinetic_energy(self.model, &mut self.data, q, qd)?
-            + crate::algorithm::potential_energy(self.model, &mut self.data, q)?)
+        Ok(
+            crate::algorithm::kinetic_energy(self.model, &mut self.data, q, qd)?
+                + crate::algorithm::potential_energy(self.model, &mut self.data, q)?,
+        )
     }
 }

@@ -6,9 +6,13 @@
 use super::convert::{self, Rows};
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
-use crate::lagrangian::coupling::{analyze_model, analyze_samples, CouplingOptions, CouplingSample};
+use crate::lagrangian::coupling::{
+    analyze_model, analyze_samples, CouplingOptions, CouplingSample,
+};
 use crate::lagrangian::planar_elbow::{compare_drives as compare, default_motion};
-use crate::lagrangian::simulate::{dopri5, rk4, AdaptiveOptions, JointTrajectory, ModelPlant, Plant, Trajectory};
+use crate::lagrangian::simulate::{
+    dopri5, rk4, AdaptiveOptions, JointTrajectory, ModelPlant, Plant, Trajectory,
+};
 use crate::lagrangian::{Christoffel, Coupling, Drive, LagrangianSystem, PlanarElbow};
 use nalgebra::{DMatrix, DVector};
 use pyo3::prelude::*;
@@ -24,16 +28,27 @@ fn map<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let out_len: usize = item.iter().product();
     let batched = inputs.iter().any(|r| r.batched);
-    let n = inputs.iter().filter(|r| r.batched).map(|r| r.rows).max().unwrap_or(1);
+    let n = inputs
+        .iter()
+        .filter(|r| r.batched)
+        .map(|r| r.rows)
+        .max()
+        .unwrap_or(1);
     for r in inputs.iter().filter(|r| r.batched) {
         if r.rows != n {
-            return Err(DimensionError::new_err(format!("batched inputs disagree on N: {} and {}", n, r.rows)));
+            return Err(DimensionError::new_err(format!(
+                "batched inputs disagree on N: {} and {}",
+                n, r.rows
+            )));
         }
     }
     let mut out = vec![0.0; n * out_len];
     guard(|| {
         for s in 0..n {
-            let rows: Vec<&[f64]> = inputs.iter().map(|r| r.row(if r.batched { s } else { 0 })).collect();
+            let rows: Vec<&[f64]> = inputs
+                .iter()
+                .map(|r| r.row(if r.batched { s } else { 0 }))
+                .collect();
             f(&rows, &mut out[s * out_len..(s + 1) * out_len]).py()?;
         }
         Ok(())
@@ -45,10 +60,15 @@ fn map<'py>(
 }
 
 fn params(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<Option<Vec<f64>>> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else { return Ok(None) };
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
     let (data, shape) = convert::to_f64_array(obj, what)?;
     if shape.len() != 1 {
-        return Err(DimensionError::new_err(format!("{what}: expected a 1-D sequence, got shape {}", convert::shape_str(&shape))));
+        return Err(DimensionError::new_err(format!(
+            "{what}: expected a 1-D sequence, got shape {}",
+            convert::shape_str(&shape)
+        )));
     }
     Ok(Some(data))
 }
@@ -75,14 +95,33 @@ impl PyPlanarElbow {
         g: f64,
     ) -> PyResult<Self> {
         let drive = Drive::parse(drive).py()?;
-        let p = [params(m, "m")?, params(l, "l")?, params(lc, "lc")?, params(I, "I")?];
+        let p = [
+            params(m, "m")?,
+            params(l, "l")?,
+            params(lc, "lc")?,
+            params(I, "I")?,
+        ];
         let arm = match p {
             [None, None, None, None] => {
                 let d = PlanarElbow::default_arm(drive);
-                PlanarElbow::new(drive, d.masses(), d.lengths(), d.com_distances(), d.inertias(), g).py()?
+                PlanarElbow::new(
+                    drive,
+                    d.masses(),
+                    d.lengths(),
+                    d.com_distances(),
+                    d.inertias(),
+                    g,
+                )
+                .py()?
             }
-            [Some(m), Some(l), Some(lc), Some(i)] => PlanarElbow::new(drive, &m, &l, &lc, &i, g).py()?,
-            _ => return Err(InvalidParameterError::new_err("give all of m, l, lc, I, or none of them (the documented default arm)")),
+            [Some(m), Some(l), Some(lc), Some(i)] => {
+                PlanarElbow::new(drive, &m, &l, &lc, &i, g).py()?
+            }
+            _ => {
+                return Err(InvalidParameterError::new_err(
+                    "give all of m, l, lc, I, or none of them (the documented default arm)",
+                ))
+            }
         };
         Ok(Self { arm })
     }
@@ -138,7 +177,11 @@ impl PyPlanarElbow {
     }
 
     /// D(q), shape (2, 2) or (N, 2, 2).
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = convert::rows(q, "q", 2)?;
         map(py, &[&q], &[2, 2], |r, o| {
             convert::write_row_major(&self.arm.try_mass_matrix(r[0])?, o);
@@ -146,7 +189,11 @@ impl PyPlanarElbow {
         })
     }
     /// c[i, j, k] = c_ijk, shape (2, 2, 2) or (N, 2, 2, 2).
-    fn christoffel<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn christoffel<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = convert::rows(q, "q", 2)?;
         map(py, &[&q], &[2, 2, 2], |r, o| {
             o.copy_from_slice(self.arm.christoffel(r[0])?.as_slice());
@@ -154,7 +201,12 @@ impl PyPlanarElbow {
         })
     }
     /// C(q, v) with C_kj = sum_i c_ijk v_i.
-    fn coriolis_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
         map(py, &[&q, &v], &[2, 2], |r, o| {
             convert::write_row_major(&self.arm.coriolis_matrix(r[0], r[1])?, o);
@@ -162,7 +214,11 @@ impl PyPlanarElbow {
         })
     }
     /// g(q) = dV/dq.
-    fn gravity_torques<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn gravity_torques<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = convert::rows(q, "q", 2)?;
         map(py, &[&q], &[2], |r, o| {
             o.copy_from_slice(self.arm.gravity_torques(r[0])?.as_slice());
@@ -170,7 +226,11 @@ impl PyPlanarElbow {
         })
     }
     /// d^2 V / dq_j dq_k, shape (2, 2).
-    fn potential_hessian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn potential_hessian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = convert::rows(q, "q", 2)?;
         map(py, &[&q], &[2, 2], |r, o| {
             convert::write_row_major(&self.arm.potential_hessian(r[0])?, o);
@@ -178,23 +238,48 @@ impl PyPlanarElbow {
         })
     }
     /// tau = D(q) a + C(q, v) v + g(q).
-    fn inverse_dynamics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>, a: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let (q, v, a) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?, convert::rows(a, "a", 2)?);
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q, v, a) = (
+            convert::rows(q, "q", 2)?,
+            convert::rows(v, "v", 2)?,
+            convert::rows(a, "a", 2)?,
+        );
         map(py, &[&q, &v, &a], &[2], |r, o| {
             o.copy_from_slice(self.arm.inverse_dynamics(r[0], r[1], r[2])?.as_slice());
             Ok(())
         })
     }
     /// a = D(q)^-1 (tau - C(q, v) v - g(q)).
-    fn forward_dynamics<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>, tau: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let (q, v, t) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?, convert::rows(tau, "tau", 2)?);
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q, v, t) = (
+            convert::rows(q, "q", 2)?,
+            convert::rows(v, "v", 2)?,
+            convert::rows(tau, "tau", 2)?,
+        );
         map(py, &[&q, &v, &t], &[2], |r, o| {
             o.copy_from_slice(self.arm.forward_dynamics(r[0], r[1], r[2])?.as_slice());
             Ok(())
         })
     }
     /// K = 1/2 v^T D(q) v (J).
-    fn kinetic_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn kinetic_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
         map(py, &[&q, &v], &[], |r, o| {
             o[0] = self.arm.kinetic_energy(r[0], r[1])?;
@@ -202,7 +287,11 @@ impl PyPlanarElbow {
         })
     }
     /// V(q) (J), zero at the base height.
-    fn potential_energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn potential_energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = convert::rows(q, "q", 2)?;
         map(py, &[&q], &[], |r, o| {
             o[0] = self.arm.potential_energy(r[0])?;
@@ -212,14 +301,32 @@ impl PyPlanarElbow {
     /// The coupling analysis (sampled, relative tolerance ``tol``).
     #[pyo3(signature = (samples=32, tol=1e-9, seed=0))]
     fn coupling(&self, samples: usize, tol: f64, seed: u64) -> PyResult<PyCoupling> {
-        let opts = CouplingOptions { samples, tol, seed, ..Default::default() };
-        Ok(PyCoupling { c: guard(|| self.arm.coupling(&opts).py())? })
+        let opts = CouplingOptions {
+            samples,
+            tol,
+            seed,
+            ..Default::default()
+        };
+        Ok(PyCoupling {
+            c: guard(|| self.arm.coupling(&opts).py())?,
+        })
     }
     /// Joint coordinates (q, qd, qdd) of this drive for absolute link angles (upper arm,
     /// forearm tool-side direction) and their rates.
-    fn joint_from_link_angles(&self, theta: &Bound<'_, PyAny>, theta_dot: &Bound<'_, PyAny>, theta_ddot: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-        let (t, w, a) = (convert::vector(theta, "theta", 2)?, convert::vector(theta_dot, "theta_dot", 2)?, convert::vector(theta_ddot, "theta_ddot", 2)?);
-        let j = self.arm.joint_from_link_angles([t[0], t[1], w[0], w[1], a[0], a[1]]);
+    fn joint_from_link_angles(
+        &self,
+        theta: &Bound<'_, PyAny>,
+        theta_dot: &Bound<'_, PyAny>,
+        theta_ddot: &Bound<'_, PyAny>,
+    ) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+        let (t, w, a) = (
+            convert::vector(theta, "theta", 2)?,
+            convert::vector(theta_dot, "theta_dot", 2)?,
+            convert::vector(theta_ddot, "theta_ddot", 2)?,
+        );
+        let j = self
+            .arm
+            .joint_from_link_angles([t[0], t[1], w[0], w[1], a[0], a[1]]);
         Ok((j[0..2].to_vec(), j[2..4].to_vec(), j[4..6].to_vec()))
     }
     /// The elbow and tool positions ``((x, y), (x, y))`` for joint coordinates q.
@@ -399,8 +506,20 @@ fn py_bool(b: bool) -> &'static str {
 /// The sampled configurations of the coupling analysis, shape (samples, dof).
 #[pyfunction]
 #[pyo3(signature = (dof, samples=32, seed=0, low=-std::f64::consts::PI, high=std::f64::consts::PI))]
-fn coupling_points<'py>(py: Python<'py>, dof: usize, samples: usize, seed: u64, low: f64, high: f64) -> PyResult<Bound<'py, PyAny>> {
-    let opts = CouplingOptions { samples, seed, range: (low, high), ..Default::default() };
+fn coupling_points<'py>(
+    py: Python<'py>,
+    dof: usize,
+    samples: usize,
+    seed: u64,
+    low: f64,
+    high: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let opts = CouplingOptions {
+        samples,
+        seed,
+        range: (low, high),
+        ..Default::default()
+    };
     let pts = opts.points(dof).py()?;
     convert::array(py, &[samples, dof], pts.concat())
 }
@@ -418,7 +537,10 @@ fn coupling_from_samples(
 ) -> PyResult<PyCoupling> {
     let (g, gs) = convert::to_f64_array(gravity, "gravity")?;
     let [s, n] = gs[..] else {
-        return Err(DimensionError::new_err(format!("gravity: expected (S, n), got {}", convert::shape_str(&gs))));
+        return Err(DimensionError::new_err(format!(
+            "gravity: expected (S, n), got {}",
+            convert::shape_str(&gs)
+        )));
     };
     let d = convert::fixed(mass_matrix, "mass_matrix", &[s, n, n])?;
     let c = convert::fixed(christoffel, "christoffel", &[s, n, n, n])?;
@@ -438,7 +560,9 @@ fn coupling_from_samples(
             }
         })
         .collect();
-    Ok(PyCoupling { c: analyze_samples(&samples, tol).py()? })
+    Ok(PyCoupling {
+        c: analyze_samples(&samples, tol).py()?,
+    })
 }
 
 /// A joint-space polynomial trajectory (cubic or quintic) from t0 to tf; outside the interval it
@@ -469,10 +593,25 @@ impl PyJointTrajectory {
     /// The cubic from q0 to q1 over [t0, tf] with end velocities v0, v1 (default 0).
     #[staticmethod]
     #[pyo3(signature = (q0, q1, t0, tf, v0=None, v1=None))]
-    fn cubic(q0: &Bound<'_, PyAny>, q1: &Bound<'_, PyAny>, t0: f64, tf: f64, v0: Option<&Bound<'_, PyAny>>, v1: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn cubic(
+        q0: &Bound<'_, PyAny>,
+        q1: &Bound<'_, PyAny>,
+        t0: f64,
+        tf: f64,
+        v0: Option<&Bound<'_, PyAny>>,
+        v1: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
         let (a, b) = endpoints(q0, q1)?;
         let n = a.len();
-        let tr = JointTrajectory::cubic_with_velocities(&a, &b, &opt_vec(v0, "v0", n)?, &opt_vec(v1, "v1", n)?, t0, tf).py()?;
+        let tr = JointTrajectory::cubic_with_velocities(
+            &a,
+            &b,
+            &opt_vec(v0, "v0", n)?,
+            &opt_vec(v1, "v1", n)?,
+            t0,
+            tf,
+        )
+        .py()?;
         Ok(Self { tr })
     }
     /// The quintic from q0 to q1 over [t0, tf] with end velocities and accelerations (default 0).
@@ -491,31 +630,64 @@ impl PyJointTrajectory {
     ) -> PyResult<Self> {
         let (a, b) = endpoints(q0, q1)?;
         let n = a.len();
-        let tr = JointTrajectory::quintic_with_boundary(&a, &b, &opt_vec(v0, "v0", n)?, &opt_vec(v1, "v1", n)?, &opt_vec(a0, "a0", n)?, &opt_vec(a1, "a1", n)?, t0, tf)
-            .py()?;
+        let tr = JointTrajectory::quintic_with_boundary(
+            &a,
+            &b,
+            &opt_vec(v0, "v0", n)?,
+            &opt_vec(v1, "v1", n)?,
+            &opt_vec(a0, "a0", n)?,
+            &opt_vec(a1, "a1", n)?,
+            t0,
+            tf,
+        )
+        .py()?;
         Ok(Self { tr })
     }
     /// (q, qd, qdd) at time(s) t: each (n,) for a scalar t, (N, n) for an array of N times.
-    fn evaluate<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
         // a Python or numpy scalar is read first: numpy's ascontiguousarray makes 0-d arrays 1-d
         let (ts, shape) = match t.extract::<f64>() {
             Ok(x) => (vec![x], vec![]),
             Err(_) => convert::to_f64_array(t, "t")?,
         };
         if shape.len() > 1 {
-            return Err(DimensionError::new_err("t: expected a scalar or a 1-D array"));
+            return Err(DimensionError::new_err(
+                "t: expected a scalar or a 1-D array",
+            ));
         }
         let n = self.tr.dof();
-        let (mut q, mut v, mut a) = (vec![0.0; n * ts.len()], vec![0.0; n * ts.len()], vec![0.0; n * ts.len()]);
+        let (mut q, mut v, mut a) = (
+            vec![0.0; n * ts.len()],
+            vec![0.0; n * ts.len()],
+            vec![0.0; n * ts.len()],
+        );
         for (s, &time) in ts.iter().enumerate() {
             if !time.is_finite() {
-                return Err(super::errors::NonFiniteError::new_err(format!("t[{s}] is not finite")));
+                return Err(super::errors::NonFiniteError::new_err(format!(
+                    "t[{s}] is not finite"
+                )));
             }
             let r = s * n..(s + 1) * n;
-            self.tr.evaluate(time, &mut q[r.clone()], &mut v[r.clone()], &mut a[r]);
+            self.tr
+                .evaluate(time, &mut q[r.clone()], &mut v[r.clone()], &mut a[r]);
         }
-        let shape_out = if shape.is_empty() { vec![n] } else { vec![ts.len(), n] };
-        PyTuple::new(py, [convert::array(py, &shape_out, q)?, convert::array(py, &shape_out, v)?, convert::array(py, &shape_out, a)?])
+        let shape_out = if shape.is_empty() {
+            vec![n]
+        } else {
+            vec![ts.len(), n]
+        };
+        PyTuple::new(
+            py,
+            [
+                convert::array(py, &shape_out, q)?,
+                convert::array(py, &shape_out, v)?,
+                convert::array(py, &shape_out, a)?,
+            ],
+        )
     }
     /// Start time.
     #[getter]
@@ -536,7 +708,11 @@ impl PyJointTrajectory {
     #[getter]
     fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.tr.dof();
-        convert::array(py, &[n, 6], (0..n).flat_map(|i| self.tr.coefficients(i)).collect())
+        convert::array(
+            py,
+            &[n, 6],
+            (0..n).flat_map(|i| self.tr.coefficients(i)).collect(),
+        )
     }
     fn __repr__(&self) -> String {
         let (a, b) = self.tr.interval();
@@ -598,7 +774,13 @@ impl PySimulationResult {
         self.tr.len()
     }
     fn __repr__(&self) -> String {
-        format!("SimulationResult(method='{}', samples={}, dof={}, evaluations={})", self.method, self.tr.len(), self.tr.dof, self.tr.evaluations)
+        format!(
+            "SimulationResult(method='{}', samples={}, dof={}, evaluations={})",
+            self.method,
+            self.tr.len(),
+            self.tr.dof,
+            self.tr.evaluations
+        )
     }
 }
 
@@ -615,12 +797,18 @@ impl PyPlant<'_> {
     fn fail(&mut self, e: PyErr) -> crate::Error {
         let msg = e.to_string();
         self.err.get_or_insert(e);
-        crate::Error::Numerical { what: "Python system".into(), message: msg }
+        crate::Error::Numerical {
+            what: "Python system".into(),
+            message: msg,
+        }
     }
     fn call_vec(&mut self, name: &str, args: &[&[f64]], out: &mut [f64]) -> crate::Result<()> {
         let py = self.obj.py();
         let r = (|| -> PyResult<Vec<f64>> {
-            let a: Vec<Bound<'_, PyAny>> = args.iter().map(|x| convert::array(py, &[x.len()], x.to_vec())).collect::<PyResult<_>>()?;
+            let a: Vec<Bound<'_, PyAny>> = args
+                .iter()
+                .map(|x| convert::array(py, &[x.len()], x.to_vec()))
+                .collect::<PyResult<_>>()?;
             let res = self.obj.call_method1(name, PyTuple::new(py, a)?)?;
             convert::vector(&res, name, out.len())
         })();
@@ -638,10 +826,22 @@ impl Plant for PyPlant<'_> {
     fn coordinates(&self) -> usize {
         self.n
     }
-    fn accelerations(&mut self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> crate::Result<()> {
+    fn accelerations(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        out: &mut [f64],
+    ) -> crate::Result<()> {
         self.call_vec("forward_dynamics", &[q, qd, tau], out)
     }
-    fn torques(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> crate::Result<()> {
+    fn torques(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> crate::Result<()> {
         self.call_vec("inverse_dynamics", &[q, qd, qdd], out)
     }
     fn total_energy(&mut self, q: &[f64], qd: &[f64]) -> crate::Result<f64> {
@@ -650,7 +850,14 @@ impl Plant for PyPlant<'_> {
         let r = (|| -> PyResult<(f64, f64)> {
             let qa = convert::array(py, &[q.len()], q.to_vec())?;
             let va = convert::array(py, &[qd.len()], qd.to_vec())?;
-            Ok((self.obj.call_method1("kinetic_energy", (&qa, va))?.extract()?, self.obj.call_method1("potential_energy", (qa,))?.extract()?))
+            Ok((
+                self.obj
+                    .call_method1("kinetic_energy", (&qa, va))?
+                    .extract()?,
+                self.obj
+                    .call_method1("potential_energy", (qa,))?
+                    .extract()?,
+            ))
         })();
         match r {
             Ok((a, b)) => {
@@ -698,7 +905,10 @@ fn integrate<P: Plant + ?Sized>(
             Err(e) => {
                 let msg = e.to_string();
                 err.get_or_insert(e);
-                Err(crate::Error::Numerical { what: "torque callable".into(), message: msg })
+                Err(crate::Error::Numerical {
+                    what: "torque callable".into(),
+                    message: msg,
+                })
             }
         }
     };
@@ -735,15 +945,27 @@ fn simulate(
     let method: &'static str = match method {
         "rk4" => "rk4",
         "dopri5" | "rk45" | "adaptive" => "dopri5",
-        other => return Err(InvalidParameterError::new_err(format!("method '{other}' is not 'rk4' or 'dopri5'"))),
+        other => {
+            return Err(InvalidParameterError::new_err(format!(
+                "method '{other}' is not 'rk4' or 'dopri5'"
+            )))
+        }
     };
     let torque = torque.filter(|t| !t.is_none());
     if let Some(t) = torque {
         if !t.is_callable() {
-            return Err(InvalidParameterError::new_err("torque must be a callable torque(t, q, v) or None"));
+            return Err(InvalidParameterError::new_err(
+                "torque must be a callable torque(t, q, v) or None",
+            ));
         }
     }
-    let opts = AdaptiveOptions { rtol, atol, h0: None, h_max: h_max.unwrap_or(f64::INFINITY), max_steps };
+    let opts = AdaptiveOptions {
+        rtol,
+        atol,
+        h0: None,
+        h_max: h_max.unwrap_or(f64::INFINITY),
+        max_steps,
+    };
     let n: usize = system.getattr("dof")?.extract()?;
     let q0 = convert::vector(q0, "q0", n)?;
     let v0 = convert::vector(v0, "v0", n)?;
@@ -755,14 +977,21 @@ fn simulate(
         let mut plant = ModelPlant::new(&model);
         integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
     } else {
-        let mut plant = PyPlant { obj: system.clone(), n, err: None };
+        let mut plant = PyPlant {
+            obj: system.clone(),
+            n,
+            err: None,
+        };
         let (r, e) = integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts);
         (r, e.or(plant.err))
     };
     if let Some(e) = err {
         return Err(e);
     }
-    Ok(PySimulationResult { tr: r.py()?, method })
+    Ok(PySimulationResult {
+        tr: r.py()?,
+        method,
+    })
 }
 
 /// The drive comparison: for each arm (default: the three documented default arms) the torques
@@ -772,10 +1001,18 @@ fn simulate(
 /// caused by the other joint's motion).
 #[pyfunction]
 #[pyo3(signature = (arms=None, motion=None, samples=501))]
-fn compare_drives<'py>(py: Python<'py>, arms: Option<Vec<Bound<'py, PyPlanarElbow>>>, motion: Option<Bound<'py, PyJointTrajectory>>, samples: usize) -> PyResult<Bound<'py, PyList>> {
+fn compare_drives<'py>(
+    py: Python<'py>,
+    arms: Option<Vec<Bound<'py, PyPlanarElbow>>>,
+    motion: Option<Bound<'py, PyJointTrajectory>>,
+    samples: usize,
+) -> PyResult<Bound<'py, PyList>> {
     let arms: Vec<PlanarElbow> = match arms {
         Some(a) => a.iter().map(|x| x.get().arm.clone()).collect(),
-        None => Drive::ALL.iter().map(|&d| PlanarElbow::default_arm(d)).collect(),
+        None => Drive::ALL
+            .iter()
+            .map(|&d| PlanarElbow::default_arm(d))
+            .collect(),
     };
     let motion = match motion {
         Some(m) => m.get().tr.clone(),
@@ -792,7 +1029,10 @@ fn compare_drives<'py>(py: Python<'py>, arms: Option<Vec<Bound<'py, PyPlanarElbo
         dict.set_item("tau", convert::array(py, &[s, 2], d.tau.concat())?)?;
         dict.set_item("peak", convert::array(py, &[2], d.peak.to_vec())?)?;
         dict.set_item("rms", convert::array(py, &[2], d.rms.to_vec())?)?;
-        dict.set_item("interaction_peak", convert::array(py, &[2], d.interaction_peak.to_vec())?)?;
+        dict.set_item(
+            "interaction_peak",
+            convert::array(py, &[2], d.interaction_peak.to_vec())?,
+        )?;
         list.append(dict)?;
     }
     Ok(list)
@@ -801,7 +1041,9 @@ fn compare_drives<'py>(py: Python<'py>, arms: Option<Vec<Bound<'py, PyPlanarElbo
 /// The default motion of the drive comparison (absolute link angles, quintic over 1 s).
 #[pyfunction]
 fn drives_default_motion() -> PyResult<PyJointTrajectory> {
-    Ok(PyJointTrajectory { tr: default_motion().py()? })
+    Ok(PyJointTrajectory {
+        tr: default_motion().py()?,
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -824,9 +1066,20 @@ impl PyRobot {
     /// ``samples`` seeded configurations within the joint limits (``[-pi, pi]`` where a joint is
     /// unlimited), relative tolerance ``tol``.
     #[pyo3(signature = (samples=32, tol=1e-9, seed=0))]
-    fn coupling(&self, py: Python<'_>, samples: usize, tol: f64, seed: u64) -> PyResult<PyCoupling> {
+    fn coupling(
+        &self,
+        py: Python<'_>,
+        samples: usize,
+        tol: f64,
+        seed: u64,
+    ) -> PyResult<PyCoupling> {
         let model = self.model();
-        let opts = CouplingOptions { samples, tol, seed, ..Default::default() };
+        let opts = CouplingOptions {
+            samples,
+            tol,
+            seed,
+            ..Default::default()
+        };
         let c = py.detach(|| guard(|| analyze_model(&model, &opts).py()))?;
         Ok(PyCoupling { c })
     }

@@ -340,3 +340,25 @@ def test_computed_torque_on_a_robot():
     out = dv.simulate(robot, [0.0, 0.0], [0.0, 0.0], 1.2, torque=dv.ComputedTorque(robot, motion), method="rk4", dt=2e-3)
     qr, _, _ = motion.evaluate(out.t)
     assert np.abs(out.q - qr).max() < 1e-8
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+pos = st.floats(min_value=0.1, max_value=3.0)
+
+
+@settings(max_examples=25, deadline=None)
+@given(m=st.lists(pos, min_size=4, max_size=4), l12=st.lists(pos, min_size=2, max_size=2), frac=st.lists(st.floats(0.1, 0.9), min_size=4, max_size=4), off=st.floats(1e-3, 1.0))
+def test_random_arms_remote_never_coriolis_parallelogram_iff(m, l12, frac, off):
+    l = [l12[0], l12[1], l12[0], 1.0]
+    lc = [f * li for f, li in zip(frac, l)]
+    inertia = [mi * li**2 / 12 for mi, li in zip(m, l)]
+    remote = dv.models.planar_elbow("remote", m[:2], l[:2], lc[:2], inertia[:2]).coupling(samples=8)
+    assert not remote.has_coriolis and remote.has_centrifugal
+    # m4 that balances the linkage exactly, then off by a relative amount `off`
+    m4 = m[2] * l[1] * lc[2] / (l[0] * lc[3])
+    for scale, decoupled in ((1.0, True), (1.0 + off, False)):
+        mm = [m[0], m[1], m[2], m4 * scale]
+        c = dv.models.planar_elbow("parallelogram", mm, l, lc, inertia).coupling(samples=8)
+        assert c.decoupled == decoupled, (mm, c.decoupling_condition)
+        assert not c.has_coriolis
