@@ -3,15 +3,31 @@
 //! analysis. The only module that talks to faer.
 //!
 //! Small matrices (the usual 6 x 6 arm Jacobian) go to nalgebra (its fixed-size `Matrix6` SVD
-//! for 6 x 6); matrices with `max(m, n) >=` [`FAER_SVD_CROSSOVER`] go to faer, which is faster
-//! there (measured by `benches/jacobian.rs`, recorded in ARCHITECTURE.md).
+//! for 6 x 6); wide ones (m < n, a frame Jacobian of a tree) with `n >=`
+//! [`FAER_WIDE_CROSSOVER`] and the others with `max(m, n) >=` [`FAER_SVD_CROSSOVER`] go to faer,
+//! which is faster there (measured by `benches/jacobian.rs`, recorded in ARCHITECTURE.md). The
+//! wide threshold is low because nalgebra needs a second, n x n decomposition for the full `V`.
 
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, Matrix6};
 
-/// From this many rows or columns on, [`svd_full`] uses faer instead of nalgebra (the measured
-/// crossover of `benches/jacobian.rs`; see ARCHITECTURE.md).
-pub const FAER_SVD_CROSSOVER: usize = 24;
+/// From this many rows or columns on, [`svd_full`] of a square or tall matrix (and
+/// [`singular_values`] of any) uses faer instead of nalgebra (the measured n x n crossover of
+/// `benches/jacobian.rs`; see ARCHITECTURE.md).
+pub const FAER_SVD_CROSSOVER: usize = 48;
+
+/// From this many columns on, [`svd_full`] of a wide matrix (m < n) uses faer (the measured
+/// 6 x n crossover of `benches/jacobian.rs`).
+pub const FAER_WIDE_CROSSOVER: usize = 12;
+
+/// Whether [`svd_full`] uses faer for an m x n matrix.
+pub fn uses_faer(m: usize, n: usize) -> bool {
+    if m < n {
+        n >= FAER_WIDE_CROSSOVER
+    } else {
+        m.max(n) >= FAER_SVD_CROSSOVER
+    }
+}
 
 /// A full SVD `A = U diag(s) V^T` of an m x n matrix.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,13 +49,13 @@ fn not_converged(m: usize, n: usize) -> Error {
     }
 }
 
-/// Full SVD of `a`, by nalgebra below [`FAER_SVD_CROSSOVER`] and by faer from it on.
+/// Full SVD of `a`, by nalgebra or faer as [`uses_faer`] decides.
 ///
 /// Errors: [`Error::NonFinite`] for a non-finite entry, [`Error::Numerical`] if the iteration
 /// does not converge. For `m != n` with nalgebra, `U` and `V` come from two decompositions and a
 /// pair `(u_i, v_i)` may differ in sign; their null-space columns are exact either way.
 pub fn svd_full(a: &DMatrix<f64>) -> Result<FullSvd> {
-    if a.nrows().max(a.ncols()) >= FAER_SVD_CROSSOVER {
+    if uses_faer(a.nrows(), a.ncols()) {
         svd_full_faer(a)
     } else {
         svd_full_nalgebra(a)

@@ -116,6 +116,12 @@ fn notes_arm_wrist_singularity_at_q5_zero() {
         assert!((sign * s[k] - expect[k]).abs() < 1e-9, "{s}");
     }
     assert!(format!("{r}").contains("wrist"));
+    assert_eq!(r.notes.len(), 1);
+    assert!(
+        r.notes[0].contains("q[3] and q[5] are aligned"),
+        "{}",
+        r.notes[0]
+    );
 }
 
 #[test]
@@ -126,6 +132,7 @@ fn notes_arm_elbow_singularity_when_stretched_or_folded() {
         let r = report(&m, &q, &Axes::All);
         assert!(r.is_singular && r.rank == 5, "{r}");
         assert_eq!(r.kind, SingularityKind::Elbow, "q3 = {q3}: {r}");
+        assert!(r.notes[0].starts_with("elbow: the arm is stretched or folded"));
         is_left_null(&r);
     }
 }

@@ -144,6 +144,10 @@ class SingularityReport:
     def kinds(self) -> list[str]:
         """Every kind that applies, primary first."""
     @property
+    def notes(self) -> list[str]:
+        """Plain-words explanations of a wrist / elbow / shoulder kind (aligned axes, the
+        direction the wrist centre cannot move)."""
+    @property
     def rows(self) -> list[int]:
         """The selected task rows (0-2 linear, 3-5 angular)."""
     @property

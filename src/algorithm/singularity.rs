@@ -181,6 +181,9 @@ pub struct SingularityReport {
     pub kind: SingularityKind,
     /// Every kind that applies (for example wrist and elbow at once), primary first.
     pub kinds: Vec<SingularityKind>,
+    /// Plain-words explanations of the wrist / elbow / shoulder kinds (which axes are aligned,
+    /// which way the wrist centre cannot move); empty otherwise.
+    pub notes: Vec<String>,
     /// The spherical wrist used for the decoupling, when there is one.
     pub spherical_wrist: Option<SphericalWrist>,
 }
@@ -265,6 +268,9 @@ impl std::fmt::Display for SingularityReport {
                 w.wrist[2],
                 fmt_vec(&w.centre)
             )?;
+        }
+        for n in &self.notes {
+            writeln!(f, "  why: {n}")?;
         }
         for d in &self.lost_descriptions {
             writeln!(f, "  cannot move: {d}")?;
@@ -438,9 +444,11 @@ pub fn singularity_unchecked(
         None
     };
     let mut kinds = Vec::new();
+    let mut notes = Vec::new();
     if is_singular {
         if let Some(w) = &wrist {
-            kinds = decoupled_kinds(model, data, frame, w, tol / smax.max(f64::MIN_POSITIVE));
+            (kinds, notes) =
+                decoupled_kinds(model, data, frame, w, tol / smax.max(f64::MIN_POSITIVE));
         }
         if kinds.is_empty() {
             let lin_rows: Vec<usize> = rows
@@ -487,6 +495,7 @@ pub fn singularity_unchecked(
         self_motions,
         kind,
         kinds,
+        notes,
         spherical_wrist: wrist,
     })
 }
@@ -499,7 +508,7 @@ fn decoupled_kinds(
     frame: usize,
     w: &SphericalWrist,
     rel: f64,
-) -> Vec<SingularityKind> {
+) -> (Vec<SingularityKind>, Vec<String>) {
     let _ = frame;
     let axis = |j: usize| {
         let t = &data.world_from_joint[j];
@@ -529,6 +538,19 @@ fn decoupled_kinds(
         wmin / wmax.max(f64::MIN_POSITIVE),
     );
     let mut kinds = Vec::new();
+    let mut notes = Vec::new();
+    let left_null = |m: &Matrix3<f64>| -> Vector3<f64> {
+        let svd = m.svd(true, false);
+        let k = svd.singular_values.imin();
+        let mut d: Vector3<f64> = svd
+            .u
+            .map(|u| u.column(k).into_owned())
+            .unwrap_or_else(Vector3::zeros);
+        if d[d.iamax()] < 0.0 {
+            d = -d;
+        }
+        d
+    };
     let wrist_sing = wrel <= slack;
     let mut arm_sing = arel <= slack;
     if !wrist_sing && !arm_sing {
@@ -537,6 +559,23 @@ fn decoupled_kinds(
     }
     if wrist_sing || (!arm_sing) {
         kinds.push(SingularityKind::Wrist);
+        let z: Vec<Vector3<f64>> = w.wrist.iter().map(|&j| axis(j).0.normalize()).collect();
+        let (a, b) = [(0, 1), (1, 2), (0, 2)]
+            .into_iter()
+            .min_by(|p, q| {
+                z[p.0]
+                    .cross(&z[p.1])
+                    .norm()
+                    .total_cmp(&z[q.0].cross(&z[q.1]).norm())
+            })
+            .unwrap_or((0, 2));
+        notes.push(format!(
+            "wrist: the axes of q[{}] and q[{}] are aligned (along {}), so the wrist cannot turn the tool about {}",
+            w.wrist[a],
+            w.wrist[b],
+            fmt_vec(&z[a]),
+            fmt_vec(&left_null(&j22))
+        ));
     }
     if arm_sing {
         let m32 = nalgebra::Matrix3x2::from_columns(&[
@@ -550,6 +589,15 @@ fn decoupled_kinds(
         } else {
             SingularityKind::Shoulder
         });
+        let d = fmt_vec(&left_null(&j11));
+        notes.push(if elbow {
+            format!("elbow: the arm is stretched or folded, so the wrist centre cannot move along {d}")
+        } else {
+            format!(
+                "shoulder: the wrist centre is on the shoulder's singular surface (the plane through the axis of q[{}] spanned by the axes of q[{}] and q[{}]), so it cannot move along {d}",
+                w.arm[0], w.arm[0], w.arm[1]
+            )
+        });
         if elbow {
             // Also on the shoulder surface? The first column in the span of the other two
             // is then not informative; check whether the wrist centre moves with joint 1 at all.
@@ -558,7 +606,7 @@ fn decoupled_kinds(
             }
         }
     }
-    kinds
+    (kinds, notes)
 }
 
 /// Yoshikawa manipulability `sqrt(det(J J^T))` of frame `frame` on `axes` (the product of the

@@ -110,6 +110,11 @@ impl PySingularityReport {
     fn kinds(&self) -> Vec<&'static str> {
         self.report.kinds.iter().map(|k| k.as_str()).collect()
     }
+    /// Plain-words explanations of a wrist / elbow / shoulder kind.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.report.notes.clone()
+    }
     /// The selected task rows (0-2 linear, 3-5 angular).
     #[getter]
     fn rows(&self) -> Vec<usize> {
@@ -174,6 +179,7 @@ impl PySingularityReport {
         };
         d.set_item("lost_directions", cols(&r.lost_directions))?;
         d.set_item("lost_descriptions", r.lost_descriptions.clone())?;
+        d.set_item("notes", r.notes.clone())?;
         d.set_item("self_motions", cols(&r.self_motions))?;
         Ok(d)
     }

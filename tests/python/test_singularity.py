@@ -142,3 +142,22 @@ def test_cli_report_and_search():
     assert "Velocity kinematics" in text and "singular values" in text and "diagnosis: not singular" in text
     bad = run_cli("singularities", "puma560", "--joints", "9")
     assert bad.returncode != 0 and "1..6" in bad.stderr
+
+
+def test_tree_report_uses_the_large_svd_consistently():
+    from conftest import erd_urdf
+
+    robot = dv.Robot.from_urdf(erd_urdf("talos"))
+    assert robot.dof >= 12  # a wide 6 x dof Jacobian: the faer path
+    rng = np.random.default_rng(8)
+    lo = np.where(np.isfinite(robot.lower_limits), robot.lower_limits, -np.pi)
+    hi = np.where(np.isfinite(robot.upper_limits), robot.upper_limits, np.pi)
+    q = rng.uniform(lo, hi)
+    frame = robot.frame_names[-1]
+    r = robot.singularity(q, frame=frame)
+    j = robot.jacobian(q, frame=frame)
+    np.testing.assert_allclose(r.singular_values, np.linalg.svd(j, compute_uv=False), atol=1e-12)
+    assert r.rank == np.linalg.matrix_rank(j, tol=r.tol)
+    assert r.self_motions.shape == (robot.dof, robot.dof - r.rank)
+    np.testing.assert_allclose(j @ r.self_motions, 0, atol=1e-12)
+    np.testing.assert_allclose(r.self_motions.T @ r.self_motions, np.eye(robot.dof - r.rank), atol=1e-12)

@@ -240,6 +240,8 @@ def report_section(robot, q, args):
         f"manipulability {rep.manipulability:.4g}, condition number {rep.condition_number:.4g}",
         "diagnosis: " + (f"SINGULAR ({' + '.join(rep.kinds)})" if rep.is_singular else "not singular"),
     ]
+    for n in rep.notes:
+        lines.append(f"  why: {n}")
     for d in rep.lost_descriptions:
         lines.append(f"  cannot move: {d}")
     for m in rep.self_motions.T:
