@@ -182,3 +182,14 @@ def test_cli_ik(capsys):
     assert out["status"] == "ok" and len(out["solutions"]) == 8
     assert main(["ik", "ur5", "--target", "3", "0", "0"]) == 1
     assert "unreachable" in capsys.readouterr().out
+
+
+def test_report_has_an_ik_section(capsys):
+    from denavit.cli import main
+
+    assert main(["report", "puma560", "--q", "0.3", "0.8", "-1.1", "0.6", "-0.7", "1.9", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    sec = out["inverse kinematics"]["closed_form"]
+    assert sec["status"] == "ok" and len(sec["solutions"]) == 8
+    assert main(["report", "stanford"]) == 0
+    assert "numeric IK of FK(q)" in capsys.readouterr().out

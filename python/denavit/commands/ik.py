@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import denavit
+
 from .common import add_robot_args, dump_json, fmt_vector, load_robot
 
 HELP = """Inverse kinematics for a target given as x y z (position only) or x y z roll pitch yaw
@@ -105,3 +107,31 @@ def run(args) -> int:
         print(f"  q = {fmt_vector(_angles(robot, res.q, args.deg), prec=6)}  ({unit})")
         print(f"  position error {res.position_error:.3e} m, orientation error {res.orientation_error:.3e} rad")
     return 0 if res.success else 1
+
+
+def report_section(robot, q, args):
+    """The inverse-kinematics section of `denavit report`: every closed-form solution for the pose
+    FK(q) when a closed form applies (marking the report's own q), else a numeric round trip."""
+    q = np.asarray(q, dtype=float)
+    target = robot.fk(q)
+    try:
+        sol = robot.ik_all(target)
+    except denavit.InvalidParameterError as e:
+        res = robot.ik(target)
+        text = (
+            f"no closed form ({e}).\nnumeric IK of FK(q) from a random start: {res.status}, "
+            f"{res.iterations} iterations, errors {res.position_error:.1e} m / {res.orientation_error:.1e} rad\n"
+            f"  q = {fmt_vector(res.q, prec=6)}"
+        )
+        return "Inverse kinematics", text, {"closed_form": None, "numeric": {"q": res.q, "status": res.status}}
+    lines = [f"closed form '{sol.solver}' for the pose FK(q): status {sol.status}, {len(sol)} solution(s)"]
+    for k, (s, w) in enumerate(zip(sol.solutions, sol.within_limits)):
+        d = np.abs(np.angle(np.exp(1j * (s - q))))
+        mark = "  <- this q" if np.all(d < 1e-6) else ""
+        lines.append(f"  {k + 1}: {fmt_vector(s)}{'' if w else '  (outside the limits)'}{mark}")
+    if sol.free:
+        lines.append(f"  family: {sol.free}")
+    if sol.detail:
+        lines.append(f"  {sol.detail}")
+    data = {"solver": sol.solver, "status": sol.status, "solutions": sol.solutions, "within_limits": sol.within_limits.tolist(), "free": sol.free}
+    return "Inverse kinematics", "\n".join(lines), {"closed_form": data}
