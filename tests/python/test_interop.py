@@ -108,9 +108,7 @@ def test_docs_denavit_names_exist():
     for cell in _table_cells(2):
         names |= set(re.findall(r"robot\.([a-z_]+)", cell))
     assert len(names) > 20
-    # Robot.ik comes with the inverse-kinematics work; drop it from here once it has landed.
-    pending = {"ik"}
-    missing = sorted(n for n in names if not hasattr(robot, n) and n not in pending)
+    missing = sorted(n for n in names if not hasattr(robot, n))
     assert not missing, f"docs/conventions.md names Robot attributes that do not exist: {missing}"
     for cell in _table_cells(2):
         for path in re.findall(r"dv\.([A-Za-z_][A-Za-z0-9_.]*[A-Za-z0-9_])", cell):
