@@ -185,3 +185,12 @@ def test_bad_inputs():
         robot.jacobian(np.zeros(6), frame="tol")
     with pytest.raises(dv.DimensionError):
         robot.jacobian_dot(np.zeros((3, 6)), np.zeros((4, 6)))
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_urdf_jacobians_match_finite_differences(name):
+    robot = dv.Robot.from_urdf(erd_urdf(name))
+    rng = np.random.default_rng(9)
+    q = random_q(robot, rng)
+    for frame in robot.frame_names[-3:]:
+        np.testing.assert_allclose(robot.jacobian(q, frame=frame), fd_world(robot, q, frame), atol=1e-7)
