@@ -118,7 +118,7 @@ fn notes_arm_wrist_singularity_at_q5_zero() {
     assert!(format!("{r}").contains("wrist"));
     assert_eq!(r.notes.len(), 1);
     assert!(
-        r.notes[0].contains("q[3] and q[5] are aligned"),
+        r.notes[0].contains("joints 4 and 6 (q[3], q[5]) are aligned"),
         "{}",
         r.notes[0]
     );

@@ -262,10 +262,10 @@ impl std::fmt::Display for SingularityReport {
         if let Some(w) = &self.spherical_wrist {
             writeln!(
                 f,
-                "  spherical wrist: q[{}], q[{}], q[{}] about the centre {}",
-                w.wrist[0],
-                w.wrist[1],
-                w.wrist[2],
+                "  spherical wrist: joints {}, {}, {} about the centre {}",
+                w.wrist[0] + 1,
+                w.wrist[1] + 1,
+                w.wrist[2] + 1,
                 fmt_vec(&w.centre)
             )?;
         }
@@ -570,7 +570,9 @@ fn decoupled_kinds(
             })
             .unwrap_or((0, 2));
         notes.push(format!(
-            "wrist: the axes of q[{}] and q[{}] are aligned (along {}), so the wrist cannot turn the tool about {}",
+            "wrist: the axes of joints {} and {} (q[{}], q[{}]) are aligned (along {}), so the wrist cannot turn the tool about {}",
+            w.wrist[a] + 1,
+            w.wrist[b] + 1,
             w.wrist[a],
             w.wrist[b],
             fmt_vec(&z[a]),
@@ -594,8 +596,10 @@ fn decoupled_kinds(
             format!("elbow: the arm is stretched or folded, so the wrist centre cannot move along {d}")
         } else {
             format!(
-                "shoulder: the wrist centre is on the shoulder's singular surface (the plane through the axis of q[{}] spanned by the axes of q[{}] and q[{}]), so it cannot move along {d}",
-                w.arm[0], w.arm[0], w.arm[1]
+                "shoulder: the wrist centre is on the shoulder's singular surface (the plane through the axis of joint {} spanned by the axes of joints {} and {}), so it cannot move along {d}",
+                w.arm[0] + 1,
+                w.arm[0] + 1,
+                w.arm[1] + 1
             )
         });
         if elbow {
