@@ -215,8 +215,8 @@ pub fn frame_jacobian_dot_unchecked(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
-    for i in 0..model.dof() {
-        let s = world_axis(model, data, i) * qdot[i];
+    for (i, &qd) in qdot.iter().enumerate().take(model.dof()) {
+        let s = world_axis(model, data, i) * qd;
         data.world_velocity[i] = match model.parents[i] {
             Some(p) => data.world_velocity[p] + s,
             None => s,
