@@ -255,6 +255,13 @@ class Robot:
     def symbolic(self, numeric: bool = False, symbols: Iterable[str] = ..., frame: Optional[str] = None) -> Any:
         """Symbolic A_i, T_0^i and J(q) in the notes' shorthand (a ``denavit.symbolic.SymbolicRobot``;
         needs sympy). Defined in Python (``denavit/__init__.py``), attached to this class."""
+    def to_bytes(self) -> bytes:
+        """The robot as bytes: a versioned, lossless encoding of the model (every number bit for
+        bit, +-inf limits, gravity and end effector as set). What pickle stores."""
+    @staticmethod
+    def from_bytes(data: bytes) -> Robot:
+        """A robot from ``to_bytes()`` output; corrupt or foreign bytes raise InvalidParameterError."""
+    def __reduce__(self) -> tuple[Any, tuple[bytes]]: ...
     def to_urdf(self, path: Union[str, PathLike[str], None] = None) -> str:
         """The robot as URDF text (also written to ``path`` when given). Moving links' frames are
         their joint frames and carry the inertias; other frames are massless links on fixed

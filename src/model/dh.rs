@@ -53,7 +53,7 @@ use serde::Deserialize;
 pub const MAX_MAGNITUDE: f64 = 1e9;
 
 /// Which DH convention a table uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum DhConvention {
     /// `A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)` (the notes, Spong).
     #[default]
@@ -84,7 +84,7 @@ impl DhConvention {
 }
 
 /// One row of a DH table, with the link's joint type, limits and inertia.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DhLink {
     /// Link length `a` (m). In the modified convention: `a_{i-1}`.
     pub a: f64,
@@ -183,7 +183,7 @@ impl DhLink {
 }
 
 /// A DH table: convention, rows, base and tool transforms.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DhTable {
     /// Standard or modified.
     pub convention: DhConvention,

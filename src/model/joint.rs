@@ -4,7 +4,7 @@ use crate::spatial::{Motion, SE3};
 use nalgebra::{Matrix3, Vector3};
 
 /// The type of a 1-DOF joint. The joint moves along or about its unit axis, given in its frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum JointType {
     /// Rotation about the axis by `q` radians (URDF `revolute` and `continuous`).
     Revolute,

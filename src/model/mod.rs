@@ -21,6 +21,7 @@ pub mod urdf_export;
 
 mod builder;
 mod joint;
+mod serial;
 
 pub use builder::ModelBuilder;
 pub use joint::JointType;
@@ -30,7 +31,7 @@ use crate::spatial::{Inertia, SE3};
 use nalgebra::Vector3;
 
 /// What a frame marks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FrameKind {
     /// The base of the robot (DH frame 0, or the URDF root link).
     Base,
@@ -41,7 +42,7 @@ pub enum FrameKind {
 }
 
 /// A named frame rigidly attached to a joint's body (or to the world).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Frame {
     /// The frame's name, unique in the model.
     pub name: String,
@@ -57,7 +58,7 @@ pub struct Frame {
 ///
 /// denavit loads mimic joints as independent joints (as Pinocchio does); this records the
 /// relation so callers can impose it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Mimic {
     /// Index of the mimicking joint.
     pub joint: usize,
@@ -70,7 +71,7 @@ pub struct Mimic {
 }
 
 /// An immutable kinematic tree with inertias. See the module docs for the layout.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Model {
     /// The robot's name.
     pub name: String,

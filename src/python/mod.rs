@@ -10,9 +10,10 @@ mod convert;
 mod dynamics;
 mod errors;
 mod export;
+mod ik;
 mod jacobian;
 mod lagrangian;
-mod ik;
+mod pickle;
 mod robot;
 
 use pyo3::prelude::*;
@@ -26,5 +27,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     jacobian::register(m)?;
     lagrangian::register(m)?;
     ik::register(m)?;
+    pickle::register(m)?;
     Ok(())
 }

@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// The inertia of a rigid body, expressed in some frame: mass, centre of mass (a point in that
 /// frame) and the 3x3 rotational inertia about the centre of mass, in that frame's axes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Inertia {
     /// Mass in kg.
     pub mass: f64,

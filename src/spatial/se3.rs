@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3};
 ///
 /// Stored as a 3x3 rotation matrix and a translation (composition is 36 multiplications, cheaper
 /// than going through quaternions in the kinematic loops).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SE3 {
     /// Rotation part (orthonormal, determinant +1).
     pub rot: Matrix3<f64>,

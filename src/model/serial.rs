@@ -1,0 +1,164 @@
+//! A lossless binary encoding of a [`Model`] (what Python's pickle uses), and the check that a
+//! decoded model keeps every invariant the algorithms rely on.
+//!
+//! Format: the 4 bytes `DNVT`, a format version byte, then the model in
+//! [postcard](https://docs.rs/postcard) (serde, little-endian IEEE doubles, so `+-inf` limits and
+//! every bit of every number survive). Bytes from elsewhere are untrusted: decoding never panics,
+//! and [`Model::validate`] refuses a model whose indices or sizes disagree, since the unchecked
+//! algorithm kernels index by them.
+
+use super::Model;
+use crate::error::{Error, Result};
+
+const MAGIC: &[u8; 4] = b"DNVT";
+/// Bump when `Model` (or anything in it) changes shape; old bytes are then refused by name.
+const VERSION: u8 = 1;
+
+fn bad(message: impl Into<String>) -> Error {
+    Error::InvalidParameter {
+        what: "model bytes".into(),
+        message: message.into(),
+    }
+}
+
+impl Model {
+    /// The model as bytes (`DNVT`, version, postcard); [`Model::from_bytes`] gives it back equal
+    /// bit for bit.
+    ///
+    /// # Example
+    /// ```
+    /// let m = denavit::models::puma560().unwrap();
+    /// let back = denavit::Model::from_bytes(&m.to_bytes().unwrap()).unwrap();
+    /// assert_eq!(back, m);
+    /// ```
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let mut out = Vec::with_capacity(1024);
+        out.extend_from_slice(MAGIC);
+        out.push(VERSION);
+        let body = postcard::to_allocvec(self).map_err(|e| bad(format!("cannot encode: {e}")))?;
+        out.extend_from_slice(&body);
+        Ok(out)
+    }
+
+    /// A model from [`Model::to_bytes`] output, checked with [`Model::validate`]. Refused with
+    /// [`Error::InvalidParameter`]: another format or version, truncated or corrupt bytes, and
+    /// inconsistent contents.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Model> {
+        let Some(rest) = bytes.strip_prefix(MAGIC) else {
+            return Err(bad("not a denavit model (missing the DNVT header)"));
+        };
+        match rest.split_first() {
+            Some((&VERSION, body)) => {
+                let (m, tail): (Model, &[u8]) =
+                    postcard::take_from_bytes(body).map_err(|e| bad(format!("corrupt: {e}")))?;
+                if !tail.is_empty() {
+                    return Err(bad(format!("{} trailing bytes", tail.len())));
+                }
+                m.validate()?;
+                Ok(m)
+            }
+            Some((v, _)) => Err(bad(format!(
+                "format version {v}, this denavit reads version {VERSION}"
+            ))),
+            None => Err(bad("truncated after the header")),
+        }
+    }
+
+    /// Check the invariants the algorithms index by: every per-joint vector has `dof` entries,
+    /// `parents[i] < i` and `children` agrees with `parents`, frames and the end effector point at
+    /// existing joints and frames, mimics at existing joints, axes are unit, limits ordered, every
+    /// number finite where it must be. [`crate::ModelBuilder::build`] guarantees all of this; a
+    /// model assembled by hand or decoded from bytes may not.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.dof();
+        let sizes = [
+            ("joint_types", self.joint_types.len()),
+            ("joint_axes", self.joint_axes.len()),
+            ("parents", self.parents.len()),
+            ("joint_placements", self.joint_placements.len()),
+            ("inertias", self.inertias.len()),
+            ("lower_limits", self.lower_limits.len()),
+            ("upper_limits", self.upper_limits.len()),
+            ("velocity_limits", self.velocity_limits.len()),
+            ("effort_limits", self.effort_limits.len()),
+            ("children", self.children.len()),
+        ];
+        for (what, len) in sizes {
+            if len != n {
+                return Err(Error::SizeMismatch {
+                    what: what.into(),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        let mut children = vec![Vec::new(); n];
+        for (i, p) in self.parents.iter().enumerate() {
+            if let Some(p) = *p {
+                if p >= i {
+                    return Err(bad(format!(
+                        "joint {i} has parent {p}, not an earlier joint"
+                    )));
+                }
+                children[p].push(i);
+            }
+        }
+        if children != self.children {
+            return Err(bad("children do not match parents"));
+        }
+        for (i, a) in self.joint_axes.iter().enumerate() {
+            if !a.iter().all(|x| x.is_finite()) || (a.norm() - 1.0).abs() > 1e-9 {
+                return Err(bad(format!("axis of joint {i} is not a unit vector")));
+            }
+        }
+        for i in 0..n {
+            let (lo, hi) = (self.lower_limits[i], self.upper_limits[i]);
+            if lo.is_nan() || hi.is_nan() || lo > hi {
+                return Err(bad(format!("limits of joint {i} are not ordered")));
+            }
+            if self.velocity_limits[i].is_nan() || self.effort_limits[i].is_nan() {
+                return Err(bad(format!("velocity/effort limit of joint {i} is NaN")));
+            }
+        }
+        let se3_finite = |t: &crate::SE3| t.rot.iter().chain(t.trans.iter()).all(|x| x.is_finite());
+        let inertia_finite = |i: &crate::Inertia| {
+            i.mass.is_finite()
+                && i.mass >= 0.0
+                && i.com
+                    .iter()
+                    .chain(i.inertia_com.iter())
+                    .all(|x| x.is_finite())
+        };
+        if !self.joint_placements.iter().all(se3_finite) {
+            return Err(bad("a joint placement is not finite"));
+        }
+        if !self.inertias.iter().all(inertia_finite) || !inertia_finite(&self.world_inertia) {
+            return Err(bad("an inertia is not finite or has negative mass"));
+        }
+        if self.frames.is_empty() || self.end_effector >= self.frames.len() {
+            return Err(bad("the end effector is not a frame"));
+        }
+        for f in &self.frames {
+            if f.parent.is_some_and(|j| j >= n) || !se3_finite(&f.placement) {
+                return Err(bad(format!(
+                    "frame '{}' is attached to a missing joint or not finite",
+                    f.name
+                )));
+            }
+        }
+        for m in &self.mimics {
+            if m.joint >= n || m.mimicked >= n {
+                return Err(bad("a mimic names a missing joint"));
+            }
+        }
+        if !self.gravity.iter().all(|x| x.is_finite()) {
+            return Err(bad("gravity is not finite"));
+        }
+        if let Some(t) = &self.dh {
+            if t.links.len() != n {
+                return Err(bad("the DH table does not have one row per joint"));
+            }
+        }
+        Ok(())
+    }
+}
