@@ -1,0 +1,5 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="base"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>

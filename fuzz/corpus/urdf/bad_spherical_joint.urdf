@@ -1,0 +1,6 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"></link>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="ball" type="spherical"><parent link="base"/><child link="l1"/></joint>
+</robot>
