@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import hashlib
 import json
 import os
 import platform
@@ -84,12 +85,11 @@ def pin_cmd(cmd: list[str]) -> list[str]:
 
 
 def build_cpp() -> Path:
-    """Compile the Pinocchio C++ bench (skipped when the binary is newer than the source)."""
+    """Compile the Pinocchio C++ bench (skipped when source and command are unchanged)."""
     src = ROOT / "benches" / "pinocchio_cpp" / "bench.cpp"
     exe = OUT / "pin_bench"
+    stamp = OUT / "pin_bench.stamp"
     OUT.mkdir(parents=True, exist_ok=True)
-    if exe.exists() and exe.stat().st_mtime > src.stat().st_mtime:
-        return exe
     p = cmeel_prefix()
     defs = [
         "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION",
@@ -105,8 +105,12 @@ def build_cpp() -> Path:
         str(src), "-o", str(exe),
         f"-L{p / 'lib'}", "-lpinocchio_default", "-lboost_serialization", f"-Wl,-rpath,{p / 'lib'}",
     ]
-    print("building", exe.relative_to(ROOT), file=sys.stderr)
+    key = hashlib.sha256(src.read_bytes() + " ".join(cmd).encode()).hexdigest()
+    if exe.exists() and stamp.exists() and stamp.read_text() == key:
+        return exe
+    print("building", exe.relative_to(ROOT), "(a few minutes)", file=sys.stderr)
     subprocess.run(cmd, check=True)
+    stamp.write_text(key)
     return exe
 
 

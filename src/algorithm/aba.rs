@@ -13,8 +13,8 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{skew, Force, Motion, SE3};
-use nalgebra::{DVector, Matrix6, Vector3, Vector6};
+use crate::spatial::{Force, Motion};
+use nalgebra::{DVector, Vector3, Vector6};
 
 /// ABA forward dynamics: `qddot` (n) in `data.ddq` such that `rnea(q, v, qddot) == tau`.
 /// Also fills `data.v`, `data.a` (gravity included), the articulated inertias and the
@@ -60,18 +60,6 @@ pub fn aba_with_external<'a>(
     super::rnea::check_external(model, f_ext)?;
     aba_unchecked(model, data, q, v, tau, Some(f_ext))?;
     Ok(&data.ddq)
-}
-
-/// The force transform of `parent_from_joint` as a 6x6 matrix on `[f; n]`:
-/// `[[R, 0], [[p] R, R]]` (the inverse transpose of the motion transform).
-#[inline]
-fn force_matrix(x: &SE3) -> Matrix6<f64> {
-    let mut m = Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&x.rot);
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&x.rot);
-    m.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(skew(&x.trans) * x.rot));
-    m
 }
 
 #[inline]
@@ -140,8 +128,7 @@ pub fn aba_unchecked(
             let c = data.tmp_motion[i].to_vector();
             let pa = data.articulated_bias[i].to_vector() + ia_a * c + u_vec * (u / d);
             let x = &data.parent_from_joint[i];
-            let xf = force_matrix(x);
-            data.articulated_inertia[p] += xf * ia_a * xf.transpose();
+            data.articulated_inertia[p] += x.act_inertia_matrix(&ia_a);
             let pa_parent = x.act_force(&force_of(&pa));
             data.articulated_bias[p] += pa_parent;
         }

@@ -1,10 +1,11 @@
 //! Composite rigid-body algorithm (CRBA): the joint-space mass matrix
 //! `D(q) = sum_b J_b^T I_b J_b` (n x n, symmetric positive definite for a fully massive tree).
 //!
-//! Featherstone's two passes in local joint frames: the forward pass is forward kinematics
-//! (`0..n`); the backward pass (`n..0`) accumulates the composite inertia of each subtree,
-//! `Ycrb_parent += X Ycrb_i`, and walks the force `F = Ycrb_i S_i` up to the root, so that
-//! `D_ij = S_j^T F` for every ancestor `j` of `i`. Both triangles are filled; entries of joints
+//! Featherstone's two passes, with the composite inertias in world coordinates: the forward
+//! pass is forward kinematics (`0..n`) plus each body's inertia and axis in world coordinates;
+//! the backward pass (`n..0`) accumulates the composite inertia of each subtree,
+//! `Ycrb_parent += Ycrb_i` (no transform: both are in world coordinates), and with
+//! `F = Ycrb_i S_i` sets `D_ij = S_j^T F` for every ancestor `j` of `i`. Both triangles are filled; entries of joints
 //! on different branches are zero. What does not live here: its derivatives (`lagrange`).
 
 use super::kinematics::forward_kinematics_unchecked;
@@ -14,7 +15,8 @@ use crate::model::Model;
 use nalgebra::DMatrix;
 
 /// CRBA mass matrix `D(q)` (n x n, both triangles), in `data.mass_matrix`. Also fills
-/// `data.ycrb` (composite inertias, joint frames) and the kinematics. Checks `q`.
+/// `data.world_axis`, `data.world_ycrb` (composite inertias, world frame) and the kinematics.
+/// Checks `q`.
 ///
 /// # Example
 /// ```
@@ -32,29 +34,35 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 }
 
 /// [`crba`] without the checks on `q`.
+///
+/// World-frame variant of the backward pass (as Pinocchio's `Convention::WORLD`): each body's
+/// inertia is moved to world coordinates once, composite inertias are then plain 6x6 sums, and
+/// `D_ij = S_j . (Ycrb_i S_i)` needs one 6-vector dot product per ancestor instead of a force
+/// transform per ancestor.
 pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
-    // Forward pass: placements.
     forward_kinematics_unchecked(model, data, q);
     let n = model.dof();
-    data.ycrb.copy_from_slice(&model.inertias);
+    for i in 0..n {
+        let x = &data.world_from_joint[i];
+        data.world_axis[i] =
+            x.act_motion(&model.joint_types[i].motion_subspace(&model.joint_axes[i]));
+        data.world_ycrb[i] = x.act_inertia(&model.inertias[i]).to_matrix();
+    }
     data.mass_matrix.fill(0.0);
-    // Backward pass: composite inertias and the columns of D.
     for i in (0..n).rev() {
-        let s_i = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
-        let mut f = data.ycrb[i].mul_motion(&s_i);
+        let s_i = data.world_axis[i].to_vector();
+        let f = data.world_ycrb[i] * s_i;
         data.mass_matrix[(i, i)] = s_i.dot(&f);
-        let mut j = i;
-        while let Some(p) = model.parents[j] {
-            f = data.parent_from_joint[j].act_force(&f);
-            j = p;
-            let s_j = model.joint_types[j].motion_subspace(&model.joint_axes[j]);
-            let d_ij = s_j.dot(&f);
-            data.mass_matrix[(i, j)] = d_ij;
-            data.mass_matrix[(j, i)] = d_ij;
+        let mut j = model.parents[i];
+        while let Some(k) = j {
+            let d_ik = data.world_axis[k].to_vector().dot(&f);
+            data.mass_matrix[(i, k)] = d_ik;
+            data.mass_matrix[(k, i)] = d_ik;
+            j = model.parents[k];
         }
         if let Some(p) = model.parents[i] {
-            let y = data.parent_from_joint[i].act_inertia(&data.ycrb[i]);
-            data.ycrb[p] = data.ycrb[p].add(&y);
+            let y = data.world_ycrb[i];
+            data.world_ycrb[p] += y;
         }
     }
 }

@@ -105,28 +105,14 @@ impl PyRobot {
                 )));
             }
         }
-        let expanded: Vec<Vec<f64>> = inputs
-            .iter()
-            .map(|r| -> PyResult<Vec<f64>> {
-                if r.batched {
-                    Ok(Vec::new())
-                } else {
-                    let mut v = convert::alloc(n.saturating_mul(r.cols), "broadcast input")?;
-                    for chunk in v.chunks_exact_mut(r.cols.max(1)) {
-                        chunk.copy_from_slice(&r.row(0)[..chunk.len()]);
-                    }
-                    Ok(v)
-                }
-            })
-            .collect::<PyResult<_>>()?;
+        // unbatched inputs are shared by every row (broadcast by `for_each_row`, not copied)
         let bufs: Vec<(&[f64], usize)> = inputs
             .iter()
-            .zip(&expanded)
-            .map(|(r, e)| {
+            .map(|r| {
                 if r.batched {
                     (r.data.as_slice(), r.cols)
                 } else {
-                    (e.as_slice(), r.cols)
+                    (r.row(0), r.cols)
                 }
             })
             .collect();

@@ -160,6 +160,7 @@ impl Inertia {
         }
     }
 
+    #[inline]
     /// The 6x6 spatial inertia matrix acting on `[v; w]`:
     /// `[[m 1, -m [c]], [m [c], Ic - m [c][c]]]`.
     pub fn to_matrix(&self) -> Matrix6<f64> {

@@ -1,7 +1,7 @@
 //! Rigid transforms stored as a rotation matrix and a translation.
 
 use super::{Force, Inertia, Motion};
-use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Matrix4, Matrix6, Rotation3, Unit, Vector3};
 
 /// A rigid transform `a_from_b`: `p_a = rot * p_b + trans`.
 ///
@@ -194,6 +194,30 @@ impl SE3 {
         }
     }
 
+    /// A 6x6 inertia-like matrix `M` (motion `[v; w]` in `b` to force in `b`, symmetric) expressed
+    /// in `a`: `X* M X*^T` with the force transform `X* = [[R, 0], [[p] R, R]]`, computed in 3x3
+    /// blocks (`[[A, B], [B^T, C]]` rotated, then shifted by `[p]`): about 290 multiplications
+    /// instead of 432 for the two 6x6 products. Used for articulated inertias (ABA).
+    #[inline]
+    pub fn act_inertia_matrix(&self, m: &Matrix6<f64>) -> Matrix6<f64> {
+        let r = &self.rot;
+        let rt = r.transpose();
+        let a = r * m.fixed_view::<3, 3>(0, 0) * rt;
+        let b = r * m.fixed_view::<3, 3>(0, 3) * rt;
+        let c = r * m.fixed_view::<3, 3>(3, 3) * rt;
+        let p = super::skew(&self.trans);
+        // T J T^T with T = [[1, 0], [P, 1]], P^T = -P
+        let top_right = b - a * p;
+        let pb = p * b;
+        let bottom_right = c + pb + pb.transpose() - p * a * p;
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&top_right);
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&top_right.transpose());
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&bottom_right);
+        out
+    }
+
     /// Whether two transforms agree to `tol` in every entry.
     pub fn approx_eq(&self, other: &SE3, tol: f64) -> bool {
         (self.rot - other.rot).amax() <= tol && (self.trans - other.trans).amax() <= tol
@@ -213,5 +237,23 @@ impl std::ops::Mul<&SE3> for &SE3 {
     #[inline]
     fn mul(self, rhs: &SE3) -> SE3 {
         SE3::mul(self, rhs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn act_inertia_matrix_is_the_congruence_by_the_force_transform() {
+        let x = SE3::from_rpy_xyz([0.4, -1.2, 2.0], [0.3, -0.5, 0.7]);
+        let mut m = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 - 4.0);
+        m = m + m.transpose();
+        let mut xf = Matrix6::zeros();
+        xf.fixed_view_mut::<3, 3>(0, 0).copy_from(&x.rot);
+        xf.fixed_view_mut::<3, 3>(3, 3).copy_from(&x.rot);
+        xf.fixed_view_mut::<3, 3>(3, 0).copy_from(&(super::super::skew(&x.trans) * x.rot));
+        let want = xf * m * xf.transpose();
+        assert!((x.act_inertia_matrix(&m) - want).amax() < 1e-12);
     }
 }
