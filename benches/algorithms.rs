@@ -35,7 +35,15 @@ fn families(c: &mut Criterion) {
         c.bench_function(&id("jacobian"), |b| {
             b.iter(|| {
                 let (q, _, _) = next();
-                alg::frame_jacobian(m, &mut d, black_box(q), m.end_effector, Reference::World, &mut jac).unwrap();
+                alg::frame_jacobian(
+                    m,
+                    &mut d,
+                    black_box(q),
+                    m.end_effector,
+                    Reference::World,
+                    &mut jac,
+                )
+                .unwrap();
             })
         });
         c.bench_function(&id("rnea"), |b| {

@@ -15,15 +15,28 @@ fn batched_rnea_equals_single_calls_with_a_broadcast_input() {
     let (q, v) = (rows(n, dof, 2.0), rows(n, dof, -1.0));
     let a_one = vec![0.3, -0.2, 0.1, 0.5, -0.4, 0.25];
     let mut out = vec![0.0; n * dof];
-    batch::for_each_row(&m, &[(&q, dof), (&v, dof), (&a_one, dof)], &mut out, dof, |m, d, ins, o| {
-        alg::rnea(m, d, ins[0], ins[1], ins[2])?;
-        o.copy_from_slice(d.tau.as_slice());
-        Ok(())
-    })
+    batch::for_each_row(
+        &m,
+        &[(&q, dof), (&v, dof), (&a_one, dof)],
+        &mut out,
+        dof,
+        |m, d, ins, o| {
+            alg::rnea(m, d, ins[0], ins[1], ins[2])?;
+            o.copy_from_slice(d.tau.as_slice());
+            Ok(())
+        },
+    )
     .unwrap();
     let mut d = Data::new(&m);
     for r in [0, 1, 255, 256, 257, 999] {
-        let tau = alg::rnea(&m, &mut d, &q[r * dof..(r + 1) * dof], &v[r * dof..(r + 1) * dof], &a_one).unwrap();
+        let tau = alg::rnea(
+            &m,
+            &mut d,
+            &q[r * dof..(r + 1) * dof],
+            &v[r * dof..(r + 1) * dof],
+            &a_one,
+        )
+        .unwrap();
         assert_eq!(tau.as_slice(), &out[r * dof..(r + 1) * dof], "row {r}");
     }
 }
@@ -43,7 +56,10 @@ fn the_first_failing_row_is_reported_and_sizes_are_checked() {
     let mut out = vec![0.0; n];
     let err = batch::for_each_row(&m, &[(&q, dof)], &mut out, 1, |_, _, ins, o| {
         if ins[0][1] == 1.0 {
-            return Err(Error::InvalidParameter { what: format!("row {}", ins[0][0]), message: "marked".into() });
+            return Err(Error::InvalidParameter {
+                what: format!("row {}", ins[0][0]),
+                message: "marked".into(),
+            });
         }
         o[0] = ins[0][0];
         Ok(())
@@ -51,6 +67,12 @@ fn the_first_failing_row_is_reported_and_sizes_are_checked() {
     .unwrap_err();
     assert!(format!("{err}").contains("row 700"), "{err}");
     let mut short = vec![0.0; 3 * dof];
-    let bad = batch::for_each_row(&m, &[(&q[..5 * dof], dof)], &mut short, dof, |_, _, _, _| Ok(()));
+    let bad = batch::for_each_row(
+        &m,
+        &[(&q[..5 * dof], dof)],
+        &mut short,
+        dof,
+        |_, _, _, _| Ok(()),
+    );
     assert!(matches!(bad, Err(Error::SizeMismatch { .. })));
 }

@@ -53,8 +53,16 @@ where
     if n_rows == 0 {
         return Ok(());
     }
-    let init = || (Data::new(model), Vec::<&'a [f64]>::with_capacity(inputs.len()));
-    let run_chunk = |state: &mut (Data, Vec<&'a [f64]>), chunk_idx: usize, out_chunk: &mut [f64]| -> Result<()> {
+    let init = || {
+        (
+            Data::new(model),
+            Vec::<&'a [f64]>::with_capacity(inputs.len()),
+        )
+    };
+    let run_chunk = |state: &mut (Data, Vec<&'a [f64]>),
+                     chunk_idx: usize,
+                     out_chunk: &mut [f64]|
+     -> Result<()> {
         let rows = if out_len > 0 {
             out_chunk.len() / out_len
         } else {

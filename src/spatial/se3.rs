@@ -213,7 +213,8 @@ impl SE3 {
         let mut out = Matrix6::zeros();
         out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
         out.fixed_view_mut::<3, 3>(0, 3).copy_from(&top_right);
-        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&top_right.transpose());
+        out.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&top_right.transpose());
         out.fixed_view_mut::<3, 3>(3, 3).copy_from(&bottom_right);
         out
     }
@@ -252,7 +253,8 @@ mod tests {
         let mut xf = Matrix6::zeros();
         xf.fixed_view_mut::<3, 3>(0, 0).copy_from(&x.rot);
         xf.fixed_view_mut::<3, 3>(3, 3).copy_from(&x.rot);
-        xf.fixed_view_mut::<3, 3>(3, 0).copy_from(&(super::super::skew(&x.trans) * x.rot));
+        xf.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&(super::super::skew(&x.trans) * x.rot));
         let want = xf * m * xf.transpose();
         assert!((x.act_inertia_matrix(&m) - want).amax() < 1e-12);
     }
