@@ -127,6 +127,13 @@ def native_exe() -> Path:
     raise SystemExit("cannot find the native bench executable")
 
 
+def last_native_exe() -> Path:
+    exes = [p for p in (ROOT / "target" / "release" / "deps").glob("native-*") if p.suffix == "" and os.access(p, os.X_OK)]
+    if not exes:
+        raise SystemExit("no native bench built yet: run without --no-build")
+    return max(exes, key=lambda p: p.stat().st_mtime)
+
+
 def run_json(cmd: list[str], env: dict | None = None) -> dict:
     r = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env)
     return json.loads(r.stdout.strip().splitlines()[-1])
@@ -169,6 +176,7 @@ def pin_model_from_dump(path: Path):
 
     model = pin.Model()
     frames = []
+    names = []
     ee = 0
     for ln in path.read_text().splitlines():
         t = ln.split()
@@ -194,8 +202,11 @@ def pin_model_from_dump(path: Path):
             x = [float(v) for v in t[3:]]
             pl = pin.SE3(np.array(x[0:9]).reshape(3, 3), np.array(x[9:12]))
             frames.append(model.addFrame(pin.Frame(t[1], int(t[2]) + 1, pl, pin.FrameType.OP_FRAME)))
+            names.append(t[1])
         elif t[0] == "ee":
             ee = frames[int(t[1])]
+            model_ee_name = names[int(t[1])]
+    pin_model_from_dump.ee_name = model_ee_name
     return model, ee
 
 
@@ -249,6 +260,7 @@ def python_rows(name: str) -> dict:
     model, ee = pin_model_from_dump(OUT / f"{name}.model")
     data = model.createData()
     robot = denavit_robot(name)
+    robot.end_effector = pin_model_from_dump.ee_name  # the benchmarked frame (see benches/common)
     pin_calls = {
         "fk_all": lambda i: pin.framesForwardKinematics(model, data, Ql[i]),
         "jacobian": lambda i: pin.computeFrameJacobian(model, data, Ql[i], ee, pin.LOCAL_WORLD_ALIGNED),
@@ -407,6 +419,7 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3, help="alternating native rounds (best median counts)")
     ap.add_argument("--batch-n", type=int, default=100_000)
     ap.add_argument("--batch-robots", default="ur5,panda9")
+    ap.add_argument("--no-build", action="store_true", help="use the last built native bench as it is")
     ap.add_argument("--skip-python", action="store_true")
     ap.add_argument("--skip-batch", action="store_true")
     ap.add_argument("--readme", action="store_true", help="rewrite the table between the markers in README.md")
@@ -415,7 +428,7 @@ def main() -> None:
     robots = a.robots.split(",")
     env = dict(os.environ, DENAVIT_ROBOTS=str(robots_dir()))
     cpp = build_cpp()
-    nat = native_exe()
+    nat = last_native_exe() if a.no_build else native_exe()
     # the first native run also dumps the models and configurations for the C++ side
     native_runs = [run_json(pin_cmd([str(nat), "--dump", str(OUT), "--robots", a.robots]), env)]
     present = [r for r in robots if r in native_runs[0]]

@@ -89,7 +89,15 @@ pub fn robots(filter: &[String]) -> Vec<Bot> {
             continue;
         }
         match load() {
-            Some(model) => out.push(Bot { name, model }),
+            Some(mut model) => {
+                // the benchmarked end effector: the last frame on the last joint (a URDF's
+                // default can be a world-fixed frame, as UR5's `base`)
+                let last = model.dof() - 1;
+                if let Some(k) = model.frames.iter().rposition(|f| f.parent == Some(last)) {
+                    model.end_effector = k;
+                }
+                out.push(Bot { name, model })
+            }
             None => eprintln!("robot {name} not available (set DENAVIT_ROBOTS to example-robot-data's robots/ dir)"),
         }
     }

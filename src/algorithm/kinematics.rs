@@ -60,10 +60,21 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 pub fn update_frames(model: &Model, data: &mut Data) {
     for (k, f) in model.frames.iter().enumerate() {
         data.world_from_frame[k] = match f.parent {
+            // URDF link frames usually coincide with their joint frame: a copy, not a product
+            Some(j) if is_identity(&f.placement) => data.world_from_joint[j],
             Some(j) => data.world_from_joint[j] * f.placement,
             None => f.placement,
         };
     }
+}
+
+/// Exactly the identity (12 comparisons; cheaper than the 36 multiplications it saves).
+#[inline]
+fn is_identity(t: &SE3) -> bool {
+    t.trans.x == 0.0
+        && t.trans.y == 0.0
+        && t.trans.z == 0.0
+        && t.rot == nalgebra::Matrix3::identity()
 }
 
 /// `world_from_frame` of frame `frame` from `data.world_from_joint` (after

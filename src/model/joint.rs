@@ -44,7 +44,7 @@ impl JointType {
         let r = &placement.rot;
         match self {
             JointType::Revolute => {
-                let (s, c) = q.sin_cos();
+                let (s, c) = sin_cos(q);
                 let (k, sign) = match unit_axis(axis) {
                     Some(ks) => ks,
                     None => {
@@ -96,6 +96,26 @@ impl JointType {
     }
 }
 
+/// `(sin q, cos q)` in one libm call where glibc offers `sincos` (Rust's `f64::sin_cos` makes
+/// two calls, `sin` and `cos`: about 6% of a Talos CRBA under perf), else `f64::sin_cos`.
+#[inline]
+pub(crate) fn sin_cos(q: f64) -> (f64, f64) {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn sincos(x: f64, s: *mut f64, c: *mut f64);
+        }
+        let (mut s, mut c) = (0.0, 0.0);
+        // SAFETY: glibc's sincos writes one f64 through each pointer, both valid locals.
+        unsafe { sincos(q, &mut s, &mut c) };
+        (s, c)
+    }
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    {
+        q.sin_cos()
+    }
+}
+
 /// `Some((k, sign))` when `a == sign * e_k` exactly, `None` for a general axis.
 #[inline]
 pub(crate) fn unit_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
@@ -131,6 +151,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn sin_cos_matches_std() {
+        for q in [-1e8, -3.0, -0.5, 0.0, 1e-300, 0.7, 2.0, 7.5, 1e12] {
+            let (s, c) = sin_cos(q);
+            assert!(
+                (s - q.sin()).abs() <= 1e-15 && (c - q.cos()).abs() <= 1e-15,
+                "{q}"
+            );
+        }
+    }
+
+    #[test]
     fn compose_after_equals_the_product_for_every_axis_kind() {
         let placement = SE3::from_rpy_xyz([0.3, -0.7, 1.1], [0.1, -0.2, 0.3]);
         let general = Vector3::new(0.48, -0.6, 0.64);
@@ -145,7 +176,7 @@ mod tests {
         ];
         for jt in [JointType::Revolute, JointType::Prismatic] {
             for a in &axes {
-                for q in [-2.1, 0.0, 0.4, 3.0] {
+                for q in [-2.1, 0.0, 0.4, 3.0, 1e6] {
                     let fast = jt.compose_after(&placement, a, q);
                     let slow = placement * jt.transform(a, q);
                     assert!(fast.approx_eq(&slow, 1e-14), "{jt:?} about {a:?} at {q}");
