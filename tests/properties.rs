@@ -2,8 +2,8 @@
 //! differences, rnea == D a + C v + g, aba(rnea(a)) == a, and the lossless byte round trip.
 
 use denavit::algorithm::{
-    aba, coriolis_matrix, crba, forward_kinematics, frame_jacobian, gravity_torques, rnea, update_frames,
-    Reference,
+    aba, coriolis_matrix, crba, forward_kinematics, frame_jacobian, gravity_torques, rnea,
+    update_frames, Reference,
 };
 use denavit::{Data, FrameKind, Inertia, JointType, Model, ModelBuilder, SE3};
 use nalgebra::{DVector, Matrix3, Matrix6xX, Vector3};
@@ -27,14 +27,42 @@ fn joint_spec() -> impl Strategy<Value = JointSpec> {
 fn tree(specs: &[JointSpec]) -> Model {
     let mut b = ModelBuilder::new("random");
     for (i, (pc, prism, xyz, rpy, axis, m)) in specs.iter().enumerate() {
-        let parent = if i == 0 { None } else { Some(((pc * i as f64) as usize).min(i - 1)) };
-        let jt = if *prism { JointType::Prismatic } else { JointType::Revolute };
+        let parent = if i == 0 {
+            None
+        } else {
+            Some(((pc * i as f64) as usize).min(i - 1))
+        };
+        let jt = if *prism {
+            JointType::Prismatic
+        } else {
+            JointType::Revolute
+        };
         let j = b
-            .add_joint(&format!("j{i}"), parent, SE3::from_rpy_xyz(*rpy, *xyz), jt, Vector3::from(*axis), None)
+            .add_joint(
+                &format!("j{i}"),
+                parent,
+                SE3::from_rpy_xyz(*rpy, *xyz),
+                jt,
+                Vector3::from(*axis),
+                None,
+            )
             .unwrap();
         let com = Vector3::new(0.1 * xyz[1], 0.1 * xyz[2], 0.1 * xyz[0]);
-        b.add_inertia(j, Inertia::new(*m, com, Matrix3::from_diagonal(&Vector3::new(0.1, 0.12, 0.15))));
-        b.add_frame(&format!("f{i}"), Some(j), SE3::translation(0.1, 0.2, 0.3), FrameKind::Link).unwrap();
+        b.add_inertia(
+            j,
+            Inertia::new(
+                *m,
+                com,
+                Matrix3::from_diagonal(&Vector3::new(0.1, 0.12, 0.15)),
+            ),
+        );
+        b.add_frame(
+            &format!("f{i}"),
+            Some(j),
+            SE3::translation(0.1, 0.2, 0.3),
+            FrameKind::Link,
+        )
+        .unwrap();
     }
     b.build().unwrap()
 }

@@ -258,3 +258,18 @@ fn bad_dh_files_are_named_errors() {
         Err(Error::InvalidParameter { .. })
     ));
 }
+
+#[test]
+fn default_end_effector_is_on_the_deepest_joint() {
+    // The world-fixed sensor-like link comes last in the document but must not be chosen.
+    let xml = "<robot name='t'><link name='a'/><link name='b'/><link name='c'/><link name='tip'/><link name='stand'/>".to_string()
+        + &joint("j1", "revolute", "a", "b")
+        + &joint("j2", "revolute", "b", "c")
+        + "<joint name='f' type='fixed'><parent link='c'/><child link='tip'/></joint>"
+        + "<joint name='g' type='fixed'><parent link='a'/><child link='stand'/></joint></robot>";
+    let m = urdf::from_str(&xml).unwrap();
+    assert_eq!(m.frames[m.end_effector].name, "tip");
+    let b = urdf::from_str(&fixture("urdf/branching.urdf")).unwrap();
+    // left_elbow and right_slide are both at depth 3: ties go to the last frame added.
+    assert_eq!(b.frames[b.end_effector].name, "right_slider");
+}

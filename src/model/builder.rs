@@ -154,7 +154,8 @@ impl ModelBuilder {
         self.model.mimics.push(mimic);
     }
 
-    /// Choose the default end effector by frame name (default: the last frame added).
+    /// Choose the default end effector by frame name (default: the last frame added to the
+    /// deepest joint, i.e. the one with the most ancestors).
     pub fn set_end_effector(&mut self, name: &str) {
         self.end_effector = Some(name.to_string());
     }
@@ -230,7 +231,18 @@ impl ModelBuilder {
         }
         m.end_effector = match &self.end_effector {
             Some(n) => m.frame_index(n)?,
-            None => m.frames.len() - 1,
+            None => {
+                // The frame carried by the deepest joint (most ancestors), the last such frame
+                // on ties: for a URDF arm that is its tool frame, never a world-fixed link.
+                let mut depth = vec![0usize; m.dof()];
+                for i in 0..m.dof() {
+                    depth[i] = m.parents[i].map_or(1, |p| depth[p] + 1);
+                }
+                let d = |f: &Frame| f.parent.map_or(0, |j| depth[j]);
+                (0..m.frames.len())
+                    .max_by_key(|&k| (d(&m.frames[k]), k))
+                    .unwrap_or(0)
+            }
         };
         Ok(m)
     }
