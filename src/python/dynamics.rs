@@ -55,10 +55,6 @@ fn with_wrenches<R>(data: &mut Data, row: &[f64], f: impl FnOnce(&mut Data, &[Fo
     r
 }
 
-fn copy_matrix(m: &nalgebra::DMatrix<f64>, out: &mut [f64]) {
-    convert::write_row_major(m, out);
-}
-
 /// A 0-d result becomes a Python float; a batch stays an `(N,)` array.
 fn scalar_or_batch<'py>(r: Bound<'py, PyAny>, batched: bool) -> PyResult<Bound<'py, PyAny>> {
     if batched {
@@ -117,7 +113,7 @@ impl PyRobot {
         let q = convert::rows(q, "q", n)?;
         self.map_rows(py, &[&q], &[n, n], |m: &Model, d, ins, out| {
             crba::crba_unchecked(m, d, ins[0]);
-            copy_matrix(&d.mass_matrix, out);
+            convert::write_row_major(&d.mass_matrix, out);
             Ok(())
         })
     }
@@ -204,7 +200,7 @@ impl PyRobot {
         let v = convert::rows(v, "v", n)?;
         self.map_rows(py, &[&q, &v], &[n, n], |m: &Model, d, ins, out| {
             lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
-            copy_matrix(&d.coriolis, out);
+            convert::write_row_major(&d.coriolis, out);
             Ok(())
         })
     }

@@ -50,3 +50,19 @@ def erd_urdf(name: str) -> str:
     if not os.path.exists(path):
         pytest.skip(f"example-robot-data URDF not available: {path}")
     return path
+
+
+def pin_q(model, joint_names, q):
+    """Pinocchio's configuration vector for denavit's ``q``: joints matched by name, continuous
+    joints written as (cos, sin) as Pinocchio stores them."""
+    import numpy as np
+    import pinocchio as pin
+
+    qp = pin.neutral(model)
+    for i, name in enumerate(joint_names):
+        j = model.joints[model.getJointId(name)]
+        if j.nq == 2:
+            qp[j.idx_q : j.idx_q + 2] = [np.cos(q[i]), np.sin(q[i])]
+        else:
+            qp[j.idx_q] = q[i]
+    return qp

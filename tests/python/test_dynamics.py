@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import denavit as dv
-from conftest import erd_urdf
+from conftest import erd_urdf, pin_q
 
 pin = pytest.importorskip("pinocchio")
 
@@ -36,14 +36,7 @@ class PinPair:
         assert model.nv == robot.dof and sorted(self.iv) == list(range(robot.dof))
 
     def q(self, q):
-        qp = pin.neutral(self.model)
-        for i, name in enumerate(self.robot.joint_names):
-            j = self.model.joints[self.model.getJointId(name)]
-            if j.nq == 2:
-                qp[j.idx_q : j.idx_q + 2] = [np.cos(q[i]), np.sin(q[i])]
-            else:
-                qp[j.idx_q] = q[i]
-        return qp
+        return pin_q(self.model, self.robot.joint_names, q)
 
     def v(self, v):
         out = np.zeros(self.model.nv)

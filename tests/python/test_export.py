@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import denavit as dv
-from conftest import erd_urdf
+from conftest import erd_urdf, pin_q
 
 DH_ROBOTS = ["cartesian", "elbow_spherical_wrist", "puma560", "stanford", "ur5", "planar_2r"]
 URDF_ROBOTS = ["ur5", "panda", "kinova", "double_pendulum_continuous", "talos", "romeo", "baxter", "tiago"]
@@ -116,21 +116,10 @@ def pin_model(pin, path, gravity):
     return model
 
 
-def pin_q(pin, model, names, q):
-    qp = pin.neutral(model)
-    for i, name in enumerate(names):
-        j = model.joints[model.getJointId(name)]
-        if j.nq == 2:
-            qp[j.idx_q : j.idx_q + 2] = [np.cos(q[i]), np.sin(q[i])]
-        else:
-            qp[j.idx_q] = q[i]
-    return qp
-
-
 def pin_dynamics(pin, model, names, q):
     """(M, g) in denavit's joint order."""
     data = model.createData()
-    qp = pin_q(pin, model, names, q)
+    qp = pin_q(model, names, q)
     m = pin.crba(model, data, qp)
     m = np.triu(m) + np.triu(m, 1).T
     g = pin.rnea(model, data, qp, np.zeros(model.nv), np.zeros(model.nv))
@@ -149,7 +138,7 @@ def test_pinocchio_reads_exported_dh_robot(name, tmp_path):
     assert sorted(model.names[1:]) == sorted(robot.joint_names)
     rng = np.random.default_rng(3)
     for q in random_q(robot, rng, 5):
-        pin.forwardKinematics(model, data, pin_q(pin, model, robot.joint_names, q))
+        pin.forwardKinematics(model, data, pin_q(model, robot.joint_names, q))
         pin.updateFramePlacements(model, data)
         ours = robot.fk_all(q)
         for fname, t in ours.items():

@@ -8,20 +8,9 @@ import numpy as np
 import pytest
 
 import denavit as dv
-from conftest import erd_urdf
+from conftest import erd_urdf, pin_q
 
 pin = pytest.importorskip("pinocchio")
-
-
-def pin_q(model, robot: dv.Robot, q: np.ndarray) -> np.ndarray:
-    qp = pin.neutral(model)
-    for i, name in enumerate(robot.joint_names):
-        j = model.joints[model.getJointId(name)]
-        if j.nq == 2:
-            qp[j.idx_q : j.idx_q + 2] = [np.cos(q[i]), np.sin(q[i])]
-        else:
-            qp[j.idx_q] = q[i]
-    return qp
 
 
 def pin_v(model, robot: dv.Robot, v: np.ndarray) -> np.ndarray:
@@ -58,7 +47,7 @@ def test_frame_jacobians_match_pinocchio(name):
     rng = np.random.default_rng(3)
     for _ in range(3):
         q = random_q(robot, rng)
-        qp = pin_q(model, robot, q)
+        qp = pin_q(model, robot.joint_names, q)
         pin.computeJointJacobians(model, data, qp)
         pin.updateFramePlacements(model, data)
         for fname in frames:
@@ -82,7 +71,7 @@ def test_jacobian_dot_matches_pinocchio(name):
     for _ in range(3):
         q = random_q(robot, rng)
         v = rng.uniform(-1, 1, robot.dof)
-        pin.computeJointJacobiansTimeVariation(model, data, pin_q(model, robot, q), pin_v(model, robot, v))
+        pin.computeJointJacobiansTimeVariation(model, data, pin_q(model, robot.joint_names, q), pin_v(model, robot, v))
         pin.updateFramePlacements(model, data)
         for ref, pref in REFS.items():
             expect = pin.getFrameJacobianTimeVariation(model, data, fid, getattr(pin.ReferenceFrame, pref))[:, cols]

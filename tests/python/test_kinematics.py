@@ -7,24 +7,11 @@ import numpy as np
 import pytest
 
 import denavit as dv
-from conftest import erd_urdf
+from conftest import erd_urdf, pin_q
 
 pin = pytest.importorskip("pinocchio")
 
 URDF_ROBOTS = ["ur5", "panda", "xarm7", "kinova", "z1", "double_pendulum_continuous", "talos", "romeo", "solo12", "baxter", "tiago"]
-
-
-def pin_q(model, robot: dv.Robot, q: np.ndarray) -> np.ndarray:
-    """Pinocchio's configuration for denavit's q (matching joints by name; continuous joints
-    are (cos, sin) in Pinocchio)."""
-    qp = pin.neutral(model)
-    for i, name in enumerate(robot.joint_names):
-        j = model.joints[model.getJointId(name)]
-        if j.nq == 2:
-            qp[j.idx_q : j.idx_q + 2] = [np.cos(q[i]), np.sin(q[i])]
-        else:
-            qp[j.idx_q] = q[i]
-    return qp
 
 
 def random_q(robot: dv.Robot, rng, n=None):
@@ -48,7 +35,7 @@ def test_urdf_fk_matches_pinocchio_every_link(name):
     assert set(link_frames) <= set(robot.frame_names)
     for _ in range(5):
         q = random_q(robot, rng)
-        pin.forwardKinematics(model, data, pin_q(model, robot, q))
+        pin.forwardKinematics(model, data, pin_q(model, robot.joint_names, q))
         pin.updateFramePlacements(model, data)
         ours = robot.fk_all(q)
         for fname in link_frames:
