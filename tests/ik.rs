@@ -425,7 +425,9 @@ fn a_custom_ur_like_table_with_offsets() {
 // Numeric IK
 // ---------------------------------------------------------------------------------------------
 
-use denavit::algorithm::ik::{ik, ik_batch, log3, IkAxes, IkOptions, IkStatus};
+use denavit::algorithm::ik::{
+    check_batch, ik, ik_batch, ik_batch_from, log3, IkAxes, IkOptions, IkStatus,
+};
 
 /// A 7-DOF redundant arm (iiwa-like DH: alternating +-90 deg twists, offsets on joints 1, 3, 5, 7)
 /// with +-170 / +-120 deg limits.
@@ -541,6 +543,42 @@ fn batch_matches_single_solves_and_is_reproducible() {
     assert!(d
         .iter()
         .all(|r| r.report.iterations <= 1 && r.report.attempts == 1));
+}
+
+#[test]
+fn a_batch_solved_in_slices_equals_one_batch() {
+    // What the Python binding does to report progress: consecutive slices, each keeping its
+    // targets' global indices (their random streams), give exactly the one-call results.
+    let model = models::puma560().unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let targets: Vec<SE3> = (0..11)
+        .map(|_| fk(&model, &limited_random_q(&model, &mut rng)))
+        .collect();
+    let opt = IkOptions {
+        restarts: 4,
+        ..IkOptions::default()
+    };
+    let whole = ik_batch(&model, &targets, None, model.end_effector, &opt).unwrap();
+    let mut sliced = Vec::new();
+    for a in (0..targets.len()).step_by(4) {
+        let b = (a + 4).min(targets.len());
+        let part = &targets[a..b];
+        sliced.extend(ik_batch_from(&model, part, None, model.end_effector, &opt, a).unwrap());
+    }
+    assert_eq!(whole, sliced);
+    // without the offset the streams differ, and so (in general) do the random restarts
+    let shifted = ik_batch(&model, &targets[4..], None, model.end_effector, &opt).unwrap();
+    assert!(shifted.iter().zip(&whole[4..]).any(|(x, y)| x != y));
+
+    // check_batch names the bad row before anything is solved
+    let mut bad = targets.clone();
+    bad[7].rot[(0, 0)] *= 2.0;
+    let e = check_batch(&model, &bad, None, model.end_effector, &opt).unwrap_err();
+    assert!(e.to_string().contains("row 7"), "{e}");
+    let q0 = vec![0.0; 6 * targets.len()];
+    assert!(check_batch(&model, &targets, Some(&q0), model.end_effector, &opt).unwrap());
+    assert!(!check_batch(&model, &targets, Some(&q0[..6]), model.end_effector, &opt).unwrap());
+    assert!(check_batch(&model, &targets, Some(&q0[..7]), model.end_effector, &opt).is_err());
 }
 
 #[test]

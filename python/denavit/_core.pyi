@@ -5,7 +5,7 @@ Shapes: ``dof`` = number of joints; functions taking ``q`` accept ``(dof,)`` or 
 """
 
 from os import PathLike
-from typing import Any, Iterable, Optional, Sequence, Union, final
+from typing import Any, Callable, Iterable, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -311,10 +311,11 @@ class Robot:
         """Yoshikawa manipulability sqrt(det(J J^T)) of the ``axes`` rows of the world Jacobian
         ("all", "position", "orientation" or row indices 0-5): a float, or (N,) when batched."""
     def singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
-                    tol: Optional[float] = None) -> SingularityReport:
-        """Singularity report at one q (dof,). ``tol``: absolute rank tolerance (default
-        ``DEFAULT_RELATIVE_TOL * sigma_max`` = 1e-8 sigma_max). ``axes`` as in ``manipulability``
-        (use [0, 1] or "position" for a planar arm)."""
+                    tol: Optional[float] = None) -> Any:
+        """Singularity report (a ``SingularityReport``) at one q (dof,); for q (N, dof) a list of
+        N reports (computed in parallel, GIL released; [] for N = 0). ``tol``: absolute rank
+        tolerance (default ``DEFAULT_RELATIVE_TOL * sigma_max`` = 1e-8 sigma_max). ``axes`` as in
+        ``manipulability`` (use [0, 1] or "position" for a planar arm)."""
     def find_singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
                          tol: Optional[float] = None, max_iterations: int = 200, max_step: float = 0.3) -> dict[str, Any]:
         """From q, a nearby singular configuration within the joint limits (Newton steps that drive
@@ -330,7 +331,8 @@ class Robot:
 
     # --- inverse kinematics ---
     def ik(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None,
-           axes: Union[str, Sequence[int], None] = None, *, max_iterations: int = 100, restarts: int = 50,
+           axes: Union[str, Sequence[int], None] = None, progress: Optional[Callable[[int, int], Any]] = None,
+           *, max_iterations: int = 100, restarts: int = 50,
            seed: int = 0, position_tolerance: float = 1e-10, orientation_tolerance: float = 1e-10,
            tol: Optional[float] = None, respect_limits: bool = True, initial_damping: float = 1e-3,
            unreachable_residual: float = 1e-6) -> IkResult:
@@ -343,7 +345,10 @@ class Robot:
         None means "all". ``tol`` sets both tolerances. Status "unreachable" when the target is beyond the reach
         bound or every attempt ends at a least-squares minimum with residual > unreachable_residual
         (q is then the best least-squares pose); "singular" when the best pose is within that
-        residual at a singular Jacobian; never success unless converged."""
+        residual at a singular Jacobian; never success unless converged. ``progress(done,
+        total)``: for a stack, called on the calling thread after each chunk of about N/100
+        targets (counts increasing, the last one N; once (0, 0) for N = 0); an exception it
+        raises stops the solve and propagates, as does Ctrl-C. Results do not depend on it."""
     def ik_all(self, target: Any, frame: Optional[str] = None) -> IkSolutions:
         """Every closed-form IK solution, the solver chosen from the DH geometry: 3 prismatic
         joints, planar 2R (both elbows), 6R with a spherical wrist by Pieper's decoupling (Puma 560,
@@ -409,6 +414,9 @@ def model_ur5() -> Robot: ...
 def model_planar_2r(l1: float, l2: float, m1: float, m2: float) -> Robot: ...
 def _robot_from_bytes(data: bytes) -> Robot:
     """Unpickle a Robot (the callable Robot.__reduce__ names)."""
+def _panic_next_guard(armed: bool = True) -> None:
+    """Test hook: the next call into the compiled core on this thread panics inside its guard
+    (so it raises DenavitError "internal error"); tests prove every entry point is guarded."""
 
 
 # --- Lagrangian systems, planar elbow drives, coupling, simulation (src/python/lagrangian.rs) ---

@@ -880,16 +880,16 @@ fn selected_condition(
     ev[k - 1].max(0.0).sqrt() / max
 }
 
-/// [`ik`] on N targets in parallel (rayon; one `Data` and one [`IkWorkspace`] per task). `q0`
-/// is one start for all (dof), one per target (N x dof, row-major), or `None` (random starts).
-/// Target `i` uses random stream `i`, so results do not depend on the thread count.
-pub fn ik_batch(
+/// Check the inputs of an [`ik_batch`] without solving anything: the frame, the options,
+/// every target (finite, a proper rotation; the error names the row) and `q0` (dof or
+/// N x dof, finite). Returns whether `q0` holds one start per target.
+pub fn check_batch(
     model: &Model,
     targets: &[SE3],
     q0: Option<&[f64]>,
     frame: usize,
     options: &IkOptions,
-) -> Result<Vec<IkResult>> {
+) -> Result<bool> {
     let n = model.dof();
     let per_target = match q0 {
         None => false,
@@ -906,9 +906,40 @@ pub fn ik_batch(
     if let Some(q) = q0 {
         check_finite("q0", q)?;
     }
-    for t in targets {
-        check_inputs(model, t, None, frame, options)?;
+    super::jacobian::check_frame(model, frame)?;
+    options.check()?;
+    for (i, t) in targets.iter().enumerate() {
+        check_inputs(model, t, None, frame, options).map_err(|e| e.in_row(i))?;
     }
+    Ok(per_target)
+}
+
+/// [`ik`] on N targets in parallel (rayon; one `Data` and one [`IkWorkspace`] per task). `q0`
+/// is one start for all (dof), one per target (N x dof, row-major), or `None` (random starts).
+/// Target `i` uses random stream `i`, so results do not depend on the thread count.
+pub fn ik_batch(
+    model: &Model,
+    targets: &[SE3],
+    q0: Option<&[f64]>,
+    frame: usize,
+    options: &IkOptions,
+) -> Result<Vec<IkResult>> {
+    ik_batch_from(model, targets, q0, frame, options, 0)
+}
+
+/// [`ik_batch`] on a slice of a larger batch that starts at target `first`: target `i` of the
+/// slice uses random stream `first + i`, so solving a batch in consecutive slices (to report
+/// progress between them) gives exactly the results of one [`ik_batch`] call.
+pub fn ik_batch_from(
+    model: &Model,
+    targets: &[SE3],
+    q0: Option<&[f64]>,
+    frame: usize,
+    options: &IkOptions,
+    first: usize,
+) -> Result<Vec<IkResult>> {
+    let n = model.dof();
+    let per_target = check_batch(model, targets, q0, frame, options)?;
     let mask = options.axes.mask()?;
     Ok(targets
         .par_iter()
@@ -925,7 +956,16 @@ pub fn ik_batch(
                 });
                 let mut q = vec![0.0; n];
                 let report = ik_unchecked(
-                    model, data, ws, t, start, frame, options, &mask, i as u64, &mut q,
+                    model,
+                    data,
+                    ws,
+                    t,
+                    start,
+                    frame,
+                    options,
+                    &mask,
+                    (first + i) as u64,
+                    &mut q,
                 );
                 IkResult { q, report }
             },

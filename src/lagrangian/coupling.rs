@@ -52,12 +52,16 @@ impl Default for CouplingOptions {
     }
 }
 
+/// Most sampled configurations one analysis takes (32 is the default; every sample is kept in
+/// memory, so an absurd count must be refused rather than abort the process on allocation).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
 impl CouplingOptions {
     fn check(&self) -> Result<()> {
-        if self.samples == 0 {
+        if self.samples == 0 || self.samples > MAX_SAMPLES {
             return Err(Error::InvalidParameter {
                 what: "samples".into(),
-                message: "must be at least 1".into(),
+                message: format!("{} is not in 1..={MAX_SAMPLES}", self.samples),
             });
         }
         if !(self.tol.is_finite() && self.tol >= 0.0) {
@@ -79,6 +83,15 @@ impl CouplingOptions {
     /// from `seed`, mapped uniformly onto `range`.
     pub fn points(&self, dof: usize) -> Result<Vec<Vec<f64>>> {
         self.check()?;
+        if dof.saturating_mul(self.samples) > 1 << 28 {
+            return Err(Error::InvalidParameter {
+                what: "samples".into(),
+                message: format!(
+                    "{} points of {dof} coordinates is more than one analysis handles",
+                    self.samples
+                ),
+            });
+        }
         let mut state = self.seed ^ 0x9E37_79B9_7F4A_7C15;
         let mut next = || {
             state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);

@@ -475,10 +475,13 @@ pub fn compare_drives(
             got: motion.dof(),
         });
     }
-    if samples < 2 {
+    if !(2..=super::coupling::MAX_SAMPLES).contains(&samples) {
         return Err(Error::InvalidParameter {
             what: "samples".into(),
-            message: "need at least 2".into(),
+            message: format!(
+                "{samples} is not in 2..={} (time samples of the motion)",
+                super::coupling::MAX_SAMPLES
+            ),
         });
     }
     let (t0, t1) = motion.interval();

@@ -3,7 +3,7 @@
 //! broadcast against batched ones) and runs the Rust algorithms through `map_rows`.
 
 use super::convert::{self, Rows};
-use super::errors::{DimensionError, NonFiniteError};
+use super::errors::{guard, DimensionError, NonFiniteError};
 use super::robot::PyRobot;
 use crate::algorithm::{aba, crba, lagrange, rnea};
 use crate::{Data, Force, Model};
@@ -79,27 +79,29 @@ impl PyRobot {
         a: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        let v = convert::rows(v, "v", n)?;
-        let a = convert::rows(a, "a", n)?;
-        match f_ext.filter(|f| !f.is_none()) {
-            None => self.map_rows(py, &[&q, &v, &a], &[n], |m: &Model, d, ins, out| {
-                rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
-                out.copy_from_slice(d.tau.as_slice());
-                Ok(())
-            }),
-            Some(f) => {
-                let f = wrench_rows(f, n)?;
-                self.map_rows(py, &[&q, &v, &a, &f], &[n], |m: &Model, d, ins, out| {
-                    with_wrenches(d, ins[3], |d, fe| {
-                        rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe))
-                    });
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            let v = convert::rows(v, "v", n)?;
+            let a = convert::rows(a, "a", n)?;
+            match f_ext.filter(|f| !f.is_none()) {
+                None => self.map_rows(py, &[&q, &v, &a], &[n], |m: &Model, d, ins, out| {
+                    rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
                     out.copy_from_slice(d.tau.as_slice());
                     Ok(())
-                })
+                }),
+                Some(f) => {
+                    let f = wrench_rows(f, n)?;
+                    self.map_rows(py, &[&q, &v, &a, &f], &[n], |m: &Model, d, ins, out| {
+                        with_wrenches(d, ins[3], |d, fe| {
+                            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe))
+                        });
+                        out.copy_from_slice(d.tau.as_slice());
+                        Ok(())
+                    })
+                }
             }
-        }
+        })
     }
 
     /// Joint-space mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or
@@ -109,12 +111,14 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        self.map_rows(py, &[&q], &[n, n], |m: &Model, d, ins, out| {
-            crba::crba_unchecked(m, d, ins[0]);
-            convert::write_row_major(&d.mass_matrix, out);
-            Ok(())
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            self.map_rows(py, &[&q], &[n, n], |m: &Model, d, ins, out| {
+                crba::crba_unchecked(m, d, ins[0]);
+                convert::write_row_major(&d.mass_matrix, out);
+                Ok(())
+            })
         })
     }
 
@@ -131,27 +135,29 @@ impl PyRobot {
         tau: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        let v = convert::rows(v, "v", n)?;
-        let tau = convert::rows(tau, "tau", n)?;
-        match f_ext.filter(|f| !f.is_none()) {
-            None => self.map_rows(py, &[&q, &v, &tau], &[n], |m: &Model, d, ins, out| {
-                aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None)?;
-                out.copy_from_slice(d.ddq.as_slice());
-                Ok(())
-            }),
-            Some(f) => {
-                let f = wrench_rows(f, n)?;
-                self.map_rows(py, &[&q, &v, &tau, &f], &[n], |m: &Model, d, ins, out| {
-                    with_wrenches(d, ins[3], |d, fe| {
-                        aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
-                    })?;
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            let v = convert::rows(v, "v", n)?;
+            let tau = convert::rows(tau, "tau", n)?;
+            match f_ext.filter(|f| !f.is_none()) {
+                None => self.map_rows(py, &[&q, &v, &tau], &[n], |m: &Model, d, ins, out| {
+                    aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None)?;
                     out.copy_from_slice(d.ddq.as_slice());
                     Ok(())
-                })
+                }),
+                Some(f) => {
+                    let f = wrench_rows(f, n)?;
+                    self.map_rows(py, &[&q, &v, &tau, &f], &[n], |m: &Model, d, ins, out| {
+                        with_wrenches(d, ins[3], |d, fe| {
+                            aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
+                        })?;
+                        out.copy_from_slice(d.ddq.as_slice());
+                        Ok(())
+                    })
+                }
             }
-        }
+        })
     }
 
     /// Nonlinear effects `C(q, v) v + g(q)` (RNEA with zero acceleration), (dof,) or (N, dof).
@@ -161,13 +167,15 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        let v = convert::rows(v, "v", n)?;
-        self.map_rows(py, &[&q, &v], &[n], |m: &Model, d, ins, out| {
-            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
-            out.copy_from_slice(d.tau.as_slice());
-            Ok(())
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            let v = convert::rows(v, "v", n)?;
+            self.map_rows(py, &[&q, &v], &[n], |m: &Model, d, ins, out| {
+                rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
+                out.copy_from_slice(d.tau.as_slice());
+                Ok(())
+            })
         })
     }
 
@@ -178,12 +186,14 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        self.map_rows(py, &[&q], &[n], |m: &Model, d, ins, out| {
-            rnea::rnea_unchecked(m, d, ins[0], None, None, None);
-            out.copy_from_slice(d.tau.as_slice());
-            Ok(())
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            self.map_rows(py, &[&q], &[n], |m: &Model, d, ins, out| {
+                rnea::rnea_unchecked(m, d, ins[0], None, None, None);
+                out.copy_from_slice(d.tau.as_slice());
+                Ok(())
+            })
         })
     }
 
@@ -195,13 +205,15 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        let v = convert::rows(v, "v", n)?;
-        self.map_rows(py, &[&q, &v], &[n, n], |m: &Model, d, ins, out| {
-            lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
-            convert::write_row_major(&d.coriolis, out);
-            Ok(())
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            let v = convert::rows(v, "v", n)?;
+            self.map_rows(py, &[&q, &v], &[n, n], |m: &Model, d, ins, out| {
+                lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
+                convert::write_row_major(&d.coriolis, out);
+                Ok(())
+            })
         })
     }
 
@@ -214,12 +226,14 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        self.map_rows(py, &[&q], &[n, n, n], |m: &Model, d, ins, out| {
-            lagrange::christoffel(m, d, ins[0])?;
-            out.copy_from_slice(&d.christoffel);
-            Ok(())
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            self.map_rows(py, &[&q], &[n, n, n], |m: &Model, d, ins, out| {
+                lagrange::christoffel(m, d, ins[0])?;
+                out.copy_from_slice(&d.christoffel);
+                Ok(())
+            })
         })
     }
 
@@ -230,15 +244,17 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        let v = convert::rows(v, "v", n)?;
-        let batched = q.batched || v.batched;
-        let r = self.map_rows(py, &[&q, &v], &[], |m: &Model, d, ins, out| {
-            out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
-            Ok(())
-        })?;
-        scalar_or_batch(r, batched)
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            let v = convert::rows(v, "v", n)?;
+            let batched = q.batched || v.batched;
+            let r = self.map_rows(py, &[&q, &v], &[], |m: &Model, d, ins, out| {
+                out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
+                Ok(())
+            })?;
+            scalar_or_batch(r, batched)
+        })
     }
 
     /// Potential energy `V(q) = -sum_i m_i g . c_i` (world centres of mass; zero at z = 0 for
@@ -248,14 +264,16 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        let batched = q.batched;
-        let r = self.map_rows(py, &[&q], &[], |m: &Model, d, ins, out| {
-            out[0] = lagrange::potential_energy(m, d, ins[0])?;
-            Ok(())
-        })?;
-        scalar_or_batch(r, batched)
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            let batched = q.batched;
+            let r = self.map_rows(py, &[&q], &[], |m: &Model, d, ins, out| {
+                out[0] = lagrange::potential_energy(m, d, ins[0])?;
+                Ok(())
+            })?;
+            scalar_or_batch(r, batched)
+        })
     }
 
     /// Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
@@ -265,12 +283,14 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.model().dof();
-        let q = convert::rows(q, "q", n)?;
-        self.map_rows(py, &[&q], &[3], |m: &Model, d, ins, out| {
-            let c = lagrange::center_of_mass(m, d, ins[0])?;
-            out.copy_from_slice(c.as_slice());
-            Ok(())
+        guard(|| {
+            let n = self.model().dof();
+            let q = convert::rows(q, "q", n)?;
+            self.map_rows(py, &[&q], &[3], |m: &Model, d, ins, out| {
+                let c = lagrange::center_of_mass(m, d, ins[0])?;
+                out.copy_from_slice(c.as_slice());
+                Ok(())
+            })
         })
     }
 }

@@ -176,9 +176,23 @@ impl<T> IntoPyResult<T> for crate::Result<T> {
     }
 }
 
+thread_local! {
+    /// Armed by `_core._panic_next_guard()`: the next `guard` on this thread panics inside its
+    /// closure, so tests can prove an entry point runs inside `guard` (see `test_guard.py`).
+    static PANIC_NEXT: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 /// Run `f`, turning a Rust panic into a `DenavitError` instead of letting it reach Python.
-/// A last line of defence: library code returns errors and should never panic.
+/// A last line of defence: library code returns errors and should never panic. Every pyo3
+/// entry point's body is one `guard(|| ...)` call (`tests/python_guard.rs` checks the source).
 pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    let f = || {
+        if PANIC_NEXT.with(|p| p.replace(false)) {
+            // resume_unwind: a panic without the panic hook's message on stderr
+            std::panic::resume_unwind(Box::new("injected by _panic_next_guard"));
+        }
+        f()
+    };
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(r) => r,
         Err(p) => {
@@ -194,8 +208,20 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     }
 }
 
+/// Test hook: arm (`True`) or disarm (`False`) one injected panic in the next `guard` on this
+/// thread. This call's own guard runs first, so disarming an armed panic raises it here.
+#[pyfunction]
+#[pyo3(signature = (armed=true))]
+fn _panic_next_guard(armed: bool) -> PyResult<()> {
+    guard(|| {
+        PANIC_NEXT.with(|p| p.set(armed));
+        Ok(())
+    })
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    m.add_function(wrap_pyfunction!(_panic_next_guard, m)?)?;
     m.add("DenavitError", py.get_type::<DenavitError>())?;
     m.add("DimensionError", py.get_type::<DimensionError>())?;
     m.add("NonFiniteError", py.get_type::<NonFiniteError>())?;

@@ -17,17 +17,19 @@ impl PyRobot {
     /// dynamics to ~1e-15. Gravity and the DH table are recorded in comments only.
     #[pyo3(signature = (path=None))]
     fn to_urdf(&self, path: Option<std::path::PathBuf>) -> PyResult<String> {
-        let model = self.model();
-        let xml = guard(|| model.to_urdf().py())?;
-        if let Some(p) = path {
-            std::fs::write(&p, &xml)
-                .map_err(|e| crate::Error::Io {
-                    path: p.display().to_string(),
-                    message: e.to_string(),
-                })
-                .py()?;
-        }
-        Ok(xml)
+        guard(|| {
+            let model = self.model();
+            let xml = model.to_urdf().py()?;
+            if let Some(p) = path {
+                std::fs::write(&p, &xml)
+                    .map_err(|e| crate::Error::Io {
+                        path: p.display().to_string(),
+                        message: e.to_string(),
+                    })
+                    .py()?;
+            }
+            Ok(xml)
+        })
     }
 }
 
@@ -37,20 +39,25 @@ impl PyRobot {
     /// The joint whose body carries each frame (index into `joint_names`), -1 for frames fixed
     /// to the world; in `frame_names` order.
     #[getter]
-    fn frame_parents(&self) -> Vec<i64> {
-        self.model()
-            .frames
-            .iter()
-            .map(|f| f.parent.map_or(-1, |j| j as i64))
-            .collect()
+    fn frame_parents(&self) -> PyResult<Vec<i64>> {
+        guard(|| {
+            Ok(self
+                .model()
+                .frames
+                .iter()
+                .map(|f| f.parent.map_or(-1, |j| j as i64))
+                .collect())
+        })
     }
 
     /// Joint axes (dof, 3): unit vectors in each joint's own frame (DH joints: z).
     #[getter]
     fn joint_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let m = self.model();
-        let data: Vec<f64> = m.joint_axes.iter().flat_map(|a| [a.x, a.y, a.z]).collect();
-        convert::array(py, &[m.dof(), 3], data)
+        guard(|| {
+            let m = self.model();
+            let data: Vec<f64> = m.joint_axes.iter().flat_map(|a| [a.x, a.y, a.z]).collect();
+            convert::array(py, &[m.dof(), 3], data)
+        })
     }
 
     /// World pose (4, 4) of every joint frame at `q`, shape (dof, 4, 4), or (N, dof, 4, 4) for q
@@ -60,15 +67,17 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = self.model();
-        let n = model.dof();
-        let q = convert::rows(q, "q", n)?;
-        self.map_rows(py, &[&q], &[n, 4, 4], |m, d, ins, out| {
-            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
-            for (k, t) in d.world_from_joint.iter().enumerate() {
-                convert::write_row_major(&t.to_homogeneous(), &mut out[16 * k..16 * (k + 1)]);
-            }
-            Ok(())
+        guard(|| {
+            let model = self.model();
+            let n = model.dof();
+            let q = convert::rows(q, "q", n)?;
+            self.map_rows(py, &[&q], &[n, 4, 4], |m, d, ins, out| {
+                kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+                for (k, t) in d.world_from_joint.iter().enumerate() {
+                    convert::write_row_major(&t.to_homogeneous(), &mut out[16 * k..16 * (k + 1)]);
+                }
+                Ok(())
+            })
         })
     }
 }

@@ -4,13 +4,14 @@
 use super::convert;
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
-use crate::algorithm::ik::{ik_batch, IkAxes, IkOptions, IkResult};
+use crate::algorithm::ik::{check_batch, ik_batch_from, IkAxes, IkOptions, IkReport, IkResult};
 use crate::algorithm::ik_closed::{ik_closed_form, ClosedFormTarget};
 use crate::spatial::SE3;
 use nalgebra::{Matrix3, Vector3};
 use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyBool, PyDict, PyFloat, PyList, PyString};
 
 /// The result of `Robot.ik`: scalars for one target, arrays (and a list of statuses) for N.
 #[pyclass(name = "IkResult", module = "denavit._core", frozen)]
@@ -42,19 +43,22 @@ pub struct PyIkResult {
 #[pymethods]
 impl PyIkResult {
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        if self.batched {
-            let n = self.status.bind(py).len()?;
-            let ok: usize = self.success.bind(py).call_method0("sum")?.extract()?;
-            return Ok(format!("IkResult(N={n}, converged={ok})"));
-        }
-        Ok(format!(
-            "IkResult(status='{}', q={}, iterations={}, position_error={:.3e}, orientation_error={:.3e})",
-            self.status.bind(py).str()?,
-            self.q.bind(py).str()?,
-            self.iterations.bind(py).str()?,
-            self.position_error.bind(py).extract::<f64>()?,
-            self.orientation_error.bind(py).extract::<f64>()?,
-        ))
+        guard(|| {
+            if self.batched {
+                let n = self.status.bind(py).len()?;
+                let ok: usize = self.success.bind(py).call_method0("sum")?.extract()?;
+                return Ok(format!("IkResult(N={n}, converged={ok})"));
+            }
+            Ok(format!(
+                "IkResult(status='{}', q={}, iterations={}, position_error={:.3e}, \
+                 orientation_error={:.3e})",
+                self.status.bind(py).str()?,
+                self.q.bind(py).str()?,
+                self.iterations.bind(py).str()?,
+                self.position_error.bind(py).extract::<f64>()?,
+                self.orientation_error.bind(py).extract::<f64>()?,
+            ))
+        })
     }
 }
 
@@ -84,16 +88,18 @@ pub struct PyIkSolutions {
 #[pymethods]
 impl PyIkSolutions {
     fn __len__(&self, py: Python<'_>) -> PyResult<usize> {
-        self.solutions.bind(py).len()
+        guard(|| self.solutions.bind(py).len())
     }
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        Ok(format!(
-            "IkSolutions(status='{}', solver='{}', k={}, free={:?})",
-            self.status,
-            self.solver,
-            self.__len__(py)?,
-            self.free
-        ))
+        guard(|| {
+            Ok(format!(
+                "IkSolutions(status='{}', solver='{}', k={}, free={:?})",
+                self.status,
+                self.solver,
+                self.__len__(py)?,
+                self.free
+            ))
+        })
     }
 }
 
@@ -208,6 +214,50 @@ fn parse_targets(target: &Bound<'_, PyAny>, position_ok: bool) -> PyResult<(Vec<
     }
 }
 
+/// Solve a stack of targets in chunks, releasing the GIL for each and, between chunks, calling
+/// `progress(done, total)` and checking for Ctrl-C. Target `i` keeps random stream `i`
+/// (`ik_batch_from`), so the chunking changes nothing in the results. All inputs are checked
+/// before the first chunk, so a bad target never costs the work before it.
+fn solve_batch(
+    py: Python<'_>,
+    m: &crate::Model,
+    targets: &[SE3],
+    q0: Option<&[f64]>,
+    frame: usize,
+    opt: &IkOptions,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<IkResult>> {
+    let total = targets.len();
+    let per_target = check_batch(m, targets, q0, frame, opt).py()?;
+    let n = m.dof();
+    // About 100 reports per call, but chunks large enough to keep every core busy.
+    let chunk = total
+        .div_ceil(100)
+        .max(4 * rayon::current_num_threads())
+        .max(1);
+    if total == 0 {
+        if let Some(p) = progress {
+            p.call1((0, 0))?;
+        }
+        return Ok(Vec::new());
+    }
+    let mut results = Vec::new();
+    results
+        .try_reserve_exact(total)
+        .map_err(|_| PyMemoryError::new_err(format!("ik: cannot hold {total} results")))?;
+    for a in (0..total).step_by(chunk) {
+        let b = (a + chunk).min(total);
+        let starts = q0.map(|q| if per_target { &q[a * n..b * n] } else { q });
+        let part = py.detach(|| ik_batch_from(m, &targets[a..b], starts, frame, opt, a).py())?;
+        results.extend(part);
+        if let Some(p) = progress {
+            p.call1((b, total))?;
+        }
+        py.check_signals()?;
+    }
+    Ok(results)
+}
+
 fn position_only(axes: &IkAxes) -> bool {
     match axes {
         IkAxes::Position => true,
@@ -221,11 +271,14 @@ impl PyRobot {
     /// Numeric inverse kinematics (Levenberg-Marquardt with adaptive damping, joint limits and
     /// seeded random restarts). `target`: a (4, 4) pose, an object with a 4x4 `.A`
     /// (spatialmath SE3), a (3,) position with `axes="position"`, or a stack (N, 4, 4) / (N, 3)
-    /// solved in parallel. `q0`: (dof,) or (N, dof) starts; None starts at random. Options
-    /// (keywords): max_iterations=100, restarts=50, seed=0, position_tolerance=1e-10,
-    /// orientation_tolerance=1e-10 (or tol=...), respect_limits=True, initial_damping=1e-3,
-    /// unreachable_residual=1e-6.
-    #[pyo3(signature = (target, q0=None, frame=None, axes=None, **options))]
+    /// solved in parallel with the GIL released. `q0`: (dof,) or (N, dof) starts; None starts at
+    /// random. `progress(done, total)`: for a stack, called on the calling thread (GIL held)
+    /// after each chunk of about N/100 targets, counts increasing to N; an exception it raises
+    /// stops the solve and propagates (as does Ctrl-C). Options (keywords): max_iterations=100,
+    /// restarts=50, seed=0, position_tolerance=1e-10, orientation_tolerance=1e-10 (or tol=...),
+    /// respect_limits=True, initial_damping=1e-3, unreachable_residual=1e-6.
+    #[pyo3(signature = (target, q0=None, frame=None, axes=None, progress=None, **options))]
+    #[allow(clippy::too_many_arguments)]
     fn ik<'py>(
         &self,
         py: Python<'py>,
@@ -233,109 +286,83 @@ impl PyRobot {
         q0: Option<&Bound<'py, PyAny>>,
         frame: Option<&str>,
         axes: Option<&Bound<'py, PyAny>>,
+        progress: Option<&Bound<'py, PyAny>>,
         options: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<PyIkResult> {
-        let model = self.model();
-        let all = PyString::new(py, "all").into_any();
-        let opt = parse_options(axes.unwrap_or(&all), options)?;
-        let (targets, batched, _) = parse_targets(target, position_only(&opt.axes))?;
-        let f = model.frame_or_ee(frame).py()?;
-        let n = model.dof();
-        let starts = match q0 {
-            Some(q) if !q.is_none() => {
-                let r = convert::rows(q, "q0", n)?;
-                if r.batched && (!batched || r.rows != targets.len()) {
-                    return Err(DimensionError::new_err(format!(
-                        "q0: {} rows for {} targets",
-                        r.rows,
-                        targets.len()
-                    )));
+        guard(|| {
+            let model = self.model();
+            let all = PyString::new(py, "all").into_any();
+            let opt = parse_options(axes.unwrap_or(&all), options)?;
+            let (targets, batched, _) = parse_targets(target, position_only(&opt.axes))?;
+            let f = model.frame_or_ee(frame).py()?;
+            let n = model.dof();
+            let starts = match q0 {
+                Some(q) if !q.is_none() => {
+                    let r = convert::rows(q, "q0", n)?;
+                    if r.batched && (!batched || r.rows != targets.len()) {
+                        return Err(DimensionError::new_err(format!(
+                            "q0: {} rows for {} targets",
+                            r.rows,
+                            targets.len()
+                        )));
+                    }
+                    Some(r.data)
                 }
-                Some(r.data)
+                _ => None,
+            };
+            let progress = progress.filter(|p| !p.is_none());
+            if let Some(p) = progress {
+                if !p.is_callable() {
+                    return Err(InvalidParameterError::new_err(
+                        "progress must be a callable progress(done, total) or None",
+                    ));
+                }
             }
-            _ => None,
-        };
-        let m: &crate::Model = &model;
-        let results: Vec<IkResult> = if batched {
-            py.detach(|| guard(|| ik_batch(m, &targets, starts.as_deref(), f, &opt).py()))?
-        } else {
-            guard(|| {
-                self.with_data(m, |d| {
-                    crate::algorithm::ik::ik(m, d, &targets[0], starts.as_deref(), f, &opt)
-                        .map(|r| vec![r])
-                })
-                .py()
-            })?
-        };
-        if !batched {
-            let r = &results[0];
-            return Ok(PyIkResult {
-                q: convert::array(py, &[n], r.q.clone())?.unbind(),
-                success: r
-                    .report
-                    .success()
-                    .into_pyobject(py)?
-                    .to_owned()
-                    .into_any()
-                    .unbind(),
-                status: PyString::new(py, r.report.status.as_str())
-                    .into_any()
-                    .unbind(),
-                iterations: r.report.iterations.into_pyobject(py)?.into_any().unbind(),
-                attempts: r.report.attempts.into_pyobject(py)?.into_any().unbind(),
-                position_error: r
-                    .report
-                    .position_error
-                    .into_pyobject(py)?
-                    .into_any()
-                    .unbind(),
-                orientation_error: r
-                    .report
-                    .orientation_error
-                    .into_pyobject(py)?
-                    .into_any()
-                    .unbind(),
-                batched: false,
-            });
-        }
-        let k = results.len();
-        let q: Vec<f64> = results.iter().flat_map(|r| r.q.iter().copied()).collect();
-        let statuses = PyList::new(py, results.iter().map(|r| r.report.status.as_str()))?;
-        Ok(PyIkResult {
-            q: convert::array(py, &[k, n], q)?.unbind(),
-            success: PyArray1::from_vec(py, results.iter().map(|r| r.report.success()).collect())
-                .into_any()
-                .unbind(),
-            status: statuses.into_any().unbind(),
-            iterations: results
-                .iter()
-                .map(|r| r.report.iterations as i64)
-                .collect::<Vec<_>>()
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            attempts: results
-                .iter()
-                .map(|r| r.report.attempts as i64)
-                .collect::<Vec<_>>()
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            position_error: results
-                .iter()
-                .map(|r| r.report.position_error)
-                .collect::<Vec<_>>()
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            orientation_error: results
-                .iter()
-                .map(|r| r.report.orientation_error)
-                .collect::<Vec<_>>()
-                .into_pyarray(py)
-                .into_any()
-                .unbind(),
-            batched: true,
+            let m: &crate::Model = &model;
+            if !batched {
+                let r = self
+                    .with_data(m, |d| {
+                        crate::algorithm::ik::ik(m, d, &targets[0], starts.as_deref(), f, &opt)
+                    })
+                    .py()?;
+                let rep = &r.report;
+                return Ok(PyIkResult {
+                    q: convert::array(py, &[n], r.q.clone())?.unbind(),
+                    success: PyBool::new(py, rep.success())
+                        .to_owned()
+                        .into_any()
+                        .unbind(),
+                    status: PyString::new(py, rep.status.as_str()).into_any().unbind(),
+                    iterations: rep.iterations.into_pyobject(py)?.into_any().unbind(),
+                    attempts: rep.attempts.into_pyobject(py)?.into_any().unbind(),
+                    position_error: PyFloat::new(py, rep.position_error).into_any().unbind(),
+                    orientation_error: PyFloat::new(py, rep.orientation_error).into_any().unbind(),
+                    batched: false,
+                });
+            }
+            let results = solve_batch(py, m, &targets, starts.as_deref(), f, &opt, progress)?;
+            let k = results.len();
+            let q: Vec<f64> = results.iter().flat_map(|r| r.q.iter().copied()).collect();
+            let column = |x: &dyn Fn(&IkReport) -> f64| {
+                let v: Vec<f64> = results.iter().map(|r| x(&r.report)).collect();
+                v.into_pyarray(py).into_any().unbind()
+            };
+            let count = |x: &dyn Fn(&IkReport) -> usize| {
+                let v: Vec<i64> = results.iter().map(|r| x(&r.report) as i64).collect();
+                v.into_pyarray(py).into_any().unbind()
+            };
+            let success: Vec<bool> = results.iter().map(|r| r.report.success()).collect();
+            let statuses = PyList::new(py, results.iter().map(|r| r.report.status.as_str()))?;
+            Ok(PyIkResult {
+                q: convert::array(py, &[k, n], q)?.unbind(),
+                success: PyArray1::from_vec(py, success).into_any().unbind(),
+                status: statuses.into_any().unbind(),
+                iterations: count(&|r| r.iterations),
+                attempts: count(&|r| r.attempts),
+                position_error: column(&|r| r.position_error),
+                orientation_error: column(&|r| r.orientation_error),
+                batched: true,
+            })
         })
     }
 
@@ -350,35 +377,36 @@ impl PyRobot {
         target: &Bound<'py, PyAny>,
         frame: Option<&str>,
     ) -> PyResult<PyIkSolutions> {
-        let model = self.model();
-        let (t, batched, is_position) = parse_targets(target, true)?;
-        if batched {
-            return Err(DimensionError::new_err(
-                "ik_all takes one target; loop over a stack",
-            ));
-        }
-        let f = model.frame_or_ee(frame).py()?;
-        let goal = if is_position {
-            ClosedFormTarget::Position(t[0].trans)
-        } else {
-            ClosedFormTarget::Pose(t[0])
-        };
-        let r = guard(|| {
-            self.with_data(&model, |d| ik_closed_form(&model, d, &goal, f))
-                .py()
-        })?;
-        let n = model.dof();
-        let k = r.solutions.len();
-        let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
-        Ok(PyIkSolutions {
-            solutions: convert::array(py, &[k, n], flat)?.unbind(),
-            within_limits: PyArray1::from_vec(py, r.within_limits.clone())
-                .into_any()
-                .unbind(),
-            status: r.status.as_str().to_string(),
-            free: r.free.clone(),
-            detail: r.detail.clone(),
-            solver: r.solver.as_str().to_string(),
+        guard(|| {
+            let model = self.model();
+            let (t, batched, is_position) = parse_targets(target, true)?;
+            if batched {
+                return Err(DimensionError::new_err(
+                    "ik_all takes one target; loop over a stack",
+                ));
+            }
+            let f = model.frame_or_ee(frame).py()?;
+            let goal = if is_position {
+                ClosedFormTarget::Position(t[0].trans)
+            } else {
+                ClosedFormTarget::Pose(t[0])
+            };
+            let r = self
+                .with_data(&model, |d| ik_closed_form(&model, d, &goal, f))
+                .py()?;
+            let n = model.dof();
+            let k = r.solutions.len();
+            let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
+            Ok(PyIkSolutions {
+                solutions: convert::array(py, &[k, n], flat)?.unbind(),
+                within_limits: PyArray1::from_vec(py, r.within_limits.clone())
+                    .into_any()
+                    .unbind(),
+                status: r.status.as_str().to_string(),
+                free: r.free.clone(),
+                detail: r.detail.clone(),
+                solver: r.solver.as_str().to_string(),
+            })
         })
     }
 }

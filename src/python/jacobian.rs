@@ -15,6 +15,7 @@ use crate::{Data, Model};
 use nalgebra::Matrix6xX;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use rayon::prelude::*;
 
 /// `axes`: "all", "position", "orientation", or a list of row indices (0-2 linear, 3-5 angular).
 fn parse_axes(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Axes> {
@@ -57,152 +58,162 @@ impl PySingularityReport {
     /// Singular values of the selected Jacobian rows, descending, shape (min(rows, dof),).
     #[getter]
     fn singular_values<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let s = &self.report.singular_values;
-        convert::array(py, &[s.len()], s.clone())
+        guard(|| {
+            let s = &self.report.singular_values;
+            convert::array(py, &[s.len()], s.clone())
+        })
     }
     /// Numerical rank (singular values above `tol`).
     #[getter]
-    fn rank(&self) -> usize {
-        self.report.rank
+    fn rank(&self) -> PyResult<usize> {
+        guard(|| Ok(self.report.rank))
     }
     /// The absolute rank tolerance used.
     #[getter]
-    fn tol(&self) -> f64 {
-        self.report.tol
+    fn tol(&self) -> PyResult<f64> {
+        guard(|| Ok(self.report.tol))
     }
     /// Whether the rank is below min(rows, dof).
     #[getter]
-    fn is_singular(&self) -> bool {
-        self.report.is_singular
+    fn is_singular(&self) -> PyResult<bool> {
+        guard(|| Ok(self.report.is_singular))
     }
     /// Yoshikawa manipulability (product of the singular values).
     #[getter]
-    fn manipulability(&self) -> f64 {
-        self.report.manipulability
+    fn manipulability(&self) -> PyResult<f64> {
+        guard(|| Ok(self.report.manipulability))
     }
     /// sigma_max / sigma_min (inf at an exact singularity).
     #[getter]
-    fn condition_number(&self) -> f64 {
-        self.report.condition_number
+    fn condition_number(&self) -> PyResult<f64> {
+        guard(|| Ok(self.report.condition_number))
     }
     /// Unit task directions the frame cannot move in, shape (rows, k).
     #[getter]
     fn lost_directions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::dmatrix(py, &self.report.lost_directions)
+        guard(|| convert::dmatrix(py, &self.report.lost_directions))
     }
     /// Plain-words description of each lost direction.
     #[getter]
-    fn lost_descriptions(&self) -> Vec<String> {
-        self.report.lost_descriptions.clone()
+    fn lost_descriptions(&self) -> PyResult<Vec<String>> {
+        guard(|| Ok(self.report.lost_descriptions.clone()))
     }
     /// Orthonormal joint velocities that do not move the frame, shape (dof, m).
     #[getter]
     fn self_motions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::dmatrix(py, &self.report.self_motions)
+        guard(|| convert::dmatrix(py, &self.report.self_motions))
     }
     /// "wrist", "elbow", "shoulder", "translational", "rotational", "mixed" or "none".
     #[getter]
-    fn kind(&self) -> &'static str {
-        self.report.kind.as_str()
+    fn kind(&self) -> PyResult<&'static str> {
+        guard(|| Ok(self.report.kind.as_str()))
     }
     /// Every kind that applies, primary first (empty when not singular).
     #[getter]
-    fn kinds(&self) -> Vec<&'static str> {
-        self.report.kinds.iter().map(|k| k.as_str()).collect()
+    fn kinds(&self) -> PyResult<Vec<&'static str>> {
+        guard(|| Ok(self.report.kinds.iter().map(|k| k.as_str()).collect()))
     }
     /// Plain-words explanations of a wrist / elbow / shoulder kind.
     #[getter]
-    fn notes(&self) -> Vec<String> {
-        self.report.notes.clone()
+    fn notes(&self) -> PyResult<Vec<String>> {
+        guard(|| Ok(self.report.notes.clone()))
     }
     /// The selected task rows (0-2 linear, 3-5 angular).
     #[getter]
-    fn rows(&self) -> Vec<usize> {
-        self.report.rows.clone()
+    fn rows(&self) -> PyResult<Vec<usize>> {
+        guard(|| Ok(self.report.rows.clone()))
     }
     /// The selected rows of the world Jacobian, shape (rows, dof).
     #[getter]
     fn jacobian<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::dmatrix(py, &self.report.jacobian)
+        guard(|| convert::dmatrix(py, &self.report.jacobian))
     }
     /// The analysed frame's name.
     #[getter]
-    fn frame(&self) -> String {
-        self.frame_name.clone()
+    fn frame(&self) -> PyResult<String> {
+        guard(|| Ok(self.frame_name.clone()))
     }
     /// The spherical wrist used for the wrist/elbow/shoulder decoupling: dict with `arm`,
     /// `wrist` (joint names) and `centre` (3,), or None.
     #[getter]
     fn spherical_wrist<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(w) = &self.report.spherical_wrist else {
-            return Ok(None);
-        };
-        let d = PyDict::new(py);
-        let names = |j: &[usize; 3]| -> Vec<String> {
-            j.iter()
-                .map(|&i| self.joint_names.get(i).cloned().unwrap_or_default())
-                .collect()
-        };
-        d.set_item("arm", names(&w.arm))?;
-        d.set_item("wrist", names(&w.wrist))?;
-        d.set_item(
-            "centre",
-            convert::array(py, &[3], w.centre.as_slice().to_vec())?,
-        )?;
-        Ok(Some(d))
+        guard(|| {
+            let Some(w) = &self.report.spherical_wrist else {
+                return Ok(None);
+            };
+            let d = PyDict::new(py);
+            let names = |j: &[usize; 3]| -> Vec<String> {
+                j.iter()
+                    .map(|&i| self.joint_names.get(i).cloned().unwrap_or_default())
+                    .collect()
+            };
+            d.set_item("arm", names(&w.arm))?;
+            d.set_item("wrist", names(&w.wrist))?;
+            d.set_item(
+                "centre",
+                convert::array(py, &[3], w.centre.as_slice().to_vec())?,
+            )?;
+            Ok(Some(d))
+        })
     }
     /// The report as a dict of plain Python values (for JSON).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let r = &self.report;
-        let d = PyDict::new(py);
-        d.set_item("frame", &self.frame_name)?;
-        d.set_item("rows", r.rows.clone())?;
-        d.set_item("singular_values", r.singular_values.clone())?;
-        d.set_item("rank", r.rank)?;
-        d.set_item("tol", r.tol)?;
-        d.set_item("is_singular", r.is_singular)?;
-        d.set_item("manipulability", r.manipulability)?;
-        d.set_item(
-            "condition_number",
-            if r.condition_number.is_finite() {
-                Some(r.condition_number)
-            } else {
-                None
-            },
-        )?;
-        d.set_item("kind", r.kind.as_str())?;
-        d.set_item("kinds", self.kinds())?;
-        let cols = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
-            m.column_iter()
-                .map(|c| c.iter().copied().collect())
-                .collect()
-        };
-        d.set_item("lost_directions", cols(&r.lost_directions))?;
-        d.set_item("lost_descriptions", r.lost_descriptions.clone())?;
-        d.set_item("notes", r.notes.clone())?;
-        d.set_item("self_motions", cols(&r.self_motions))?;
-        Ok(d)
+        guard(|| {
+            let r = &self.report;
+            let d = PyDict::new(py);
+            d.set_item("frame", &self.frame_name)?;
+            d.set_item("rows", r.rows.clone())?;
+            d.set_item("singular_values", r.singular_values.clone())?;
+            d.set_item("rank", r.rank)?;
+            d.set_item("tol", r.tol)?;
+            d.set_item("is_singular", r.is_singular)?;
+            d.set_item("manipulability", r.manipulability)?;
+            d.set_item(
+                "condition_number",
+                if r.condition_number.is_finite() {
+                    Some(r.condition_number)
+                } else {
+                    None
+                },
+            )?;
+            d.set_item("kind", r.kind.as_str())?;
+            d.set_item("kinds", self.kinds()?)?;
+            let cols = |m: &nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+                m.column_iter()
+                    .map(|c| c.iter().copied().collect())
+                    .collect()
+            };
+            d.set_item("lost_directions", cols(&r.lost_directions))?;
+            d.set_item("lost_descriptions", r.lost_descriptions.clone())?;
+            d.set_item("notes", r.notes.clone())?;
+            d.set_item("self_motions", cols(&r.self_motions))?;
+            Ok(d)
+        })
     }
-    fn __str__(&self) -> String {
-        format!(
-            "singularity report of frame '{}'\n{}",
-            self.frame_name, self.report
-        )
-        .trim_end()
-        .to_string()
+    fn __str__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok(format!(
+                "singularity report of frame '{}'\n{}",
+                self.frame_name, self.report
+            )
+            .trim_end()
+            .to_string())
+        })
     }
-    fn __repr__(&self) -> String {
-        format!(
-            "SingularityReport(frame='{}', rank={}, is_singular={}, kind='{}')",
-            self.frame_name,
-            self.report.rank,
-            if self.report.is_singular {
-                "True"
-            } else {
-                "False"
-            },
-            self.report.kind.as_str()
-        )
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok(format!(
+                "SingularityReport(frame='{}', rank={}, is_singular={}, kind='{}')",
+                self.frame_name,
+                self.report.rank,
+                if self.report.is_singular {
+                    "True"
+                } else {
+                    "False"
+                },
+                self.report.kind.as_str()
+            ))
+        })
     }
 }
 
@@ -231,18 +242,20 @@ impl PyRobot {
         frame: Option<&str>,
         reference: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = self.model();
-        let n = model.dof();
-        let q = convert::rows(q, "q", n)?;
-        let f = model.frame_or_ee(frame).py()?;
-        let r = Reference::parse(reference).py()?;
-        self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
-            forward_kinematics_unchecked(m, d, ins[0]);
-            with_jac(d, |d, j| {
-                frame_jacobian_unchecked(m, d, f, r, j);
-                convert::write_row_major(j, out);
-            });
-            Ok(())
+        guard(|| {
+            let model = self.model();
+            let n = model.dof();
+            let q = convert::rows(q, "q", n)?;
+            let f = model.frame_or_ee(frame).py()?;
+            let r = Reference::parse(reference).py()?;
+            self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
+                forward_kinematics_unchecked(m, d, ins[0]);
+                with_jac(d, |d, j| {
+                    frame_jacobian_unchecked(m, d, f, r, j);
+                    convert::write_row_major(j, out);
+                });
+                Ok(())
+            })
         })
     }
 
@@ -257,19 +270,21 @@ impl PyRobot {
         frame: Option<&str>,
         reference: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = self.model();
-        let n = model.dof();
-        let q = convert::rows(q, "q", n)?;
-        let qd = convert::rows(qdot, "qdot", n)?;
-        let f = model.frame_or_ee(frame).py()?;
-        let r = Reference::parse(reference).py()?;
-        self.map_rows(py, &[&q, &qd], &[6, n], move |m, d, ins, out| {
-            forward_kinematics_unchecked(m, d, ins[0]);
-            let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
-            frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
-            convert::write_row_major(&j, out);
-            d.jacobian_dot = j;
-            Ok(())
+        guard(|| {
+            let model = self.model();
+            let n = model.dof();
+            let q = convert::rows(q, "q", n)?;
+            let qd = convert::rows(qdot, "qdot", n)?;
+            let f = model.frame_or_ee(frame).py()?;
+            let r = Reference::parse(reference).py()?;
+            self.map_rows(py, &[&q, &qd], &[6, n], move |m, d, ins, out| {
+                forward_kinematics_unchecked(m, d, ins[0]);
+                let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
+                frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
+                convert::write_row_major(&j, out);
+                d.jacobian_dot = j;
+                Ok(())
+            })
         })
     }
 
@@ -285,16 +300,18 @@ impl PyRobot {
         frame: Option<&str>,
         representation: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = self.model();
-        let n = model.dof();
-        let q = convert::rows(q, "q", n)?;
-        let f = model.frame_or_ee(frame).py()?;
-        let c = EulerConvention::parse(representation).py()?;
-        self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
-            with_jac(d, |d, j| {
-                analytic_jacobian(m, d, ins[0], f, c, j)?;
-                convert::write_row_major(j, out);
-                Ok(())
+        guard(|| {
+            let model = self.model();
+            let n = model.dof();
+            let q = convert::rows(q, "q", n)?;
+            let f = model.frame_or_ee(frame).py()?;
+            let c = EulerConvention::parse(representation).py()?;
+            self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
+                with_jac(d, |d, j| {
+                    analytic_jacobian(m, d, ins[0], f, c, j)?;
+                    convert::write_row_major(j, out);
+                    Ok(())
+                })
             })
         })
     }
@@ -309,44 +326,69 @@ impl PyRobot {
         frame: Option<&str>,
         axes: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let model = self.model();
-        let q = convert::rows(q, "q", model.dof())?;
-        let f = model.frame_or_ee(frame).py()?;
-        let rows = parse_axes(axes)?.rows();
-        let batched = q.batched;
-        let a = self.map_rows(py, &[&q], &[], move |m, d, ins, out| {
-            forward_kinematics_unchecked(m, d, ins[0]);
-            out[0] = sing::manipulability_unchecked(m, d, f, &rows);
-            Ok(())
-        })?;
-        if batched {
-            Ok(a)
-        } else {
-            Ok(a.call_method0("item")?)
-        }
+        guard(|| {
+            let model = self.model();
+            let q = convert::rows(q, "q", model.dof())?;
+            let f = model.frame_or_ee(frame).py()?;
+            let rows = parse_axes(axes)?.rows();
+            let batched = q.batched;
+            let a = self.map_rows(py, &[&q], &[], move |m, d, ins, out| {
+                forward_kinematics_unchecked(m, d, ins[0]);
+                out[0] = sing::manipulability_unchecked(m, d, f, &rows);
+                Ok(())
+            })?;
+            if batched {
+                Ok(a)
+            } else {
+                Ok(a.call_method0("item")?)
+            }
+        })
     }
 
-    /// Singularity report at one configuration q (dof,): singular values (descending), rank
+    /// Singularity report at a configuration q (dof,): singular values (descending), rank
     /// with the tolerance used (default 1e-8 * sigma_max), is_singular, manipulability,
     /// condition number, lost directions, self-motions and the kind. `axes` selects task rows:
     /// "all", "position", "orientation" or a list of row indices (0-2 linear, 3-5 angular).
+    /// For q (N, dof): a list of N reports, computed in parallel with the GIL released.
     #[pyo3(signature = (q, frame=None, axes=None, tol=None))]
     fn singularity<'py>(
         &self,
+        py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         axes: Option<&Bound<'py, PyAny>>,
         tol: Option<f64>,
-    ) -> PyResult<PySingularityReport> {
-        let model = self.model();
-        let q = convert::vector(q, "q", model.dof())?;
-        let f = model.frame_or_ee(frame).py()?;
-        let axes = parse_axes(axes)?;
-        let r = guard(|| {
-            self.with_data(&model, |d| sing::singularity(&model, d, &q, f, &axes, tol))
-                .py()
-        })?;
-        Ok(PySingularityReport::new(&model, r))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let model = self.model();
+            let q = convert::rows(q, "q", model.dof())?;
+            let f = model.frame_or_ee(frame).py()?;
+            let axes = parse_axes(axes)?;
+            if !q.batched {
+                let r = self
+                    .with_data(&model, |d| {
+                        sing::singularity(&model, d, q.row(0), f, &axes, tol)
+                    })
+                    .py()?;
+                return Ok(Bound::new(py, PySingularityReport::new(&model, r))?.into_any());
+            }
+            let m: &Model = &model;
+            let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
+                (0..q.rows)
+                    .into_par_iter()
+                    .map_init(
+                        || Data::new(m),
+                        |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
+                    )
+                    .collect()
+            });
+            let list = PyList::empty(py);
+            for (i, r) in reports.into_iter().enumerate() {
+                let r = r.map_err(|e| e.in_row(i)).py()?;
+                list.append(PySingularityReport::new(m, r))?;
+            }
+            Ok(list.into_any())
+        })
     }
 
     /// Singularity search from q: a nearby configuration within the joint limits minimising
@@ -364,35 +406,36 @@ impl PyRobot {
         max_iterations: usize,
         max_step: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let model = self.model();
-        let q = convert::vector(q, "q", model.dof())?;
-        let f = model.frame_or_ee(frame).py()?;
-        let axes = parse_axes(axes)?;
-        if !(max_step.is_finite() && max_step > 0.0) {
-            return Err(crate::Error::InvalidParameter {
-                what: "max_step".into(),
-                message: format!("{max_step} must be finite and > 0"),
-            })
-            .py();
-        }
-        let opts = SearchOptions {
-            max_iterations,
-            max_step,
-            tol,
-        };
-        let res = guard(|| {
-            self.with_data(&model, |d| {
-                sing::find_singularity(&model, d, &q, f, &axes, &opts)
-            })
-            .py()
-        })?;
-        let d = PyDict::new(py);
-        d.set_item("q", convert::array(py, &[res.q.len()], res.q.clone())?)?;
-        d.set_item("sigma_min", res.sigma_min)?;
-        d.set_item("iterations", res.iterations)?;
-        d.set_item("converged", res.converged)?;
-        d.set_item("report", PySingularityReport::new(&model, res.report))?;
-        Ok(d)
+        guard(|| {
+            let model = self.model();
+            let q = convert::vector(q, "q", model.dof())?;
+            let f = model.frame_or_ee(frame).py()?;
+            let axes = parse_axes(axes)?;
+            if !(max_step.is_finite() && max_step > 0.0) {
+                return Err(crate::Error::InvalidParameter {
+                    what: "max_step".into(),
+                    message: format!("{max_step} must be finite and > 0"),
+                })
+                .py();
+            }
+            let opts = SearchOptions {
+                max_iterations,
+                max_step,
+                tol,
+            };
+            let res = self
+                .with_data(&model, |d| {
+                    sing::find_singularity(&model, d, &q, f, &axes, &opts)
+                })
+                .py()?;
+            let d = PyDict::new(py);
+            d.set_item("q", convert::array(py, &[res.q.len()], res.q.clone())?)?;
+            d.set_item("sigma_min", res.sigma_min)?;
+            d.set_item("iterations", res.iterations)?;
+            d.set_item("converged", res.converged)?;
+            d.set_item("report", PySingularityReport::new(&model, res.report))?;
+            Ok(d)
+        })
     }
 
     /// Manipulability scan over a grid of one or two joints (names or indices), the others
@@ -414,78 +457,79 @@ impl PyRobot {
         axes: Option<&Bound<'py, PyAny>>,
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let model = self.model();
-        let q = convert::vector(q, "q", model.dof())?;
-        let f = model.frame_or_ee(frame).py()?;
-        let axes = parse_axes(axes)?;
-        let mut js = Vec::new();
-        for item in joints.try_iter()? {
-            let item = item?;
-            if let Ok(i) = item.extract::<usize>() {
-                js.push(i);
-            } else {
-                let name: String = item.extract()?;
-                js.push(model.joint_index(&name).py()?);
-            }
-        }
-        let mut cb_err: Option<PyErr> = None;
-        let mut cb = |a: usize, n: usize| {
-            if let (Some(p), None) = (&progress, &cb_err) {
-                if let Err(e) = p.call1((a, n)) {
-                    cb_err = Some(e);
+        guard(|| {
+            let model = self.model();
+            let q = convert::vector(q, "q", model.dof())?;
+            let f = model.frame_or_ee(frame).py()?;
+            let axes = parse_axes(axes)?;
+            let mut js = Vec::new();
+            for item in joints.try_iter()? {
+                let item = item?;
+                if let Ok(i) = item.extract::<usize>() {
+                    js.push(i);
+                } else {
+                    let name: String = item.extract()?;
+                    js.push(model.joint_index(&name).py()?);
                 }
             }
-        };
-        let res = guard(|| {
-            self.with_data(&model, |d| {
-                sing::manipulability_scan(
-                    &model,
-                    d,
-                    &q,
-                    f,
-                    &axes,
-                    &js,
-                    ranges.as_deref(),
-                    grid,
-                    &mut cb,
-                )
-            })
-            .py()
-        })?;
-        if let Some(e) = cb_err {
-            return Err(e);
-        }
-        let shape: Vec<usize> = if js.len() == 2 {
-            vec![grid, grid]
-        } else {
-            vec![grid]
-        };
-        let d = PyDict::new(py);
-        let names: Vec<String> = js.iter().map(|&j| model.joint_names[j].clone()).collect();
-        d.set_item("joints", names)?;
-        let vals = PyList::empty(py);
-        for v in &res.values {
-            vals.append(convert::array(py, &[v.len()], v.clone())?)?;
-        }
-        d.set_item("values", vals)?;
-        d.set_item(
-            "manipulability",
-            convert::array(py, &shape, res.manipulability)?,
-        )?;
-        d.set_item(
-            "inverse_condition",
-            convert::array(py, &shape, res.inverse_condition)?,
-        )?;
-        let nl = res.loci.len();
-        d.set_item(
-            "loci",
-            convert::array(
-                py,
-                &[nl, js.len()],
-                res.loci.into_iter().flatten().collect(),
-            )?,
-        )?;
-        Ok(d)
+            let mut cb_err: Option<PyErr> = None;
+            let mut cb = |a: usize, n: usize| {
+                if let (Some(p), None) = (&progress, &cb_err) {
+                    if let Err(e) = p.call1((a, n)) {
+                        cb_err = Some(e);
+                    }
+                }
+            };
+            let res = self
+                .with_data(&model, |d| {
+                    sing::manipulability_scan(
+                        &model,
+                        d,
+                        &q,
+                        f,
+                        &axes,
+                        &js,
+                        ranges.as_deref(),
+                        grid,
+                        &mut cb,
+                    )
+                })
+                .py()?;
+            if let Some(e) = cb_err {
+                return Err(e);
+            }
+            let shape: Vec<usize> = if js.len() == 2 {
+                vec![grid, grid]
+            } else {
+                vec![grid]
+            };
+            let d = PyDict::new(py);
+            let names: Vec<String> = js.iter().map(|&j| model.joint_names[j].clone()).collect();
+            d.set_item("joints", names)?;
+            let vals = PyList::empty(py);
+            for v in &res.values {
+                vals.append(convert::array(py, &[v.len()], v.clone())?)?;
+            }
+            d.set_item("values", vals)?;
+            d.set_item(
+                "manipulability",
+                convert::array(py, &shape, res.manipulability)?,
+            )?;
+            d.set_item(
+                "inverse_condition",
+                convert::array(py, &shape, res.inverse_condition)?,
+            )?;
+            let nl = res.loci.len();
+            d.set_item(
+                "loci",
+                convert::array(
+                    py,
+                    &[nl, js.len()],
+                    res.loci.into_iter().flatten().collect(),
+                )?,
+            )?;
+            Ok(d)
+        })
     }
 }
 

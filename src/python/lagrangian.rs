@@ -94,86 +94,90 @@ impl PyPlanarElbow {
         I: Option<&Bound<'_, PyAny>>,
         g: f64,
     ) -> PyResult<Self> {
-        let drive = Drive::parse(drive).py()?;
-        let p = [
-            params(m, "m")?,
-            params(l, "l")?,
-            params(lc, "lc")?,
-            params(I, "I")?,
-        ];
-        let arm = match p {
-            [None, None, None, None] => {
-                let d = PlanarElbow::default_arm(drive);
-                PlanarElbow::new(
-                    drive,
-                    d.masses(),
-                    d.lengths(),
-                    d.com_distances(),
-                    d.inertias(),
-                    g,
-                )
-                .py()?
-            }
-            [Some(m), Some(l), Some(lc), Some(i)] => {
-                PlanarElbow::new(drive, &m, &l, &lc, &i, g).py()?
-            }
-            _ => {
-                return Err(InvalidParameterError::new_err(
-                    "give all of m, l, lc, I, or none of them (the documented default arm)",
-                ))
-            }
-        };
-        Ok(Self { arm })
+        guard(|| {
+            let drive = Drive::parse(drive).py()?;
+            let p = [
+                params(m, "m")?,
+                params(l, "l")?,
+                params(lc, "lc")?,
+                params(I, "I")?,
+            ];
+            let arm = match p {
+                [None, None, None, None] => {
+                    let d = PlanarElbow::default_arm(drive);
+                    PlanarElbow::new(
+                        drive,
+                        d.masses(),
+                        d.lengths(),
+                        d.com_distances(),
+                        d.inertias(),
+                        g,
+                    )
+                    .py()?
+                }
+                [Some(m), Some(l), Some(lc), Some(i)] => {
+                    PlanarElbow::new(drive, &m, &l, &lc, &i, g).py()?
+                }
+                _ => {
+                    return Err(InvalidParameterError::new_err(
+                        "give all of m, l, lc, I, or none of them (the documented default arm)",
+                    ))
+                }
+            };
+            Ok(Self { arm })
+        })
     }
 
     /// The drive: ``"direct"``, ``"remote"`` or ``"parallelogram"``.
     #[getter]
-    fn drive(&self) -> &'static str {
-        self.arm.drive().name()
+    fn drive(&self) -> PyResult<&'static str> {
+        guard(|| Ok(self.arm.drive().name()))
     }
     /// Number of coordinates (2).
     #[getter]
-    fn dof(&self) -> usize {
-        2
+    fn dof(&self) -> PyResult<usize> {
+        guard(|| Ok(2))
     }
     /// Link masses (kg).
     #[getter]
-    fn m(&self) -> Vec<f64> {
-        self.arm.masses().to_vec()
+    fn m(&self) -> PyResult<Vec<f64>> {
+        guard(|| Ok(self.arm.masses().to_vec()))
     }
     /// Link lengths (m).
     #[getter]
-    fn l(&self) -> Vec<f64> {
-        self.arm.lengths().to_vec()
+    fn l(&self) -> PyResult<Vec<f64>> {
+        guard(|| Ok(self.arm.lengths().to_vec()))
     }
     /// Centre-of-mass distances from each link's proximal joint (m).
     #[getter]
-    fn lc(&self) -> Vec<f64> {
-        self.arm.com_distances().to_vec()
+    fn lc(&self) -> PyResult<Vec<f64>> {
+        guard(|| Ok(self.arm.com_distances().to_vec()))
     }
     /// Moments of inertia about the centres of mass (kg m^2).
     #[getter]
     #[allow(non_snake_case)]
-    fn I(&self) -> Vec<f64> {
-        self.arm.inertias().to_vec()
+    fn I(&self) -> PyResult<Vec<f64>> {
+        guard(|| Ok(self.arm.inertias().to_vec()))
     }
     /// Gravity magnitude (m/s^2, along -y).
     #[getter]
-    fn g(&self) -> f64 {
-        self.arm.gravity()
+    fn g(&self) -> PyResult<f64> {
+        guard(|| Ok(self.arm.gravity()))
     }
     /// ``m3 l2 lc3 - m4 l1 lc4`` for the parallelogram (zero: decoupled), else ``None``.
     #[getter]
-    fn decoupling_condition(&self) -> Option<f64> {
-        self.arm.decoupling_condition()
+    fn decoupling_condition(&self) -> PyResult<Option<f64>> {
+        guard(|| Ok(self.arm.decoupling_condition()))
     }
     /// Single parameter changes that make the parallelogram decoupled, ``{name: value}``.
     fn balancing_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for (k, v) in self.arm.balancing_parameters() {
-            d.set_item(k, v)?;
-        }
-        Ok(d)
+        guard(|| {
+            let d = PyDict::new(py);
+            for (k, v) in self.arm.balancing_parameters() {
+                d.set_item(k, v)?;
+            }
+            Ok(d)
+        })
     }
 
     /// D(q), shape (2, 2) or (N, 2, 2).
@@ -182,10 +186,12 @@ impl PyPlanarElbow {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = convert::rows(q, "q", 2)?;
-        map(py, &[&q], &[2, 2], |r, o| {
-            convert::write_row_major(&self.arm.try_mass_matrix(r[0])?, o);
-            Ok(())
+        guard(|| {
+            let q = convert::rows(q, "q", 2)?;
+            map(py, &[&q], &[2, 2], |r, o| {
+                convert::write_row_major(&self.arm.try_mass_matrix(r[0])?, o);
+                Ok(())
+            })
         })
     }
     /// c[i, j, k] = c_ijk, shape (2, 2, 2) or (N, 2, 2, 2).
@@ -194,10 +200,12 @@ impl PyPlanarElbow {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = convert::rows(q, "q", 2)?;
-        map(py, &[&q], &[2, 2, 2], |r, o| {
-            o.copy_from_slice(self.arm.christoffel(r[0])?.as_slice());
-            Ok(())
+        guard(|| {
+            let q = convert::rows(q, "q", 2)?;
+            map(py, &[&q], &[2, 2, 2], |r, o| {
+                o.copy_from_slice(self.arm.christoffel(r[0])?.as_slice());
+                Ok(())
+            })
         })
     }
     /// C(q, v) with C_kj = sum_i c_ijk v_i.
@@ -207,10 +215,12 @@ impl PyPlanarElbow {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
-        map(py, &[&q, &v], &[2, 2], |r, o| {
-            convert::write_row_major(&self.arm.coriolis_matrix(r[0], r[1])?, o);
-            Ok(())
+        guard(|| {
+            let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
+            map(py, &[&q, &v], &[2, 2], |r, o| {
+                convert::write_row_major(&self.arm.coriolis_matrix(r[0], r[1])?, o);
+                Ok(())
+            })
         })
     }
     /// g(q) = dV/dq.
@@ -219,10 +229,12 @@ impl PyPlanarElbow {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = convert::rows(q, "q", 2)?;
-        map(py, &[&q], &[2], |r, o| {
-            o.copy_from_slice(self.arm.gravity_torques(r[0])?.as_slice());
-            Ok(())
+        guard(|| {
+            let q = convert::rows(q, "q", 2)?;
+            map(py, &[&q], &[2], |r, o| {
+                o.copy_from_slice(self.arm.gravity_torques(r[0])?.as_slice());
+                Ok(())
+            })
         })
     }
     /// d^2 V / dq_j dq_k, shape (2, 2).
@@ -231,10 +243,12 @@ impl PyPlanarElbow {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = convert::rows(q, "q", 2)?;
-        map(py, &[&q], &[2, 2], |r, o| {
-            convert::write_row_major(&self.arm.potential_hessian(r[0])?, o);
-            Ok(())
+        guard(|| {
+            let q = convert::rows(q, "q", 2)?;
+            map(py, &[&q], &[2, 2], |r, o| {
+                convert::write_row_major(&self.arm.potential_hessian(r[0])?, o);
+                Ok(())
+            })
         })
     }
     /// tau = D(q) a + C(q, v) v + g(q).
@@ -245,14 +259,16 @@ impl PyPlanarElbow {
         v: &Bound<'py, PyAny>,
         a: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (q, v, a) = (
-            convert::rows(q, "q", 2)?,
-            convert::rows(v, "v", 2)?,
-            convert::rows(a, "a", 2)?,
-        );
-        map(py, &[&q, &v, &a], &[2], |r, o| {
-            o.copy_from_slice(self.arm.inverse_dynamics(r[0], r[1], r[2])?.as_slice());
-            Ok(())
+        guard(|| {
+            let (q, v, a) = (
+                convert::rows(q, "q", 2)?,
+                convert::rows(v, "v", 2)?,
+                convert::rows(a, "a", 2)?,
+            );
+            map(py, &[&q, &v, &a], &[2], |r, o| {
+                o.copy_from_slice(self.arm.inverse_dynamics(r[0], r[1], r[2])?.as_slice());
+                Ok(())
+            })
         })
     }
     /// a = D(q)^-1 (tau - C(q, v) v - g(q)).
@@ -263,14 +279,16 @@ impl PyPlanarElbow {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (q, v, t) = (
-            convert::rows(q, "q", 2)?,
-            convert::rows(v, "v", 2)?,
-            convert::rows(tau, "tau", 2)?,
-        );
-        map(py, &[&q, &v, &t], &[2], |r, o| {
-            o.copy_from_slice(self.arm.forward_dynamics(r[0], r[1], r[2])?.as_slice());
-            Ok(())
+        guard(|| {
+            let (q, v, t) = (
+                convert::rows(q, "q", 2)?,
+                convert::rows(v, "v", 2)?,
+                convert::rows(tau, "tau", 2)?,
+            );
+            map(py, &[&q, &v, &t], &[2], |r, o| {
+                o.copy_from_slice(self.arm.forward_dynamics(r[0], r[1], r[2])?.as_slice());
+                Ok(())
+            })
         })
     }
     /// K = 1/2 v^T D(q) v (J).
@@ -280,10 +298,12 @@ impl PyPlanarElbow {
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
-        map(py, &[&q, &v], &[], |r, o| {
-            o[0] = self.arm.kinetic_energy(r[0], r[1])?;
-            Ok(())
+        guard(|| {
+            let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
+            map(py, &[&q, &v], &[], |r, o| {
+                o[0] = self.arm.kinetic_energy(r[0], r[1])?;
+                Ok(())
+            })
         })
     }
     /// V(q) (J), zero at the base height.
@@ -292,23 +312,27 @@ impl PyPlanarElbow {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = convert::rows(q, "q", 2)?;
-        map(py, &[&q], &[], |r, o| {
-            o[0] = self.arm.potential_energy(r[0])?;
-            Ok(())
+        guard(|| {
+            let q = convert::rows(q, "q", 2)?;
+            map(py, &[&q], &[], |r, o| {
+                o[0] = self.arm.potential_energy(r[0])?;
+                Ok(())
+            })
         })
     }
     /// The coupling analysis (sampled, relative tolerance ``tol``).
     #[pyo3(signature = (samples=32, tol=1e-9, seed=0))]
     fn coupling(&self, samples: usize, tol: f64, seed: u64) -> PyResult<PyCoupling> {
-        let opts = CouplingOptions {
-            samples,
-            tol,
-            seed,
-            ..Default::default()
-        };
-        Ok(PyCoupling {
-            c: guard(|| self.arm.coupling(&opts).py())?,
+        guard(|| {
+            let opts = CouplingOptions {
+                samples,
+                tol,
+                seed,
+                ..Default::default()
+            };
+            Ok(PyCoupling {
+                c: self.arm.coupling(&opts).py()?,
+            })
         })
     }
     /// Joint coordinates (q, qd, qdd) of this drive for absolute link angles (upper arm,
@@ -319,33 +343,39 @@ impl PyPlanarElbow {
         theta_dot: &Bound<'_, PyAny>,
         theta_ddot: &Bound<'_, PyAny>,
     ) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-        let (t, w, a) = (
-            convert::vector(theta, "theta", 2)?,
-            convert::vector(theta_dot, "theta_dot", 2)?,
-            convert::vector(theta_ddot, "theta_ddot", 2)?,
-        );
-        let j = self
-            .arm
-            .joint_from_link_angles([t[0], t[1], w[0], w[1], a[0], a[1]]);
-        Ok((j[0..2].to_vec(), j[2..4].to_vec(), j[4..6].to_vec()))
+        guard(|| {
+            let (t, w, a) = (
+                convert::vector(theta, "theta", 2)?,
+                convert::vector(theta_dot, "theta_dot", 2)?,
+                convert::vector(theta_ddot, "theta_ddot", 2)?,
+            );
+            let j = self
+                .arm
+                .joint_from_link_angles([t[0], t[1], w[0], w[1], a[0], a[1]]);
+            Ok((j[0..2].to_vec(), j[2..4].to_vec(), j[4..6].to_vec()))
+        })
     }
     /// The elbow and tool positions ``((x, y), (x, y))`` for joint coordinates q.
     fn elbow_and_tool(&self, q: &Bound<'_, PyAny>) -> PyResult<((f64, f64), (f64, f64))> {
-        let q = convert::vector(q, "q", 2)?;
-        let (e, t) = self.arm.elbow_and_tool(&[q[0], q[1]]);
-        Ok(((e[0], e[1]), (t[0], t[1])))
+        guard(|| {
+            let q = convert::vector(q, "q", 2)?;
+            let (e, t) = self.arm.elbow_and_tool(&[q[0], q[1]]);
+            Ok(((e[0], e[1]), (t[0], t[1])))
+        })
     }
-    fn __repr__(&self) -> String {
-        let a = &self.arm;
-        format!(
-            "PlanarElbow('{}', m={:?}, l={:?}, lc={:?}, I={:?}, g={})",
-            a.drive().name(),
-            a.masses(),
-            a.lengths(),
-            a.com_distances(),
-            a.inertias(),
-            a.gravity()
-        )
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            let a = &self.arm;
+            Ok(format!(
+                "PlanarElbow('{}', m={:?}, l={:?}, lc={:?}, I={:?}, g={})",
+                a.drive().name(),
+                a.masses(),
+                a.lengths(),
+                a.com_distances(),
+                a.inertias(),
+                a.gravity()
+            ))
+        })
     }
 }
 
@@ -360,124 +390,131 @@ pub struct PyCoupling {
 impl PyCoupling {
     /// Some equation has a Coriolis term c_ijk qd_i qd_j with i != j.
     #[getter]
-    fn has_coriolis(&self) -> bool {
-        self.c.has_coriolis
+    fn has_coriolis(&self) -> PyResult<bool> {
+        guard(|| Ok(self.c.has_coriolis))
     }
     /// Some equation has a centrifugal term c_iik qd_i^2.
     #[getter]
-    fn has_centrifugal(&self) -> bool {
-        self.c.has_centrifugal
+    fn has_centrifugal(&self) -> PyResult<bool> {
+        guard(|| Ok(self.c.has_centrifugal))
     }
     /// D(q) is diagonal at every sample.
     #[getter]
-    fn inertia_diagonal(&self) -> bool {
-        self.c.inertia_diagonal
+    fn inertia_diagonal(&self) -> PyResult<bool> {
+        guard(|| Ok(self.c.inertia_diagonal))
     }
     /// D does not depend on q.
     #[getter]
-    fn inertia_constant(&self) -> bool {
-        self.c.inertia_constant
+    fn inertia_constant(&self) -> PyResult<bool> {
+        guard(|| Ok(self.c.inertia_constant))
     }
     /// Some phi_k depends on another joint's coordinate.
     #[getter]
-    fn gravity_coupled(&self) -> bool {
-        self.c.gravity_coupled
+    fn gravity_coupled(&self) -> PyResult<bool> {
+        guard(|| Ok(self.c.gravity_coupled))
     }
     /// Each equation involves only its own joint.
     #[getter]
-    fn decoupled(&self) -> bool {
-        self.c.decoupled
+    fn decoupled(&self) -> PyResult<bool> {
+        guard(|| Ok(self.c.decoupled))
     }
     /// (i, j, k) of every c_ijk that is not identically zero.
     #[getter]
-    fn nonzero_christoffel(&self) -> Vec<(usize, usize, usize)> {
-        self.c.nonzero_christoffel.clone()
+    fn nonzero_christoffel(&self) -> PyResult<Vec<(usize, usize, usize)>> {
+        guard(|| Ok(self.c.nonzero_christoffel.clone()))
     }
     /// The relative tolerance used.
     #[getter]
-    fn tol(&self) -> f64 {
-        self.c.tol
+    fn tol(&self) -> PyResult<f64> {
+        guard(|| Ok(self.c.tol))
     }
     /// Number of sampled configurations.
     #[getter]
-    fn samples(&self) -> usize {
-        self.c.samples
+    fn samples(&self) -> PyResult<usize> {
+        guard(|| Ok(self.c.samples))
     }
     /// Parallelogram only: m3 l2 lc3 - m4 l1 lc4 (kg m^2); None otherwise.
     #[getter]
-    fn decoupling_condition(&self) -> Option<f64> {
-        self.c.decoupling_condition
+    fn decoupling_condition(&self) -> PyResult<Option<f64>> {
+        guard(|| Ok(self.c.decoupling_condition))
     }
     /// Parallelogram only: ``{parameter: value}`` changes that satisfy the condition.
     #[getter]
     fn balancing<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for (k, v) in &self.c.balancing {
-            d.set_item(k, v)?;
-        }
-        Ok(d)
+        guard(|| {
+            let d = PyDict::new(py);
+            for (k, v) in &self.c.balancing {
+                d.set_item(k, v)?;
+            }
+            Ok(d)
+        })
     }
     /// Per equation k: a Coriolis term is present.
     #[getter]
-    fn coriolis_in_equation(&self) -> Vec<bool> {
-        self.c.coriolis_in_equation.clone()
+    fn coriolis_in_equation(&self) -> PyResult<Vec<bool>> {
+        guard(|| Ok(self.c.coriolis_in_equation.clone()))
     }
     /// Per equation k: a centrifugal term is present.
     #[getter]
-    fn centrifugal_in_equation(&self) -> Vec<bool> {
-        self.c.centrifugal_in_equation.clone()
+    fn centrifugal_in_equation(&self) -> PyResult<Vec<bool>> {
+        guard(|| Ok(self.c.centrifugal_in_equation.clone()))
     }
     /// (k, j), k < j, of off-diagonal inertia entries that are not identically zero.
     #[getter]
-    fn inertia_coupling(&self) -> Vec<(usize, usize)> {
-        self.c.inertia_coupling.clone()
+    fn inertia_coupling(&self) -> PyResult<Vec<(usize, usize)>> {
+        guard(|| Ok(self.c.inertia_coupling.clone()))
     }
     /// (k, j), k != j, where phi_k depends on q_j.
     #[getter]
-    fn gravity_coupling(&self) -> Vec<(usize, usize)> {
-        self.c.gravity_coupling.clone()
+    fn gravity_coupling(&self) -> PyResult<Vec<(usize, usize)>> {
+        guard(|| Ok(self.c.gravity_coupling.clone()))
     }
     /// max over samples |c_ijk|, shape (n, n, n).
     #[getter]
     fn max_abs_christoffel<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.c.dof;
-        convert::array(py, &[n, n, n], self.c.max_abs_christoffel.clone())
+        guard(|| {
+            let n = self.c.dof;
+            convert::array(py, &[n, n, n], self.c.max_abs_christoffel.clone())
+        })
     }
     /// Number of coordinates.
     #[getter]
-    fn dof(&self) -> usize {
-        self.c.dof
+    fn dof(&self) -> PyResult<usize> {
+        guard(|| Ok(self.c.dof))
     }
     /// All fields as a plain dict (JSON-ready).
     fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
-        let py = slf.py();
-        let d = PyDict::new(py);
-        for name in [
-            "has_coriolis",
-            "has_centrifugal",
-            "inertia_diagonal",
-            "inertia_constant",
-            "gravity_coupled",
-            "decoupled",
-            "nonzero_christoffel",
-            "tol",
-            "samples",
-            "decoupling_condition",
-            "balancing",
-            "coriolis_in_equation",
-            "centrifugal_in_equation",
-            "inertia_coupling",
-            "gravity_coupling",
-        ] {
-            d.set_item(name, slf.getattr(name)?)?;
-        }
-        Ok(d)
+        guard(|| {
+            let py = slf.py();
+            let d = PyDict::new(py);
+            for name in [
+                "has_coriolis",
+                "has_centrifugal",
+                "inertia_diagonal",
+                "inertia_constant",
+                "gravity_coupled",
+                "decoupled",
+                "nonzero_christoffel",
+                "tol",
+                "samples",
+                "decoupling_condition",
+                "balancing",
+                "coriolis_in_equation",
+                "centrifugal_in_equation",
+                "inertia_coupling",
+                "gravity_coupling",
+            ] {
+                d.set_item(name, slf.getattr(name)?)?;
+            }
+            Ok(d)
+        })
     }
-    fn __str__(&self) -> String {
-        self.c.to_string()
+    fn __str__(&self) -> PyResult<String> {
+        guard(|| Ok(self.c.to_string()))
     }
-    fn __repr__(&self) -> String {
-        format!(
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok(format!(
             "Coupling(has_coriolis={}, has_centrifugal={}, inertia_diagonal={}, inertia_constant={}, gravity_coupled={}, decoupled={}, nonzero_christoffel={:?}, tol={:e}{})",
             py_bool(self.c.has_coriolis),
             py_bool(self.c.has_centrifugal),
@@ -491,7 +528,8 @@ impl PyCoupling {
                 Some(v) => format!(", decoupling_condition={v:e}"),
                 None => String::new(),
             }
-        )
+        ))
+        })
     }
 }
 
@@ -514,14 +552,16 @@ fn coupling_points<'py>(
     low: f64,
     high: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let opts = CouplingOptions {
-        samples,
-        seed,
-        range: (low, high),
-        ..Default::default()
-    };
-    let pts = opts.points(dof).py()?;
-    convert::array(py, &[samples, dof], pts.concat())
+    guard(|| {
+        let opts = CouplingOptions {
+            samples,
+            seed,
+            range: (low, high),
+            ..Default::default()
+        };
+        let pts = opts.points(dof).py()?;
+        convert::array(py, &[samples, dof], pts.concat())
+    })
 }
 
 /// Coupling analysis from sampled terms: D (S, n, n), c (S, n, n, n), phi (S, n),
@@ -535,33 +575,39 @@ fn coupling_from_samples(
     gravity_jacobian: &Bound<'_, PyAny>,
     tol: f64,
 ) -> PyResult<PyCoupling> {
-    let (g, gs) = convert::to_f64_array(gravity, "gravity")?;
-    let [s, n] = gs[..] else {
-        return Err(DimensionError::new_err(format!(
-            "gravity: expected (S, n), got {}",
-            convert::shape_str(&gs)
-        )));
-    };
-    let d = convert::fixed(mass_matrix, "mass_matrix", &[s, n, n])?;
-    let c = convert::fixed(christoffel, "christoffel", &[s, n, n, n])?;
-    let dg = convert::fixed(gravity_jacobian, "gravity_jacobian", &[s, n, n])?;
-    convert::fixed(gravity, "gravity", &[s, n])?;
-    let samples: Vec<CouplingSample> = (0..s)
-        .map(|i| {
-            let mut ch = Christoffel::zeros(n);
-            for (e, v) in c[i * n * n * n..(i + 1) * n * n * n].iter().enumerate() {
-                ch.set(e / (n * n), (e / n) % n, e % n, *v);
-            }
-            CouplingSample {
-                mass_matrix: DMatrix::from_row_slice(n, n, &d[i * n * n..(i + 1) * n * n]),
-                christoffel: ch,
-                gravity: DVector::from_column_slice(&g[i * n..(i + 1) * n]),
-                gravity_jacobian: DMatrix::from_row_slice(n, n, &dg[i * n * n..(i + 1) * n * n]),
-            }
+    guard(|| {
+        let (g, gs) = convert::to_f64_array(gravity, "gravity")?;
+        let [s, n] = gs[..] else {
+            return Err(DimensionError::new_err(format!(
+                "gravity: expected (S, n), got {}",
+                convert::shape_str(&gs)
+            )));
+        };
+        let d = convert::fixed(mass_matrix, "mass_matrix", &[s, n, n])?;
+        let c = convert::fixed(christoffel, "christoffel", &[s, n, n, n])?;
+        let dg = convert::fixed(gravity_jacobian, "gravity_jacobian", &[s, n, n])?;
+        convert::fixed(gravity, "gravity", &[s, n])?;
+        let samples: Vec<CouplingSample> = (0..s)
+            .map(|i| {
+                let mut ch = Christoffel::zeros(n);
+                for (e, v) in c[i * n * n * n..(i + 1) * n * n * n].iter().enumerate() {
+                    ch.set(e / (n * n), (e / n) % n, e % n, *v);
+                }
+                CouplingSample {
+                    mass_matrix: DMatrix::from_row_slice(n, n, &d[i * n * n..(i + 1) * n * n]),
+                    christoffel: ch,
+                    gravity: DVector::from_column_slice(&g[i * n..(i + 1) * n]),
+                    gravity_jacobian: DMatrix::from_row_slice(
+                        n,
+                        n,
+                        &dg[i * n * n..(i + 1) * n * n],
+                    ),
+                }
+            })
+            .collect();
+        Ok(PyCoupling {
+            c: analyze_samples(&samples, tol).py()?,
         })
-        .collect();
-    Ok(PyCoupling {
-        c: analyze_samples(&samples, tol).py()?,
     })
 }
 
@@ -601,18 +647,20 @@ impl PyJointTrajectory {
         v0: Option<&Bound<'_, PyAny>>,
         v1: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let (a, b) = endpoints(q0, q1)?;
-        let n = a.len();
-        let tr = JointTrajectory::cubic_with_velocities(
-            &a,
-            &b,
-            &opt_vec(v0, "v0", n)?,
-            &opt_vec(v1, "v1", n)?,
-            t0,
-            tf,
-        )
-        .py()?;
-        Ok(Self { tr })
+        guard(|| {
+            let (a, b) = endpoints(q0, q1)?;
+            let n = a.len();
+            let tr = JointTrajectory::cubic_with_velocities(
+                &a,
+                &b,
+                &opt_vec(v0, "v0", n)?,
+                &opt_vec(v1, "v1", n)?,
+                t0,
+                tf,
+            )
+            .py()?;
+            Ok(Self { tr })
+        })
     }
     /// The quintic from q0 to q1 over [t0, tf] with end velocities and accelerations (default 0).
     #[staticmethod]
@@ -628,20 +676,22 @@ impl PyJointTrajectory {
         a0: Option<&Bound<'_, PyAny>>,
         a1: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let (a, b) = endpoints(q0, q1)?;
-        let n = a.len();
-        let tr = JointTrajectory::quintic_with_boundary(
-            &a,
-            &b,
-            &opt_vec(v0, "v0", n)?,
-            &opt_vec(v1, "v1", n)?,
-            &opt_vec(a0, "a0", n)?,
-            &opt_vec(a1, "a1", n)?,
-            t0,
-            tf,
-        )
-        .py()?;
-        Ok(Self { tr })
+        guard(|| {
+            let (a, b) = endpoints(q0, q1)?;
+            let n = a.len();
+            let tr = JointTrajectory::quintic_with_boundary(
+                &a,
+                &b,
+                &opt_vec(v0, "v0", n)?,
+                &opt_vec(v1, "v1", n)?,
+                &opt_vec(a0, "a0", n)?,
+                &opt_vec(a1, "a1", n)?,
+                t0,
+                tf,
+            )
+            .py()?;
+            Ok(Self { tr })
+        })
     }
     /// (q, qd, qdd) at time(s) t: each (n,) for a scalar t, (N, n) for an array of N times.
     fn evaluate<'py>(
@@ -649,74 +699,83 @@ impl PyJointTrajectory {
         py: Python<'py>,
         t: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        // a Python or numpy scalar is read first: numpy's ascontiguousarray makes 0-d arrays 1-d
-        let (ts, shape) = match t.extract::<f64>() {
-            Ok(x) => (vec![x], vec![]),
-            Err(_) => convert::to_f64_array(t, "t")?,
-        };
-        if shape.len() > 1 {
-            return Err(DimensionError::new_err(
-                "t: expected a scalar or a 1-D array",
-            ));
-        }
-        let n = self.tr.dof();
-        let (mut q, mut v, mut a) = (
-            vec![0.0; n * ts.len()],
-            vec![0.0; n * ts.len()],
-            vec![0.0; n * ts.len()],
-        );
-        for (s, &time) in ts.iter().enumerate() {
-            if !time.is_finite() {
-                return Err(super::errors::NonFiniteError::new_err(format!(
-                    "t[{s}] is not finite"
-                )));
+        guard(|| {
+            // a Python or numpy scalar is read first: numpy's ascontiguousarray makes 0-d arrays 1-d
+            let (ts, shape) = match t.extract::<f64>() {
+                Ok(x) => (vec![x], vec![]),
+                Err(_) => convert::to_f64_array(t, "t")?,
+            };
+            if shape.len() > 1 {
+                return Err(DimensionError::new_err(
+                    "t: expected a scalar or a 1-D array",
+                ));
             }
-            let r = s * n..(s + 1) * n;
-            self.tr
-                .evaluate(time, &mut q[r.clone()], &mut v[r.clone()], &mut a[r]);
-        }
-        let shape_out = if shape.is_empty() {
-            vec![n]
-        } else {
-            vec![ts.len(), n]
-        };
-        PyTuple::new(
-            py,
-            [
-                convert::array(py, &shape_out, q)?,
-                convert::array(py, &shape_out, v)?,
-                convert::array(py, &shape_out, a)?,
-            ],
-        )
+            let n = self.tr.dof();
+            let (mut q, mut v, mut a) = (
+                vec![0.0; n * ts.len()],
+                vec![0.0; n * ts.len()],
+                vec![0.0; n * ts.len()],
+            );
+            for (s, &time) in ts.iter().enumerate() {
+                if !time.is_finite() {
+                    return Err(super::errors::NonFiniteError::new_err(format!(
+                        "t[{s}] is not finite"
+                    )));
+                }
+                let r = s * n..(s + 1) * n;
+                self.tr
+                    .evaluate(time, &mut q[r.clone()], &mut v[r.clone()], &mut a[r]);
+            }
+            let shape_out = if shape.is_empty() {
+                vec![n]
+            } else {
+                vec![ts.len(), n]
+            };
+            PyTuple::new(
+                py,
+                [
+                    convert::array(py, &shape_out, q)?,
+                    convert::array(py, &shape_out, v)?,
+                    convert::array(py, &shape_out, a)?,
+                ],
+            )
+        })
     }
     /// Start time.
     #[getter]
-    fn t0(&self) -> f64 {
-        self.tr.interval().0
+    fn t0(&self) -> PyResult<f64> {
+        guard(|| Ok(self.tr.interval().0))
     }
     /// End time.
     #[getter]
-    fn tf(&self) -> f64 {
-        self.tr.interval().1
+    fn tf(&self) -> PyResult<f64> {
+        guard(|| Ok(self.tr.interval().1))
     }
     /// Number of joints.
     #[getter]
-    fn dof(&self) -> usize {
-        self.tr.dof()
+    fn dof(&self) -> PyResult<usize> {
+        guard(|| Ok(self.tr.dof()))
     }
     /// Polynomial coefficients in s = t - t0, lowest degree first, shape (n, 6).
     #[getter]
     fn coefficients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let n = self.tr.dof();
-        convert::array(
-            py,
-            &[n, 6],
-            (0..n).flat_map(|i| self.tr.coefficients(i)).collect(),
-        )
+        guard(|| {
+            let n = self.tr.dof();
+            convert::array(
+                py,
+                &[n, 6],
+                (0..n).flat_map(|i| self.tr.coefficients(i)).collect(),
+            )
+        })
     }
-    fn __repr__(&self) -> String {
-        let (a, b) = self.tr.interval();
-        format!("JointTrajectory(dof={}, t0={a}, tf={b})", self.tr.dof())
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            let (a, b) = self.tr.interval();
+            Ok(format!(
+                "JointTrajectory(dof={}, t0={a}, tf={b})",
+                self.tr.dof()
+            ))
+        })
     }
 }
 
@@ -733,54 +792,56 @@ impl PySimulationResult {
     /// Sample times (s).
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[self.tr.len()], self.tr.t.clone())
+        guard(|| convert::array(py, &[self.tr.len()], self.tr.t.clone()))
     }
     /// Joint positions, (S, n).
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[self.tr.len(), self.tr.dof], self.tr.q.clone())
+        guard(|| convert::array(py, &[self.tr.len(), self.tr.dof], self.tr.q.clone()))
     }
     /// Joint velocities, (S, n).
     #[getter]
     fn v<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[self.tr.len(), self.tr.dof], self.tr.qd.clone())
+        guard(|| convert::array(py, &[self.tr.len(), self.tr.dof], self.tr.qd.clone()))
     }
     /// Torques applied at the samples, (S, n).
     #[getter]
     fn tau<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[self.tr.len(), self.tr.dof], self.tr.tau.clone())
+        guard(|| convert::array(py, &[self.tr.len(), self.tr.dof], self.tr.tau.clone()))
     }
     /// Total mechanical energy K + V at the samples (J).
     #[getter]
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        convert::array(py, &[self.tr.len()], self.tr.energy.clone())
+        guard(|| convert::array(py, &[self.tr.len()], self.tr.energy.clone()))
     }
     /// Forward-dynamics evaluations.
     #[getter]
-    fn evaluations(&self) -> usize {
-        self.tr.evaluations
+    fn evaluations(&self) -> PyResult<usize> {
+        guard(|| Ok(self.tr.evaluations))
     }
     /// Rejected steps (adaptive method).
     #[getter]
-    fn rejected(&self) -> usize {
-        self.tr.rejected
+    fn rejected(&self) -> PyResult<usize> {
+        guard(|| Ok(self.tr.rejected))
     }
     /// ``"rk4"`` or ``"dopri5"``.
     #[getter]
-    fn method(&self) -> &'static str {
-        self.method
+    fn method(&self) -> PyResult<&'static str> {
+        guard(|| Ok(self.method))
     }
-    fn __len__(&self) -> usize {
-        self.tr.len()
+    fn __len__(&self) -> PyResult<usize> {
+        guard(|| Ok(self.tr.len()))
     }
-    fn __repr__(&self) -> String {
-        format!(
-            "SimulationResult(method='{}', samples={}, dof={}, evaluations={})",
-            self.method,
-            self.tr.len(),
-            self.tr.dof,
-            self.tr.evaluations
-        )
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok(format!(
+                "SimulationResult(method='{}', samples={}, dof={}, evaluations={})",
+                self.method,
+                self.tr.len(),
+                self.tr.dof,
+                self.tr.evaluations
+            ))
+        })
     }
 }
 
@@ -942,55 +1003,66 @@ fn simulate(
     h_max: Option<f64>,
     max_steps: usize,
 ) -> PyResult<PySimulationResult> {
-    let method: &'static str = match method {
-        "rk4" => "rk4",
-        "dopri5" | "rk45" | "adaptive" => "dopri5",
-        other => {
-            return Err(InvalidParameterError::new_err(format!(
-                "method '{other}' is not 'rk4' or 'dopri5'"
-            )))
-        }
-    };
-    let torque = torque.filter(|t| !t.is_none());
-    if let Some(t) = torque {
-        if !t.is_callable() {
-            return Err(InvalidParameterError::new_err(
-                "torque must be a callable torque(t, q, v) or None",
-            ));
-        }
-    }
-    let opts = AdaptiveOptions {
-        rtol,
-        atol,
-        h0: None,
-        h_max: h_max.unwrap_or(f64::INFINITY),
-        max_steps,
-    };
-    let n: usize = system.getattr("dof")?.extract()?;
-    let q0 = convert::vector(q0, "q0", n)?;
-    let v0 = convert::vector(v0, "v0", n)?;
-    let (r, err) = if let Ok(arm) = system.cast::<PyPlanarElbow>() {
-        let mut plant = arm.get().arm.clone();
-        integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
-    } else if let Ok(robot) = system.cast::<PyRobot>() {
-        let model = robot.get().model();
-        let mut plant = ModelPlant::new(&model);
-        integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
-    } else {
-        let mut plant = PyPlant {
-            obj: system.clone(),
-            n,
-            err: None,
+    guard(|| {
+        let method: &'static str = match method {
+            "rk4" => "rk4",
+            "dopri5" | "rk45" | "adaptive" => "dopri5",
+            other => {
+                return Err(InvalidParameterError::new_err(format!(
+                    "method '{other}' is not 'rk4' or 'dopri5'"
+                )))
+            }
         };
-        let (r, e) = integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts);
-        (r, e.or(plant.err))
-    };
-    if let Some(e) = err {
-        return Err(e);
-    }
-    Ok(PySimulationResult {
-        tr: r.py()?,
-        method,
+        let torque = torque.filter(|t| !t.is_none());
+        if let Some(t) = torque {
+            if !t.is_callable() {
+                return Err(InvalidParameterError::new_err(
+                    "torque must be a callable torque(t, q, v) or None",
+                ));
+            }
+        }
+        let opts = AdaptiveOptions {
+            rtol,
+            atol,
+            h0: None,
+            h_max: h_max.unwrap_or(f64::INFINITY),
+            max_steps,
+        };
+        let n: usize = match system.getattr("dof") {
+            Ok(d) => d.extract()?,
+            Err(_) => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                    "system: a PlanarElbow, a Robot or an object with dof and forward_dynamics(q, v, tau) \
+                     (and inverse_dynamics, kinetic_energy, potential_energy), got {}",
+                    system.get_type().name()?
+                )))
+            }
+        };
+        let q0 = convert::vector(q0, "q0", n)?;
+        let v0 = convert::vector(v0, "v0", n)?;
+        let (r, err) = if let Ok(arm) = system.cast::<PyPlanarElbow>() {
+            let mut plant = arm.get().arm.clone();
+            integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
+        } else if let Ok(robot) = system.cast::<PyRobot>() {
+            let model = robot.get().model();
+            let mut plant = ModelPlant::new(&model);
+            integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts)
+        } else {
+            let mut plant = PyPlant {
+                obj: system.clone(),
+                n,
+                err: None,
+            };
+            let (r, e) = integrate(py, &mut plant, torque, &q0, &v0, t0, t1, method, dt, &opts);
+            (r, e.or(plant.err))
+        };
+        if let Some(e) = err {
+            return Err(e);
+        }
+        Ok(PySimulationResult {
+            tr: r.py()?,
+            method,
+        })
     })
 }
 
@@ -1007,42 +1079,46 @@ fn compare_drives<'py>(
     motion: Option<Bound<'py, PyJointTrajectory>>,
     samples: usize,
 ) -> PyResult<Bound<'py, PyList>> {
-    let arms: Vec<PlanarElbow> = match arms {
-        Some(a) => a.iter().map(|x| x.get().arm.clone()).collect(),
-        None => Drive::ALL
-            .iter()
-            .map(|&d| PlanarElbow::default_arm(d))
-            .collect(),
-    };
-    let motion = match motion {
-        Some(m) => m.get().tr.clone(),
-        None => default_motion().py()?,
-    };
-    let out = guard(|| compare(&arms, &motion, samples).py())?;
-    let list = PyList::empty(py);
-    for d in out {
-        let dict = PyDict::new(py);
-        let s = d.t.len();
-        dict.set_item("drive", d.drive.name())?;
-        dict.set_item("t", convert::array(py, &[s], d.t)?)?;
-        dict.set_item("q", convert::array(py, &[s, 2], d.q.concat())?)?;
-        dict.set_item("tau", convert::array(py, &[s, 2], d.tau.concat())?)?;
-        dict.set_item("peak", convert::array(py, &[2], d.peak.to_vec())?)?;
-        dict.set_item("rms", convert::array(py, &[2], d.rms.to_vec())?)?;
-        dict.set_item(
-            "interaction_peak",
-            convert::array(py, &[2], d.interaction_peak.to_vec())?,
-        )?;
-        list.append(dict)?;
-    }
-    Ok(list)
+    guard(|| {
+        let arms: Vec<PlanarElbow> = match arms {
+            Some(a) => a.iter().map(|x| x.get().arm.clone()).collect(),
+            None => Drive::ALL
+                .iter()
+                .map(|&d| PlanarElbow::default_arm(d))
+                .collect(),
+        };
+        let motion = match motion {
+            Some(m) => m.get().tr.clone(),
+            None => default_motion().py()?,
+        };
+        let out = compare(&arms, &motion, samples).py()?;
+        let list = PyList::empty(py);
+        for d in out {
+            let dict = PyDict::new(py);
+            let s = d.t.len();
+            dict.set_item("drive", d.drive.name())?;
+            dict.set_item("t", convert::array(py, &[s], d.t)?)?;
+            dict.set_item("q", convert::array(py, &[s, 2], d.q.concat())?)?;
+            dict.set_item("tau", convert::array(py, &[s, 2], d.tau.concat())?)?;
+            dict.set_item("peak", convert::array(py, &[2], d.peak.to_vec())?)?;
+            dict.set_item("rms", convert::array(py, &[2], d.rms.to_vec())?)?;
+            dict.set_item(
+                "interaction_peak",
+                convert::array(py, &[2], d.interaction_peak.to_vec())?,
+            )?;
+            list.append(dict)?;
+        }
+        Ok(list)
+    })
 }
 
 /// The default motion of the drive comparison (absolute link angles, quintic over 1 s).
 #[pyfunction]
 fn drives_default_motion() -> PyResult<PyJointTrajectory> {
-    Ok(PyJointTrajectory {
-        tr: default_motion().py()?,
+    guard(|| {
+        Ok(PyJointTrajectory {
+            tr: default_motion().py()?,
+        })
     })
 }
 
@@ -1073,14 +1149,16 @@ impl PyRobot {
         tol: f64,
         seed: u64,
     ) -> PyResult<PyCoupling> {
-        let model = self.model();
-        let opts = CouplingOptions {
-            samples,
-            tol,
-            seed,
-            ..Default::default()
-        };
-        let c = py.detach(|| guard(|| analyze_model(&model, &opts).py()))?;
-        Ok(PyCoupling { c })
+        guard(|| {
+            let model = self.model();
+            let opts = CouplingOptions {
+                samples,
+                tol,
+                seed,
+                ..Default::default()
+            };
+            let c = py.detach(|| analyze_model(&model, &opts).py())?;
+            Ok(PyCoupling { c })
+        })
     }
 }

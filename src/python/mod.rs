@@ -16,17 +16,20 @@ mod lagrangian;
 mod pickle;
 mod robot;
 
+use errors::guard;
 use pyo3::prelude::*;
 
 /// The compiled core of the `denavit` package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    errors::register(m)?;
-    robot::register(m)?;
-    jacobian::register(m)?;
-    lagrangian::register(m)?;
-    ik::register(m)?;
-    pickle::register(m)?;
-    Ok(())
+    guard(|| {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+        errors::register(m)?;
+        robot::register(m)?;
+        jacobian::register(m)?;
+        lagrangian::register(m)?;
+        ik::register(m)?;
+        pickle::register(m)?;
+        Ok(())
+    })
 }

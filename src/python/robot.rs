@@ -395,10 +395,10 @@ impl PyRobot {
     #[staticmethod]
     #[pyo3(signature = (path, strict=false))]
     fn from_urdf(path: std::path::PathBuf, strict: bool) -> PyResult<Self> {
-        let opts = crate::model::urdf::UrdfOptions {
-            strict_inertia: strict,
-        };
         guard(|| {
+            let opts = crate::model::urdf::UrdfOptions {
+                strict_inertia: strict,
+            };
             Ok(Self::new(
                 crate::model::urdf::from_file_with(&path, opts).py()?,
             ))
@@ -409,10 +409,10 @@ impl PyRobot {
     #[staticmethod]
     #[pyo3(signature = (xml, strict=false))]
     fn from_urdf_string(xml: &str, strict: bool) -> PyResult<Self> {
-        let opts = crate::model::urdf::UrdfOptions {
-            strict_inertia: strict,
-        };
         guard(|| {
+            let opts = crate::model::urdf::UrdfOptions {
+                strict_inertia: strict,
+            };
             Ok(Self::new(
                 crate::model::urdf::from_str_with(xml, opts).py()?,
             ))
