@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 
 import numpy as np
 
@@ -88,3 +89,20 @@ def to_jsonable(x):
 
 def dump_json(obj) -> str:
     return json.dumps(to_jsonable(obj), indent=2)
+
+
+class ProgressBar:
+    """A one-line text progress bar on stderr; a ``progress(done, total)`` callback for the
+    core's long calls (``Robot.manipulability_scan``, batched ``Robot.ik``)."""
+
+    def __init__(self, label: str, enabled: bool = True, width: int = 40):
+        self.label, self.enabled, self.width = label, enabled, width
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        k = int(self.width * done / max(total, 1))
+        sys.stderr.write(f"\r{self.label} [{'#' * k}{'.' * (self.width - k)}] {done}/{total}")
+        if done >= total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()

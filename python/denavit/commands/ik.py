@@ -7,7 +7,7 @@ import numpy as np
 
 import denavit
 
-from .common import add_robot_args, dump_json, fmt_vector, load_robot
+from .common import ProgressBar, add_robot_args, dump_json, fmt_vector, load_robot
 
 HELP = """Inverse kinematics for a target given as x y z (position only) or x y z roll pitch yaw
 (a full pose; rpy in the URDF convention R = Rz(yaw) Ry(pitch) Rx(roll), radians unless --deg).
@@ -18,13 +18,26 @@ the position and orientation errors. Exit status 0 when it converged, 1 otherwis
 
 --all: every closed-form solution (PPP, planar 2R, spherical-wrist 6R arms such as the Puma 560
 and the notes' elbow arm, UR-type arms), each marked inside or outside the joint limits, with the
-status ok / singular / unreachable and, for a singular family, the free joint combination."""
+status ok / singular / unreachable and, for a singular family, the free joint combination.
+
+--targets FILE: many targets, solved in parallel with a progress bar on stderr (--no-progress
+hides it): a text file with one target per line (x y z or x y z roll pitch yaw, separated by
+spaces or commas; '#' starts a comment) or a .npy array of shape (N, 3), (N, 6) or (N, 4, 4).
+Prints one line per target and a summary; exit status 0 when every target converged.
+
+Examples:
+  denavit ik puma560 --target 0.5 0.2 0.3
+  denavit ik ur5 --target 0.4 0.1 0.3 180 0 0 --deg --all
+  denavit ik puma560 --targets poses.txt --json > solutions.json"""
 
 
 def register(sub) -> None:
     p = sub.add_parser("ik", help="inverse kinematics (numeric, or every closed-form solution with --all)", description=HELP)
     add_robot_args(p, q=False)
-    p.add_argument("--target", nargs="+", type=float, required=True, metavar="V", help="x y z [roll pitch yaw] (m, rad)")
+    which = p.add_mutually_exclusive_group(required=True)
+    which.add_argument("--target", nargs="+", type=float, metavar="V", help="x y z [roll pitch yaw] (m, rad)")
+    which.add_argument("--targets", metavar="FILE", help="many targets: a text file (x y z [roll pitch yaw] per line) or .npy")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr for --targets")
     p.add_argument("--deg", action="store_true", help="roll pitch yaw (and printed angles) in degrees")
     p.add_argument("--all", action="store_true", help="every closed-form solution")
     p.add_argument("--frame", default=None, help="the frame to place (default: the end effector)")
@@ -54,6 +67,60 @@ def parse_target(values, deg: bool):
     raise ValueError(f"--target takes 3 (x y z) or 6 (x y z roll pitch yaw) values, got {len(v)}")
 
 
+def read_targets(path: str, deg: bool):
+    """The targets of ``--targets FILE`` as an (N, 3) array of positions or (N, 4, 4) poses, and
+    whether they are positions."""
+    if path.lower().endswith(".npy"):
+        a = np.load(path, allow_pickle=False)
+    else:
+        rows = []
+        with open(path) as f:
+            for k, line in enumerate(f, 1):
+                line = line.split("#", 1)[0].replace(",", " ").split()
+                if line:
+                    try:
+                        rows.append([float(x) for x in line])
+                    except ValueError:
+                        raise ValueError(f"{path}:{k}: not numbers: {' '.join(line)}") from None
+        widths = sorted({len(r) for r in rows})
+        if len(widths) > 1:
+            raise ValueError(f"{path}: every line needs the same number of values (3 or 6), got {widths}")
+        a = np.array(rows, dtype=float).reshape(len(rows), widths[0] if rows else 3)
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 3 and a.shape[1:] == (4, 4):
+        return a, False
+    if a.ndim == 2 and a.shape[1] == 3:
+        return a, True
+    if a.ndim == 2 and a.shape[1] == 6:
+        return np.array([parse_target(r, deg)[0] for r in a]).reshape(len(a), 4, 4), False
+    raise ValueError(f"{path}: expected N rows of 3 (x y z) or 6 (x y z roll pitch yaw) values, or (N, 4, 4) poses; got shape {a.shape}")
+
+
+def run_many(robot, args) -> int:
+    targets, is_position = read_targets(args.targets, args.deg)
+    q0 = None if args.q0 is None else np.asarray(args.q0, dtype=float)
+    axes = "position" if is_position else "all"
+    n = len(targets)
+    bar = ProgressBar(f"ik: {n} targets", enabled=not args.no_progress and n > 1)
+    res = robot.ik(targets, q0=q0, frame=args.frame, axes=axes, seed=args.seed, progress=bar)
+    ok = int(np.sum(res.success))
+    if args.json:
+        results = [
+            {"q": res.q[k], "success": bool(res.success[k]), "status": res.status[k], "iterations": int(res.iterations[k]),
+             "attempts": int(res.attempts[k]), "position_error": res.position_error[k],
+             "orientation_error": res.orientation_error[k]}
+            for k in range(n)
+        ]
+        print(dump_json({"robot": robot.name, "targets": n, "converged": ok, "results": results}))
+    else:
+        unit = "deg / m" if args.deg else "rad / m"
+        print(f"{robot.name}: {ok} of {n} targets converged  (q in {unit})")
+        for k in range(n):
+            print(f"  {k + 1:>4}: {res.status[k]:<13} pos {res.position_error[k]:.1e} m, ori {res.orientation_error[k]:.1e} rad"
+                  f"  q = {fmt_vector(_angles(robot, res.q[k], args.deg))}")
+    return 0 if ok == n else 1
+
+
 def _angles(robot, q, deg):
     if not deg:
         return q
@@ -63,6 +130,10 @@ def _angles(robot, q, deg):
 
 def run(args) -> int:
     robot = load_robot(args.robot)
+    if args.targets is not None:
+        if args.all:
+            raise ValueError("--all solves one --target; numeric IK takes --targets FILE")
+        return run_many(robot, args)
     target, is_position = parse_target(args.target, args.deg)
     unit = "deg / m" if args.deg else "rad / m"
     if args.all:

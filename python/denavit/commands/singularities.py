@@ -5,11 +5,10 @@ with the singular loci; plus the velocity-kinematics section of ``denavit report
 from __future__ import annotations
 
 import argparse
-import sys
 
 import numpy as np
 
-from .common import DEFAULT_Q_DEG, add_robot_args, dump_json, fmt_matrix, fmt_vector, load_robot, read_q
+from .common import DEFAULT_Q_DEG, ProgressBar, add_robot_args, dump_json, fmt_matrix, fmt_vector, load_robot, read_q
 
 HELP = """Velocity kinematics and singularities, [v; w] = J(q) qdot.
 
@@ -73,22 +72,6 @@ def _joint(robot, s) -> int:
     if not 1 <= i <= robot.dof:
         raise ValueError(f"joint index {i} is not in 1..{robot.dof} (indices are 1-based: q1 is the first joint)")
     return i - 1
-
-
-class ProgressBar:
-    """A one-line text progress bar on stderr."""
-
-    def __init__(self, label: str, enabled: bool = True, width: int = 40):
-        self.label, self.enabled, self.width = label, enabled, width
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled:
-            return
-        k = int(self.width * done / max(total, 1))
-        sys.stderr.write(f"\r{self.label} [{'#' * k}{'.' * (self.width - k)}] {done}/{total}")
-        if done >= total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
 
 
 KIND_COLORS = {"wrist": "red", "elbow": "orange", "shoulder": "magenta", "translational": "red",
