@@ -467,7 +467,10 @@ fn scans_return_the_map_and_the_loci() {
         &[1],
         Some(&[(-PI, PI)]),
         40,
-        &mut |_, _| calls += 1,
+        &mut |_, _| {
+            calls += 1;
+            Ok(())
+        },
     )
     .unwrap();
     assert_eq!(calls, 1);
@@ -499,7 +502,10 @@ fn scans_return_the_map_and_the_loci() {
         &[4, 2],
         Some(&[(-1.0, 1.0), (-3.0, 0.5)]),
         15,
-        &mut |a, n| rows_done.push((a, n)),
+        &mut |a, n| {
+            rows_done.push((a, n));
+            Ok(())
+        },
     )
     .unwrap();
     assert_eq!(rows_done.len(), 15);
@@ -537,7 +543,7 @@ fn scans_return_the_map_and_the_loci() {
         &[1, 1],
         None,
         10,
-        &mut |_, _| ()
+        &mut |_, _| Ok(())
     )
     .is_err());
     assert!(manipulability_scan(
@@ -549,7 +555,7 @@ fn scans_return_the_map_and_the_loci() {
         &[9],
         None,
         10,
-        &mut |_, _| ()
+        &mut |_, _| Ok(())
     )
     .is_err());
     assert!(manipulability_scan(
@@ -561,7 +567,7 @@ fn scans_return_the_map_and_the_loci() {
         &[1],
         None,
         1,
-        &mut |_, _| ()
+        &mut |_, _| Ok(())
     )
     .is_err());
 }

@@ -327,7 +327,9 @@ class Robot:
         """Manipulability over a grid of one or two joints (0-based indices or names), the others at
         q. Returns {"joints", "values" (list of (grid,)), "manipulability" and "inverse_condition"
         ((grid,) or (grid, grid), first joint on axis 0), "loci" ((L, len(joints)) singular
-        configurations found on the grid lines)}. ``progress(done, total)`` after each grid row."""
+        configurations found on the grid lines)}. ``progress(done, total)`` after each grid row,
+        on the calling thread (the scan itself releases the GIL); an exception it raises stops
+        the scan and propagates, as does Ctrl-C."""
 
     # --- inverse kinematics ---
     def ik(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None,

@@ -917,7 +917,9 @@ impl Evaluator<'_> {
 
 /// Manipulability scan over a grid of one or two joints (the others fixed at `q0`), on rows
 /// `axes` of frame `frame`'s world Jacobian. `ranges` defaults to [`default_range`]; `grid`
-/// points per joint (at least 3). `progress(done, total)` is called after each grid row.
+/// points per joint (at least 3). `progress(done, total)` is called after each grid row; an
+/// error it returns stops the scan and is returned (the Python binding's callback exceptions
+/// and Ctrl-C).
 ///
 /// Loci: along every grid line (the one line, or each row and each column of a 2-D grid) each
 /// local minimum of `sigma_min / sigma_max` is refined by golden-section search between its
@@ -932,7 +934,7 @@ pub fn manipulability_scan(
     joints: &[usize],
     ranges: Option<&[(f64, f64)]>,
     grid: usize,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut dyn FnMut(usize, usize) -> Result<()>,
 ) -> Result<ScanResult> {
     check_frame(model, frame)?;
     model.check_q("q", q0)?;
@@ -1003,7 +1005,7 @@ pub fn manipulability_scan(
             w[a * grid + b] = m;
             ic[a * grid + b] = c;
         }
-        progress(a + 1, nrows);
+        progress(a + 1, nrows)?;
     }
     let point = |a: usize, b: usize| -> Vec<f64> {
         if two {

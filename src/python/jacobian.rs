@@ -440,7 +440,9 @@ impl PyRobot {
 
     /// Manipulability scan over a grid of one or two joints (names or indices), the others
     /// fixed at q. `ranges` [(lo, hi), ...] defaults to the joint limits ([-pi, pi] or [-1, 1] m
-    /// where unlimited). `progress(done, total)` is called after each grid row. Returns a dict:
+    /// where unlimited). `progress(done, total)` is called after each grid row (GIL held; the
+    /// scan itself runs without it); an exception it raises stops the scan and propagates, as
+    /// does Ctrl-C. Returns a dict:
     /// `joints` (names), `values` (list of (grid,) arrays), `manipulability` and
     /// `inverse_condition` ((grid,) or (grid, grid), first joint along axis 0), `loci`
     /// ((L, njoints) singular configurations found on the grid lines).
@@ -472,16 +474,27 @@ impl PyRobot {
                     js.push(model.joint_index(&name).py()?);
                 }
             }
+            // The scan runs with the GIL released; the callback (and the Ctrl-C check) take it
+            // back once per grid row, and an exception stops the scan.
+            let progress = progress.filter(|p| !p.is_none()).map(Bound::unbind);
             let mut cb_err: Option<PyErr> = None;
-            let mut cb = |a: usize, n: usize| {
-                if let (Some(p), None) = (&progress, &cb_err) {
-                    if let Err(e) = p.call1((a, n)) {
-                        cb_err = Some(e);
-                    }
-                }
-            };
-            let res = self
-                .with_data(&model, |d| {
+            let res = py.detach(|| {
+                let mut cb = |a: usize, n: usize| {
+                    Python::attach(|py| {
+                        let called = match &progress {
+                            Some(p) => p.bind(py).call1((a, n)).map(drop),
+                            None => Ok(()),
+                        };
+                        called.and_then(|_| py.check_signals()).map_err(|e| {
+                            cb_err = Some(e);
+                            crate::Error::InvalidParameter {
+                                what: "progress".into(),
+                                message: "the callback raised".into(),
+                            }
+                        })
+                    })
+                };
+                self.with_data(&model, |d| {
                     sing::manipulability_scan(
                         &model,
                         d,
@@ -494,10 +507,11 @@ impl PyRobot {
                         &mut cb,
                     )
                 })
-                .py()?;
+            });
             if let Some(e) = cb_err {
                 return Err(e);
             }
+            let res = res.py()?;
             let shape: Vec<usize> = if js.len() == 2 {
                 vec![grid, grid]
             } else {

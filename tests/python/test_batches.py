@@ -246,3 +246,19 @@ def test_cli_ik_many_targets_with_progress(tmp_path, capsys, puma):
     bad.write_text("0.1 0.2 0.3\n0.1 0.2\n")
     assert main(["ik", "puma560", "--targets", str(bad)]) != 0
     assert "every line needs the same number of values (3 or 6)" in capsys.readouterr().err
+
+
+def test_scan_progress_exception_aborts_and_propagates(puma):
+    calls = []
+
+    def cb(done, total):
+        calls.append((done, total))
+        if done == 3:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        puma.manipulability_scan(np.zeros(6), [1, 2], grid=20, progress=cb)
+    assert calls == [(1, 20), (2, 20), (3, 20)]  # the scan stopped at the exception
+    calls.clear()
+    scan = puma.manipulability_scan(np.zeros(6), [1, 2], grid=20, progress=lambda d, t: calls.append((d, t)))
+    assert calls == [(k, 20) for k in range(1, 21)] and scan["manipulability"].shape == (20, 20)
