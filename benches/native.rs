@@ -1,12 +1,14 @@
 //! The native half of the side-by-side benchmark (`benches/compare.py` drives it).
 //!
-//! `cargo bench --bench native -- [--dump DIR] [--robots ur5,panda7] [--ops fk_all,rnea]`
+//! `cargo bench --bench native -- [--dump DIR] [--robots ur5,panda7] [--ops fk_all,rnea]
+//! [--calls N]`
 //! times each operation on each robot (median ns per call over many batches, cycling through
 //! 64 fixed configurations) and prints one JSON object on stdout. `--dump DIR` also writes
 //! `DIR/<robot>.model` and `DIR/<robot>.conf` for `benches/pinocchio_cpp`, which then times
 //! Pinocchio on exactly the same model and configurations. Each result carries a `check`
 //! vector (outputs at configuration 0) so the driver can confirm both libraries computed the
-//! same thing.
+//! same thing. `--calls N` runs each operation exactly N times untimed and prints no results:
+//! a fixed workload for `perf stat -e instructions` or `perf record`.
 
 mod common;
 
@@ -206,6 +208,10 @@ fn main() {
     let robots = common::robots(&arg_list(&args, "--robots"));
     let want_ops = arg_list(&args, "--ops");
     let dump = arg_list(&args, "--dump").into_iter().next();
+    // `--calls N`: run each operation exactly N times, untimed (for `perf stat` / `perf record`)
+    let calls: Option<usize> = arg_list(&args, "--calls")
+        .first()
+        .and_then(|s| s.parse().ok());
     let mut out = Vec::new();
     for bot in &robots {
         let m = &bot.model;
@@ -225,6 +231,12 @@ fn main() {
             .filter(|o| want_ops.is_empty() || want_ops.iter().any(|w| w == o.name))
         {
             let check = (op.check)(m, &mut data, &confs[0]);
+            if let Some(calls) = calls {
+                for i in 0..calls {
+                    (op.run)(black_box(m), &mut data, black_box(&confs[i & 63]));
+                }
+                continue;
+            }
             let ns = time(|i| {
                 (op.run)(black_box(m), &mut data, black_box(&confs[i & 63]));
             });

@@ -5,7 +5,7 @@
 //! A `Data` is only meaningful for the model it was made for.
 
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion, SE3};
+use crate::spatial::{Force, Inertia, Motion, SpatialInertia, SE3};
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// Workspace and results for one model. See the module docs.
@@ -63,9 +63,9 @@ pub struct Data {
     pub world_v: Vec<Motion>,
     /// (n) time derivative of `world_axis` (`v_i x S_i`), world frame (Coriolis).
     pub world_axis_dot: Vec<Motion>,
-    /// (n) composite inertia of each subtree as a 6x6 matrix, world frame about the world origin
-    /// (Coriolis, Christoffel).
-    pub world_ycrb: Vec<Matrix6<f64>>,
+    /// (n) composite inertia of each subtree (CRBA, Coriolis, Christoffel; before the backward
+    /// pass: each body's own inertia), world frame about the world origin.
+    pub world_ycrb: Vec<SpatialInertia>,
     /// (n) subtree sum of the Coriolis factor `B_b = 1/2 (v x* I - I v x + (I v) x-bar)`, world
     /// frame 6x6 (Coriolis).
     pub world_coriolis_b: Vec<Matrix6<f64>>,
@@ -115,7 +115,7 @@ impl Data {
             aba_bias: vec![0.0; n],
             world_v: vec![Motion::zero(); n],
             world_axis_dot: vec![Motion::zero(); n],
-            world_ycrb: vec![Matrix6::zeros(); n],
+            world_ycrb: vec![SpatialInertia::zero(); n],
             world_coriolis_b: vec![Matrix6::zeros(); n],
             coriolis: DMatrix::zeros(n, n),
             mass_matrix_derivative: Vec::new(),

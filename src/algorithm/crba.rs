@@ -2,16 +2,18 @@
 //! `D(q) = sum_b J_b^T I_b J_b` (n x n, symmetric positive definite for a fully massive tree).
 //!
 //! Featherstone's two passes, with the composite inertias in world coordinates: the forward
-//! pass is forward kinematics (`0..n`) plus each body's inertia and axis in world coordinates;
-//! the backward pass (`n..0`) accumulates the composite inertia of each subtree,
-//! `Ycrb_parent += Ycrb_i` (no transform: both are in world coordinates), and with
-//! `F = Ycrb_i S_i` sets `D_ij = S_j^T F` for every ancestor `j` of `i`. Both triangles are filled; entries of joints
+//! pass is forward kinematics (`0..n`) plus each body's inertia (a [`SpatialInertia`] about the
+//! world origin: 10 numbers) and axis in world coordinates; the backward pass (`n..0`)
+//! accumulates the composite inertia of each subtree, `Ycrb_parent += Ycrb_i` (plain sums: both
+//! are about the world origin), and with `F = Ycrb_i S_i` sets `D_ij = S_j^T F` for every
+//! ancestor `j` of `i` (walking the parent chain: joints on other branches stay zero). Both triangles are filled; entries of joints
 //! on different branches are zero. What does not live here: its derivatives (`lagrange`).
 
 use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
+use crate::spatial::SpatialInertia;
 use nalgebra::DMatrix;
 
 /// CRBA mass matrix `D(q)` (n x n, both triangles), in `data.mass_matrix`. Also fills
@@ -36,33 +38,43 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 /// [`crba`] without the checks on `q`.
 ///
 /// World-frame variant of the backward pass (as Pinocchio's `Convention::WORLD`): each body's
-/// inertia is moved to world coordinates once, composite inertias are then plain 6x6 sums, and
-/// `D_ij = S_j . (Ycrb_i S_i)` needs one 6-vector dot product per ancestor instead of a force
-/// transform per ancestor.
+/// inertia is moved to world coordinates once, composite inertias are then plain sums of 10
+/// numbers, and `D_ij = S_j . (Ycrb_i S_i)` needs one 6-vector dot product per ancestor instead
+/// of a force transform per ancestor. A chain link's composite is handed to its parent in
+/// registers (a store and immediate reload of it stalled on store forwarding).
 pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     forward_kinematics_unchecked(model, data, q);
     let n = model.dof();
     for i in 0..n {
         let x = &data.world_from_joint[i];
-        data.world_axis[i] =
-            x.act_motion(&model.joint_types[i].motion_subspace(&model.joint_axes[i]));
-        data.world_ycrb[i] = x.act_inertia(&model.inertias[i]).to_matrix();
+        data.world_axis[i] = model.joint_types[i].subspace_in(x, &model.joint_axes[i]);
+        data.world_ycrb[i] = x.act_spatial_inertia(&model.inertias[i].about_origin());
     }
-    data.mass_matrix.fill(0.0);
+    data.mass_matrix.as_mut_slice().fill(0.0);
+    let m = data.mass_matrix.as_mut_slice();
+    // The composite handed from joint i + 1 to its parent i (a chain link) stays in registers:
+    // storing it into world_ycrb[i] and loading it back at once stalls on store forwarding.
+    let mut carry = SpatialInertia::zero();
     for i in (0..n).rev() {
-        let s_i = data.world_axis[i].to_vector();
-        let f = data.world_ycrb[i] * s_i;
-        data.mass_matrix[(i, i)] = s_i.dot(&f);
+        let mut y = data.world_ycrb[i];
+        if i + 1 < n && model.parents[i + 1] == Some(i) {
+            y += carry;
+        }
+        data.world_ycrb[i] = y;
+        let s_i = data.world_axis[i];
+        let f = y.mul_motion(&s_i);
+        m[i * n + i] = s_i.dot(&f);
         let mut j = model.parents[i];
         while let Some(k) = j {
-            let d_ik = data.world_axis[k].to_vector().dot(&f);
-            data.mass_matrix[(i, k)] = d_ik;
-            data.mass_matrix[(k, i)] = d_ik;
+            let d_ik = data.world_axis[k].dot(&f);
+            m[k * n + i] = d_ik;
+            m[i * n + k] = d_ik;
             j = model.parents[k];
         }
-        if let Some(p) = model.parents[i] {
-            let y = data.world_ycrb[i];
-            data.world_ycrb[p] += y;
+        match model.parents[i] {
+            Some(p) if p + 1 == i => carry = y,
+            Some(p) => data.world_ycrb[p] += y,
+            None => {}
         }
     }
 }

@@ -61,7 +61,7 @@ fn world_forward_pass(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64
             .act_motion(&model.joint_types[i].motion_subspace(&model.joint_axes[i]));
         data.world_axis[i] = s;
         let inertia = world_from_joint.act_inertia(&model.inertias[i]);
-        data.world_ycrb[i] = inertia.to_matrix();
+        data.world_ycrb[i] = inertia.about_origin();
         if let Some(v) = v {
             let v_parent = model.parents[i].map_or(Motion::zero(), |p| data.world_v[p]);
             let vi = v_parent + s * v[i];
@@ -69,7 +69,7 @@ fn world_forward_pass(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64
             data.world_axis_dot[i] = vi.cross(&s);
             let h = inertia.mul_motion(&vi).to_vector();
             let crm = motion_cross_matrix(&vi);
-            let ic = &data.world_ycrb[i];
+            let ic = &data.world_ycrb[i].to_matrix();
             // B = 1/2 (crf(v) I - I crm(v) + (I v) x-bar), crf(v) = -crm(v)^T.
             data.world_coriolis_b[i] =
                 (-(crm.transpose() * ic) - ic * crm + force_cross_bar_matrix(&h)) * 0.5;
@@ -111,7 +111,7 @@ pub fn coriolis_matrix_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &
     data.coriolis.fill(0.0);
     // Backward pass: when `k` is reached its subtree sums Ic_k, Bc_k are complete.
     for k in (0..model.dof()).rev() {
-        let ic = data.world_ycrb[k];
+        let ic = data.world_ycrb[k].to_matrix();
         let bc = data.world_coriolis_b[k];
         let s_k = data.world_axis[k].to_vector();
         let f1 = ic * s_k; // Ic_k S_k
@@ -127,7 +127,8 @@ pub fn coriolis_matrix_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &
             data.coriolis[(j, k)] = s_j.dot(&fk);
         }
         if let Some(p) = model.parents[k] {
-            data.world_ycrb[p] += ic;
+            let y = data.world_ycrb[k];
+            data.world_ycrb[p] += y;
             data.world_coriolis_b[p] += bc;
         }
     }
@@ -168,7 +169,8 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
     let idx = |i: usize, j: usize, k: usize| i * n * n + j * n + k;
     for k in 0..n {
         let s_k = data.world_axis[k];
-        let f_k = crate::spatial::Force::from_vector(&(data.world_ycrb[k] * s_k.to_vector()));
+        let f_k =
+            crate::spatial::Force::from_vector(&(data.world_ycrb[k].to_matrix() * s_k.to_vector()));
         // i on the path from j (excluded) up to k (included): dD_jk/dq_i = S_j . (S_i x* F_k).
         // Walk j up from k; the path below j is every node visited before it.
         let mut below = k;
@@ -195,7 +197,7 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
                 continue;
             }
             let s_i = data.world_axis[i];
-            let ic_i = &data.world_ycrb[i];
+            let ic_i = &data.world_ycrb[i].to_matrix();
             let a = crate::spatial::Force::from_vector(&(ic_i * s_k.to_vector()));
             let b = crate::spatial::Force::from_vector(&(ic_i * s_i.cross(&s_k).to_vector()));
             let g = s_i.cross_force(&a) - b;

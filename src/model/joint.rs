@@ -80,6 +80,27 @@ impl JointType {
         }
     }
 
+    /// The motion subspace expressed by `x = a_from_joint`: `x.act_motion(S)` without the
+    /// products by zeros (a revolute joint about `+-e_k` takes `+-` column `k` of the rotation
+    /// and one cross product: `[p x w; w]`).
+    #[inline]
+    pub fn subspace_in(&self, x: &SE3, axis: &Vector3<f64>) -> Motion {
+        let dir = match unit_axis(axis) {
+            Some((k, sign)) => x.rot.column(k) * sign,
+            None => x.rot * axis,
+        };
+        match self {
+            JointType::Revolute => Motion {
+                linear: x.trans.cross(&dir),
+                angular: dir,
+            },
+            JointType::Prismatic => Motion {
+                linear: dir,
+                angular: Vector3::zeros(),
+            },
+        }
+    }
+
     /// The motion subspace `S` (the joint's twist per unit velocity, in its frame).
     #[inline]
     pub fn motion_subspace(&self, axis: &Vector3<f64>) -> Motion {
@@ -158,6 +179,17 @@ mod tests {
                 (s - q.sin()).abs() <= 1e-15 && (c - q.cos()).abs() <= 1e-15,
                 "{q}"
             );
+        }
+    }
+
+    #[test]
+    fn subspace_in_is_the_transformed_subspace() {
+        let x = SE3::from_rpy_xyz([0.3, -0.7, 1.1], [0.1, -0.2, 0.3]);
+        for jt in [JointType::Revolute, JointType::Prismatic] {
+            for a in [Vector3::y(), -Vector3::z(), Vector3::new(0.48, -0.6, 0.64)] {
+                let want = x.act_motion(&jt.motion_subspace(&a)).to_vector();
+                assert!((jt.subspace_in(&x, &a).to_vector() - want).amax() < 1e-15);
+            }
         }
     }
 

@@ -181,3 +181,123 @@ impl Inertia {
         0.5 * v.dot(&self.mul_motion(v))
     }
 }
+
+/// A spatial inertia stored about its frame's origin, the form in which inertias of different
+/// bodies (expressed in the same frame) add by plain sums: mass `m`, first moment `h = m c` and
+/// the rotational inertia about the origin `I_o = Ic + m [c]^T [c]` (symmetric). As a 6x6 on
+/// `[v; w]` it is `[[m 1, -[h]], [[h], I_o]]`; 10 numbers instead of 36. Used for composite
+/// inertias in world coordinates (CRBA, Coriolis, Christoffel).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpatialInertia {
+    /// Mass `m`, kg.
+    pub mass: f64,
+    /// First moment of mass about the origin, `h = m c`, kg m.
+    pub h: Vector3<f64>,
+    /// Rotational inertia about the origin `I_o`, the frame's axes, kg m^2 (symmetric).
+    pub rot: Matrix3<f64>,
+}
+
+impl Default for SpatialInertia {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl SpatialInertia {
+    /// No mass.
+    #[inline]
+    pub fn zero() -> Self {
+        Self {
+            mass: 0.0,
+            h: Vector3::zeros(),
+            rot: Matrix3::zeros(),
+        }
+    }
+
+    /// `I v = [m v - h x w; h x v + I_o w]` for a twist `v = [v; w]` in the same frame.
+    #[inline]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        Force {
+            linear: self.mass * v.linear - self.h.cross(&v.angular),
+            angular: self.h.cross(&v.linear) + self.rot * v.angular,
+        }
+    }
+
+    /// The 6x6 matrix `[[m 1, -[h]], [[h], I_o]]` acting on `[v; w]`.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let s = skew(&self.h);
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Matrix3::identity() * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&s);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rot);
+        m
+    }
+}
+
+impl std::ops::AddAssign for SpatialInertia {
+    #[inline]
+    fn add_assign(&mut self, o: SpatialInertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.rot += o.rot;
+    }
+}
+
+impl std::ops::Add for SpatialInertia {
+    type Output = SpatialInertia;
+    #[inline]
+    fn add(mut self, o: SpatialInertia) -> SpatialInertia {
+        self += o;
+        self
+    }
+}
+
+impl Inertia {
+    /// The same inertia about the frame's origin: `h = m c`, `I_o = Ic + m ((c.c) 1 - c c^T)`.
+    #[inline]
+    pub fn about_origin(&self) -> SpatialInertia {
+        let c = &self.com;
+        let m = self.mass;
+        let h = c * m;
+        let cc = c.dot(&h);
+        let mut rot = self.inertia_com - h * c.transpose();
+        rot[(0, 0)] += cc;
+        rot[(1, 1)] += cc;
+        rot[(2, 2)] += cc;
+        SpatialInertia { mass: m, h, rot }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::SE3;
+
+    fn body() -> Inertia {
+        Inertia::new(
+            2.5,
+            Vector3::new(0.1, -0.3, 0.2),
+            Matrix3::new(0.4, 0.01, -0.02, 0.01, 0.3, 0.03, -0.02, 0.03, 0.2),
+        )
+    }
+
+    #[test]
+    fn about_origin_has_the_same_matrix() {
+        let i = body();
+        assert!((i.about_origin().to_matrix() - i.to_matrix()).amax() < 1e-14);
+        let v = Motion::new(Vector3::new(0.3, -1.0, 2.0), Vector3::new(-0.7, 0.2, 0.5));
+        let a = i.about_origin().mul_motion(&v).to_vector();
+        assert!((a - i.to_matrix() * v.to_vector()).amax() < 1e-14);
+    }
+
+    #[test]
+    fn transformed_spatial_inertia_is_the_congruence() {
+        let x = SE3::from_rpy_xyz([0.4, -1.2, 2.0], [0.3, -0.5, 0.7]);
+        let i = body();
+        let want = x.act_inertia(&i).to_matrix();
+        let got = x.act_spatial_inertia(&i.about_origin()).to_matrix();
+        assert!((got - want).amax() < 1e-13);
+    }
+}

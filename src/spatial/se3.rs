@@ -1,6 +1,6 @@
 //! Rigid transforms stored as a rotation matrix and a translation.
 
-use super::{Force, Inertia, Motion};
+use super::{Force, Inertia, Motion, SpatialInertia};
 use nalgebra::{Matrix3, Matrix4, Matrix6, Rotation3, Unit, Vector3};
 
 /// A rigid transform `a_from_b`: `p_a = rot * p_b + trans`.
@@ -123,8 +123,8 @@ impl SE3 {
     #[inline]
     pub fn mul(&self, other: &SE3) -> SE3 {
         SE3 {
-            rot: self.rot * other.rot,
-            trans: self.rot * other.trans + self.trans,
+            rot: mat3_mul(&self.rot, &other.rot),
+            trans: mat3_vec(&self.rot, &other.trans) + self.trans,
         }
     }
 
@@ -194,6 +194,33 @@ impl SE3 {
         }
     }
 
+    /// A [`SpatialInertia`] about `b`'s origin to the same inertia about `a`'s origin, in `a`'s
+    /// axes: `m` kept, `g = R h`, `h_a = g + m p`,
+    /// `I_a = R I_o R^T + m ((p.p) 1 - p p^T) - (g p^T + p g^T) + 2 (p.g) 1`
+    /// (symmetric: the upper triangle is computed, about 75 multiplications).
+    #[inline]
+    pub fn act_spatial_inertia(&self, i: &SpatialInertia) -> SpatialInertia {
+        let r = &self.rot;
+        let p = &self.trans;
+        let m = i.mass;
+        let g = r * i.h;
+        // T = R I (rows), then (T R^T)_jk = T_j . R_k on the upper triangle
+        let t = r * i.rot;
+        let dot = |j: usize, k: usize| {
+            t[(j, 0)] * r[(k, 0)] + t[(j, 1)] * r[(k, 1)] + t[(j, 2)] * r[(k, 2)]
+        };
+        let mp = p * m;
+        let diag = p.dot(&mp) + 2.0 * p.dot(&g);
+        let a = |j: usize, k: usize| dot(j, k) - mp[j] * p[k] - g[j] * p[k] - p[j] * g[k];
+        let (a00, a01, a02) = (a(0, 0) + diag, a(0, 1), a(0, 2));
+        let (a11, a12, a22) = (a(1, 1) + diag, a(1, 2), a(2, 2) + diag);
+        SpatialInertia {
+            mass: m,
+            h: g + mp,
+            rot: Matrix3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22),
+        }
+    }
+
     /// A 6x6 inertia-like matrix `M` (motion `[v; w]` in `b` to force in `b`, symmetric) expressed
     /// in `a`: `X* M X*^T` with the force transform `X* = [[R, 0], [[p] R, R]]`, computed in 3x3
     /// blocks (`[[A, B], [B^T, C]]` rotated, then shifted by `[p]`): about 290 multiplications
@@ -223,6 +250,33 @@ impl SE3 {
     pub fn approx_eq(&self, other: &SE3, tol: f64) -> bool {
         (self.rot - other.rot).amax() <= tol && (self.trans - other.trans).amax() <= tol
     }
+}
+
+/// `a * b` for 3x3 matrices, written out (column-major storage; LLVM schedules the 27
+/// products better than nalgebra's generic product loop).
+#[inline(always)]
+pub(crate) fn mat3_mul(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let a = a.as_slice();
+    let b = b.as_slice();
+    let mut out = [0.0; 9];
+    for c in 0..3 {
+        let (b0, b1, b2) = (b[3 * c], b[3 * c + 1], b[3 * c + 2]);
+        for r in 0..3 {
+            out[3 * c + r] = a[r] * b0 + a[3 + r] * b1 + a[6 + r] * b2;
+        }
+    }
+    Matrix3::from_column_slice(&out)
+}
+
+/// `a * v` for a 3x3 matrix, written out.
+#[inline(always)]
+pub(crate) fn mat3_vec(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    let a = a.as_slice();
+    Vector3::new(
+        a[0] * v.x + a[3] * v.y + a[6] * v.z,
+        a[1] * v.x + a[4] * v.y + a[7] * v.z,
+        a[2] * v.x + a[5] * v.y + a[8] * v.z,
+    )
 }
 
 impl std::ops::Mul for SE3 {
