@@ -55,12 +55,42 @@ fn with_wrenches<R>(data: &mut Data, row: &[f64], f: impl FnOnce(&mut Data, &[Fo
     r
 }
 
-/// A 0-d result becomes a Python float; a batch stays an `(N,)` array.
-fn scalar_or_batch<'py>(r: Bound<'py, PyAny>, batched: bool) -> PyResult<Bound<'py, PyAny>> {
-    if batched {
-        Ok(r)
-    } else {
-        r.call_method0("item")
+impl PyRobot {
+    /// `map_rows` over joint-space inputs given by (object, name), each (dof,) or (N, dof) and
+    /// checked by `convert::rows`, then `extra` (already converted rows, e.g. wrenches); an
+    /// empty `item` (a scalar per row) gives a Python float for an unbatched call.
+    pub(super) fn map_joint_rows<'py, F>(
+        &self,
+        py: Python<'py>,
+        named: &[(&Bound<'py, PyAny>, &str)],
+        extra: Option<Rows>,
+        item: &[usize],
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
+    {
+        let n = self.model().dof();
+        let mut rows = named
+            .iter()
+            .map(|(obj, what)| convert::rows(obj, what, n))
+            .collect::<PyResult<Vec<Rows>>>()?;
+        rows.extend(extra);
+        let batched = rows.iter().any(|r| r.batched);
+        let r = self.map_rows(py, &rows.iter().collect::<Vec<_>>(), item, f)?;
+        if batched || !item.is_empty() {
+            Ok(r)
+        } else {
+            r.call_method0("item")
+        }
+    }
+
+    /// `f_ext` as wrench rows when given (not None).
+    fn wrenches(&self, f_ext: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Rows>> {
+        f_ext
+            .filter(|f| !f.is_none())
+            .map(|f| wrench_rows(f, self.model().dof()))
+            .transpose()
     }
 }
 
@@ -80,27 +110,25 @@ impl PyRobot {
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            let v = convert::rows(v, "v", n)?;
-            let a = convert::rows(a, "a", n)?;
-            match f_ext.filter(|f| !f.is_none()) {
-                None => self.map_rows(py, &[&q, &v, &a], &[n], |m: &Model, d, ins, out| {
-                    rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
+            let (n, w) = (self.model().dof(), self.wrenches(f_ext)?);
+            self.map_joint_rows(
+                py,
+                &[(q, "q"), (v, "v"), (a, "a")],
+                w,
+                &[n],
+                |m: &Model, d, ins, out| {
+                    match ins.get(3) {
+                        None => {
+                            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None)
+                        }
+                        Some(w) => with_wrenches(d, w, |d, fe| {
+                            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe))
+                        }),
+                    }
                     out.copy_from_slice(d.tau.as_slice());
                     Ok(())
-                }),
-                Some(f) => {
-                    let f = wrench_rows(f, n)?;
-                    self.map_rows(py, &[&q, &v, &a, &f], &[n], |m: &Model, d, ins, out| {
-                        with_wrenches(d, ins[3], |d, fe| {
-                            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe))
-                        });
-                        out.copy_from_slice(d.tau.as_slice());
-                        Ok(())
-                    })
-                }
-            }
+                },
+            )
         })
     }
 
@@ -113,8 +141,7 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            self.map_rows(py, &[&q], &[n, n], |m: &Model, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[n, n], |m: &Model, d, ins, out| {
                 crba::crba_unchecked(m, d, ins[0]);
                 convert::write_row_major(&d.mass_matrix, out);
                 Ok(())
@@ -136,27 +163,23 @@ impl PyRobot {
         f_ext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            let v = convert::rows(v, "v", n)?;
-            let tau = convert::rows(tau, "tau", n)?;
-            match f_ext.filter(|f| !f.is_none()) {
-                None => self.map_rows(py, &[&q, &v, &tau], &[n], |m: &Model, d, ins, out| {
-                    aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None)?;
+            let (n, w) = (self.model().dof(), self.wrenches(f_ext)?);
+            self.map_joint_rows(
+                py,
+                &[(q, "q"), (v, "v"), (tau, "tau")],
+                w,
+                &[n],
+                |m: &Model, d, ins, out| {
+                    match ins.get(3) {
+                        None => aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None),
+                        Some(w) => with_wrenches(d, w, |d, fe| {
+                            aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
+                        }),
+                    }?;
                     out.copy_from_slice(d.ddq.as_slice());
                     Ok(())
-                }),
-                Some(f) => {
-                    let f = wrench_rows(f, n)?;
-                    self.map_rows(py, &[&q, &v, &tau, &f], &[n], |m: &Model, d, ins, out| {
-                        with_wrenches(d, ins[3], |d, fe| {
-                            aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
-                        })?;
-                        out.copy_from_slice(d.ddq.as_slice());
-                        Ok(())
-                    })
-                }
-            }
+                },
+            )
         })
     }
 
@@ -169,13 +192,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            let v = convert::rows(v, "v", n)?;
-            self.map_rows(py, &[&q, &v], &[n], |m: &Model, d, ins, out| {
-                rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
-                out.copy_from_slice(d.tau.as_slice());
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q"), (v, "v")],
+                None,
+                &[n],
+                |m: &Model, d, ins, out| {
+                    rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
+                    out.copy_from_slice(d.tau.as_slice());
+                    Ok(())
+                },
+            )
         })
     }
 
@@ -188,8 +215,7 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            self.map_rows(py, &[&q], &[n], |m: &Model, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[n], |m: &Model, d, ins, out| {
                 rnea::rnea_unchecked(m, d, ins[0], None, None, None);
                 out.copy_from_slice(d.tau.as_slice());
                 Ok(())
@@ -207,13 +233,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            let v = convert::rows(v, "v", n)?;
-            self.map_rows(py, &[&q, &v], &[n, n], |m: &Model, d, ins, out| {
-                lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
-                convert::write_row_major(&d.coriolis, out);
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q"), (v, "v")],
+                None,
+                &[n, n],
+                |m: &Model, d, ins, out| {
+                    lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
+                    convert::write_row_major(&d.coriolis, out);
+                    Ok(())
+                },
+            )
         })
     }
 
@@ -228,12 +258,17 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            self.map_rows(py, &[&q], &[n, n, n], |m: &Model, d, ins, out| {
-                lagrange::christoffel(m, d, ins[0])?;
-                out.copy_from_slice(&d.christoffel);
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[n, n, n],
+                |m: &Model, d, ins, out| {
+                    lagrange::christoffel(m, d, ins[0])?;
+                    out.copy_from_slice(&d.christoffel);
+                    Ok(())
+                },
+            )
         })
     }
 
@@ -245,15 +280,16 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            let v = convert::rows(v, "v", n)?;
-            let batched = q.batched || v.batched;
-            let r = self.map_rows(py, &[&q, &v], &[], |m: &Model, d, ins, out| {
-                out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
-                Ok(())
-            })?;
-            scalar_or_batch(r, batched)
+            self.map_joint_rows(
+                py,
+                &[(q, "q"), (v, "v")],
+                None,
+                &[],
+                |m: &Model, d, ins, out| {
+                    out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
+                    Ok(())
+                },
+            )
         })
     }
 
@@ -265,14 +301,10 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            let batched = q.batched;
-            let r = self.map_rows(py, &[&q], &[], |m: &Model, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[], |m: &Model, d, ins, out| {
                 out[0] = lagrange::potential_energy(m, d, ins[0])?;
                 Ok(())
-            })?;
-            scalar_or_batch(r, batched)
+            })
         })
     }
 
@@ -284,9 +316,7 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let n = self.model().dof();
-            let q = convert::rows(q, "q", n)?;
-            self.map_rows(py, &[&q], &[3], |m: &Model, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[3], |m: &Model, d, ins, out| {
                 let c = lagrange::center_of_mass(m, d, ins[0])?;
                 out.copy_from_slice(c.as_slice());
                 Ok(())

@@ -245,10 +245,9 @@ impl PyRobot {
         guard(|| {
             let model = self.model();
             let n = model.dof();
-            let q = convert::rows(q, "q", n)?;
             let f = model.frame_or_ee(frame).py()?;
             let r = Reference::parse(reference).py()?;
-            self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[6, n], move |m, d, ins, out| {
                 forward_kinematics_unchecked(m, d, ins[0]);
                 with_jac(d, |d, j| {
                     frame_jacobian_unchecked(m, d, f, r, j);
@@ -273,11 +272,10 @@ impl PyRobot {
         guard(|| {
             let model = self.model();
             let n = model.dof();
-            let q = convert::rows(q, "q", n)?;
-            let qd = convert::rows(qdot, "qdot", n)?;
             let f = model.frame_or_ee(frame).py()?;
             let r = Reference::parse(reference).py()?;
-            self.map_rows(py, &[&q, &qd], &[6, n], move |m, d, ins, out| {
+            let ins = [(q, "q"), (qdot, "qdot")];
+            self.map_joint_rows(py, &ins, None, &[6, n], move |m, d, ins, out| {
                 forward_kinematics_unchecked(m, d, ins[0]);
                 let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
                 frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
@@ -303,10 +301,9 @@ impl PyRobot {
         guard(|| {
             let model = self.model();
             let n = model.dof();
-            let q = convert::rows(q, "q", n)?;
             let f = model.frame_or_ee(frame).py()?;
             let c = EulerConvention::parse(representation).py()?;
-            self.map_rows(py, &[&q], &[6, n], move |m, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[6, n], move |m, d, ins, out| {
                 with_jac(d, |d, j| {
                     analytic_jacobian(m, d, ins[0], f, c, j)?;
                     convert::write_row_major(j, out);
@@ -327,21 +324,13 @@ impl PyRobot {
         axes: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let model = self.model();
-            let q = convert::rows(q, "q", model.dof())?;
-            let f = model.frame_or_ee(frame).py()?;
+            let f = self.model().frame_or_ee(frame).py()?;
             let rows = parse_axes(axes)?.rows();
-            let batched = q.batched;
-            let a = self.map_rows(py, &[&q], &[], move |m, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[], move |m, d, ins, out| {
                 forward_kinematics_unchecked(m, d, ins[0]);
                 out[0] = sing::manipulability_unchecked(m, d, f, &rows);
                 Ok(())
-            })?;
-            if batched {
-                Ok(a)
-            } else {
-                Ok(a.call_method0("item")?)
-            }
+            })
         })
     }
 

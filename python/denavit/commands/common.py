@@ -84,6 +84,8 @@ def to_jsonable(x):
         return x if math.isfinite(x) else str(x)
     if isinstance(x, np.integer):
         return int(x)
+    if isinstance(x, np.bool_):
+        return bool(x)
     return x
 
 

@@ -31,6 +31,10 @@ Examples:
   denavit ik puma560 --targets poses.txt --json > solutions.json"""
 
 
+#: The fields of an IkResult the CLI prints as JSON.
+RESULT_FIELDS = ("q", "success", "status", "iterations", "attempts", "position_error", "orientation_error")
+
+
 def register(sub) -> None:
     p = sub.add_parser("ik", help="inverse kinematics (numeric, or every closed-form solution with --all)", description=HELP)
     add_robot_args(p, q=False)
@@ -105,12 +109,7 @@ def run_many(robot, args) -> int:
     res = robot.ik(targets, q0=q0, frame=args.frame, axes=axes, seed=args.seed, progress=bar)
     ok = int(np.sum(res.success))
     if args.json:
-        results = [
-            {"q": res.q[k], "success": bool(res.success[k]), "status": res.status[k], "iterations": int(res.iterations[k]),
-             "attempts": int(res.attempts[k]), "position_error": res.position_error[k],
-             "orientation_error": res.orientation_error[k]}
-            for k in range(n)
-        ]
+        results = [{f: getattr(res, f)[k] for f in RESULT_FIELDS} for k in range(n)]
         print(dump_json({"robot": robot.name, "targets": n, "converged": ok, "results": results}))
     else:
         unit = "deg / m" if args.deg else "rad / m"
@@ -161,16 +160,7 @@ def run(args) -> int:
     q0 = None if args.q0 is None else np.asarray(args.q0, dtype=float)
     axes = "position" if is_position else "all"
     res = robot.ik(target, q0=q0, frame=args.frame, axes=axes, seed=args.seed)
-    out = {
-        "robot": robot.name,
-        "q": res.q,
-        "success": res.success,
-        "status": res.status,
-        "iterations": res.iterations,
-        "attempts": res.attempts,
-        "position_error": res.position_error,
-        "orientation_error": res.orientation_error,
-    }
+    out = {"robot": robot.name, **{f: getattr(res, f) for f in RESULT_FIELDS}}
     if args.json:
         print(dump_json(out))
     else:
