@@ -348,9 +348,10 @@ class Robot:
         bound or every attempt ends at a least-squares minimum with residual > unreachable_residual
         (q is then the best least-squares pose); "singular" when the best pose is within that
         residual at a singular Jacobian; never success unless converged. ``progress(done,
-        total)``: for a stack, called on the calling thread after each chunk of about N/100
-        targets (counts increasing, the last one N; once (0, 0) for N = 0); an exception it
-        raises stops the solve and propagates, as does Ctrl-C. Results do not depend on it."""
+        total)``: for a stack, called on the calling thread after each chunk of targets (10 to
+        100 calls for N >= 10; counts increasing, the last one N; once (0, 0) for N = 0); an
+        exception it raises stops the solve and propagates, as does Ctrl-C. Results do not
+        depend on it."""
     def ik_all(self, target: Any, frame: Optional[str] = None) -> IkSolutions:
         """Every closed-form IK solution, the solver chosen from the DH geometry: 3 prismatic
         joints, planar 2R (both elbows), 6R with a spherical wrist by Pieper's decoupling (Puma 560,

@@ -176,6 +176,12 @@ impl<T> IntoPyResult<T> for crate::Result<T> {
     }
 }
 
+// `guard` relies on unwinding; with `panic = "abort"` a panic would take Python down.
+#[cfg(not(panic = "unwind"))]
+compile_error!(
+    "the Python bindings need panic = \"unwind\" (guard catches panics at the boundary)"
+);
+
 thread_local! {
     /// Armed by `_core._panic_next_guard()`: the next `guard` on this thread panics inside its
     /// closure, so tests can prove an entry point runs inside `guard` (see `test_guard.py`).

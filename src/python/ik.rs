@@ -230,10 +230,12 @@ fn solve_batch(
     let total = targets.len();
     let per_target = check_batch(m, targets, q0, frame, opt).py()?;
     let n = m.dof();
-    // About 100 reports per call, but chunks large enough to keep every core busy.
+    // At most 100 reports; chunks of at least one target per core, unless that would give
+    // fewer than 10 reports (small batches are quick whatever the split).
     let chunk = total
         .div_ceil(100)
-        .max(4 * rayon::current_num_threads())
+        .max(rayon::current_num_threads())
+        .min(total.div_ceil(10))
         .max(1);
     if total == 0 {
         if let Some(p) = progress {
@@ -273,8 +275,9 @@ impl PyRobot {
     /// (spatialmath SE3), a (3,) position with `axes="position"`, or a stack (N, 4, 4) / (N, 3)
     /// solved in parallel with the GIL released. `q0`: (dof,) or (N, dof) starts; None starts at
     /// random. `progress(done, total)`: for a stack, called on the calling thread (GIL held)
-    /// after each chunk of about N/100 targets, counts increasing to N; an exception it raises
-    /// stops the solve and propagates (as does Ctrl-C). Options (keywords): max_iterations=100,
+    /// after each chunk of targets (10 to 100 reports for N >= 10), counts increasing to N; an
+    /// exception it raises stops the solve and propagates (as does Ctrl-C). Options (keywords):
+    /// max_iterations=100,
     /// restarts=50, seed=0, position_tolerance=1e-10, orientation_tolerance=1e-10 (or tol=...),
     /// respect_limits=True, initial_damping=1e-3, unreachable_residual=1e-6.
     #[pyo3(signature = (target, q0=None, frame=None, axes=None, progress=None, **options))]

@@ -157,11 +157,10 @@ def targets(puma):
 def test_ik_progress_counts_rise_to_the_total(puma, targets):
     calls = []
     res = puma.ik(targets, restarts=3, progress=lambda done, total: calls.append((done, total)))
-    assert len(calls) >= 2
+    assert 10 <= len(calls) <= 100  # throttled, whatever the number of cores
     assert all(total == N_TARGETS for _, total in calls)
     done = [d for d, _ in calls]
     assert done == sorted(set(done)) and done[0] > 0 and done[-1] == N_TARGETS
-    assert len(calls) <= 101  # throttled: about N/100 targets per call at least
     assert res.q.shape == (N_TARGETS, 6) and res.success.mean() > 0.9
 
 
