@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
 import denavit
@@ -36,7 +38,8 @@ RESULT_FIELDS = ("q", "success", "status", "iterations", "attempts", "position_e
 
 
 def register(sub) -> None:
-    p = sub.add_parser("ik", help="inverse kinematics (numeric, or every closed-form solution with --all)", description=HELP)
+    p = sub.add_parser("ik", help="inverse kinematics (numeric, or every closed-form solution with --all)", description=HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
     add_robot_args(p, q=False)
     which = p.add_mutually_exclusive_group(required=True)
     which.add_argument("--target", nargs="+", type=float, metavar="V", help="x y z [roll pitch yaw] (m, rad)")
@@ -115,7 +118,8 @@ def run_many(robot, args) -> int:
         unit = "deg / m" if args.deg else "rad / m"
         print(f"{robot.name}: {ok} of {n} targets converged  (q in {unit})")
         for k in range(n):
-            print(f"  {k + 1:>4}: {res.status[k]:<13} pos {res.position_error[k]:.1e} m, ori {res.orientation_error[k]:.1e} rad"
+            ori = "" if is_position else f", ori {res.orientation_error[k]:.1e} rad"
+            print(f"  {k + 1:>4}: {res.status[k]:<13} pos {res.position_error[k]:.1e} m{ori}"
                   f"  q = {fmt_vector(_angles(robot, res.q[k], args.deg))}")
     return 0 if ok == n else 1
 
@@ -166,7 +170,8 @@ def run(args) -> int:
     else:
         print(f"{robot.name}: {res.status} after {res.iterations} iterations ({res.attempts} attempt(s))")
         print(f"  q = {fmt_vector(_angles(robot, res.q, args.deg), prec=6)}  ({unit})")
-        print(f"  position error {res.position_error:.3e} m, orientation error {res.orientation_error:.3e} rad")
+        ori = "" if is_position else f", orientation error {res.orientation_error:.3e} rad"
+        print(f"  position error {res.position_error:.3e} m{ori}")
     return 0 if res.success else 1
 
 
