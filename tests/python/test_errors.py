@@ -324,6 +324,21 @@ OTHER_CASES = [
     ("gravity nan", lambda r: setattr(r, "gravity", [0, 0, np.nan]), dv.NonFiniteError, "gravity[2] is not finite"),
     ("gravity complex", lambda r: setattr(r, "gravity", [0j, 0, 1]), dv.DTypeError, "complex"),
     ("builtin", lambda r: dv.Robot.builtin("puma561"), dv.InvalidParameterError, "'puma561' is not built in"),
+    # found by test_guard.py's garbage arguments: 10^12 samples used to abort the process
+    ("coupling samples", lambda r: r.coupling(samples=10**12), dv.InvalidParameterError,
+     "samples: 1000000000000 is not in 1..=1000000"),
+    ("drive samples", lambda r: dv._core.compare_drives(samples=10**12), dv.InvalidParameterError,
+     "samples: 1000000000000 is not in 2..=1000000"),
+    ("coupling points", lambda r: dv._core.coupling_points(10**9, samples=10**6), dv.InvalidParameterError,
+     "1000000 points of 1000000000 coordinates"),
+    ("simulate non-system", lambda r: dv._core.simulate("arm", [0], [0], 1.0), TypeError,
+     "system: a PlanarElbow, a Robot or an object with dof"),
+    ("ik bad target row", lambda r: r.ik(np.stack([np.eye(4), 2 * np.eye(4)])), dv.InvalidParameterError,
+     "row 1: target: the rotation block is not a rotation matrix"),
+    ("ik progress", lambda r: r.ik(np.stack([np.eye(4)]), progress="bar"), dv.InvalidParameterError,
+     "progress must be a callable"),
+    ("singularity row", lambda r: r.singularity(np.stack([np.zeros(6), np.full(6, np.inf)])), dv.NonFiniteError,
+     "q[1, 0] is not finite"),
 ]
 
 
