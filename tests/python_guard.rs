@@ -36,7 +36,7 @@ fn mask(src: &str) -> Vec<u8> {
         } else if rest[0] == b'r' && !ident_before && raw_hashes(rest).is_some() {
             let h = raw_hashes(rest).unwrap_or(0);
             let mut end = vec![b'"'];
-            end.extend(std::iter::repeat_n(b'#', h));
+            end.extend(std::iter::repeat(b'#').take(h));
             let j = find(s, &end, i + 2 + h).map_or(s.len(), |k| k + end.len());
             blank(&mut out, i, j);
             i = j;
