@@ -40,12 +40,13 @@ fn fk_all_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
 }
 
 fn jac(m: &Model, d: &mut Data, c: &Conf) {
-    // the same work as Pinocchio's computeFrameJacobian: kinematics, then the columns
+    // the same work as Pinocchio's computeFrameJacobian: kinematics along the frame's support,
+    // then the columns
     let mut j = std::mem::replace(&mut d.jacobian, nalgebra::Matrix6xX::zeros(0));
-    alg::kinematics::forward_kinematics_unchecked(m, d, &c.0);
-    alg::jacobian::frame_jacobian_unchecked(
+    alg::jacobian::frame_jacobian_at_unchecked(
         m,
         d,
+        &c.0,
         m.end_effector,
         alg::jacobian::Reference::World,
         &mut j,

@@ -77,6 +77,9 @@ pub struct Data {
     /// (n^3, flat) Christoffel symbols of the first kind: entry `i*n*n + j*n + k` is
     /// `c_ijk = 1/2 (d D_kj/dq_i + d D_ki/dq_j - d D_ij/dq_k)`. Empty until first needed.
     pub christoffel: Vec<f64>,
+    /// (n capacity) scratch list of joints, e.g. a joint's support leaf first (kinematics along
+    /// one chain); never grows past `n`, so it never reallocates.
+    pub chain: Vec<usize>,
     /// (3) centre of mass of the moving bodies, world frame, m.
     pub com: Vector3<f64>,
     /// Kinetic energy `1/2 qdot^T D qdot`, J (after `kinetic_energy`).
@@ -120,6 +123,7 @@ impl Data {
             coriolis: DMatrix::zeros(n, n),
             mass_matrix_derivative: Vec::new(),
             christoffel: Vec::new(),
+            chain: Vec::with_capacity(n),
             com: Vector3::zeros(),
             kinetic_energy: 0.0,
             potential_energy: 0.0,

@@ -180,3 +180,24 @@ fn builtin_models_load() {
         assert_eq!(m.frames[m.end_effector].name, "tool");
     }
 }
+
+#[test]
+fn support_kinematics_equals_full_kinematics_on_the_support_of_a_tree() {
+    use denavit::algorithm::kinematics::forward_kinematics_support_unchecked;
+    let m = denavit::model::urdf::from_str(include_str!("data/alloc_tree.urdf")).unwrap();
+    let n = m.dof();
+    let q: Vec<f64> = (0..n).map(|i| 0.4 * i as f64 - 0.9).collect();
+    let mut full = denavit::Data::new(&m);
+    denavit::algorithm::forward_kinematics(&m, &mut full, &q).unwrap();
+    for leaf in 0..n {
+        let mut d = denavit::Data::new(&m);
+        forward_kinematics_support_unchecked(&m, &mut d, &q, leaf);
+        for k in 0..n {
+            let on_support = m.is_ancestor(k, leaf);
+            let same = d.world_from_joint[k].approx_eq(&full.world_from_joint[k], 1e-14)
+                && d.parent_from_joint[k].approx_eq(&full.parent_from_joint[k], 1e-14);
+            // joints off the support keep Data::new's identity, which is not their pose here
+            assert_eq!(same, on_support, "leaf {leaf}, joint {k}");
+        }
+    }
+}

@@ -28,11 +28,13 @@
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::model::{rotate_axis, JointType, Model};
 use crate::spatial::{Motion, SE3};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
-use super::kinematics::{forward_kinematics, frame_placement};
+use super::kinematics::{
+    forward_kinematics, forward_kinematics_support_unchecked, frame_placement,
+};
 
 /// The reference in which a frame Jacobian (or twist) is expressed. See the module docs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -128,8 +130,10 @@ fn set_col(out: &mut Matrix6xX<f64>, j: usize, m: &Motion) {
 }
 
 /// Geometric Jacobian of frame `frame` (6 x dof, rows `[linear; angular]`) in `reference`:
-/// runs forward kinematics at `q`, then [`frame_jacobian_unchecked`]. Checks `q`, `frame` and
-/// the size of `out`.
+/// runs forward kinematics at `q` along the frame's support only (as Pinocchio's
+/// `computeFrameJacobian`: `data.world_from_joint` is updated for the frame's joint and its
+/// ancestors, the other joints keep their old values), then [`frame_jacobian_unchecked`].
+/// Checks `q`, `frame`, the size of `out`, and that no pose on the chain overflowed.
 ///
 /// # Example
 /// ```
@@ -150,13 +154,42 @@ pub fn frame_jacobian(
 ) -> Result<()> {
     check_frame(model, frame)?;
     check_out(model, out, "jacobian")?;
-    forward_kinematics(model, data, q)?;
-    frame_jacobian_unchecked(model, data, frame, reference, out);
+    model.check_q("q", q)?;
+    frame_jacobian_at_unchecked(model, data, q, frame, reference, out);
+    let overflowed = data.chain.iter().any(|&k| {
+        let t = &data.world_from_joint[k];
+        t.trans.iter().chain(t.rot.iter()).any(|x| !x.is_finite())
+    });
+    if overflowed {
+        return Err(Error::Numerical {
+            what: "frame_jacobian".into(),
+            message: "a joint pose overflowed (q is too large for this chain)".into(),
+        });
+    }
     Ok(())
 }
 
-/// [`frame_jacobian`] from `data.world_from_joint` (forward kinematics already done), without
-/// checks: `frame < nframes`, `out` is 6 x dof. Zero columns for joints outside the support.
+/// [`frame_jacobian`] without the checks: forward kinematics along the frame's support
+/// ([`forward_kinematics_support_unchecked`]), then [`frame_jacobian_unchecked`].
+#[inline]
+pub fn frame_jacobian_at_unchecked(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+    reference: Reference,
+    out: &mut Matrix6xX<f64>,
+) {
+    match model.frames[frame].parent {
+        Some(j) => forward_kinematics_support_unchecked(model, data, q, j),
+        None => data.chain.clear(),
+    }
+    frame_jacobian_unchecked(model, data, frame, reference, out);
+}
+
+/// [`frame_jacobian`] from `data.world_from_joint` (forward kinematics already done, at least
+/// along the frame's support), without checks: `frame < nframes`, `out` is 6 x dof. Zero
+/// columns for joints outside the support.
 pub fn frame_jacobian_unchecked(
     model: &Model,
     data: &Data,
@@ -164,15 +197,27 @@ pub fn frame_jacobian_unchecked(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
-    out.fill(0.0);
+    out.as_mut_slice().fill(0.0);
     let Some(pj) = model.frames[frame].parent else {
         return;
     };
     let o_m_f = frame_placement(model, data, frame);
     let mut j = Some(pj);
     while let Some(k) = j {
-        let s = world_axis(model, data, k);
-        set_col(out, k, &from_spatial(&s, &o_m_f, reference));
+        let x = &data.world_from_joint[k];
+        let col = match (reference, model.joint_types[k]) {
+            // [w x (p_frame - p_joint); w]: one cross product
+            (Reference::World, JointType::Revolute) => {
+                let w = rotate_axis(&x.rot, &model.joint_axes[k]);
+                Motion::new(w.cross(&(o_m_f.trans - x.trans)), w)
+            }
+            _ => from_spatial(
+                &model.joint_types[k].subspace_in(x, &model.joint_axes[k]),
+                &o_m_f,
+                reference,
+            ),
+        };
+        set_col(out, k, &col);
         j = model.parents[k];
     }
 }

@@ -54,6 +54,38 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
+/// Forward kinematics of `joint` and its ancestors only (its support, root first): the rest of
+/// `data.parent_from_joint` and `data.world_from_joint` is left as it was. Enough for a frame
+/// Jacobian or placement of a frame on `joint` (on a 32-joint humanoid the hand needs 9 of the
+/// 32 joints). Uses `data.chain`; no checks (`joint < dof`, `q` has `dof` values).
+#[inline]
+pub fn forward_kinematics_support_unchecked(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    joint: usize,
+) {
+    data.chain.clear();
+    let mut j = Some(joint);
+    while let Some(k) = j {
+        data.chain.push(k);
+        j = model.parents[k];
+    }
+    for c in (0..data.chain.len()).rev() {
+        let i = data.chain[c];
+        let lmi = model.joint_types[i].compose_after(
+            &model.joint_placements[i],
+            &model.joint_axes[i],
+            q[i],
+        );
+        data.parent_from_joint[i] = lmi;
+        data.world_from_joint[i] = match model.parents[i] {
+            Some(p) => data.world_from_joint[p] * lmi,
+            None => lmi,
+        };
+    }
+}
+
 /// Fills `data.world_from_frame` (nframes) from `data.world_from_joint`; call after
 /// [`forward_kinematics`].
 #[inline]

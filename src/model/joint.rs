@@ -85,10 +85,7 @@ impl JointType {
     /// and one cross product: `[p x w; w]`).
     #[inline]
     pub fn subspace_in(&self, x: &SE3, axis: &Vector3<f64>) -> Motion {
-        let dir = match unit_axis(axis) {
-            Some((k, sign)) => x.rot.column(k) * sign,
-            None => x.rot * axis,
-        };
+        let dir = rotate_axis(&x.rot, axis);
         match self {
             JointType::Revolute => Motion {
                 linear: x.trans.cross(&dir),
@@ -134,6 +131,15 @@ pub(crate) fn sin_cos(q: f64) -> (f64, f64) {
     #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
     {
         q.sin_cos()
+    }
+}
+
+/// `rot * axis`, a column copy for a coordinate axis.
+#[inline]
+pub(crate) fn rotate_axis(rot: &Matrix3<f64>, axis: &Vector3<f64>) -> Vector3<f64> {
+    match unit_axis(axis) {
+        Some((k, sign)) => rot.column(k) * sign,
+        None => rot * axis,
     }
 }
 

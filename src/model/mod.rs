@@ -24,6 +24,7 @@ mod joint;
 mod serial;
 
 pub use builder::ModelBuilder;
+pub(crate) use joint::rotate_axis;
 pub use joint::JointType;
 
 use crate::error::{close_matches, Error, Result};
