@@ -67,8 +67,8 @@ pub struct Data {
     /// pass: each body's own inertia), world frame about the world origin.
     pub world_ycrb: Vec<SpatialInertia>,
     /// (n) subtree sum of the Coriolis factor `B_b = 1/2 (v x* I - I v x + (I v) x-bar)`, world
-    /// frame 6x6 (Coriolis).
-    pub world_coriolis_b: Vec<Matrix6<f64>>,
+    /// frame, in 12 numbers (Coriolis).
+    pub world_coriolis_b: Vec<crate::algorithm::lagrange::CoriolisFactor>,
     /// (n x n) Christoffel-consistent Coriolis matrix C(q, qdot): `C_kj = sum_i c_ijk qdot_i`.
     pub coriolis: DMatrix<f64>,
     /// (n^3, flat) `dD/dq`: entry `i*n*n + j*n + k` is `d D_jk / d q_i`. Empty until the first
@@ -119,7 +119,7 @@ impl Data {
             world_v: vec![Motion::zero(); n],
             world_axis_dot: vec![Motion::zero(); n],
             world_ycrb: vec![SpatialInertia::zero(); n],
-            world_coriolis_b: vec![Matrix6::zeros(); n],
+            world_coriolis_b: vec![Default::default(); n],
             coriolis: DMatrix::zeros(n, n),
             mass_matrix_derivative: Vec::new(),
             christoffel: Vec::new(),

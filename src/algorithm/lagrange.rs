@@ -10,7 +10,9 @@
 //!   `B_b = 1/2 (v_b x* I_b - I_b v_b x + (I_b v_b) x-bar)`, where `(h x-bar) m = m x* h`
 //!   (skew); then `Ddot = C + C^T` and `C qdot` is the RNEA's velocity term. The sums over
 //!   bodies become subtree sums in one backward pass, O(n * depth) (Echeandia and Wensing 2021;
-//!   Pinocchio's `computeCoriolisMatrix` gives the same C).
+//!   Pinocchio's `computeCoriolisMatrix` gives the same C). `B_b` has the closed form of
+//!   [`CoriolisFactor`] (12 numbers, no 6x6 products) and the inertias are [`SpatialInertia`]s
+//!   about the world origin, so the subtree sums are sums of 22 numbers per body.
 //! * [`mass_matrix_derivative`] differentiates the CRBA analytically: for `j` an ancestor of
 //!   (or equal to) `k`, `D_jk = S_j . Ic_k S_k` and
 //!   `dD_jk/dq_i = S_j . (S_i x* Ic_k S_k)` when `i` lies on the path from `j` (excluded) to
@@ -24,55 +26,109 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{skew, Motion};
-use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
+use crate::spatial::{skew, Force, Motion, SpatialInertia};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
 
-/// `crm(m)`: the 6x6 matrix of `x -> m x x` on `[v; w]`: `[[[w], [v]], [0, [w]]]`.
-#[inline]
-fn motion_cross_matrix(m: &Motion) -> Matrix6<f64> {
-    let w = skew(&m.angular);
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew(&m.linear));
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    out
+/// The Coriolis factor `B = 1/2 (v x* I - I v x + (I v) x-bar)` of one body (or the sum over a
+/// subtree) in world coordinates, in 12 numbers. For a body with inertia `(m, h, I_o)` about
+/// the world origin moving with `V = [v; w]` and momentum `I V = [f; n]`, the 6x6 on `[v; w]` is
+/// `B = [[0, -[f]], [0, Bw]]` with `Bw = sym - 1/2 [n]` and the symmetric
+/// `sym = 1/2 ([w] I_o - I_o [w] - [v][h] - [h][v])` (the blocks follow from expanding the three
+/// products: the `m [w]` and `m [v]` terms cancel). Sums over bodies are sums of the parts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CoriolisFactor {
+    /// Linear momentum `f` (summed), world axes.
+    pub f: Vector3<f64>,
+    /// Angular momentum `n` about the world origin (summed).
+    pub n: Vector3<f64>,
+    /// The symmetric part `sym` of the lower-right block (summed).
+    pub sym: Matrix3<f64>,
 }
 
-/// `(h x-bar)`: the 6x6 matrix of `x -> x x* h` for a force `h = [f; n]`:
-/// `[[0, -[f]], [-[f], -[n]]]` (skew-symmetric).
-#[inline]
-fn force_cross_bar_matrix(h: &Vector6<f64>) -> Matrix6<f64> {
-    let f = skew(&Vector3::new(h[0], h[1], h[2]));
-    let n = skew(&Vector3::new(h[3], h[4], h[5]));
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-f));
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-f));
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-n));
-    out
+impl CoriolisFactor {
+    /// The factor of a body with world inertia `i` moving with world velocity `v`.
+    #[inline]
+    pub fn of_body(i: &SpatialInertia, v: &Motion) -> Self {
+        let p = i.mul_motion(v);
+        let (lv, w, h) = (&v.linear, &v.angular, &i.h);
+        // [w] I_o column by column: w x (I_o e_c)
+        let io = &i.rot;
+        let a = Matrix3::from_columns(&[
+            w.cross(&io.column(0).into_owned()),
+            w.cross(&io.column(1).into_owned()),
+            w.cross(&io.column(2).into_owned()),
+        ]);
+        // [v][h] + [h][v] = h v^T + v h^T - 2 (v.h) 1
+        let vh = h * lv.transpose();
+        let mut sym = (a + a.transpose() - vh - vh.transpose()) * 0.5;
+        let d = lv.dot(h);
+        sym[(0, 0)] += d;
+        sym[(1, 1)] += d;
+        sym[(2, 2)] += d;
+        Self {
+            f: p.linear,
+            n: p.angular,
+            sym,
+        }
+    }
+
+    /// `B m` for a motion `m = [a; b]`: `[-f x b; sym b - 1/2 n x b]`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            linear: -self.f.cross(&m.angular),
+            angular: self.sym * m.angular - 0.5 * self.n.cross(&m.angular),
+        }
+    }
+
+    /// `B^T m`: `[0; f x a + sym b + 1/2 n x b]`.
+    #[inline]
+    pub fn tr_mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            linear: Vector3::zeros(),
+            angular: self.f.cross(&m.linear)
+                + self.sym * m.angular
+                + 0.5 * self.n.cross(&m.angular),
+        }
+    }
+
+    /// The 6x6 matrix `[[0, -[f]], [0, sym - 1/2 [n]]]` on `[v; w]`.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(-skew(&self.f)));
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(self.sym - skew(&self.n) * 0.5));
+        out
+    }
+}
+
+impl std::ops::AddAssign for CoriolisFactor {
+    #[inline]
+    fn add_assign(&mut self, o: CoriolisFactor) {
+        self.f += o.f;
+        self.n += o.n;
+        self.sym += o.sym;
+    }
 }
 
 /// Forward pass shared by the Coriolis and Christoffel algorithms: world axes `S_i`, world
-/// velocities and `dS_i/dt` (when `v` is given), world 6x6 inertias into `world_ycrb`.
+/// velocities and `dS_i/dt` (when `v` is given), world inertias (about the origin) into
+/// `world_ycrb`, Coriolis factors into `world_coriolis_b`.
 fn world_forward_pass(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>) {
     forward_kinematics_unchecked(model, data, q);
     for i in 0..model.dof() {
-        let world_from_joint = data.world_from_joint[i];
-        let s = world_from_joint
-            .act_motion(&model.joint_types[i].motion_subspace(&model.joint_axes[i]));
+        let world_from_joint = &data.world_from_joint[i];
+        let s = model.joint_types[i].subspace_in(world_from_joint, &model.joint_axes[i]);
         data.world_axis[i] = s;
-        let inertia = world_from_joint.act_inertia(&model.inertias[i]);
-        data.world_ycrb[i] = inertia.about_origin();
+        let inertia = world_from_joint.act_spatial_inertia(&model.inertias[i].about_origin());
+        data.world_ycrb[i] = inertia;
         if let Some(v) = v {
             let v_parent = model.parents[i].map_or(Motion::zero(), |p| data.world_v[p]);
             let vi = v_parent + s * v[i];
             data.world_v[i] = vi;
             data.world_axis_dot[i] = vi.cross(&s);
-            let h = inertia.mul_motion(&vi).to_vector();
-            let crm = motion_cross_matrix(&vi);
-            let ic = &data.world_ycrb[i].to_matrix();
-            // B = 1/2 (crf(v) I - I crm(v) + (I v) x-bar), crf(v) = -crm(v)^T.
-            data.world_coriolis_b[i] =
-                (-(crm.transpose() * ic) - ic * crm + force_cross_bar_matrix(&h)) * 0.5;
+            data.world_coriolis_b[i] = CoriolisFactor::of_body(&inertia, &vi);
         }
     }
 }
@@ -108,29 +164,43 @@ pub fn coriolis_matrix<'a>(
 pub fn coriolis_matrix_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     // Forward pass: world axes, velocities, per-body inertia and Coriolis factor.
     world_forward_pass(model, data, q, Some(v));
-    data.coriolis.fill(0.0);
-    // Backward pass: when `k` is reached its subtree sums Ic_k, Bc_k are complete.
-    for k in (0..model.dof()).rev() {
-        let ic = data.world_ycrb[k].to_matrix();
-        let bc = data.world_coriolis_b[k];
-        let s_k = data.world_axis[k].to_vector();
-        let f1 = ic * s_k; // Ic_k S_k
-        let f2 = bc.transpose() * s_k; // Bc_k^T S_k
-        let fk = ic * data.world_axis_dot[k].to_vector() + bc * s_k; // Ic_k dS_k + Bc_k S_k
-        data.coriolis[(k, k)] = data.world_axis_dot[k].to_vector().dot(&f1) + s_k.dot(&f2);
+    let n = model.dof();
+    data.coriolis.as_mut_slice().fill(0.0);
+    let c = data.coriolis.as_mut_slice();
+    // Backward pass: when `k` is reached its subtree sums Ic_k, Bc_k are complete. A chain
+    // link's sums reach its parent in registers (`carry`), not through memory.
+    let mut carry = (SpatialInertia::zero(), CoriolisFactor::default());
+    for k in (0..n).rev() {
+        let mut ic = data.world_ycrb[k];
+        let mut bc = data.world_coriolis_b[k];
+        if k + 1 < n && model.parents[k + 1] == Some(k) {
+            ic += carry.0;
+            bc += carry.1;
+        }
+        let s_k = data.world_axis[k];
+        let ds_k = data.world_axis_dot[k];
+        let f1 = ic.mul_motion(&s_k); // Ic_k S_k
+        let f2 = bc.tr_mul_motion(&s_k); // Bc_k^T S_k
+        let fk = ic.mul_motion(&ds_k) + bc.mul_motion(&s_k); // Ic_k dS_k + Bc_k S_k
+        c[k * n + k] = ds_k.dot(&f1) + s_k.dot(&f2);
         let mut j = k;
         while let Some(p) = model.parents[j] {
             j = p;
-            let s_j = data.world_axis[j].to_vector();
+            let s_j = &data.world_axis[j];
             // j strictly above k: C_kj sums the bodies of k's subtree, C_jk those of k's too.
-            data.coriolis[(k, j)] = data.world_axis_dot[j].to_vector().dot(&f1) + s_j.dot(&f2);
-            data.coriolis[(j, k)] = s_j.dot(&fk);
+            c[j * n + k] = data.world_axis_dot[j].dot(&f1) + s_j.dot(&f2);
+            c[k * n + j] = s_j.dot(&fk);
         }
-        if let Some(p) = model.parents[k] {
-            let y = data.world_ycrb[k];
-            data.world_ycrb[p] += y;
-            data.world_coriolis_b[p] += bc;
+        match model.parents[k] {
+            Some(p) if p + 1 == k => carry = (ic, bc),
+            Some(p) => {
+                data.world_ycrb[p] += ic;
+                data.world_coriolis_b[p] += bc;
+            }
+            None => {}
         }
+        data.world_ycrb[k] = ic;
+        data.world_coriolis_b[k] = bc;
     }
 }
 
@@ -311,4 +381,47 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vecto
     }
     data.com = mc / m;
     Ok(data.com)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::{Inertia, SE3};
+
+    /// `B = 1/2 (crf(v) I - I crm(v) + (I v) x-bar)` with full 6x6 products.
+    fn factor_6x6(i: &Matrix6<f64>, v: &Motion) -> Matrix6<f64> {
+        let (w, lv) = (skew(&v.angular), skew(&v.linear));
+        let mut crm = Matrix6::zeros();
+        crm.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
+        crm.fixed_view_mut::<3, 3>(0, 3).copy_from(&lv);
+        crm.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
+        let h = i * v.to_vector();
+        let f = skew(&Vector3::new(h[0], h[1], h[2]));
+        let n = skew(&Vector3::new(h[3], h[4], h[5]));
+        let mut bar = Matrix6::zeros();
+        bar.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-f));
+        bar.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-f));
+        bar.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-n));
+        (-(crm.transpose() * i) - i * crm + bar) * 0.5
+    }
+
+    #[test]
+    fn compact_coriolis_factor_equals_the_6x6_products() {
+        let body = Inertia::new(
+            1.7,
+            Vector3::new(0.2, -0.1, 0.4),
+            Matrix3::new(0.3, 0.02, -0.01, 0.02, 0.25, 0.04, -0.01, 0.04, 0.15),
+        );
+        let x = SE3::from_rpy_xyz([0.5, -0.3, 1.9], [0.4, 0.7, -0.2]);
+        let i = x.act_spatial_inertia(&body.about_origin());
+        let v = Motion::new(Vector3::new(0.3, -1.2, 0.8), Vector3::new(-0.6, 0.9, 1.4));
+        let b = CoriolisFactor::of_body(&i, &v);
+        let want = factor_6x6(&i.to_matrix(), &v);
+        assert!((b.to_matrix() - want).amax() < 1e-13);
+        let m = Motion::new(Vector3::new(0.1, 0.5, -0.7), Vector3::new(0.9, -0.4, 0.2));
+        let bm = b.mul_motion(&m).to_vector();
+        let btm = b.tr_mul_motion(&m).to_vector();
+        assert!((bm - want * m.to_vector()).amax() < 1e-13);
+        assert!((btm - want.transpose() * m.to_vector()).amax() < 1e-13);
+    }
 }
