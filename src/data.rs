@@ -5,8 +5,8 @@
 //! A `Data` is only meaningful for the model it was made for.
 
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion, SpatialInertia, SE3};
-use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
+use crate::spatial::{Force, Inertia, InertiaMatrix, Motion, SpatialInertia, SE3};
+use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3, Vector6};
 
 /// Workspace and results for one model. See the module docs.
 #[derive(Debug, Clone)]
@@ -48,9 +48,9 @@ pub struct Data {
     pub ddq: DVector<f64>,
     /// (n) a spare joint-space vector.
     pub vec_n: DVector<f64>,
-    /// (n) articulated-body inertia `IA_i` of each joint's subtree (ABA), joint frame, 6x6 on
-    /// `[linear; angular]`.
-    pub articulated_inertia: Vec<Matrix6<f64>>,
+    /// (n) articulated-body inertia `IA_i` of each joint's subtree (ABA), joint frame, a
+    /// symmetric 6x6 on `[linear; angular]` in 3x3 blocks.
+    pub articulated_inertia: Vec<InertiaMatrix>,
     /// (n) articulated-body bias force `pA_i` (ABA), joint frame.
     pub articulated_bias: Vec<Force>,
     /// (n) `U_i = IA_i S_i` (ABA), joint frame.
@@ -111,7 +111,7 @@ impl Data {
             tau: DVector::zeros(n),
             ddq: DVector::zeros(n),
             vec_n: DVector::zeros(n),
-            articulated_inertia: vec![Matrix6::zeros(); n],
+            articulated_inertia: vec![InertiaMatrix::zero(); n],
             articulated_bias: vec![Force::zero(); n],
             aba_u: vec![Vector6::zeros(); n],
             aba_d: vec![0.0; n],

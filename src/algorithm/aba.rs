@@ -13,8 +13,8 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{Force, Motion};
-use nalgebra::{DVector, Vector3, Vector6};
+use crate::spatial::{Force, InertiaMatrix, Motion};
+use nalgebra::{DVector, Vector3};
 
 /// ABA forward dynamics: `qddot` (n) in `data.ddq` such that `rnea(q, v, qddot) == tau`.
 /// Also fills `data.v`, `data.a` (gravity included), the articulated inertias and the
@@ -62,15 +62,39 @@ pub fn aba_with_external<'a>(
     Ok(&data.ddq)
 }
 
+/// Where a joint's motion subspace `S` sits in a 6-vector: `Some((index, sign))` when `S` is
+/// `sign * e_index` (a revolute or prismatic joint along a coordinate axis), so `IA S` is a
+/// column of `IA` and `S . f` one component of `f`.
 #[inline]
-fn force_of(v: &Vector6<f64>) -> Force {
-    Force::new(
-        Vector3::new(v[0], v[1], v[2]),
-        Vector3::new(v[3], v[4], v[5]),
-    )
+fn subspace_index(model: &Model, i: usize) -> Option<(usize, f64)> {
+    let a = &model.joint_axes[i];
+    let (k, sign) = match (a.x, a.y, a.z) {
+        (x, y, z) if y == 0.0 && z == 0.0 && x.abs() == 1.0 => (0, x),
+        (x, y, z) if x == 0.0 && z == 0.0 && y.abs() == 1.0 => (1, y),
+        (x, y, z) if x == 0.0 && y == 0.0 && z.abs() == 1.0 => (2, z),
+        _ => return None,
+    };
+    match model.joint_types[i] {
+        crate::model::JointType::Revolute => Some((k + 3, sign)),
+        crate::model::JointType::Prismatic => Some((k, sign)),
+    }
+}
+
+#[inline]
+fn component(f: &Force, k: usize) -> f64 {
+    if k < 3 {
+        f.linear[k]
+    } else {
+        f.angular[k - 3]
+    }
 }
 
 /// [`aba`] without the input checks (the positive-definiteness check stays).
+///
+/// Specialised for joints along a coordinate axis: `U = IA S` is a signed column of `IA`,
+/// `D = S^T U` one entry, and the articulated inertia handed to the parent is the symmetric
+/// rank-1 update `IA - U U^T / D` in 3x3 blocks ([`InertiaMatrix`]), moved by
+/// [`crate::spatial::SE3::act_inertia_blocks`]; a chain link's inertia and bias reach the parent in registers.
 pub fn aba_unchecked(
     model: &Model,
     data: &mut Data,
@@ -86,15 +110,14 @@ pub fn aba_unchecked(
     for i in 0..n {
         let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
         let vj = s * v[i];
-        let v_parent = match model.parents[i] {
-            Some(p) => data.v[p],
-            None => Motion::zero(),
+        let vi = match model.parents[i] {
+            Some(p) => data.parent_from_joint[i].act_inv_motion(&data.v[p]) + vj,
+            None => vj,
         };
-        let vi = data.parent_from_joint[i].act_inv_motion(&v_parent) + vj;
-        let inertia = &model.inertias[i];
+        let inertia = model.inertias[i].about_origin();
         data.v[i] = vi;
         data.tmp_motion[i] = vi.cross(&vj);
-        data.articulated_inertia[i] = inertia.to_matrix();
+        data.articulated_inertia[i] = InertiaMatrix::from_inertia(&inertia);
         let mut p = vi.cross_force(&inertia.mul_motion(&vi));
         if let Some(fe) = f_ext {
             p -= fe[i];
@@ -102,14 +125,26 @@ pub fn aba_unchecked(
         data.articulated_bias[i] = p;
     }
     // Pass 2 (backward): articulated inertias and bias forces, handed to the parents.
+    let mut carry = (InertiaMatrix::zero(), Force::zero());
     for i in (0..n).rev() {
-        let s = model.joint_types[i]
-            .motion_subspace(&model.joint_axes[i])
-            .to_vector();
-        let ia = data.articulated_inertia[i];
-        let u_vec = ia * s;
-        let d = s.dot(&u_vec);
-        let scale = ia.amax();
+        let mut ia = data.articulated_inertia[i];
+        let mut pa = data.articulated_bias[i];
+        if i + 1 < n && model.parents[i + 1] == Some(i) {
+            ia += carry.0;
+            pa += carry.1;
+        }
+        let (u_vec, d, s_pa) = match subspace_index(model, i) {
+            Some((k, sign)) => {
+                let col = ia.column(k);
+                (col * sign, component(&col, k), sign * component(&pa, k))
+            }
+            None => {
+                let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
+                let u = ia.mul_motion(&s);
+                (u, s.dot(&u), s.dot(&pa))
+            }
+        };
+        let scale = ia.max_diagonal();
         if !d.is_finite() || d <= 1e-12 * scale {
             return Err(Error::NotPositiveDefinite {
                 what: "joint-space inertia D(q)".into(),
@@ -119,19 +154,28 @@ pub fn aba_unchecked(
                 ),
             });
         }
-        let u = tau[i] - s.dot(&data.articulated_bias[i].to_vector());
-        data.aba_u[i] = u_vec;
+        let u = tau[i] - s_pa;
+        data.aba_u[i] = u_vec.to_vector();
         data.aba_d[i] = d;
         data.aba_bias[i] = u;
         if let Some(p) = model.parents[i] {
-            let ia_a = ia - u_vec * (u_vec.transpose() / d);
-            let c = data.tmp_motion[i].to_vector();
-            let pa = data.articulated_bias[i].to_vector() + ia_a * c + u_vec * (u / d);
+            let dinv = 1.0 / d;
+            let ia_a = ia.rank1_sub(&u_vec, dinv);
+            let c = &data.tmp_motion[i];
+            // pA + IA^a c + U u / D = pA + IA c + U (u - U . c) / D
+            let pa_a = pa + ia.mul_motion(c) + u_vec * ((u - c.dot(&u_vec)) * dinv);
             let x = &data.parent_from_joint[i];
-            data.articulated_inertia[p] += x.act_inertia_matrix(&ia_a);
-            let pa_parent = x.act_force(&force_of(&pa));
-            data.articulated_bias[p] += pa_parent;
+            let ia_p = x.act_inertia_blocks(&ia_a);
+            let pa_p = x.act_force(&pa_a);
+            if p + 1 == i {
+                carry = (ia_p, pa_p);
+            } else {
+                data.articulated_inertia[p] += ia_p;
+                data.articulated_bias[p] += pa_p;
+            }
         }
+        data.articulated_inertia[i] = ia;
+        data.articulated_bias[i] = pa;
     }
     // Pass 3 (forward): accelerations.
     for i in 0..n {

@@ -293,11 +293,133 @@ mod tests {
     }
 
     #[test]
+    fn inertia_matrix_blocks_act_as_the_dense_matrix() {
+        let mut i = InertiaMatrix::from_inertia(&body().about_origin());
+        i.b[(0, 2)] += 0.3; // no longer a rigid body's: b is a general block
+        let dense = i.to_matrix();
+        assert!((dense - dense.transpose()).amax() < 1e-15);
+        let v = Motion::new(Vector3::new(0.3, -1.0, 2.0), Vector3::new(-0.7, 0.2, 0.5));
+        assert!((i.mul_motion(&v).to_vector() - dense * v.to_vector()).amax() < 1e-14);
+        for k in 0..6 {
+            assert!((i.column(k).to_vector() - dense.column(k)).amax() == 0.0);
+        }
+        let u = Force::new(Vector3::new(0.1, 0.2, -0.3), Vector3::new(0.5, -0.4, 0.6));
+        let want = dense - u.to_vector() * u.to_vector().transpose() * 0.7;
+        assert!((i.rank1_sub(&u, 0.7).to_matrix() - want).amax() < 1e-14);
+        assert_eq!(i.max_diagonal(), dense.diagonal().max());
+    }
+
+    #[test]
     fn transformed_spatial_inertia_is_the_congruence() {
         let x = SE3::from_rpy_xyz([0.4, -1.2, 2.0], [0.3, -0.5, 0.7]);
         let i = body();
         let want = x.act_inertia(&i).to_matrix();
         let got = x.act_spatial_inertia(&i.about_origin()).to_matrix();
         assert!((got - want).amax() < 1e-13);
+    }
+}
+
+/// A symmetric 6x6 inertia-like matrix on `[v; w]` in 3x3 blocks, `[[a, b], [b^T, c]]` (`a`, `c`
+/// symmetric): articulated-body inertias (ABA). The block form lets the transforms and the
+/// rank-1 updates of the ABA skip the zero and repeated entries of a general 6x6.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InertiaMatrix {
+    /// Top-left block (force from linear velocity), symmetric.
+    pub a: Matrix3<f64>,
+    /// Top-right block (force from angular velocity); the bottom-left block is `b^T`.
+    pub b: Matrix3<f64>,
+    /// Bottom-right block (moment from angular velocity), symmetric.
+    pub c: Matrix3<f64>,
+}
+
+impl Default for InertiaMatrix {
+    fn default() -> Self {
+        Self::zero()
+    }
+}
+
+impl InertiaMatrix {
+    /// The zero matrix.
+    #[inline]
+    pub fn zero() -> Self {
+        Self {
+            a: Matrix3::zeros(),
+            b: Matrix3::zeros(),
+            c: Matrix3::zeros(),
+        }
+    }
+
+    /// The matrix of a rigid-body inertia: `[[m 1, -[h]], [[h], I_o]]`.
+    #[inline]
+    pub fn from_inertia(i: &SpatialInertia) -> Self {
+        Self {
+            a: Matrix3::from_diagonal_element(i.mass),
+            b: -skew(&i.h),
+            c: i.rot,
+        }
+    }
+
+    /// `M m = [a v + b w; b^T v + c w]` for a motion `m = [v; w]`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            linear: self.a * m.linear + self.b * m.angular,
+            angular: self.b.tr_mul(&m.linear) + self.c * m.angular,
+        }
+    }
+
+    /// Column `k` (0..6) as a force: `M e_k`.
+    #[inline]
+    pub fn column(&self, k: usize) -> Force {
+        if k < 3 {
+            Force {
+                linear: self.a.column(k).into_owned(),
+                angular: self.b.row(k).transpose(),
+            }
+        } else {
+            Force {
+                linear: self.b.column(k - 3).into_owned(),
+                angular: self.c.column(k - 3).into_owned(),
+            }
+        }
+    }
+
+    /// `M - u u^T s` (a symmetric rank-1 update, `s` a scalar such as `1 / D`).
+    #[inline]
+    pub fn rank1_sub(&self, u: &Force, s: f64) -> Self {
+        let (l, r) = (u.linear * s, u.angular * s);
+        Self {
+            a: self.a - l * u.linear.transpose(),
+            b: self.b - l * u.angular.transpose(),
+            c: self.c - r * u.angular.transpose(),
+        }
+    }
+
+    /// Largest diagonal entry: the largest entry in magnitude for a positive semi-definite
+    /// matrix (`|M_ij| <= sqrt(M_ii M_jj)`), a cheap scale for relative tolerances.
+    #[inline]
+    pub fn max_diagonal(&self) -> f64 {
+        let d = |m: &Matrix3<f64>| m[(0, 0)].max(m[(1, 1)]).max(m[(2, 2)]);
+        d(&self.a).max(d(&self.c))
+    }
+
+    /// The dense 6x6 matrix.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.a);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&self.b);
+        m.fixed_view_mut::<3, 3>(3, 0)
+            .copy_from(&self.b.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.c);
+        m
+    }
+}
+
+impl std::ops::AddAssign for InertiaMatrix {
+    #[inline]
+    fn add_assign(&mut self, o: InertiaMatrix) {
+        self.a += o.a;
+        self.b += o.b;
+        self.c += o.c;
     }
 }

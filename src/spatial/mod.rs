@@ -13,7 +13,7 @@ mod inertia;
 mod motion;
 mod se3;
 
-pub use inertia::{Inertia, SpatialInertia};
+pub use inertia::{Inertia, InertiaMatrix, SpatialInertia};
 pub use motion::{Force, Motion};
 pub use se3::SE3;
 

@@ -1,6 +1,6 @@
 //! Rigid transforms stored as a rotation matrix and a translation.
 
-use super::{Force, Inertia, Motion, SpatialInertia};
+use super::{Force, Inertia, InertiaMatrix, Motion, SpatialInertia};
 use nalgebra::{Matrix3, Matrix4, Matrix6, Rotation3, Unit, Vector3};
 
 /// A rigid transform `a_from_b`: `p_a = rot * p_b + trans`.
@@ -221,6 +221,42 @@ impl SE3 {
         }
     }
 
+    /// An [`InertiaMatrix`] `M` in `b` expressed in `a`: `X* M X*^T` with the force transform
+    /// `X* = [[R, 0], [[p] R, R]]`. The blocks are rotated (`R a R^T`, `R c R^T` on their upper
+    /// triangles), then shifted by `P = [p]` with cross products instead of skew-matrix
+    /// products: `b' - a' P` (rows `a'_i x p`), `c' + P b' - b'^T P - P a' P` (about 200
+    /// multiplications instead of 432 for two 6x6 products).
+    #[inline]
+    pub fn act_inertia_blocks(&self, m: &InertiaMatrix) -> InertiaMatrix {
+        let r = &self.rot;
+        let p = &self.trans;
+        let a = rotate_symmetric(r, &m.a);
+        let b = mat3_mul(&mat3_mul(r, &m.b), &r.transpose());
+        let c = rotate_symmetric(r, &m.c);
+        // a P: row i is (a e_i) x p (a symmetric)
+        let ap = Matrix3::from_rows(&[
+            a.column(0).cross(p).transpose(),
+            a.column(1).cross(p).transpose(),
+            a.column(2).cross(p).transpose(),
+        ]);
+        // P b: column j is p x (b e_j); P (a P): column j is p x (a P e_j)
+        let pb = Matrix3::from_columns(&[
+            p.cross(&b.column(0)),
+            p.cross(&b.column(1)),
+            p.cross(&b.column(2)),
+        ]);
+        let pap = Matrix3::from_columns(&[
+            p.cross(&ap.column(0)),
+            p.cross(&ap.column(1)),
+            p.cross(&ap.column(2)),
+        ]);
+        InertiaMatrix {
+            a,
+            b: b - ap,
+            c: c + pb + pb.transpose() - pap,
+        }
+    }
+
     /// A 6x6 inertia-like matrix `M` (motion `[v; w]` in `b` to force in `b`, symmetric) expressed
     /// in `a`: `X* M X*^T` with the force transform `X* = [[R, 0], [[p] R, R]]`, computed in 3x3
     /// blocks (`[[A, B], [B^T, C]]` rotated, then shifted by `[p]`): about 290 multiplications
@@ -268,6 +304,16 @@ pub(crate) fn mat3_mul(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
     Matrix3::from_column_slice(&out)
 }
 
+/// `r s r^T` for a symmetric `s`: `t = r s`, then the upper triangle of `t r^T` mirrored.
+#[inline(always)]
+pub(crate) fn rotate_symmetric(r: &Matrix3<f64>, s: &Matrix3<f64>) -> Matrix3<f64> {
+    let t = mat3_mul(r, s);
+    let e =
+        |j: usize, k: usize| t[(j, 0)] * r[(k, 0)] + t[(j, 1)] * r[(k, 1)] + t[(j, 2)] * r[(k, 2)];
+    let (e00, e01, e02, e11, e12, e22) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+    Matrix3::new(e00, e01, e02, e01, e11, e12, e02, e12, e22)
+}
+
 /// `a * v` for a 3x3 matrix, written out.
 #[inline(always)]
 pub(crate) fn mat3_vec(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
@@ -311,5 +357,11 @@ mod tests {
             .copy_from(&(super::super::skew(&x.trans) * x.rot));
         let want = xf * m * xf.transpose();
         assert!((x.act_inertia_matrix(&m) - want).amax() < 1e-12);
+        let blocks = InertiaMatrix {
+            a: m.fixed_view::<3, 3>(0, 0).into_owned(),
+            b: m.fixed_view::<3, 3>(0, 3).into_owned(),
+            c: m.fixed_view::<3, 3>(3, 3).into_owned(),
+        };
+        assert!((x.act_inertia_blocks(&blocks).to_matrix() - want).amax() < 1e-12);
     }
 }
