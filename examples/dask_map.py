@@ -12,13 +12,13 @@ one workspace per task), so the cluster scales the same code from a laptop to ma
 `--quantity manipulability` maps Yoshikawa's sqrt(det(J J^T)) of the end-effector Jacobian
 (one number per configuration); `--quantity torque` the gravity torques g(q) (dof numbers per
 configuration). Configurations are uniform within the joint limits (+-pi where unlimited),
-reproducible from `--seed`. The robot travels to the workers by pickle.
+reproducible from `--seed`. The robot travels to the workers by pickle; the per-block function
+lives in the installed package (`denavit.batch`), so workers need denavit installed, nothing else.
 """
 
 from __future__ import annotations
 
 import argparse
-import pickle
 import sys
 import time
 
@@ -31,41 +31,6 @@ def load_robot(name: str, urdf: str | None = None):
     if urdf:
         return denavit.Robot.from_urdf(urdf)
     return denavit.Robot.builtin(name)
-
-
-def _rebuild(xml: str):
-    import denavit
-
-    return denavit.Robot.from_urdf_string(xml)
-
-
-def portable(robot):
-    """The robot itself when it pickles; otherwise a (rebuild, URDF text) pair for the workers."""
-    try:
-        pickle.loads(pickle.dumps(robot))
-        return robot
-    except Exception:  # Robot without pickle support: ship its URDF export instead
-        return ("urdf", robot.to_urdf())
-
-
-def _materialise(r):
-    if isinstance(r, tuple) and r and r[0] == "urdf":
-        cache = _materialise.__dict__.setdefault("cache", {})
-        key = hash(r[1])
-        if key not in cache:
-            cache[key] = _rebuild(r[1])
-        return cache[key]
-    return r
-
-
-def _block(q: np.ndarray, robot, quantity: str) -> np.ndarray:
-    rb = _materialise(robot)
-    q = np.ascontiguousarray(q, dtype=np.float64)
-    if q.shape[0] == 0:
-        return np.zeros((0,) if quantity == "manipulability" else (0, q.shape[1]))
-    if quantity == "manipulability":
-        return np.asarray(rb.manipulability(q))
-    return np.asarray(rb.gravity_torques(q))
 
 
 def limits(robot) -> tuple[np.ndarray, np.ndarray]:
@@ -86,11 +51,11 @@ def configurations(robot, n: int, chunk: int, seed: int):
 
 
 def compute_map(robot, q, quantity: str):
-    """`q` (a Dask array (N, dof)) -> a Dask array (N,) or (N, dof), one batched call per block."""
-    r = portable(robot)
-    if quantity == "manipulability":
-        return q.map_blocks(_block, r, quantity, dtype=float, drop_axis=1)
-    return q.map_blocks(_block, r, quantity, dtype=float)
+    """`q` (a Dask array (N, dof)) -> a Dask array (N,) or (N, dof), one batched call per block
+    (`denavit.batch.map_blocks`: the workers import denavit, the robot travels by pickle)."""
+    from denavit.batch import map_blocks
+
+    return map_blocks(robot, "manipulability" if quantity == "manipulability" else "gravity_torques", q)
 
 
 def main(argv: list[str] | None = None) -> dict:

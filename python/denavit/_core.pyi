@@ -244,6 +244,9 @@ class Robot:
         """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
     def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
         """World pose of every frame: name -> (4, 4), or (N, 4, 4) when batched."""
+    def fk_frames(self, q: ArrayLike) -> FloatArray:
+        """World poses of all frames as one array (nframes, 4, 4) in frame_names order, or
+        (N, nframes, 4, 4) when batched: fk_all without the dict (the fast path)."""
     @property
     def frame_parents(self) -> list[int]:
         """The joint carrying each frame (index into joint_names), -1 for world-fixed frames."""

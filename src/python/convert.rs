@@ -1,30 +1,71 @@
 //! Array-likes in, numpy arrays out. Every input is checked here once: dtype (bool, int and
 //! float convert; complex, object and str are refused), shape, and finiteness (the error names
-//! the index). Non-contiguous and Fortran-ordered arrays are copied into row-major buffers.
+//! the index). Aligned, C-contiguous float64 arrays are read in place (no copy: a batch costs no
+//! memory beyond its output); anything else (lists, other dtypes, non-contiguous and
+//! Fortran-ordered arrays) is copied once into a row-major buffer.
 
 use super::errors::{DTypeError, DimensionError, NonFiniteError};
 use nalgebra::{DMatrix, Matrix4};
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods};
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
+use std::borrow::Cow;
 
 /// A row-major buffer of `rows x cols` values; `batched` says whether the input had a leading
-/// batch axis (so the output should too).
-pub struct Rows {
-    pub data: Vec<f64>,
+/// batch axis (so the output should too). `data` borrows the caller's numpy buffer when it is an
+/// aligned C-contiguous float64 array, and owns a converted copy otherwise.
+pub struct Rows<'a> {
+    pub data: Cow<'a, [f64]>,
     pub rows: usize,
     pub cols: usize,
     pub batched: bool,
 }
 
-impl Rows {
+impl Rows<'_> {
     pub fn row(&self, r: usize) -> &[f64] {
         &self.data[r * self.cols..(r + 1) * self.cols]
     }
 }
 
-/// Any array-like as an `f64` array of any shape, with the shape.
+/// The buffer of an aligned, C-contiguous, native-endian float64 array, read in place, with its
+/// shape; `None` for anything else.
+///
+/// Safety of the read: the slice is taken while the caller holds the GIL and lives no longer
+/// than the borrowed `obj`. denavit never creates a writable view of a caller's array, so the
+/// only writers could be Python code in other threads while a batch runs with the GIL released;
+/// that is the same contract numpy's own GIL-releasing functions (and rust-numpy's read-only
+/// borrows, which do not see Python-side writes either) offer: results are then unspecified,
+/// never memory-unsafe for us, since the buffer stays alive and the right size.
+fn in_place<'a>(obj: &'a Bound<'_, PyAny>) -> Option<(&'a [f64], Vec<usize>)> {
+    let a = obj.cast::<PyArrayDyn<f64>>().ok()?;
+    if !a.is_c_contiguous() || (a.data() as usize) % std::mem::align_of::<f64>() != 0 {
+        return None;
+    }
+    // SAFETY: contiguous and aligned (checked above), len elements of f64 (the dtype matched
+    // exactly); see the function's doc for concurrent writers.
+    let shape = a.shape().to_vec();
+    let len: usize = shape.iter().product();
+    if len == 0 {
+        return Some((&[], shape));
+    }
+    let s = unsafe { std::slice::from_raw_parts(a.data() as *const f64, len) };
+    Some((s, shape))
+}
+
+/// Any array-like as an `f64` array of any shape, with the shape: in place when possible.
+pub fn f64_array<'a>(
+    obj: &'a Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<(Cow<'a, [f64]>, Vec<usize>)> {
+    if let Some((s, shape)) = in_place(obj) {
+        return Ok((Cow::Borrowed(s), shape));
+    }
+    let (v, shape) = to_f64_array(obj, what)?;
+    Ok((Cow::Owned(v), shape))
+}
+
+/// Any array-like as an `f64` array of any shape, with the shape (always a copy).
 pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, Vec<usize>)> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         let ro = a
@@ -121,8 +162,8 @@ fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
 }
 
 /// An input of shape `(cols,)` or `(N, cols)`, finite.
-pub fn rows(obj: &Bound<'_, PyAny>, what: &str, cols: usize) -> PyResult<Rows> {
-    let (data, shape) = to_f64_array(obj, what)?;
+pub fn rows<'a>(obj: &'a Bound<'_, PyAny>, what: &str, cols: usize) -> PyResult<Rows<'a>> {
+    let (data, shape) = f64_array(obj, what)?;
     let r = match shape.as_slice() {
         [c] if *c == cols => Rows {
             data,
@@ -230,11 +271,50 @@ pub fn shape_str(shape: &[usize]) -> String {
     }
 }
 
-/// A numpy array of `shape` from row-major data.
+/// A numpy array of `shape` from row-major data (small arrays are copied into a fresh numpy
+/// array, which is cheaper than handing over the `Vec`; large ones are handed over).
 pub fn array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
+    if data.len() <= SMALL {
+        return fill_array(py, shape, |out| {
+            if out.len() != data.len() {
+                return Err(DimensionError::new_err(format!(
+                    "internal: {} values for shape {}",
+                    data.len(),
+                    shape_str(shape)
+                )));
+            }
+            out.copy_from_slice(&data);
+            Ok(())
+        });
+    }
     let a = ArrayD::from_shape_vec(IxDyn(shape), data)
         .map_err(|e| DimensionError::new_err(e.to_string()))?;
     Ok(a.into_pyarray(py).into_any())
+}
+
+/// Outputs up to this many elements are copied into numpy-owned memory by [`array`].
+const SMALL: usize = 4096;
+
+/// A fresh zeroed C-ordered float64 numpy array of `shape`, filled in place by `f` before it is
+/// handed to Python (`MemoryError` when too large).
+pub fn fill_array<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    f: impl FnOnce(&mut [f64]) -> PyResult<()>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let n = shape.iter().try_fold(1usize, |a, &b| a.checked_mul(b));
+    check_size(n.unwrap_or(usize::MAX), "output")?;
+    let a = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    // SAFETY: just created by us (C-contiguous, aligned, `len` elements) and not yet visible to
+    // Python or anything else; the slice does not outlive this call.
+    let len: usize = a.shape().iter().product();
+    if len == 0 {
+        f(&mut [])?;
+        return Ok(a.into_any());
+    }
+    let s = unsafe { std::slice::from_raw_parts_mut(a.data(), len) };
+    f(s)?;
+    Ok(a.into_any())
 }
 
 /// A 4x4 matrix as a numpy array.

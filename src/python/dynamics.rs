@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 
 /// `f_ext` as rows of `dof * 6`: shape `(dof, 6)` (one wrench per joint body, joint frame,
 /// `[force; moment]`) or `(N, dof, 6)`.
-fn wrench_rows(obj: &Bound<'_, PyAny>, dof: usize) -> PyResult<Rows> {
+fn wrench_rows<'a>(obj: &'a Bound<'_, PyAny>, dof: usize) -> PyResult<Rows<'a>> {
     let (data, shape) = convert::to_f64_array(obj, "f_ext")?;
     let (rows, batched) = match shape.as_slice() {
         [d, 6] if *d == dof => (1, false),
@@ -33,7 +33,7 @@ fn wrench_rows(obj: &Bound<'_, PyAny>, dof: usize) -> PyResult<Rows> {
         )));
     }
     Ok(Rows {
-        data,
+        data: data.into(),
         rows,
         cols: dof * 6,
         batched,

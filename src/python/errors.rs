@@ -128,12 +128,18 @@ fn io_error(py: Python<'_>) -> PyResult<&Bound<'_, pyo3::types::PyType>> {
                     py.get_type::<PyOSError>().into_any(),
                 ],
             )?;
-            make_type(
+            let t = make_type(
                 py,
                 "DenavitIOError",
                 bases,
                 "A file could not be read or written.",
-            )
+            )?;
+            // `DenavitIOError.__new__` would resolve to `ValueError.__new__`, which Python
+            // refuses for an `OSError` layout; unpicklers that call `cls.__new__(cls, *args)`
+            // (tblib, installed by dask.distributed to ship worker errors) need `OSError`'s.
+            t.bind(py)
+                .setattr("__new__", py.get_type::<PyOSError>().getattr("__new__")?)?;
+            Ok(t)
         })
         .map(|t| t.bind(py))
 }

@@ -309,7 +309,7 @@ impl PyRobot {
                             targets.len()
                         )));
                     }
-                    Some(r.data)
+                    Some(r.data.into_owned())
                 }
                 _ => None,
             };

@@ -17,12 +17,16 @@ use std::sync::{Arc, Mutex, RwLock};
 #[pyclass(name = "Robot", module = "denavit._core", frozen)]
 pub struct PyRobot {
     model: RwLock<Arc<Model>>,
+    /// The workspace of single calls (taken with `try_lock`: one uncontended lock per call).
+    single: Mutex<Data>,
+    /// Further workspaces for threads that find `single` busy.
     pool: Mutex<Vec<Data>>,
 }
 
 impl PyRobot {
     pub fn new(model: Model) -> Self {
         Self {
+            single: Mutex::new(Data::new(&model)),
             model: RwLock::new(Arc::new(model)),
             pool: Mutex::new(Vec::new()),
         }
@@ -48,8 +52,12 @@ impl PyRobot {
         Ok(())
     }
 
-    /// Run `f` with a pooled workspace (no allocation in the steady state).
+    /// Run `f` with a pooled workspace (no allocation in the steady state). Workspaces only
+    /// depend on the model's structure, which a `Robot` never changes.
     pub fn with_data<R>(&self, model: &Model, f: impl FnOnce(&mut Data) -> R) -> R {
+        if let Ok(mut d) = self.single.try_lock() {
+            return f(&mut d);
+        }
         let mut data = self
             .pool
             .lock()
@@ -63,6 +71,23 @@ impl PyRobot {
             }
         }
         r
+    }
+
+    /// All frame poses, `(nframes, 4, 4)` or `(N, nframes, 4, 4)`.
+    fn frames_array<'py>(
+        &self,
+        py: Python<'py>,
+        model: &Model,
+        q: &Rows,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.map_rows(py, &[q], &[model.nframes(), 4, 4], |m, d, ins, out| {
+            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+            kinematics::update_frames(m, d);
+            for (t, o) in d.world_from_frame.iter().zip(out.chunks_exact_mut(16)) {
+                se3_rows(t, o);
+            }
+            check_pose_finite(out)
+        })
     }
 
     /// Evaluate `f(model, data, row_inputs, row_out)` for each row of the inputs (broadcasting
@@ -82,14 +107,19 @@ impl PyRobot {
         let out_len: usize = item.iter().product();
         let batched = inputs.iter().any(|r| r.batched);
         if !batched {
-            let mut out = convert::alloc(out_len, "output")?;
-            let rows: Vec<&[f64]> = inputs.iter().map(|r| r.row(0)).collect();
-            guard(|| {
-                self.with_data(&model, |d| f(&model, d, &rows, &mut out))
-                    .py()
-            })?;
-            check_no_nan(&out, out_len, false)?;
-            return convert::array(py, item, out);
+            // no allocation here beyond the output array: at most MAX_INPUTS input rows
+            let mut rows: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+            if inputs.len() > MAX_INPUTS {
+                return Err(DimensionError::new_err("internal: too many inputs"));
+            }
+            for (slot, r) in rows.iter_mut().zip(inputs) {
+                *slot = r.row(0);
+            }
+            let rows = &rows[..inputs.len()];
+            return convert::fill_array(py, item, |out| {
+                guard(|| self.with_data(&model, |d| f(&model, d, rows, out)).py())?;
+                check_no_nan(out, out_len, false)
+            });
         }
         let n = inputs
             .iter()
@@ -105,29 +135,32 @@ impl PyRobot {
                 )));
             }
         }
-        // unbatched inputs are shared by every row (broadcast by `for_each_row`, not copied)
+        // unbatched inputs are shared by every row (broadcast by `for_each_row`, not copied);
+        // batched ones are read in place from the caller's arrays where their layout allows
         let bufs: Vec<(&[f64], usize)> = inputs
             .iter()
             .map(|r| {
                 if r.batched {
-                    (r.data.as_slice(), r.cols)
+                    (&*r.data, r.cols)
                 } else {
                     (r.row(0), r.cols)
                 }
             })
             .collect();
-        let mut out = convert::alloc(n.saturating_mul(out_len), "output")?;
         let m: &Model = &model;
-        py.detach(|| {
-            guard(|| {
-                batch::for_each_row(m, &bufs, &mut out, out_len, |m, d, ins, o| f(m, d, ins, o))
-                    .py()
-            })
-        })?;
-        check_no_nan(&out, out_len, true)?;
-        convert::array(py, &convert::out_shape(true, n, item), out)
+        convert::fill_array(py, &convert::out_shape(true, n, item), |out| {
+            py.detach(|| {
+                guard(|| {
+                    batch::for_each_row(m, &bufs, out, out_len, |m, d, ins, o| f(m, d, ins, o)).py()
+                })
+            })?;
+            check_no_nan(out, out_len, true)
+        })
     }
 }
+
+/// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
+const MAX_INPUTS: usize = 8;
 
 /// The last check before results reach Python: no NaN leaves silently. (Infinity may be a
 /// meaningful output, e.g. a condition number at an exact singularity; bindings whose outputs
@@ -160,8 +193,21 @@ fn check_pose_finite(out: &[f64]) -> crate::Result<()> {
     }
 }
 
+/// A pose as 16 row-major values of its 4x4 homogeneous matrix (`out.len() >= 16`).
+#[inline]
+#[rustfmt::skip]
 fn se3_rows(t: &SE3, out: &mut [f64]) {
-    convert::write_row_major(&t.to_homogeneous(), out);
+    let (r, p) = (&t.rot, &t.trans);
+    let o: &mut [f64; 16] = match out.get_mut(..16).and_then(|s| s.try_into().ok()) {
+        Some(o) => o,
+        None => return,
+    };
+    *o = [
+        r[(0, 0)], r[(0, 1)], r[(0, 2)], p.x,
+        r[(1, 0)], r[(1, 1)], r[(1, 2)], p.y,
+        r[(2, 0)], r[(2, 1)], r[(2, 2)], p.z,
+        0.0, 0.0, 0.0, 1.0,
+    ];
 }
 
 fn parse_joint(s: &str) -> PyResult<JointType> {
@@ -678,25 +724,42 @@ impl PyRobot {
         guard(|| {
             let model = self.model();
             let q = convert::rows(q, "q", model.dof())?;
-            let nf = model.nframes();
-            let all = self.map_rows(py, &[&q], &[nf, 4, 4], |m, d, ins, out| {
-                kinematics::forward_kinematics_unchecked(m, d, ins[0]);
-                kinematics::update_frames(m, d);
-                for (k, t) in d.world_from_frame.iter().enumerate() {
-                    se3_rows(t, &mut out[16 * k..16 * (k + 1)]);
-                }
-                check_pose_finite(out)
-            })?;
             let dict = PyDict::new(py);
+            if !q.batched {
+                // one small array per frame, written straight from the workspace
+                return self.with_data(&model, |d| {
+                    kinematics::forward_kinematics_unchecked(&model, d, q.row(0));
+                    kinematics::update_frames(&model, d);
+                    for (f, t) in model.frames.iter().zip(&d.world_from_frame) {
+                        let a = convert::fill_array(py, &[4, 4], |out| {
+                            se3_rows(t, out);
+                            check_pose_finite(out).py()
+                        })?;
+                        dict.set_item(&f.name, a)?;
+                    }
+                    Ok(dict)
+                });
+            }
+            let all = self.frames_array(py, &model, &q)?;
             for (k, f) in model.frames.iter().enumerate() {
-                let item = if q.batched {
-                    all.get_item((pyo3::types::PySlice::full(py), k))?
-                } else {
-                    all.get_item(k)?
-                };
-                dict.set_item(&f.name, item)?;
+                dict.set_item(&f.name, all.get_item((pyo3::types::PySlice::full(py), k))?)?;
             }
             Ok(dict)
+        })
+    }
+
+    /// World poses of all frames as one array (nframes, 4, 4) in `frame_names` order, or
+    /// (N, nframes, 4, 4) for q of shape (N, dof): `fk_all` without the dict (the fast path,
+    /// like reading Pinocchio's `data.oMf` after `framesForwardKinematics`).
+    fn fk_frames<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let model = self.model();
+            let q = convert::rows(q, "q", model.dof())?;
+            self.frames_array(py, &model, &q)
         })
     }
 

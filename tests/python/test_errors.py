@@ -374,9 +374,17 @@ def test_layouts_and_dtypes_give_identical_results(puma):
         "list": q.tolist(),
         "tuple": tuple(map(tuple, q)),
         "readonly": np.frombuffer(q.tobytes(), dtype=np.float64).reshape(7, 6),
+        # C-contiguous but not 8-byte aligned: must be copied, not read in place
+        "misaligned": np.frombuffer(b"\0" + q.tobytes(), dtype=np.float64, offset=1).reshape(7, 6),
+        "0-stride broadcast": np.broadcast_to(q[None, 0], (7, 6)),
     }
+    assert not variants["misaligned"].flags.aligned
+    ref_b = puma.fk(np.broadcast_to(q[0], (7, 6)).copy())
     for name, v in variants.items():
-        assert np.array_equal(puma.fk(v), ref), name
+        want = ref_b if name == "0-stride broadcast" else ref
+        assert np.array_equal(puma.fk(v), want), name
+        # dynamics read three inputs in place (or copied): same answers for every layout
+        assert np.array_equal(puma.inverse_dynamics(v, v, v), puma.inverse_dynamics(*(np.array(v, dtype=float),) * 3)), name
     qi = rng.integers(-3, 3, (4, 6))
     assert np.array_equal(puma.fk(qi), puma.fk(qi.astype(float)))
     assert np.array_equal(puma.fk(qi.astype(np.int8)), puma.fk(qi.astype(float)))
@@ -429,6 +437,11 @@ def test_exceptions_form_one_picklable_tree(exc):
     assert issubclass(exc, dv.DenavitError) and issubclass(dv.DenavitError, ValueError)
     assert exc.__module__ == "denavit" and getattr(dv, exc.__name__) is exc
     e = pickle.loads(pickle.dumps(exc("message")))
+    assert type(e) is exc and str(e) in ("message", "'message'")
+    # unpicklers that rebuild with cls.__new__(cls, *args) (tblib, which dask.distributed
+    # installs to send worker errors back) must work too: multiple bases must not break __new__
+    e = exc.__new__(exc, "message")
+    e.__init__("message")
     assert type(e) is exc and str(e) in ("message", "'message'")
 
 
