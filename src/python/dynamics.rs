@@ -59,11 +59,11 @@ impl PyRobot {
     /// `map_rows` over joint-space inputs given by (object, name), each (dof,) or (N, dof) and
     /// checked by `convert::rows`, then `extra` (already converted rows, e.g. wrenches); an
     /// empty `item` (a scalar per row) gives a Python float for an unbatched call.
-    pub(super) fn map_joint_rows<'py, F>(
+    pub(super) fn map_joint_rows<'a, 'py, F>(
         &self,
         py: Python<'py>,
-        named: &[(&Bound<'py, PyAny>, &str)],
-        extra: Option<Rows>,
+        named: &[(&'a Bound<'py, PyAny>, &str)],
+        extra: Option<Rows<'a>>,
         item: &[usize],
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
@@ -86,7 +86,7 @@ impl PyRobot {
     }
 
     /// `f_ext` as wrench rows when given (not None).
-    fn wrenches(&self, f_ext: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Rows>> {
+    fn wrenches<'a>(&self, f_ext: Option<&'a Bound<'_, PyAny>>) -> PyResult<Option<Rows<'a>>> {
         f_ext
             .filter(|f| !f.is_none())
             .map(|f| wrench_rows(f, self.model().dof()))
