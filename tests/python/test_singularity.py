@@ -25,7 +25,10 @@ def test_attribute_contract_and_str():
     assert "SINGULAR (wrist)" in s and "rank 5 of 6" in s and "cannot move" in s and "self-motion" in s
     assert "wrist" in repr(r)
     d = r.to_dict()
-    assert d["kind"] == "wrist" and d["rank"] == 5 and d["condition_number"] is None
+    assert d["kind"] == "wrist" and d["rank"] == 5
+    # sigma_min is zero up to round-off at this exact singularity: an infinite condition number
+    # (None in JSON) or one at the round-off level, depending on how the Jacobian was summed
+    assert d["condition_number"] is None or d["condition_number"] > 1e14
 
 
 def test_notes_arm_families():
