@@ -13,7 +13,6 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::SpatialInertia;
 use nalgebra::DMatrix;
 
 /// CRBA mass matrix `D(q)` (n x n, both triangles), in `data.mass_matrix`. Also fills
@@ -40,8 +39,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 /// World-frame variant of the backward pass (as Pinocchio's `Convention::WORLD`): each body's
 /// inertia is moved to world coordinates once, composite inertias are then plain sums of 10
 /// numbers, and `D_ij = S_j . (Ycrb_i S_i)` needs one 6-vector dot product per ancestor instead
-/// of a force transform per ancestor. A chain link's composite is handed to its parent in
-/// registers (a store and immediate reload of it stalled on store forwarding).
+/// of a force transform per ancestor.
 pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     forward_kinematics_unchecked(model, data, q);
     let n = model.dof();
@@ -52,17 +50,9 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     }
     data.mass_matrix.as_mut_slice().fill(0.0);
     let m = data.mass_matrix.as_mut_slice();
-    // The composite handed from joint i + 1 to its parent i (a chain link) stays in registers:
-    // storing it into world_ycrb[i] and loading it back at once stalls on store forwarding.
-    let mut carry = SpatialInertia::zero();
     for i in (0..n).rev() {
-        let mut y = data.world_ycrb[i];
-        if i + 1 < n && model.parents[i + 1] == Some(i) {
-            y += carry;
-        }
-        data.world_ycrb[i] = y;
         let s_i = data.world_axis[i];
-        let f = y.mul_motion(&s_i);
+        let f = data.world_ycrb[i].mul_motion(&s_i);
         m[i * n + i] = s_i.dot(&f);
         let mut j = model.parents[i];
         while let Some(k) = j {
@@ -71,10 +61,9 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
             m[i * n + k] = d_ik;
             j = model.parents[k];
         }
-        match model.parents[i] {
-            Some(p) if p + 1 == i => carry = y,
-            Some(p) => data.world_ycrb[p] += y,
-            None => {}
+        if let Some(p) = model.parents[i] {
+            let (head, tail) = data.world_ycrb.split_at_mut(i);
+            head[p] += tail[0];
         }
     }
 }

@@ -83,7 +83,7 @@ impl JointType {
     /// The motion subspace expressed by `x = a_from_joint`: `x.act_motion(S)` without the
     /// products by zeros (a revolute joint about `+-e_k` takes `+-` column `k` of the rotation
     /// and one cross product: `[p x w; w]`).
-    #[inline]
+    #[inline(always)]
     pub fn subspace_in(&self, x: &SE3, axis: &Vector3<f64>) -> Motion {
         let dir = rotate_axis(&x.rot, axis);
         match self {

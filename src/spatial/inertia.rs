@@ -131,7 +131,7 @@ impl Inertia {
     }
 
     /// Momentum `I v` of a body moving with twist `v`: `h = m (v - c x w)`, `n = Ic w + c x h`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, v: &Motion) -> Force {
         let lin = self.mass * (v.linear - self.com.cross(&v.angular));
         Force {
@@ -215,7 +215,7 @@ impl SpatialInertia {
     }
 
     /// `I v = [m v - h x w; h x v + I_o w]` for a twist `v = [v; w]` in the same frame.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, v: &Motion) -> Force {
         Force {
             linear: self.mass * v.linear - self.h.cross(&v.angular),
@@ -256,7 +256,7 @@ impl std::ops::Add for SpatialInertia {
 
 impl Inertia {
     /// The same inertia about the frame's origin: `h = m c`, `I_o = Ic + m ((c.c) 1 - c c^T)`.
-    #[inline]
+    #[inline(always)]
     pub fn about_origin(&self) -> SpatialInertia {
         let c = &self.com;
         let m = self.mass;
@@ -360,7 +360,7 @@ impl InertiaMatrix {
     }
 
     /// `M m = [a v + b w; b^T v + c w]` for a motion `m = [v; w]`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, m: &Motion) -> Force {
         Force {
             linear: self.a * m.linear + self.b * m.angular,

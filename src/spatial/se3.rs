@@ -198,7 +198,7 @@ impl SE3 {
     /// axes: `m` kept, `g = R h`, `h_a = g + m p`,
     /// `I_a = R I_o R^T + m ((p.p) 1 - p p^T) - (g p^T + p g^T) + 2 (p.g) 1`
     /// (symmetric: the upper triangle is computed, about 75 multiplications).
-    #[inline]
+    #[inline(always)]
     pub fn act_spatial_inertia(&self, i: &SpatialInertia) -> SpatialInertia {
         let r = &self.rot;
         let p = &self.trans;
