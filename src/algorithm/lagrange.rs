@@ -230,8 +230,8 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
     // Backward pass: composite inertias of every subtree, world frame.
     for k in (0..n).rev() {
         if let Some(p) = model.parents[k] {
-            let ic = data.world_ycrb[k];
-            data.world_ycrb[p] += ic;
+            let (head, tail) = data.world_ycrb.split_at_mut(k);
+            head[p] += tail[0];
         }
     }
     let dd = &mut data.mass_matrix_derivative;
@@ -239,9 +239,14 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
     let idx = |i: usize, j: usize, k: usize| i * n * n + j * n + k;
     for k in 0..n {
         let s_k = data.world_axis[k];
-        let f_k =
-            crate::spatial::Force::from_vector(&(data.world_ycrb[k].to_matrix() * s_k.to_vector()));
+        let f_k = data.world_ycrb[k].mul_motion(&s_k);
         // i on the path from j (excluded) up to k (included): dD_jk/dq_i = S_j . (S_i x* F_k).
+        // S_i x* F_k once per i on k's support (in tmp_force), then one dot product per (i, j).
+        let mut i_opt = Some(k);
+        while let Some(i) = i_opt {
+            data.tmp_force[i] = data.world_axis[i].cross_force(&f_k);
+            i_opt = model.parents[i];
+        }
         // Walk j up from k; the path below j is every node visited before it.
         let mut below = k;
         let mut j_opt = model.parents[k];
@@ -249,7 +254,7 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
             let s_j = data.world_axis[j];
             let mut i = k;
             loop {
-                let val = s_j.dot(&data.world_axis[i].cross_force(&f_k));
+                let val = s_j.dot(&data.tmp_force[i]);
                 dd[idx(i, j, k)] = val;
                 dd[idx(i, k, j)] = val;
                 if i == below {
@@ -261,15 +266,22 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
             j_opt = model.parents[j];
         }
         // i strictly below k: G_ik = S_i x* Ic_i S_k - Ic_i (S_i x S_k); dD_jk/dq_i = S_j . G_ik
-        // for every j on the path from the root to k (j = k included).
+        // for every j on the path from the root to k (j = k included). The descendants of k,
+        // in increasing order (parents come first), are collected in data.chain.
+        data.chain.clear();
         for i in (k + 1)..n {
-            if !model.is_ancestor(k, i) {
+            let Some(p) = model.parents[i] else {
                 continue;
+            };
+            if p == k || data.chain.binary_search(&p).is_ok() {
+                data.chain.push(i);
             }
+        }
+        for &i in &data.chain {
             let s_i = data.world_axis[i];
-            let ic_i = &data.world_ycrb[i].to_matrix();
-            let a = crate::spatial::Force::from_vector(&(ic_i * s_k.to_vector()));
-            let b = crate::spatial::Force::from_vector(&(ic_i * s_i.cross(&s_k).to_vector()));
+            let ic_i = &data.world_ycrb[i];
+            let a = ic_i.mul_motion(&s_k);
+            let b = ic_i.mul_motion(&s_i.cross(&s_k));
             let g = s_i.cross_force(&a) - b;
             let mut j_opt = Some(k);
             while let Some(j) = j_opt {
@@ -307,13 +319,18 @@ pub fn christoffel<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&
 pub fn christoffel_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     mass_matrix_derivative_unchecked(model, data, q);
     let n = model.dof();
+    let nn = n * n;
     let dd = &data.mass_matrix_derivative;
-    let idx = |i: usize, j: usize, k: usize| i * n * n + j * n + k;
+    // dd is exactly symmetric in its last two indices, so
+    // c_ijk = 1/2 (dd[i,k,j] + dd[j,k,i] - dd[k,i,j]) = 1/2 (dd[i,j,k] + dd[j,i,k] - dd[k,i,j]):
+    // two of the three reads run along k with unit stride.
     for i in 0..n {
         for j in 0..n {
-            for k in 0..n {
-                data.christoffel[idx(i, j, k)] =
-                    0.5 * (dd[idx(i, k, j)] + dd[idx(j, k, i)] - dd[idx(k, i, j)]);
+            let out = &mut data.christoffel[i * nn + j * n..i * nn + j * n + n];
+            let a = &dd[i * nn + j * n..i * nn + j * n + n];
+            let b = &dd[j * nn + i * n..j * nn + i * n + n];
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = 0.5 * (a[k] + b[k] - dd[k * nn + i * n + j]);
             }
         }
     }
