@@ -164,7 +164,12 @@ class SingularityReport:
 
 @final
 class Robot:
-    """A robot: an immutable model plus a pool of workspaces. Thread-safe."""
+    """A robot: an immutable model plus a pool of workspaces. Thread-safe.
+
+    The array-valued kinematics and dynamics methods take ``out=``: a float64, C-contiguous,
+    writeable array of exactly the result's shape that receives the result (and is returned),
+    as numpy's ``out=``; it must not share memory with the inputs. Reusing one buffer saves
+    the allocation of a new array per call."""
 
     @staticmethod
     def from_dh(
@@ -240,11 +245,11 @@ class Robot:
     def coupling(self, samples: int = 32, tol: float = 1e-9, seed: int = 0) -> Coupling:
         """Which terms of D qdd + C qd + g couple the joints (sampled within the joint limits,
         relative tolerance tol): has_coriolis, has_centrifugal, inertia_diagonal, ..."""
-    def fk(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray:
+    def fk(self, q: ArrayLike, frame: Optional[str] = None, *, out: Optional[FloatArray] = None) -> FloatArray:
         """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
     def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
         """World pose of every frame: name -> (4, 4), or (N, 4, 4) when batched."""
-    def fk_frames(self, q: ArrayLike) -> FloatArray:
+    def fk_frames(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """World poses of all frames as one array (nframes, 4, 4) in frame_names order, or
         (N, nframes, 4, 4) when batched: fk_all without the dict (the fast path)."""
     @property
@@ -270,43 +275,43 @@ class Robot:
         their joint frames and carry the inertias; other frames are massless links on fixed
         joints. Reading it back gives the same kinematics and dynamics to ~1e-15."""
     # --- dynamics (D(q) qddot + C(q, qdot) qdot + g(q) = tau); (N, dof) batches broadcast ---
-    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, f_ext: Optional[ArrayLike] = None) -> FloatArray:
+    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, f_ext: Optional[ArrayLike] = None, *, out: Optional[FloatArray] = None) -> FloatArray:
         """Recursive Newton-Euler: tau = D a + C v + g - sum_i J_i^T f_ext_i, (dof,) or (N, dof).
         ``f_ext``: one wrench [force; moment] per joint body in that joint's frame (moment about
         the joint origin, as Pinocchio's fext), shape (dof, 6) or (N, dof, 6)."""
-    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+    def mass_matrix(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """Mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or (N, dof, dof)."""
-    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, f_ext: Optional[ArrayLike] = None) -> FloatArray:
+    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, f_ext: Optional[ArrayLike] = None, *, out: Optional[FloatArray] = None) -> FloatArray:
         """Articulated-body algorithm: qddot = D^-1 (tau - C v - g + sum_i J_i^T f_ext_i).
         Raises NotPositiveDefiniteError when D(q) is singular (massless chain)."""
-    def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+    def nonlinear_effects(self, q: ArrayLike, v: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """C(q, v) v + g(q), (dof,) or (N, dof)."""
-    def gravity_torques(self, q: ArrayLike) -> FloatArray:
+    def gravity_torques(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """g(q) = dV/dq, (dof,) or (N, dof)."""
-    def coriolis_matrix(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+    def coriolis_matrix(self, q: ArrayLike, v: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """Christoffel-consistent C(q, v): C[k, j] = sum_i c[i, j, k] v[i], Ddot - 2C skew;
         (dof, dof) or (N, dof, dof)."""
-    def christoffel(self, q: ArrayLike) -> FloatArray:
+    def christoffel(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """c[i, j, k] = 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k) (0-based), analytic;
         (dof, dof, dof) or (N, dof, dof, dof)."""
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> Any:
         """1/2 v^T D(q) v in J: a float, or (N,) when batched."""
     def potential_energy(self, q: ArrayLike) -> Any:
         """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
-    def center_of_mass(self, q: ArrayLike) -> FloatArray:
+    def center_of_mass(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """World centre of mass of the moving links, (3,) or (N, 3). NumericalError without mass."""
 
     # --- velocity kinematics and singularities ([v; w] = J(q) qdot) ---
-    def jacobian(self, q: ArrayLike, frame: Optional[str] = None, reference: str = "world") -> FloatArray:
+    def jacobian(self, q: ArrayLike, frame: Optional[str] = None, reference: str = "world", *, out: Optional[FloatArray] = None) -> FloatArray:
         """Geometric Jacobian (6, dof) of ``frame`` (default: the end effector), rows [linear;
         angular], columns of joints that do not carry the frame zero; (N, 6, dof) for (N, dof).
         ``reference``: "world" (velocity of the frame origin and angular velocity, world axes;
         the notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same twist in the frame's
         axes, Pinocchio LOCAL) or "spatial" (linear part = velocity of the body point at the world
         origin, world axes, Pinocchio WORLD)."""
-    def jacobian_dot(self, q: ArrayLike, qdot: ArrayLike, frame: Optional[str] = None, reference: str = "world") -> FloatArray:
+    def jacobian_dot(self, q: ArrayLike, qdot: ArrayLike, frame: Optional[str] = None, reference: str = "world", *, out: Optional[FloatArray] = None) -> FloatArray:
         """dJ/dt at (q, qdot), (6, dof) or (N, 6, dof), in the references of ``jacobian``."""
-    def analytic_jacobian(self, q: ArrayLike, frame: Optional[str] = None, representation: str = "rpy") -> FloatArray:
+    def analytic_jacobian(self, q: ArrayLike, frame: Optional[str] = None, representation: str = "rpy", *, out: Optional[FloatArray] = None) -> FloatArray:
         """Analytic Jacobian (6, dof): rows d/dt of the frame origin (world) and of the angles
         ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz": R = Rz(a) Ry(b) Rz(c)). Raises
         NumericalError at a representation singularity (pitch = +-pi/2; b = 0 or pi)."""

@@ -22,6 +22,18 @@ pub struct Rows<'a> {
     pub batched: bool,
 }
 
+impl Default for Rows<'_> {
+    /// No rows (a placeholder for fixed-size arrays of inputs).
+    fn default() -> Self {
+        Rows {
+            data: Cow::Borrowed(&[]),
+            rows: 0,
+            cols: 0,
+            batched: false,
+        }
+    }
+}
+
 impl Rows<'_> {
     pub fn row(&self, r: usize) -> &[f64] {
         &self.data[r * self.cols..(r + 1) * self.cols]
@@ -294,6 +306,76 @@ pub fn array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<
 
 /// Outputs up to this many elements are copied into numpy-owned memory by [`array`].
 const SMALL: usize = 4096;
+
+/// `f` fills the output of `shape`: a fresh array (`out` None), or the caller's `out` array,
+/// which must be float64, C-contiguous, aligned, writeable, exactly `shape`, and share no memory
+/// with `inputs` (refused with `DimensionError` / `DTypeError` naming what is wrong). Returns the
+/// array written (`out` itself when given, as numpy's `out=`). If `f` fails, `out`'s contents
+/// are unspecified.
+pub fn fill_into<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    inputs: &[&[f64]],
+    f: impl FnOnce(&mut [f64]) -> PyResult<()>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let Some(obj) = out.filter(|o| !o.is_none()) else {
+        return fill_array(py, shape, f);
+    };
+    let a = obj.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        let got = match obj.getattr("dtype") {
+            Ok(dt) => format!("an array of dtype {dt}"),
+            Err(_) => obj
+                .get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_else(|_| "an unknown type".into()),
+        };
+        DTypeError::new_err(format!(
+            "out: expected a float64 (native byte order) numpy array of shape {}, got {got}",
+            shape_str(shape),
+        ))
+    })?;
+    if a.shape() != shape {
+        return Err(DimensionError::new_err(format!(
+            "out: expected shape {}, got {}",
+            shape_str(shape),
+            shape_str(a.shape())
+        )));
+    }
+    if !a.is_c_contiguous() || (a.data() as usize) % std::mem::align_of::<f64>() != 0 {
+        return Err(DimensionError::new_err(
+            "out: must be a C-contiguous, aligned array (np.empty(shape) is)",
+        ));
+    }
+    // SAFETY: reading the flags of a live array object we hold a reference to.
+    let writeable =
+        unsafe { (*a.as_array_ptr()).fields.flags } & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0;
+    if !writeable {
+        return Err(DimensionError::new_err("out: the array is read-only"));
+    }
+    let len: usize = shape.iter().product();
+    if len == 0 {
+        f(&mut [])?;
+        return Ok(obj.clone());
+    }
+    let (lo, hi) = (a.data() as usize, a.data() as usize + len * 8);
+    for s in inputs {
+        let (a0, a1) = (s.as_ptr() as usize, s.as_ptr() as usize + s.len() * 8);
+        if !s.is_empty() && a0 < hi && lo < a1 {
+            return Err(DimensionError::new_err(
+                "out: shares memory with an input (use a separate array)",
+            ));
+        }
+    }
+    // SAFETY: C-contiguous, aligned, writeable, `len` f64 elements (checked above), and no input
+    // slice overlaps it. Python code cannot touch it while we hold the GIL; a batch that releases
+    // the GIL has the same contract as numpy's own `out=` (concurrent writers from other Python
+    // threads give unspecified values, never out-of-bounds access).
+    let buf = unsafe { std::slice::from_raw_parts_mut(a.data(), len) };
+    f(buf)?;
+    Ok(obj.clone())
+}
 
 /// A fresh zeroed C-ordered float64 numpy array of `shape`, filled in place by `f` before it is
 /// handed to Python (`MemoryError` when too large).

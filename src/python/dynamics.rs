@@ -4,7 +4,7 @@
 
 use super::convert::{self, Rows};
 use super::errors::{guard, DimensionError, NonFiniteError};
-use super::robot::PyRobot;
+use super::robot::{PyRobot, MAX_INPUTS};
 use crate::algorithm::{aba, crba, lagrange, rnea};
 use crate::{Data, Force, Model};
 use nalgebra::Vector3;
@@ -65,19 +65,31 @@ impl PyRobot {
         named: &[(&'a Bound<'py, PyAny>, &str)],
         extra: Option<Rows<'a>>,
         item: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
-        let n = self.model().dof();
-        let mut rows = named
-            .iter()
-            .map(|(obj, what)| convert::rows(obj, what, n))
-            .collect::<PyResult<Vec<Rows>>>()?;
-        rows.extend(extra);
+        let model = self.model();
+        let n = model.dof();
+        // a fixed array, not a Vec: no allocation for the inputs of a single call
+        let mut rows: [Rows<'a>; MAX_INPUTS] = Default::default();
+        if named.len() + usize::from(extra.is_some()) > MAX_INPUTS {
+            return Err(DimensionError::new_err("internal: too many inputs"));
+        }
+        let mut k = 0;
+        for (obj, what) in named {
+            rows[k] = convert::rows(obj, what, n)?;
+            k += 1;
+        }
+        if let Some(e) = extra {
+            rows[k] = e;
+            k += 1;
+        }
+        let rows = &rows[..k];
         let batched = rows.iter().any(|r| r.batched);
-        let r = self.map_rows(py, &rows.iter().collect::<Vec<_>>(), item, f)?;
+        let r = self.map_rows_in(py, model, rows, item, out, f)?;
         if batched || !item.is_empty() {
             Ok(r)
         } else {
@@ -100,7 +112,7 @@ impl PyRobot {
     /// `tau = D(q) a + C(q, v) v + g(q) - sum_i J_i^T f_ext_i`, shape (dof,) or (N, dof).
     /// `f_ext` (optional) is one wrench `[force; moment]` per joint body, in that joint's frame
     /// (moment about the joint origin, as Pinocchio's `fext`), shape (dof, 6) or (N, dof, 6).
-    #[pyo3(signature = (q, v, a, f_ext=None))]
+    #[pyo3(signature = (q, v, a, f_ext=None, *, out=None))]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -108,6 +120,7 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         a: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let (n, w) = (self.model().dof(), self.wrenches(f_ext)?);
@@ -116,6 +129,7 @@ impl PyRobot {
                 &[(q, "q"), (v, "v"), (a, "a")],
                 w,
                 &[n],
+                out,
                 |m: &Model, d, ins, out| {
                     match ins.get(3) {
                         None => {
@@ -134,18 +148,27 @@ impl PyRobot {
 
     /// Joint-space mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or
     /// (N, dof, dof); symmetric, both triangles filled.
+    #[pyo3(signature = (q, *, out=None))]
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            self.map_joint_rows(py, &[(q, "q")], None, &[n, n], |m: &Model, d, ins, out| {
-                crba::crba_unchecked(m, d, ins[0]);
-                convert::write_row_major(&d.mass_matrix, out);
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[n, n],
+                out,
+                |m: &Model, d, ins, out| {
+                    crba::crba_unchecked(m, d, ins[0]);
+                    convert::write_row_major(&d.mass_matrix, out);
+                    Ok(())
+                },
+            )
         })
     }
 
@@ -153,7 +176,7 @@ impl PyRobot {
     /// `qddot = D^-1 (tau - C v - g + sum_i J_i^T f_ext_i)`, (dof,) or (N, dof). Raises
     /// NotPositiveDefiniteError when D(q) is singular (a massless chain). `f_ext` as in
     /// `inverse_dynamics`.
-    #[pyo3(signature = (q, v, tau, f_ext=None))]
+    #[pyo3(signature = (q, v, tau, f_ext=None, *, out=None))]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -161,6 +184,7 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let (n, w) = (self.model().dof(), self.wrenches(f_ext)?);
@@ -169,6 +193,7 @@ impl PyRobot {
                 &[(q, "q"), (v, "v"), (tau, "tau")],
                 w,
                 &[n],
+                out,
                 |m: &Model, d, ins, out| {
                     match ins.get(3) {
                         None => aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None),
@@ -184,11 +209,13 @@ impl PyRobot {
     }
 
     /// Nonlinear effects `C(q, v) v + g(q)` (RNEA with zero acceleration), (dof,) or (N, dof).
+    #[pyo3(signature = (q, v, *, out=None))]
     fn nonlinear_effects<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
@@ -197,6 +224,7 @@ impl PyRobot {
                 &[(q, "q"), (v, "v")],
                 None,
                 &[n],
+                out,
                 |m: &Model, d, ins, out| {
                     rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
                     out.copy_from_slice(d.tau.as_slice());
@@ -208,28 +236,39 @@ impl PyRobot {
 
     /// Generalised gravity `g(q) = dV/dq` (the torques that hold the robot still), (dof,) or
     /// (N, dof).
+    #[pyo3(signature = (q, *, out=None))]
     fn gravity_torques<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
-            self.map_joint_rows(py, &[(q, "q")], None, &[n], |m: &Model, d, ins, out| {
-                rnea::rnea_unchecked(m, d, ins[0], None, None, None);
-                out.copy_from_slice(d.tau.as_slice());
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[n],
+                out,
+                |m: &Model, d, ins, out| {
+                    rnea::rnea_unchecked(m, d, ins[0], None, None, None);
+                    out.copy_from_slice(d.tau.as_slice());
+                    Ok(())
+                },
+            )
         })
     }
 
     /// The Christoffel-consistent Coriolis matrix `C(q, v)`, `C[k, j] = sum_i c[i, j, k] v[i]`,
     /// so that `Ddot - 2 C` is skew-symmetric; (dof, dof) or (N, dof, dof).
+    #[pyo3(signature = (q, v, *, out=None))]
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         v: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
@@ -238,6 +277,7 @@ impl PyRobot {
                 &[(q, "q"), (v, "v")],
                 None,
                 &[n, n],
+                out,
                 |m: &Model, d, ins, out| {
                     lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
                     convert::write_row_major(&d.coriolis, out);
@@ -251,10 +291,12 @@ impl PyRobot {
     /// 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k)` (0-based, the notes' index order),
     /// from the analytic derivative of the CRBA (no differencing); (dof, dof, dof) or
     /// (N, dof, dof, dof).
+    #[pyo3(signature = (q, *, out=None))]
     fn christoffel<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let n = self.model().dof();
@@ -263,6 +305,7 @@ impl PyRobot {
                 &[(q, "q")],
                 None,
                 &[n, n, n],
+                out,
                 |m: &Model, d, ins, out| {
                     lagrange::christoffel(m, d, ins[0])?;
                     out.copy_from_slice(&d.christoffel);
@@ -285,6 +328,7 @@ impl PyRobot {
                 &[(q, "q"), (v, "v")],
                 None,
                 &[],
+                None,
                 |m: &Model, d, ins, out| {
                     out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
                     Ok(())
@@ -301,26 +345,42 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            self.map_joint_rows(py, &[(q, "q")], None, &[], |m: &Model, d, ins, out| {
-                out[0] = lagrange::potential_energy(m, d, ins[0])?;
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[],
+                None,
+                |m: &Model, d, ins, out| {
+                    out[0] = lagrange::potential_energy(m, d, ins[0])?;
+                    Ok(())
+                },
+            )
         })
     }
 
     /// Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
     /// to the world are not included. Raises NumericalError for a robot without mass.
+    #[pyo3(signature = (q, *, out=None))]
     fn center_of_mass<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            self.map_joint_rows(py, &[(q, "q")], None, &[3], |m: &Model, d, ins, out| {
-                let c = lagrange::center_of_mass(m, d, ins[0])?;
-                out.copy_from_slice(c.as_slice());
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[3],
+                out,
+                |m: &Model, d, ins, out| {
+                    let c = lagrange::center_of_mass(m, d, ins[0])?;
+                    out.copy_from_slice(c.as_slice());
+                    Ok(())
+                },
+            )
         })
     }
 }

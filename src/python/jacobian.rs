@@ -6,7 +6,7 @@ use super::convert;
 use super::errors::{guard, IntoPyResult};
 use super::robot::PyRobot;
 use crate::algorithm::jacobian::{
-    frame_jacobian_dot_unchecked, frame_jacobian_unchecked, EulerConvention, Reference,
+    frame_jacobian_at_unchecked, frame_jacobian_dot_unchecked, EulerConvention, Reference,
 };
 use crate::algorithm::kinematics::forward_kinematics_unchecked;
 use crate::algorithm::singularity::{self as sing, Axes, SearchOptions, SingularityReport};
@@ -234,33 +234,41 @@ impl PyRobot {
     /// notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same in the frame's axes,
     /// Pinocchio LOCAL) or "spatial" (velocity of the point at the world origin, Pinocchio
     /// WORLD). q of shape (N, dof) gives (N, 6, dof).
-    #[pyo3(signature = (q, frame=None, reference="world"))]
+    #[pyo3(signature = (q, frame=None, reference="world", *, out=None))]
     fn jacobian<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let model = self.model();
             let n = model.dof();
             let f = model.frame_or_ee(frame).py()?;
             let r = Reference::parse(reference).py()?;
-            self.map_joint_rows(py, &[(q, "q")], None, &[6, n], move |m, d, ins, out| {
-                forward_kinematics_unchecked(m, d, ins[0]);
-                with_jac(d, |d, j| {
-                    frame_jacobian_unchecked(m, d, f, r, j);
-                    convert::write_row_major(j, out);
-                });
-                Ok(())
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[6, n],
+                out,
+                move |m, d, ins, out| {
+                    with_jac(d, |d, j| {
+                        // kinematics along the frame's support only
+                        frame_jacobian_at_unchecked(m, d, ins[0], f, r, j);
+                        convert::write_row_major(j, out);
+                    });
+                    Ok(())
+                },
+            )
         })
     }
 
     /// Time derivative of the Jacobian, dJ/dt (6, dof), at (q, qdot), same references as
     /// `jacobian`; batched over (N, dof).
-    #[pyo3(signature = (q, qdot, frame=None, reference="world"))]
+    #[pyo3(signature = (q, qdot, frame=None, reference="world", *, out=None))]
     fn jacobian_dot<'py>(
         &self,
         py: Python<'py>,
@@ -268,6 +276,7 @@ impl PyRobot {
         qdot: &Bound<'py, PyAny>,
         frame: Option<&str>,
         reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let model = self.model();
@@ -275,7 +284,7 @@ impl PyRobot {
             let f = model.frame_or_ee(frame).py()?;
             let r = Reference::parse(reference).py()?;
             let ins = [(q, "q"), (qdot, "qdot")];
-            self.map_joint_rows(py, &ins, None, &[6, n], move |m, d, ins, out| {
+            self.map_joint_rows(py, &ins, None, &[6, n], out, move |m, d, ins, out| {
                 forward_kinematics_unchecked(m, d, ins[0]);
                 let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
                 frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
@@ -290,26 +299,34 @@ impl PyRobot {
     /// angles of `representation` ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz":
     /// R = Rz(a) Ry(b) Rz(c)). Raises NumericalError at a representation singularity (pitch =
     /// +-pi/2 for rpy, b = 0 or pi for zyz). Batched over (N, dof).
-    #[pyo3(signature = (q, frame=None, representation="rpy"))]
+    #[pyo3(signature = (q, frame=None, representation="rpy", *, out=None))]
     fn analytic_jacobian<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         representation: &str,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let model = self.model();
             let n = model.dof();
             let f = model.frame_or_ee(frame).py()?;
             let c = EulerConvention::parse(representation).py()?;
-            self.map_joint_rows(py, &[(q, "q")], None, &[6, n], move |m, d, ins, out| {
-                with_jac(d, |d, j| {
-                    analytic_jacobian(m, d, ins[0], f, c, j)?;
-                    convert::write_row_major(j, out);
-                    Ok(())
-                })
-            })
+            self.map_joint_rows(
+                py,
+                &[(q, "q")],
+                None,
+                &[6, n],
+                out,
+                move |m, d, ins, out| {
+                    with_jac(d, |d, j| {
+                        analytic_jacobian(m, d, ins[0], f, c, j)?;
+                        convert::write_row_major(j, out);
+                        Ok(())
+                    })
+                },
+            )
         })
     }
 
@@ -326,7 +343,7 @@ impl PyRobot {
         guard(|| {
             let f = self.model().frame_or_ee(frame).py()?;
             let rows = parse_axes(axes)?.rows();
-            self.map_joint_rows(py, &[(q, "q")], None, &[], move |m, d, ins, out| {
+            self.map_joint_rows(py, &[(q, "q")], None, &[], None, move |m, d, ins, out| {
                 forward_kinematics_unchecked(m, d, ins[0]);
                 out[0] = sing::manipulability_unchecked(m, d, f, &rows);
                 Ok(())

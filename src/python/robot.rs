@@ -77,10 +77,12 @@ impl PyRobot {
     fn frames_array<'py>(
         &self,
         py: Python<'py>,
-        model: &Model,
+        model: Arc<Model>,
         q: &Rows,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.map_rows(py, &[q], &[model.nframes(), 4, 4], |m, d, ins, out| {
+        let item = [model.nframes(), 4, 4];
+        self.map_rows_in(py, model, &[q], &item, out, |m, d, ins, out| {
             kinematics::forward_kinematics_unchecked(m, d, ins[0]);
             kinematics::update_frames(m, d);
             for (t, o) in d.world_from_frame.iter().zip(out.chunks_exact_mut(16)) {
@@ -103,9 +105,26 @@ impl PyRobot {
     where
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
-        let model = self.model();
+        self.map_rows_in(py, self.model(), inputs, item, None, f)
+    }
+
+    /// [`Self::map_rows`] with the model already in hand (`inputs` owned or borrowed rows),
+    /// writing into the caller's `out` array when given (see [`convert::fill_into`]).
+    pub fn map_rows_in<'a, 'py, R, F>(
+        &self,
+        py: Python<'py>,
+        model: Arc<Model>,
+        inputs: &[R],
+        item: &[usize],
+        out_arg: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        R: std::borrow::Borrow<Rows<'a>>,
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
+    {
         let out_len: usize = item.iter().product();
-        let batched = inputs.iter().any(|r| r.batched);
+        let batched = inputs.iter().any(|r| r.borrow().batched);
         if !batched {
             // no allocation here beyond the output array: at most MAX_INPUTS input rows
             let mut rows: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
@@ -113,21 +132,22 @@ impl PyRobot {
                 return Err(DimensionError::new_err("internal: too many inputs"));
             }
             for (slot, r) in rows.iter_mut().zip(inputs) {
-                *slot = r.row(0);
+                *slot = r.borrow().row(0);
             }
             let rows = &rows[..inputs.len()];
-            return convert::fill_array(py, item, |out| {
+            return convert::fill_into(py, item, out_arg, rows, |out| {
                 guard(|| self.with_data(&model, |d| f(&model, d, rows, out)).py())?;
                 check_no_nan(out, out_len, false)
             });
         }
         let n = inputs
             .iter()
+            .map(|r| r.borrow())
             .filter(|r| r.batched)
             .map(|r| r.rows)
             .max()
             .unwrap_or(0);
-        for r in inputs.iter().filter(|r| r.batched) {
+        for r in inputs.iter().map(|r| r.borrow()).filter(|r| r.batched) {
             if r.rows != n {
                 return Err(DimensionError::new_err(format!(
                     "batched inputs disagree on N: {} and {}",
@@ -140,6 +160,7 @@ impl PyRobot {
         let bufs: Vec<(&[f64], usize)> = inputs
             .iter()
             .map(|r| {
+                let r = r.borrow();
                 if r.batched {
                     (&*r.data, r.cols)
                 } else {
@@ -148,19 +169,27 @@ impl PyRobot {
             })
             .collect();
         let m: &Model = &model;
-        convert::fill_array(py, &convert::out_shape(true, n, item), |out| {
-            py.detach(|| {
-                guard(|| {
-                    batch::for_each_row(m, &bufs, out, out_len, |m, d, ins, o| f(m, d, ins, o)).py()
-                })
-            })?;
-            check_no_nan(out, out_len, true)
-        })
+        let all: Vec<&[f64]> = bufs.iter().map(|(b, _)| *b).collect();
+        convert::fill_into(
+            py,
+            &convert::out_shape(true, n, item),
+            out_arg,
+            &all,
+            |out| {
+                py.detach(|| {
+                    guard(|| {
+                        batch::for_each_row(m, &bufs, out, out_len, |m, d, ins, o| f(m, d, ins, o))
+                            .py()
+                    })
+                })?;
+                check_no_nan(out, out_len, true)
+            },
+        )
     }
 }
 
 /// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
-const MAX_INPUTS: usize = 8;
+pub(super) const MAX_INPUTS: usize = 8;
 
 /// The last check before results reach Python: no NaN leaves silently. (Infinity may be a
 /// meaningful output, e.g. a condition number at an exact singularity; bindings whose outputs
@@ -700,19 +729,23 @@ impl PyRobot {
     }
 
     /// World pose (4, 4) of `frame` (default: the end effector); q of shape (N, dof) gives (N, 4, 4).
-    #[pyo3(signature = (q, frame=None))]
+    #[pyo3(signature = (q, frame=None, *, out=None))]
     fn fk<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let model = self.model();
             let q = convert::rows(q, "q", model.dof())?;
             let f = model.frame_or_ee(frame).py()?;
-            self.map_rows(py, &[&q], &[4, 4], move |m, d, ins, out| {
-                kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+            self.map_rows_in(py, model, &[&q], &[4, 4], out, move |m, d, ins, out| {
+                // kinematics along the frame's support only (its joint and the ancestors)
+                if let Some(j) = m.frames[f].parent {
+                    kinematics::forward_kinematics_support_unchecked(m, d, ins[0], j);
+                }
                 se3_rows(&kinematics::frame_placement(m, d, f), out);
                 check_pose_finite(out)
             })
@@ -740,7 +773,7 @@ impl PyRobot {
                     Ok(dict)
                 });
             }
-            let all = self.frames_array(py, &model, &q)?;
+            let all = self.frames_array(py, model.clone(), &q, None)?;
             for (k, f) in model.frames.iter().enumerate() {
                 dict.set_item(&f.name, all.get_item((pyo3::types::PySlice::full(py), k))?)?;
             }
@@ -751,15 +784,17 @@ impl PyRobot {
     /// World poses of all frames as one array (nframes, 4, 4) in `frame_names` order, or
     /// (N, nframes, 4, 4) for q of shape (N, dof): `fk_all` without the dict (the fast path,
     /// like reading Pinocchio's `data.oMf` after `framesForwardKinematics`).
+    #[pyo3(signature = (q, *, out=None))]
     fn fk_frames<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let model = self.model();
             let q = convert::rows(q, "q", model.dof())?;
-            self.frames_array(py, &model, &q)
+            self.frames_array(py, model, &q, out)
         })
     }
 
