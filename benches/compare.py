@@ -252,6 +252,7 @@ def time_py(f, k: int, number: int = 2000, repeat: int = 15) -> float:
 
 def python_rows(name: str) -> dict:
     """ns per single call from Python, denavit and pinocchio, per op (None where missing)."""
+    import numpy as np
     import pinocchio as pin
 
     Q, V, A = read_conf(OUT / f"{name}.conf")
@@ -271,7 +272,7 @@ def python_rows(name: str) -> dict:
         "christoffel": None,  # no Python binding of ComputeRNEASecondOrderDerivatives in pin 4.1
     }
     den = {
-        "fk_all": first_attr(robot, ["fk_all"]),
+        "fk_all": first_attr(robot, ["fk_frames", "fk_all"]),
         "jacobian": first_attr(robot, ["jacobian", "frame_jacobian"]),
         "rnea": first_attr(robot, ["inverse_dynamics", "rnea"]),
         "crba": first_attr(robot, ["mass_matrix", "crba"]),
@@ -292,16 +293,33 @@ def python_rows(name: str) -> dict:
     for op in OPS:
         pc, dc = pin_calls[op], den[op]
         p_ns = time_py(pc, k) if pc else None
-        d_ns = None
+        d_ns = d_out_ns = None
         if dc is not None:
             pre = [args[op](i) for i in range(k)]
             try:
-                dc(*pre[0])
+                res = dc(*pre[0])
                 d_ns = time_py(lambda i: dc(*pre[i]), k)
+                # the same call writing into a preallocated array (as Pinocchio writes into data)
+                buf = np.empty_like(res)
+                dc(*pre[0], out=buf)
+                d_out_ns = time_py(lambda i: dc(*pre[i], out=buf), k)
             except Exception as e:  # an op whose signature differs is reported, not fatal
                 print(f"python {name} {op}: {e}", file=sys.stderr)
-        out[op] = {"denavit": d_ns, "pinocchio": p_ns}
+        out[op] = {"denavit": d_ns, "denavit_out": d_out_ns, "pinocchio": p_ns}
     return out
+
+
+def batch_one_thread(name: str, n: int) -> float | None:
+    """The same batched inverse_dynamics with rayon on one thread (a child process: rayon's pool
+    size is fixed at its first use), ns per row."""
+    env = dict(os.environ, RAYON_NUM_THREADS="1")
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--batch-child", name, "--batch-n", str(n)]
+    try:
+        r = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True)
+        return json.loads(r.stdout.strip().splitlines()[-1])["denavit_rnea"]
+    except (subprocess.CalledProcessError, ValueError, KeyError, IndexError) as e:
+        print(f"one-thread batch for {name} failed: {e}", file=sys.stderr)
+        return None
 
 
 def batch_rows(name: str, n: int) -> dict:
@@ -336,7 +354,10 @@ def batch_rows(name: str, n: int) -> dict:
         tau = idyn(Q, V, A)
         err = float(np.abs(tau - TAU.T).max())
         out["rnea_max_abs_diff"] = err
+        c0, w0 = time.process_time(), time.perf_counter()
         out["denavit_rnea"] = best(lambda: idyn(Q, V, A))
+        out["cpu_per_wall"] = (time.process_time() - c0) / (time.perf_counter() - w0)
+        out["outputs_mb"] = tau.nbytes / 2**20
     out["denavit_fk"] = best(lambda: robot.fk(Q))
     rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     out["peak_rss_growth_mb"] = (rss1 - rss0) / 1024
@@ -375,8 +396,8 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
         "native rows pinned to one core. Ratio = denavit time / Pinocchio time (lower is better; "
         f"goals: native <= {NATIVE_GOAL}, Python <= {PYTHON_GOAL}).",
         "",
-        "| robot | operation | native ratio (vs Pinocchio C++) | goal met | Python ratio (vs Pinocchio Python) | goal met |",
-        "|---|---|---:|:-:|---:|:-:|",
+        "| robot | operation | native ratio (vs Pinocchio C++) | goal met | Python ratio (vs Pinocchio Python) | with `out=` | goal met |",
+        "|---|---|---:|:-:|---:|---:|:-:|",
     ]
     for robot in native:
         dof = native[robot]["dof"]
@@ -386,8 +407,11 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             p_ns = pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns")
             rn, gn = fmt(ratio(n_ns, p_ns), NATIVE_GOAL)
             pr = py.get(robot, {}).get(op, {})
-            rp, gp = fmt(ratio(pr.get("denavit"), pr.get("pinocchio")), PYTHON_GOAL)
-            lines.append(f"| {title} | {OP_TITLES[op]} | {rn} | {gn} | {rp} | {gp} |")
+            rp, _ = fmt(ratio(pr.get("denavit"), pr.get("pinocchio")), PYTHON_GOAL)
+            best = [x for x in (pr.get("denavit"), pr.get("denavit_out")) if x is not None]
+            ro, _ = fmt(ratio(pr.get("denavit_out"), pr.get("pinocchio")), PYTHON_GOAL)
+            _, gp = fmt(ratio(min(best) if best else None, pr.get("pinocchio")), PYTHON_GOAL)
+            lines.append(f"| {title} | {OP_TITLES[op]} | {rn} | {gn} | {rp} | {ro} | {gp} |")
     if batch:
         lines += [
             "",
@@ -395,8 +419,8 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             "`pin.rneaInParallel(2, pin.ModelPool(model, 2), ...)` (goal <= 0.8), and throughput "
             "relative to the single-core native rate (goal >= 1.6).",
             "",
-            "| robot | N | batched inverse_dynamics / rneaInParallel | goal met | speed-up over 1-core native RNEA | goal met | batched fk / rneaInParallel | peak RSS growth / inputs |",
-            "|---|---:|---:|:-:|---:|:-:|---:|---:|",
+            "| robot | N | batched inverse_dynamics / rneaInParallel | goal met | speed-up over 1-core native RNEA | goal met | speed-up over the same batch on 1 thread | CPU time / wall time | batched fk / rneaInParallel | peak RSS growth / inputs + outputs |",
+            "|---|---:|---:|:-:|---:|:-:|---:|---:|---:|---:|",
         ]
         for robot, b in batch.items():
             d = b.get("denavit_rnea")
@@ -405,9 +429,13 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             sp = None if d is None or single is None else single / d
             sps = "n/a" if sp is None else f"{sp:.2f}"
             gs = "" if sp is None else ("yes" if sp >= 1.6 else "**no**")
+            t1 = b.get("denavit_rnea_1thread")
+            s1 = "n/a" if t1 is None or d is None else f"{t1 / d:.2f}"
+            cpu = b.get("cpu_per_wall")
+            cpus = "n/a" if cpu is None else f"{cpu:.2f}"
             rf = ratio(b.get("denavit_fk"), b["pin_rnea_parallel2"])
-            mem = f"{b['peak_rss_growth_mb']:.0f} / {b['inputs_mb']:.0f} MB"
-            lines.append(f"| {robot} | {b['n']} | {rb} | {gb} | {sps} | {gs} | {'n/a' if rf is None else f'{rf:.2f}'} | {mem} |")
+            mem = f"{b['peak_rss_growth_mb']:.0f} / {b['inputs_mb'] + b.get('outputs_mb', 0):.0f} MB"
+            lines.append(f"| {robot} | {b['n']} | {rb} | {gb} | {sps} | {gs} | {s1} | {cpus} | {'n/a' if rf is None else f'{rf:.2f}'} | {mem} |")
     if mism:
         lines += ["", "Check vectors that disagree (denavit vs Pinocchio at configuration 0): " + ", ".join(mism)]
     return "\n".join(lines)
@@ -424,7 +452,11 @@ def main() -> None:
     ap.add_argument("--skip-batch", action="store_true")
     ap.add_argument("--readme", action="store_true", help="rewrite the table between the markers in README.md")
     ap.add_argument("--json", type=Path, default=OUT / "results.json")
+    ap.add_argument("--batch-child", help=argparse.SUPPRESS)  # internal: one batch run, JSON out
     a = ap.parse_args()
+    if a.batch_child:
+        print(json.dumps(batch_rows(a.batch_child, a.batch_n)))
+        return
     robots = a.robots.split(",")
     env = dict(os.environ, DENAVIT_ROBOTS=str(robots_dir()))
     cpp = build_cpp()
@@ -450,6 +482,7 @@ def main() -> None:
         for r in a.batch_robots.split(","):
             if r in present:
                 batch[r] = dict(batch_rows(r, a.batch_n), n=a.batch_n)
+                batch[r]["denavit_rnea_1thread"] = batch_one_thread(r, a.batch_n)
     t = table(native, pinc, py, batch, mism)
     print(t)
     a.json.parent.mkdir(parents=True, exist_ok=True)

@@ -27,13 +27,15 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
-__all__ = ["ProgressBar", "map_chunked", "map_blocks", "item_shape"]
+__all__ = ["ProgressBar", "progress_callback", "map_chunked", "map_blocks", "item_shape"]
 
 Progress = Union[bool, None, Callable[[int, int], Any]]
 
 
 class ProgressBar:
-    """A one-line text progress bar on stderr, callable as ``bar(done, total)``."""
+    """A one-line text progress bar on stderr, callable as ``bar(done, total)``: the
+    ``progress`` callback of the core's long calls (``Robot.manipulability_scan``, batched
+    ``Robot.ik``, :func:`map_chunked`) and of the CLI."""
 
     def __init__(self, label: str = "", enabled: bool = True, width: int = 40, stream=None):
         self.label, self.enabled, self.width = label, enabled, width
@@ -50,7 +52,9 @@ class ProgressBar:
         out.flush()
 
 
-def _progress(progress: Progress, label: str) -> Optional[Callable[[int, int], Any]]:
+def progress_callback(progress: Progress, label: str) -> Optional[Callable[[int, int], Any]]:
+    """The callback for a ``progress`` argument: None/False -> None, True -> a
+    :class:`ProgressBar` labelled ``label``, a callable -> itself (anything else: TypeError)."""
     if progress is True:
         return ProgressBar(label)
     if progress is None or progress is False:
@@ -94,7 +98,7 @@ def map_chunked(robot, method: str, *arrays, chunk: int = 65536, progress: Progr
         if a.ndim != 2 or a.shape[0] != n:
             raise DimensionError(f"input {k}: expected shape (N, k) with N = {n}, got {a.shape}")
     f = _method(robot, method)
-    cb = _progress(progress, method)
+    cb = progress_callback(progress, method)
     if cb is not None:
         cb(0, n)
     if n == 0:

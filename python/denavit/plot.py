@@ -20,7 +20,6 @@ radians, Jacobian rows ``[linear; angular]`` in world axes at the frame origin.
 
 from __future__ import annotations
 
-import sys
 from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -71,20 +70,9 @@ def jacobian(robot, q, frame: Optional[str] = None) -> np.ndarray:
 
 
 def _progress(progress: ProgressArg, label: str) -> Optional[Callable[[int, int], None]]:
-    if progress is None or progress is False:
-        return None
-    if callable(progress):
-        return progress
+    from .batch import progress_callback
 
-    def bar(done: int, total: int) -> None:
-        width = 30
-        k = int(width * done / max(total, 1))
-        sys.stderr.write(f"\r{label} [{'#' * k}{'.' * (width - k)}] {done}/{total}")
-        if done >= total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-    return bar
+    return progress_callback(progress, label)
 
 
 def _world_axes(robot, q) -> tuple[np.ndarray, np.ndarray]:

@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 import math
 import os
-import sys
 
 import numpy as np
 
 from .. import Robot, models
+from ..batch import ProgressBar  # noqa: F401  (re-exported: one bar for the CLI and the API)
 
 #: The robot `denavit report` uses when none is named: the notes' 6-DOF arm (example 6).
 DEFAULT_ROBOT = "elbow_spherical_wrist"
@@ -93,18 +93,3 @@ def dump_json(obj) -> str:
     return json.dumps(to_jsonable(obj), indent=2)
 
 
-class ProgressBar:
-    """A one-line text progress bar on stderr; a ``progress(done, total)`` callback for the
-    core's long calls (``Robot.manipulability_scan``, batched ``Robot.ik``)."""
-
-    def __init__(self, label: str, enabled: bool = True, width: int = 40):
-        self.label, self.enabled, self.width = label, enabled, width
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.enabled:
-            return
-        k = int(self.width * done / max(total, 1))
-        sys.stderr.write(f"\r{self.label} [{'#' * k}{'.' * (self.width - k)}] {done}/{total}")
-        if done >= total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()

@@ -101,3 +101,58 @@ def test_dask_example_on_a_local_cluster(quantity):
     assert out["result"].shape == direct.shape
     np.testing.assert_array_equal(out["result"], direct)
     assert np.ptp(out["result"]) > 0  # the map is not constant
+
+
+# --- the CLI: denavit batch -----------------------------------------------------------------
+
+
+def _cli(argv):
+    from denavit.cli import main
+
+    return main(["batch", *argv])
+
+
+def test_cli_batch_random_rows_equal_the_api(tmp_path, capsys):
+    out = tmp_path / "id.npy"
+    assert _cli(["puma560", "inverse-dynamics", "--random", "300", "--seed", "4", "--chunk", "100",
+                 "--save-inputs", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "300/300" in err and "wrote" in err  # progress bar, then the summary
+    q, v, a = (np.load(tmp_path / f"id_{k}.npy") for k in "qva")
+    puma = dv.models.puma560()
+    lo, hi = puma.lower_limits, puma.upper_limits
+    assert q.shape == (300, 6) and np.all(q >= lo) and np.all(q <= hi) and np.ptp(q) > 1
+    np.testing.assert_array_equal(np.load(out), puma.inverse_dynamics(q, v, a))
+    # the same seed gives the same rows
+    assert _cli(["puma560", "inverse-dynamics", "--random", "300", "--seed", "4", "--no-progress",
+                 "-o", str(tmp_path / "again.npy")]) == 0
+    np.testing.assert_array_equal(np.load(tmp_path / "again.npy"), np.load(out))
+
+
+def test_cli_batch_from_files_and_json(tmp_path, capsys):
+    ur5 = dv.Robot.builtin("ur5")
+    q = _rows(50, 6, seed=9)
+    np.savetxt(tmp_path / "q.txt", q)
+    np.save(tmp_path / "q.npy", q)
+    for src in ("q.txt", "q.npy"):
+        assert _cli(["ur5", "manipulability", "--q-file", str(tmp_path / src), "--no-progress", "--json",
+                     "-o", str(tmp_path / "m.npy")]) == 0
+        summary = __import__("json").loads(capsys.readouterr().out)
+        assert summary["shape"] == [50] and summary["rows"] == 50
+        np.testing.assert_allclose(np.load(tmp_path / "m.npy"), ur5.manipulability(q), rtol=1e-15, atol=0)
+    assert _cli(["ur5", "fk-frames", "--q-file", str(tmp_path / "q.npy"), "--no-progress",
+                 "-o", str(tmp_path / "f.npy")]) == 0
+    np.testing.assert_array_equal(np.load(tmp_path / "f.npy"), ur5.fk_frames(q))
+
+
+def test_cli_batch_errors_name_the_problem(tmp_path, capsys):
+    np.save(tmp_path / "q5.npy", np.zeros((3, 5)))
+    assert _cli(["ur5", "gravity", "--q-file", str(tmp_path / "q5.npy"), "-o", str(tmp_path / "g.npy")]) == 1
+    assert "expected shape (N, 6), got (3, 5)" in capsys.readouterr().err
+    np.save(tmp_path / "q.npy", np.zeros((3, 6)))
+    assert _cli(["ur5", "coriolis", "--q-file", str(tmp_path / "q.npy"), "-o", str(tmp_path / "c.npy")]) == 1
+    assert "needs --v-file" in capsys.readouterr().err
+    np.save(tmp_path / "v.npy", np.zeros((4, 6)))
+    assert _cli(["ur5", "coriolis", "--q-file", str(tmp_path / "q.npy"), "--v-file", str(tmp_path / "v.npy"),
+                 "-o", str(tmp_path / "c.npy")]) == 1
+    assert "4 rows for 3 configurations" in capsys.readouterr().err
