@@ -55,13 +55,21 @@ impl JointType {
                     }
                 };
                 let s = sign * s;
-                // columns (a, b) of R mix as R Rk(q): x -> (1, 2), y -> (2, 0), z -> (0, 1)
-                let (ia, ib) = [(1, 2), (2, 0), (0, 1)][k];
-                let ca = r.column(ia).into_owned();
-                let cb = r.column(ib).into_owned();
-                let mut rot = *r;
-                rot.set_column(ia, &(ca * c + cb * s));
-                rot.set_column(ib, &(cb * c - ca * s));
+                // columns (a, b) of R mix as R Rk(q): x -> (1, 2), y -> (2, 0), z -> (0, 1);
+                // one arm per axis keeps the column indices constant
+                let mix = |ia: usize, ib: usize| {
+                    let ca = r.column(ia).into_owned();
+                    let cb = r.column(ib).into_owned();
+                    let mut rot = *r;
+                    rot.set_column(ia, &(ca * c + cb * s));
+                    rot.set_column(ib, &(cb * c - ca * s));
+                    rot
+                };
+                let rot = match k {
+                    0 => mix(1, 2),
+                    1 => mix(2, 0),
+                    _ => mix(0, 1),
+                };
                 SE3 {
                     rot,
                     trans: placement.trans,
