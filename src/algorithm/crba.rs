@@ -2,7 +2,7 @@
 //! `D(q) = sum_b J_b^T I_b J_b` (n x n, symmetric positive definite for a fully massive tree).
 //!
 //! Featherstone's two passes, with the composite inertias in world coordinates: the forward
-//! pass is forward kinematics (`0..n`) plus each body's inertia (a [`SpatialInertia`] about the
+//! pass is forward kinematics (`0..n`) plus each body's inertia (a [`crate::spatial::SpatialInertia`] about the
 //! world origin: 10 numbers) and axis in world coordinates; the backward pass (`n..0`)
 //! accumulates the composite inertia of each subtree, `Ycrb_parent += Ycrb_i` (plain sums: both
 //! are about the world origin), and with `F = Ycrb_i S_i` sets `D_ij = S_j^T F` for every
