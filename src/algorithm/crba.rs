@@ -50,6 +50,14 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     }
     data.mass_matrix.as_mut_slice().fill(0.0);
     let m = data.mass_matrix.as_mut_slice();
+    // Composite inertias first, in a loop of their own: reading a composite right after the
+    // child's `+=` wrote it, with another load pattern, stalls on store forwarding.
+    for i in (0..n).rev() {
+        if let Some(p) = model.parents[i] {
+            let (head, tail) = data.world_ycrb.split_at_mut(i);
+            head[p] += tail[0];
+        }
+    }
     for i in (0..n).rev() {
         let s_i = data.world_axis[i];
         let f = data.world_ycrb[i].mul_motion(&s_i);
@@ -60,10 +68,6 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
             m[k * n + i] = d_ik;
             m[i * n + k] = d_ik;
             j = model.parents[k];
-        }
-        if let Some(p) = model.parents[i] {
-            let (head, tail) = data.world_ycrb.split_at_mut(i);
-            head[p] += tail[0];
         }
     }
 }
