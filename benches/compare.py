@@ -412,6 +412,30 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             ro, _ = fmt(ratio(pr.get("denavit_out"), pr.get("pinocchio")), PYTHON_GOAL)
             _, gp = fmt(ratio(min(best) if best else None, pr.get("pinocchio")), PYTHON_GOAL)
             lines.append(f"| {title} | {OP_TITLES[op]} | {rn} | {gn} | {rp} | {ro} | {gp} |")
+    misses = []
+    for robot in native:
+        title = ROBOT_TITLES.get(robot, robot).format(dof=native[robot]["dof"])
+        for op in OPS:
+            n_ns = native[robot]["ops"].get(op, {}).get("ns")
+            p_ns = pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns")
+            pr = py.get(robot, {}).get(op, {})
+            best = [x for x in (pr.get("denavit"), pr.get("denavit_out")) if x is not None]
+            r_py = ratio(min(best) if best else None, pr.get("pinocchio"))
+            if r_py is not None and r_py > PYTHON_GOAL and n_ns and p_ns:
+                # what a call costs beyond the computation itself, for both libraries
+                d_over, p_over = min(best) - n_ns, pr["pinocchio"] - p_ns
+                need = PYTHON_GOAL * pr["pinocchio"] - d_over
+                misses.append(
+                    f"- {title}, {OP_TITLES[op]} from Python: denavit's binding costs {d_over:.0f} ns per call "
+                    f"beyond the native {n_ns:.0f} ns (Pinocchio's {p_over:.0f} ns beyond {p_ns:.0f}); "
+                    + (f"0.6x would need the native call under {need:.0f} ns"
+                       if need > 0 else "0.6x is below denavit's binding cost alone")
+                    + (" (and Pinocchio's call returns nothing: its poses stay in data.oMf, while "
+                       "fk_frames returns a new (nframes, 4, 4) array or fills `out=`)" if op == "fk_all" else "")
+                    + "."
+                )
+    if misses:
+        lines += ["", "What stands in the way, per row that misses its goal (from the same run):", ""] + misses
     if batch:
         lines += [
             "",

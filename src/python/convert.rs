@@ -156,6 +156,10 @@ pub fn alloc(n: usize, what: &str) -> PyResult<Vec<f64>> {
 }
 
 fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
+    // a branch-free reduction first (vectorised), the index only when something is wrong
+    if data.iter().fold(true, |a, x| a & x.is_finite()) {
+        return Ok(());
+    }
     if let Some(k) = data.iter().position(|x| !x.is_finite()) {
         let mut idx = vec![0usize; shape.len()];
         let mut rem = k;

@@ -195,6 +195,10 @@ pub(super) const MAX_INPUTS: usize = 8;
 /// meaningful output, e.g. a condition number at an exact singularity; bindings whose outputs
 /// must be finite check that themselves, as `fk` does.)
 fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
+    // a branch-free reduction first (vectorised), the position only when there is one
+    if !out.iter().fold(false, |a, x| a | x.is_nan()) {
+        return Ok(());
+    }
     if let Some(k) = out.iter().position(|x| x.is_nan()) {
         let at = if batched {
             format!("row {}, element {}", k / out_len.max(1), k % out_len.max(1))
@@ -212,7 +216,7 @@ fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
 /// Fail with `NumericalError` if a pose overflowed (finite q can still overflow: a prismatic
 /// coordinate of 1e308 twice is infinite).
 fn check_pose_finite(out: &[f64]) -> crate::Result<()> {
-    if out.iter().all(|x| x.is_finite()) {
+    if out.iter().fold(true, |a, x| a & x.is_finite()) {
         Ok(())
     } else {
         Err(crate::Error::Numerical {
