@@ -62,6 +62,13 @@ ROBOT_TITLES = {
 NATIVE_GOAL = 0.8
 PYTHON_GOAL = 0.6
 BATCH_GOAL = 0.8  # denavit batch time <= 0.8 x Pinocchio's rneaInParallel (beat it by 20%)
+#: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
+NATIVE_NOTES = {
+    "crba": "Pinocchio's crba executes about as many instructions per call as denavit's "
+    "(callgrind on UR5: 5658 vs 5775) at a higher IPC; tried without gain: fusing the kinematics "
+    "and inertia loops, full 3x3 products, a polynomial sincos, a local-frame composite scheme "
+    "(8-15 % slower); left to try: the local scheme specialised for axis-aligned joints",
+}
 
 
 def cmeel_prefix() -> Path:
@@ -434,6 +441,12 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
                        "fk_frames returns a new (nframes, 4, 4) array or fills `out=`)" if op == "fk_all" else "")
                     + "."
                 )
+    for robot in native:
+        title = ROBOT_TITLES.get(robot, robot).format(dof=native[robot]["dof"])
+        for op in OPS:
+            r_n = ratio(native[robot]["ops"].get(op, {}).get("ns"), pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns"))
+            if r_n is not None and r_n > NATIVE_GOAL:
+                misses.insert(0, f"- {title}, {OP_TITLES[op]} native: " + NATIVE_NOTES.get(op, "not analysed yet") + ".")
     if misses:
         lines += ["", "What stands in the way, per row that misses its goal (from the same run):", ""] + misses
     if batch:

@@ -38,7 +38,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 }
 
 /// [`forward_kinematics`] without the checks on `q` (its length must be `dof`).
-#[inline]
+#[inline(always)]
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.dof() {
         let lmi = model.joint_types[i].compose_after(

@@ -39,7 +39,7 @@ impl JointType {
     /// `placement * transform(axis, q)` without forming the joint transform: for an axis along
     /// `+-x`, `+-y` or `+-z` a revolute joint only mixes two columns of the placement's rotation
     /// (12 multiplications instead of 27 + 36), a prismatic joint adds one scaled column.
-    #[inline]
+    #[inline(always)]
     pub fn compose_after(&self, placement: &SE3, axis: &Vector3<f64>, q: f64) -> SE3 {
         let r = &placement.rot;
         match self {
