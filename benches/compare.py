@@ -379,6 +379,12 @@ def batch_rows(name: str, n: int) -> dict:
 # --- table --------------------------------------------------------------------------------------
 
 
+def best_python(pr: dict):
+    """The faster of denavit's two Python timings (new array, `out=`), or None."""
+    ts = [x for x in (pr.get("denavit"), pr.get("denavit_out")) if x is not None]
+    return min(ts) if ts else None
+
+
 def ratio(a, b):
     return None if a is None or b is None or b == 0 else a / b
 
@@ -419,9 +425,8 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             rn, gn = fmt(ratio(n_ns, p_ns), NATIVE_GOAL)
             pr = py.get(robot, {}).get(op, {})
             rp, _ = fmt(ratio(pr.get("denavit"), pr.get("pinocchio")), PYTHON_GOAL)
-            best = [x for x in (pr.get("denavit"), pr.get("denavit_out")) if x is not None]
             ro, _ = fmt(ratio(pr.get("denavit_out"), pr.get("pinocchio")), PYTHON_GOAL)
-            _, gp = fmt(ratio(min(best) if best else None, pr.get("pinocchio")), PYTHON_GOAL)
+            _, gp = fmt(ratio(best_python(pr), pr.get("pinocchio")), PYTHON_GOAL)
             lines.append(f"| {title} | {OP_TITLES[op]} | {rn} | {gn} | {rp} | {ro} | {gp} |")
     misses = []
     for robot in native:
@@ -430,11 +435,11 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             n_ns = native[robot]["ops"].get(op, {}).get("ns")
             p_ns = pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns")
             pr = py.get(robot, {}).get(op, {})
-            best = [x for x in (pr.get("denavit"), pr.get("denavit_out")) if x is not None]
-            r_py = ratio(min(best) if best else None, pr.get("pinocchio"))
+            best = best_python(pr)
+            r_py = ratio(best, pr.get("pinocchio"))
             if r_py is not None and r_py > PYTHON_GOAL and n_ns and p_ns:
                 # what a call costs beyond the computation itself, for both libraries
-                d_over, p_over = min(best) - n_ns, pr["pinocchio"] - p_ns
+                d_over, p_over = best - n_ns, pr["pinocchio"] - p_ns
                 need = PYTHON_GOAL * pr["pinocchio"] - d_over
                 misses.append(
                     f"- {title}, {OP_TITLES[op]} from Python: denavit's binding costs {d_over:.0f} ns per call "

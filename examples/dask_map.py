@@ -11,7 +11,7 @@ one workspace per task), so the cluster scales the same code from a laptop to ma
 
 `--quantity manipulability` maps Yoshikawa's sqrt(det(J J^T)) of the end-effector Jacobian
 (one number per configuration); `--quantity torque` the gravity torques g(q) (dof numbers per
-configuration). Configurations are uniform within the joint limits (+-pi where unlimited),
+configuration). Configurations are uniform within the joint limits (+-pi, +-1 m where unlimited),
 reproducible from `--seed`. The robot travels to the workers by pickle; the per-block function
 lives in the installed package (`denavit.batch`), so workers need denavit installed, nothing else.
 """
@@ -33,19 +33,12 @@ def load_robot(name: str, urdf: str | None = None):
     return denavit.Robot.builtin(name)
 
 
-def limits(robot) -> tuple[np.ndarray, np.ndarray]:
-    lo = np.asarray(robot.lower_limits, dtype=float).copy()
-    hi = np.asarray(robot.upper_limits, dtype=float).copy()
-    bad = ~np.isfinite(lo) | ~np.isfinite(hi) | (hi <= lo)
-    lo[bad], hi[bad] = -np.pi, np.pi
-    return lo, hi
-
-
 def configurations(robot, n: int, chunk: int, seed: int):
     """A lazy (n, dof) Dask array of uniform configurations inside the limits."""
     import dask.array as da
+    from denavit.batch import sampling_limits
 
-    lo, hi = limits(robot)
+    lo, hi = sampling_limits(robot)
     u = da.random.default_rng(seed).random((n, robot.dof), chunks=(chunk, robot.dof))
     return lo + u * (hi - lo)
 

@@ -27,7 +27,7 @@ from typing import Any, Callable, Optional, Union
 
 import numpy as np
 
-__all__ = ["ProgressBar", "progress_callback", "map_chunked", "map_blocks", "item_shape"]
+__all__ = ["ProgressBar", "progress_callback", "sampling_limits", "map_chunked", "map_blocks", "item_shape"]
 
 Progress = Union[bool, None, Callable[[int, int], Any]]
 
@@ -62,6 +62,17 @@ def progress_callback(progress: Progress, label: str) -> Optional[Callable[[int,
     if not callable(progress):
         raise TypeError(f"progress: expected a callable (done, total), True or None, got {type(progress).__name__}")
     return progress
+
+
+def sampling_limits(robot) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds for sampling configurations uniformly: the joint limits where
+    finite, else +-pi (revolute) or +-1 m (prismatic)."""
+    lo = np.array(robot.lower_limits, dtype=float)
+    hi = np.array(robot.upper_limits, dtype=float)
+    span = np.where(np.array([t == "prismatic" for t in robot.joint_types]), 1.0, np.pi)
+    bad = ~np.isfinite(lo) | ~np.isfinite(hi) | (hi <= lo)
+    lo[bad], hi[bad] = -span[bad], span[bad]
+    return lo, hi
 
 
 def _method(robot, method: str):

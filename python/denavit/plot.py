@@ -69,12 +69,6 @@ def jacobian(robot, q, frame: Optional[str] = None) -> np.ndarray:
     return j
 
 
-def _progress(progress: ProgressArg, label: str) -> Optional[Callable[[int, int], None]]:
-    from .batch import progress_callback
-
-    return progress_callback(progress, label)
-
-
 def _world_axes(robot, q) -> tuple[np.ndarray, np.ndarray]:
     """Joint origins (dof, 3) and unit axes (dof, 3) in world coordinates at q."""
     poses = robot.joint_poses(q)
@@ -332,7 +326,9 @@ def singularity_map(
             lim.append((lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (-np.pi, np.pi))
     xs, ys = np.linspace(*lim[0], n), np.linspace(*lim[1], n)
     sl = _rows(robot, rows)
-    report = _progress(progress, "singularity map")
+    from .batch import progress_callback
+
+    report = progress_callback(progress, "singularity map")
     values = np.empty((n, n))
     for row, y in enumerate(ys):
         qs = np.tile(q0, (n, 1))

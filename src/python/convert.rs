@@ -51,7 +51,7 @@ impl Rows<'_> {
 /// never memory-unsafe for us, since the buffer stays alive and the right size.
 fn in_place<'a>(obj: &'a Bound<'_, PyAny>) -> Option<(&'a [f64], Vec<usize>)> {
     let a = obj.cast::<PyArrayDyn<f64>>().ok()?;
-    if !a.is_c_contiguous() || (a.data() as usize) % std::mem::align_of::<f64>() != 0 {
+    if !flat_layout(a) {
         return None;
     }
     // SAFETY: contiguous and aligned (checked above), len elements of f64 (the dtype matched
@@ -63,6 +63,30 @@ fn in_place<'a>(obj: &'a Bound<'_, PyAny>) -> Option<(&'a [f64], Vec<usize>)> {
     }
     let s = unsafe { std::slice::from_raw_parts(a.data() as *const f64, len) };
     Some((s, shape))
+}
+
+/// C-contiguous and aligned: the buffer can be used as a flat `[f64]` (in-place reads, `out=`).
+fn flat_layout(a: &Bound<'_, PyArrayDyn<f64>>) -> bool {
+    a.is_c_contiguous() && (a.data() as usize) % std::mem::align_of::<f64>() == 0
+}
+
+/// The common row count `N` of the batched inputs (`None` when none is batched), or
+/// `DimensionError` when two batched inputs disagree.
+pub fn batch_len<'a, R: std::borrow::Borrow<Rows<'a>>>(inputs: &[R]) -> PyResult<Option<usize>> {
+    let mut n = None;
+    for r in inputs.iter().map(|r| r.borrow()).filter(|r| r.batched) {
+        match n {
+            None => n = Some(r.rows),
+            Some(m) if m != r.rows => {
+                return Err(DimensionError::new_err(format!(
+                    "batched inputs disagree on N: {} and {}",
+                    m, r.rows
+                )))
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(n)
 }
 
 /// Any array-like as an `f64` array of any shape, with the shape: in place when possible.
@@ -347,7 +371,7 @@ pub fn fill_into<'py>(
             shape_str(a.shape())
         )));
     }
-    if !a.is_c_contiguous() || (a.data() as usize) % std::mem::align_of::<f64>() != 0 {
+    if !flat_layout(a) {
         return Err(DimensionError::new_err(
             "out: must be a C-contiguous, aligned array (np.empty(shape) is)",
         ));

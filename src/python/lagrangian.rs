@@ -27,21 +27,8 @@ fn map<'py>(
     f: impl Fn(&[&[f64]], &mut [f64]) -> crate::Result<()>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let out_len: usize = item.iter().product();
-    let batched = inputs.iter().any(|r| r.batched);
-    let n = inputs
-        .iter()
-        .filter(|r| r.batched)
-        .map(|r| r.rows)
-        .max()
-        .unwrap_or(1);
-    for r in inputs.iter().filter(|r| r.batched) {
-        if r.rows != n {
-            return Err(DimensionError::new_err(format!(
-                "batched inputs disagree on N: {} and {}",
-                n, r.rows
-            )));
-        }
-    }
+    let batch = convert::batch_len(inputs)?;
+    let (batched, n) = (batch.is_some(), batch.unwrap_or(1));
     let mut out = vec![0.0; n * out_len];
     guard(|| {
         for s in 0..n {

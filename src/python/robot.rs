@@ -124,8 +124,7 @@ impl PyRobot {
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
         let out_len: usize = item.iter().product();
-        let batched = inputs.iter().any(|r| r.borrow().batched);
-        if !batched {
+        let Some(n) = convert::batch_len(inputs)? else {
             // no allocation here beyond the output array: at most MAX_INPUTS input rows
             let mut rows: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
             if inputs.len() > MAX_INPUTS {
@@ -139,22 +138,7 @@ impl PyRobot {
                 guard(|| self.with_data(&model, |d| f(&model, d, rows, out)).py())?;
                 check_no_nan(out, out_len, false)
             });
-        }
-        let n = inputs
-            .iter()
-            .map(|r| r.borrow())
-            .filter(|r| r.batched)
-            .map(|r| r.rows)
-            .max()
-            .unwrap_or(0);
-        for r in inputs.iter().map(|r| r.borrow()).filter(|r| r.batched) {
-            if r.rows != n {
-                return Err(DimensionError::new_err(format!(
-                    "batched inputs disagree on N: {} and {}",
-                    n, r.rows
-                )));
-            }
-        }
+        };
         // unbatched inputs are shared by every row (broadcast by `for_each_row`, not copied);
         // batched ones are read in place from the caller's arrays where their layout allows
         let bufs: Vec<(&[f64], usize)> = inputs

@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from ..batch import ProgressBar, map_chunked
+from ..batch import ProgressBar, map_chunked, sampling_limits
 from .common import add_robot_args, dump_json, load_robot
 
 #: quantity -> (Robot method, inputs it takes besides q, what one row of the result is)
@@ -79,15 +79,6 @@ def _read_rows(path: str, dof: int, what: str) -> np.ndarray:
     return np.ascontiguousarray(x)
 
 
-def _limits(robot) -> tuple[np.ndarray, np.ndarray]:
-    lo = np.array(robot.lower_limits, dtype=float)
-    hi = np.array(robot.upper_limits, dtype=float)
-    span = np.where(np.array([t == "prismatic" for t in robot.joint_types]), 1.0, np.pi)
-    bad = ~np.isfinite(lo) | ~np.isfinite(hi) | (hi <= lo)
-    lo[bad], hi[bad] = -span[bad], span[bad]
-    return lo, hi
-
-
 def run(args) -> int:
     robot = load_robot(args.robot)
     method, extra, row = QUANTITIES[args.quantity]
@@ -95,7 +86,7 @@ def run(args) -> int:
     if args.random is not None:
         if args.random < 0:
             raise ValueError(f"--random: expected a number of samples >= 0, got {args.random}")
-        lo, hi = _limits(robot)
+        lo, hi = sampling_limits(robot)
         q = lo + rng.random((args.random, robot.dof)) * (hi - lo)
     else:
         q = _read_rows(args.q_file, robot.dof, "q")
