@@ -18,7 +18,7 @@ from . import DenavitError
 
 # Subcommand modules, in the order `denavit --help` lists them. A module that is not present
 # (an optional feature) is skipped.
-COMMAND_MODULES = ("report", "singularities", "ik", "dynamics", "drives", "batch", "export_urdf", "symbolic", "plot")
+COMMAND_MODULES = ("report", "singularities", "ik", "dynamics", "drives", "batch", "export_urdf", "symbolic", "plot", "view")
 
 
 def _modules():

@@ -68,12 +68,21 @@ class SceneBuilder:
         self.meshes: list[str] = []  # mesh files, served as /mesh/<index>
         self.limits = slider_limits(robot)
         q0 = default_q(robot)
-        P = np.asarray(robot.fk_frames(q0))[:, :3, 3]
         base = np.asarray(robot.base)[:3, 3]
-        seg = np.array(self._segments(q0)).reshape(-1, 6)
-        pts = np.vstack([P, base[None], seg[:, :3], seg[:, 3:]]) if len(seg) else np.vstack([P, base[None]])
-        self.reach = max(float(np.max(np.linalg.norm(pts - base, axis=1))), 0.1)
-        self.center = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+        seg = np.reshape(self._segments(q0), (-1, 2, 3))
+        # Reach: the length of the chain from the base to the end effector (no pose reaches
+        # farther), or the farthest frame at q0 if that is more (trees, offsets).
+        ee_joint = robot.frame_parents[self.frame_names.index(robot.end_effector)]
+        chain = [len(seg) - 1]
+        j = ee_joint
+        while j >= 0:
+            chain.append(j)
+            j = robot.parents[j]
+        chain_length = float(sum(np.linalg.norm(seg[i, 1] - seg[i, 0]) for i in chain))
+        P = np.asarray(robot.fk_frames(q0))[:, :3, 3]
+        far = float(np.max(np.linalg.norm(P - base, axis=1)))
+        self.reach = max(chain_length, far, 0.1)
+        self.center = base + [0.0, 0.0, 0.25 * self.reach]
         J = np.asarray(robot.jacobian(q0))[:3]
         smax = float(np.linalg.svd(J, compute_uv=False)[0]) if J.size else 0.0
         # Ellipsoid semi-axes are sigma_i * scale (m per m/s per unit joint rate): a quarter of

@@ -20,7 +20,16 @@
   function $(id) { return document.getElementById(id); }
   function mat4(a) { var m = new THREE.Matrix4(); m.set.apply(m, a); return m; }
   function fixed(o, m) { o.matrixAutoUpdate = false; o.matrix.copy(m); o.matrixWorldNeedsUpdate = true; }
-  function fmt(x, n) { return (typeof x === 'number') ? x.toFixed(n === undefined ? 4 : n) : String(x); }
+  function fmt(x, n) {
+    if (typeof x !== 'number') return String(x);
+    n = n === undefined ? 4 : n;
+    return (Math.abs(x) < 0.5 * Math.pow(10, -n) ? 0 : x).toFixed(n);  // no "-0.0"
+  }
+  // Page pixel (CSS px) of a world point, for tests: where the robot should appear.
+  status.project = function (p) {
+    var v = new THREE.Vector3(p[0], p[1], p[2]).project(camera), el = renderer.domElement;
+    return [(v.x + 1) / 2 * el.clientWidth, (1 - v.y) / 2 * el.clientHeight];
+  };
 
   function render() {
     if (!renderer) return;
@@ -40,7 +49,7 @@
     camera = new THREE.PerspectiveCamera(40, el.clientWidth / el.clientHeight, 0.01 * R, 100 * R);
     camera.up.set(0, 0, 1);
     var c = new THREE.Vector3(desc.center[0], desc.center[1], desc.center[2]);
-    camera.position.set(c.x + 2.2 * R, c.y + 1.6 * R, c.z + 1.1 * R);
+    camera.position.set(c.x + 1.9 * R, c.y + 1.4 * R, c.z + 0.9 * R);  // a sphere of radius R fits
     controls = new THREE.OrbitControls(camera, renderer.domElement);
     controls.target.copy(c);
     controls.update();
@@ -197,7 +206,7 @@
       name.title = j.name + ' (' + j.type + ')';
       var s = document.createElement('input');
       s.type = 'range';
-      s.min = j.lo; s.max = j.hi; s.step = (j.hi - j.lo) / 2000;
+      s.min = j.lo; s.max = j.hi; s.step = 'any';  // no snapping of the values display(q) sets
       s.id = 'q' + i;
       s.disabled = !!STATIC;
       s.addEventListener('pointerdown', function () { dragging = true; });
@@ -232,7 +241,7 @@
   }
   function showValue(i) {
     var x = parseFloat($('q' + i).value);
-    $('v' + i).textContent = desc.joints[i].type === 'prismatic' ? x.toFixed(3) + ' m' : (x * 180 / Math.PI).toFixed(1) + '\u00b0';
+    $('v' + i).textContent = desc.joints[i].type === 'prismatic' ? fmt(x, 3) + ' m' : fmt(x * 180 / Math.PI, 1) + '\u00b0';
   }
 
   function sendQ() {
@@ -268,14 +277,15 @@
   function tick(now) {
     if (!traj) return;
     if (playing) {
-      var k = Math.floor((now - trajStart) * trajRate / 1000) % traj.length;
+      var k = Math.floor(Math.max(0, now - trajStart) * trajRate / 1000) % traj.length;
       if (k !== trajFrame) apply(traj[k], k);
     }
     requestAnimationFrame(tick);
   }
 
   function apply(s, k) {
-    if (k !== undefined) { trajFrame = k; $('frame').textContent = (k + 1) + ' / ' + traj.length; }
+    status.q = s.q;
+    if (k !== undefined) { trajFrame = k; status.frame = k; $('frame').textContent = (k + 1) + ' / ' + traj.length; }
     s.frames.forEach(function (T, i) {
       var m = mat4(T);
       fixed(frameNodes[i], m);
