@@ -277,6 +277,14 @@ NETWORK_REF = re.compile(r"""(?:src|href|action)\s*=\s*["']?\s*(?:https?:)?//|ur
                          r"""(?:fetch|import|importScripts)\s*\(\s*["'](?:https?:)?//|@import""", re.I)
 
 
+def test_static_files_ship_with_the_package():
+    from denavit.viewer.page import SCRIPTS, STATIC_DIR, STATIC_FILES
+
+    for name in sorted(STATIC_FILES | {"viewer.html", "THREE_LICENSE"}):
+        assert os.path.isfile(os.path.join(STATIC_DIR, name)), name
+    assert SCRIPTS[0] == "three.min.js" and 'REVISION="111"' in open(os.path.join(STATIC_DIR, "three.min.js")).read()
+
+
 def test_static_page_is_self_contained(tmp_path):
     path = erd_urdf("ur5")
     robot = dv.Robot.from_urdf(path)
@@ -394,6 +402,29 @@ def test_static_page_in_chromium(browser, tmp_path):
     assert browser.eval("window.denavit.errors") == []
     assert browser.eval("document.getElementById('verdict').textContent") == "not singular"
     _assert_local(browser, f"file://{out}")
+
+
+OBJ_TETRA = "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+
+
+def test_stl_obj_and_primitives_in_chromium(browser, tmp_path):
+    urdf, stl = _toy(tmp_path, "../meshes/tri.stl")
+    (stl.parent / "tetra.obj").write_text(OBJ_TETRA)
+    text = urdf.read_text().replace("package://nowhere_pkg/missing.stl", "../meshes/tetra.obj")
+    urdf.write_text(text.replace('<mesh filename="model.ply"/>', '<box size="0.05 0.05 0.05"/>'))
+    robot = dv.Robot.from_urdf(urdf)
+    out = save_html(robot, tmp_path / "toy.html", [0.5], urdf=urdf)
+    browser.open(f"file://{out}")
+    browser.wait("window.denavit && window.denavit.shown === 1 && window.denavit.pending === 0")
+    assert browser.eval("window.denavit.meshes") == 2 and browser.eval("window.denavit.errors") == []
+    full, mask = _robot_pixels(browser, tmp_path, "toy")
+    T = robot.fk_all([0.5])
+    _assert_drawn_at(browser, mask, [T["base"][:3, 3], T["arm"][:3, 3] + T["arm"][:3, 0] * 0.2], min_fraction=0.002)
+    # Frames and joint axes on request: the picture gains them.
+    for box in ("show-frames", "show-axes"):
+        browser.eval(f"(() => {{ const b = document.getElementById('{box}'); b.checked = true; b.dispatchEvent(new Event('change')); }})()")
+    more = _shot(browser, "toy_frames_axes", tmp_path)
+    assert (np.abs(more - full)[:, :VIEW_WIDTH].sum(axis=2) > 30).sum() > 200
 
 
 def test_static_trajectory_plays(browser, tmp_path):
