@@ -103,8 +103,8 @@ class _Handler(BaseHTTPRequestHandler):
         if not (self.headers.get("Content-Type") or "").startswith("application/json"):
             self._json(415, {"error": "POST /api/q takes application/json"})
             return
-        n = int(self.headers.get("Content-Length") or 0)
         try:
+            n = int(self.headers.get("Content-Length") or 0)
             body = json.loads(self.rfile.read(n) or b"null")
             q = body["q"]
             self._json(200, self.server.viewer._set_q(q))
@@ -131,7 +131,8 @@ class Viewer:
     ``Viewer(robot, open_browser=True, urdf=None, port=0, q=None)``: ``urdf`` is the URDF file the
     robot came from (its meshes are drawn; without it links are capsules from joint to joint);
     ``port`` 0 picks a free one. ``url`` is the page; ``display(q)`` shows a configuration,
-    ``display(Q, rate=30)`` plays a (T, dof) trajectory at ``rate`` frames per second;
+    ``display(Q, rate=30)`` plays a (T, dof) trajectory at ``rate`` frames per second (in a
+    loop, with a pause button; a slider move stops it);
     ``q`` is the configuration shown (also after slider moves); ``close()`` stops the server
     (also on leaving a ``with`` block). ``save_html(path, q)`` writes a self-contained page."""
 
@@ -197,7 +198,8 @@ class Viewer:
         return self._publish({"state": self.builder.state(q)})
 
     def display(self, q, rate: float = 30.0) -> None:
-        """Show q (dof,), or play the trajectory Q (T, dof) at ``rate`` frames per second."""
+        """Show q (dof,), or play the trajectory Q (T, dof) at ``rate`` frames per second (the
+        page loops it). Returns at once; every state is computed here, before the push."""
         Q = np.asarray(q, dtype=float)
         if Q.ndim == 2:
             if not (rate > 0 and np.isfinite(rate)):

@@ -85,8 +85,12 @@
       transparent: c[3] < 1, shininess: 30 });
   }
 
-  var meshCache = {};  // mesh index -> Promise of a template Object3D
+  var meshCache = {};  // mesh index -> Promise of its bytes (a file drawn twice is read once)
   function meshBytes(g) {
+    if (!(g.mesh in meshCache)) meshCache[g.mesh] = readMesh(g);
+    return meshCache[g.mesh];
+  }
+  function readMesh(g) {
     if (STATIC) {
       var s = atob(STATIC.meshes[g.mesh]), b = new Uint8Array(s.length);
       for (var i = 0; i < s.length; i++) b[i] = s.charCodeAt(i);
