@@ -459,6 +459,8 @@ def test_live_viewer_in_chromium(browser, tmp_path):
         before, mask0 = _robot_pixels(browser, tmp_path, "live_before")
         q0 = v.q
         _assert_drawn_at(browser, mask0, [robot.fk(q0)[:3, 3], robot.fk(q0, "forearm_link")[:3, 3]])
+        verdict = "document.getElementById('verdict').textContent"
+        assert robot.singularity(q0).is_singular and browser.eval(verdict) == f"singular: {robot.singularity(q0).kind}"
         v.display(Q_UR5)
         browser.wait(f"window.denavit.shown === {v.version}")
         after, mask1 = _robot_pixels(browser, tmp_path, "live_after")
@@ -468,6 +470,7 @@ def test_live_viewer_in_chromium(browser, tmp_path):
         # The page shows the core's readouts for the new q.
         text = browser.eval("document.getElementById('readouts').textContent")
         assert f"{robot.manipulability(Q_UR5):.5f}" in text
+        assert not robot.singularity(Q_UR5).is_singular and browser.eval(verdict) == "not singular"
         # A slider move goes through the server: the page POSTs q, the core answers.
         browser.eval("""(() => { const s = document.getElementById('q1'); s.value = -0.3;
             s.dispatchEvent(new Event('input')); })()""")
