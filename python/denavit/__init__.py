@@ -31,6 +31,7 @@ from ._core import (
     SimulationResult,
     simulate,
     compare_drives,
+    BUILTIN_NAMES,
 )
 from . import models
 from .lagrangian import LagrangianSystem, ComputedTorque
@@ -48,7 +49,16 @@ def _symbolic(self, numeric: bool = False, symbols=("a", "d"), frame=None):
 
 Robot.symbolic = _symbolic  # pure-Python method on the compiled class (sympy imported on use)
 
+from . import interop as _interop  # noqa: E402 (needs Robot and DHLink above)
+
+# Converters to and from Pinocchio and the Robotics Toolbox (both imported on use).
+Robot.to_pinocchio = _interop.to_pinocchio
+Robot.from_pinocchio = staticmethod(_interop.from_pinocchio)
+Robot.from_toolbox = staticmethod(_interop.from_toolbox)
+DHLink.from_toolbox = staticmethod(_interop.dhlink_from_toolbox)
+
 __all__ = [
+    "BUILTIN_NAMES",
     "DHLink",
     "Robot",
     "SingularityReport",

@@ -104,6 +104,28 @@ class DHLink:
     def inertia(self) -> FloatArray: ...
     @property
     def name(self) -> Optional[str]: ...
+    @staticmethod
+    def from_toolbox(
+        a: float = 0.0,
+        alpha: float = 0.0,
+        d: float = 0.0,
+        offset: float = 0.0,
+        theta: float = 0.0,
+        sigma: int = 0,
+        qlim: Optional[ArrayLike] = None,
+        m: Optional[float] = None,
+        r: Optional[ArrayLike] = None,
+        I: Optional[ArrayLike] = None,
+        name: Optional[str] = None,
+        flip: bool = False,
+        **motor: Any,
+    ) -> DHLink:
+        """A DHLink from the Robotics Toolbox's parameter names: revolute (``sigma=0``) gives
+        ``theta = offset``, ``d = d``; prismatic (``sigma=1``) ``theta = theta``, ``d = offset``;
+        ``qlim`` -> ``limits``, ``m``/``r``/``I`` -> ``mass``/``com``/``inertia``, with ``I=(6,)``
+        in the Toolbox's order ``[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` (denavit's ``inertia=(6,)`` is
+        ``[ixx, iyy, izz, ixy, ixz, iyz]``). Motor parameters (``Jm``, ``G``, ``B``, ``Tc``) are
+        forwarded only where ``DHLink`` takes them. Defined in ``denavit/interop.py``."""
 
 @final
 class SingularityReport:
@@ -263,6 +285,54 @@ class Robot:
     def symbolic(self, numeric: bool = False, symbols: Iterable[str] = ..., frame: Optional[str] = None) -> Any:
         """Symbolic A_i, T_0^i and J(q) in the notes' shorthand (a ``denavit.symbolic.SymbolicRobot``;
         needs sympy). Defined in Python (``denavit/__init__.py``), attached to this class."""
+    def to_parts(self) -> dict[str, Any]:
+        """The model as plain values (the keyword arguments of ``from_parts``): per joint
+        ``joint_names``, ``joint_types``, ``joint_axes`` (dof, 3), ``parents`` (-1: world),
+        ``joint_placements`` (dof, 4, 4) parent_from_joint at q = 0, ``masses`` (dof,), ``coms``
+        (dof, 3) and ``inertias`` (dof, 3, 3) about the centre of mass in the joint frame, four
+        limit arrays (+-inf: none); per frame ``frame_names``, ``frame_parents``,
+        ``frame_placements`` (nframes, 4, 4) joint_from_frame, ``frame_kinds``; ``name``,
+        ``end_effector``, ``gravity``, ``mimics``, ``warnings``."""
+    @staticmethod
+    def from_parts(
+        *,
+        name: str,
+        joint_names: Sequence[str],
+        joint_types: Sequence[str],
+        joint_axes: ArrayLike,
+        parents: Sequence[int],
+        joint_placements: ArrayLike,
+        masses: ArrayLike,
+        coms: ArrayLike,
+        inertias: ArrayLike,
+        lower_limits: ArrayLike,
+        upper_limits: ArrayLike,
+        velocity_limits: ArrayLike,
+        effort_limits: ArrayLike,
+        frame_names: Sequence[str],
+        frame_parents: Sequence[int],
+        frame_placements: ArrayLike,
+        frame_kinds: Sequence[str],
+        end_effector: Optional[str] = None,
+        gravity: Optional[ArrayLike] = None,
+        mimics: Sequence[tuple[str, str, float, float]] = ...,
+        warnings: Sequence[str] = ...,
+    ) -> Robot:
+        """A robot from plain values (``to_parts``' keys), every number kept exactly; joints
+        parents first, placements rigid, inertias checked as for a URDF."""
+    def to_pinocchio(self) -> Any:
+        """The robot as a ``pinocchio.Model`` (same joints in the same order, placements,
+        inertias, limits, gravity, every frame; needs ``pin``). Defined in
+        ``denavit/interop.py``."""
+    @staticmethod
+    def from_pinocchio(model: Any, end_effector: Optional[str] = None, name: Optional[str] = None) -> Robot:
+        """A robot from a ``pinocchio.Model`` (revolute and prismatic joints, aligned or not,
+        unbounded revolute joints as one angle; other joints raise UnsupportedJointError
+        naming the joint). Defined in ``denavit/interop.py``."""
+    @staticmethod
+    def from_toolbox(rtb_robot: Any, name: Optional[str] = None) -> Robot:
+        """A robot from a Robotics Toolbox ``DHRobot`` (standard or modified DH): links, offsets,
+        qlim, m, r, I, base, tool, gravity. Defined in ``denavit/interop.py``."""
     def to_bytes(self) -> bytes:
         """The robot as bytes: a versioned, lossless encoding of the model (every number bit for
         bit, +-inf limits, gravity and end effector as set). What pickle stores."""

@@ -11,6 +11,7 @@ mod dynamics;
 mod errors;
 mod export;
 mod ik;
+mod interop;
 mod jacobian;
 mod lagrangian;
 mod pickle;

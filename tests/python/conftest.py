@@ -13,7 +13,17 @@ import sysconfig
 
 import pytest
 
-_ERD_ROOT = os.path.join(sysconfig.get_paths()["purelib"], "cmeel.prefix", "share", "example-robot-data", "robots")
+def _find_erd_root() -> str:
+    # A virtual environment made with --system-site-packages finds the wheel's files outside its
+    # own purelib, so look in every site-packages directory.
+    import site
+
+    dirs = [sysconfig.get_paths()["purelib"], *site.getsitepackages()]
+    candidates = [os.path.join(d, "cmeel.prefix", "share", "example-robot-data", "robots") for d in dirs]
+    return next((c for c in candidates if os.path.isdir(c)), candidates[0])
+
+
+_ERD_ROOT = _find_erd_root()
 
 #: Short names for the URDFs the tests use.
 ERD_ROBOTS = {
