@@ -461,6 +461,13 @@ class IkResult:
     @property
     def orientation_error(self) -> Any:
         """Rotation angle of R* R(q)^T in rad: float, or (N,) array."""
+    @property
+    def detail(self) -> Any:
+        """Why the target was not reached, "" when converged (a list of N for a batch): "outside
+        the workspace: ..." (beyond the reach bound, or no solution even without joint limits,
+        which are then tried), "only outside the joint limits: ..." (a solve without them
+        converges; the offending joints named), "on the workspace boundary", "not converged".
+        Revolute joints without limits come back wrapped into (-pi, pi]."""
 
 @final
 class IkSolutions:

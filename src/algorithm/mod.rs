@@ -9,6 +9,7 @@ pub mod batch;
 pub mod crba;
 pub mod ik;
 pub mod ik_closed;
+pub mod ik_explain;
 pub mod jacobian;
 pub mod kinematics;
 pub mod lagrange;

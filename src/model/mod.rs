@@ -18,6 +18,7 @@ pub mod dh;
 pub mod library;
 pub mod urdf;
 pub mod urdf_export;
+mod urdf_scan;
 
 mod builder;
 mod joint;

@@ -66,6 +66,8 @@ pub fn from_str(xml: &str) -> Result<Model> {
 /// Parse URDF text into a model.
 pub fn from_str_with(xml: &str, options: UrdfOptions) -> Result<Model> {
     check_nesting(xml)?;
+    // urdf-rs names no element for a bad number; the scan finds it first.
+    super::urdf_scan::check(xml)?;
     let robot = urdf_rs::read_from_string(xml).map_err(|e| urdf_err("document", e.to_string()))?;
     convert(&robot, options)
 }
@@ -324,6 +326,14 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                         return Err(urdf_err(
                             &el,
                             format!("axis {:?} is not a direction", j.axis.xyz.0),
+                        ));
+                    }
+                    let norm = axis.norm();
+                    if (norm - 1.0).abs() > 1e-9 {
+                        b.warn(format!(
+                            "{el}: axis {:?} is not a unit vector (norm {norm}); normalised to {:?}",
+                            j.axis.xyz.0,
+                            (axis / norm).as_slice()
                         ));
                     }
                     let jt = if *t == urdf_rs::JointType::Prismatic {

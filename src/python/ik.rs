@@ -6,6 +6,7 @@ use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
 use crate::algorithm::ik::{check_batch, ik_batch_from, IkAxes, IkOptions, IkReport, IkResult};
 use crate::algorithm::ik_closed::{ik_closed_form, ClosedFormTarget};
+use crate::algorithm::ik_explain::explain_batch;
 use crate::spatial::SE3;
 use nalgebra::{Matrix3, Vector3};
 use numpy::{IntoPyArray, PyArray1};
@@ -37,6 +38,10 @@ pub struct PyIkResult {
     /// Rotation angle of R* R(q)^T in rad: float or (N,) array.
     #[pyo3(get)]
     orientation_error: Py<PyAny>,
+    /// Why the target was not reached ("" when converged): outside the workspace or only
+    /// outside the joint limits (a list of N for a batch). See `crate::algorithm::ik_explain`.
+    #[pyo3(get)]
+    detail: Py<PyAny>,
     batched: bool,
 }
 
@@ -323,11 +328,16 @@ impl PyRobot {
             }
             let m: &crate::Model = &model;
             if !batched {
-                let r = self
+                let mut r = [self
                     .with_data(m, |d| {
                         crate::algorithm::ik::ik(m, d, &targets[0], starts.as_deref(), f, &opt)
                     })
-                    .py()?;
+                    .py()?];
+                let detail = py
+                    .detach(|| explain_batch(m, &targets, f, &opt, &mut r))
+                    .py()?
+                    .remove(0);
+                let [r] = r;
                 let rep = &r.report;
                 return Ok(PyIkResult {
                     q: convert::array(py, &[n], r.q.clone())?.unbind(),
@@ -340,10 +350,14 @@ impl PyRobot {
                     attempts: rep.attempts.into_pyobject(py)?.into_any().unbind(),
                     position_error: PyFloat::new(py, rep.position_error).into_any().unbind(),
                     orientation_error: PyFloat::new(py, rep.orientation_error).into_any().unbind(),
+                    detail: PyString::new(py, &detail).into_any().unbind(),
                     batched: false,
                 });
             }
-            let results = solve_batch(py, m, &targets, starts.as_deref(), f, &opt, progress)?;
+            let mut results = solve_batch(py, m, &targets, starts.as_deref(), f, &opt, progress)?;
+            let details = py
+                .detach(|| explain_batch(m, &targets, f, &opt, &mut results))
+                .py()?;
             let k = results.len();
             let q: Vec<f64> = results.iter().flat_map(|r| r.q.iter().copied()).collect();
             let column = |x: &dyn Fn(&IkReport) -> f64| {
@@ -364,6 +378,7 @@ impl PyRobot {
                 attempts: count(&|r| r.attempts),
                 position_error: column(&|r| r.position_error),
                 orientation_error: column(&|r| r.orientation_error),
+                detail: PyList::new(py, details)?.into_any().unbind(),
                 batched: true,
             })
         })

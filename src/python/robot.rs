@@ -798,22 +798,52 @@ impl PyRobot {
                 );
                 if let Some(t) = &m.dh {
                     s.push_str(&format!(", {} DH)\n", t.convention.as_str()));
-                    s.push_str("  link         a      alpha          d      theta  joint\n");
+                    // Shortest round-trip numbers (d = 0.15005 prints 0.15005); angles in
+                    // radians, with degrees alongside for reading.
+                    let angle = |x: f64| {
+                        if x == 0.0 {
+                            "0".to_string()
+                        } else {
+                            let deg = format!("{:.4}", x.to_degrees());
+                            let deg = deg.trim_end_matches('0').trim_end_matches('.');
+                            format!("{x} ({deg}deg)")
+                        }
+                    };
+                    let mut rows = vec![[
+                        "link".to_string(),
+                        "a".into(),
+                        "alpha".into(),
+                        "d".into(),
+                        "theta".into(),
+                        "joint".into(),
+                    ]];
                     for (i, l) in t.links.iter().enumerate() {
-                        s.push_str(&format!(
-                            "  {:>4} {:>9.4} {:>9.2}deg {:>9.4} {:>7.2}deg  {}{}\n",
-                            i + 1,
-                            l.a,
-                            l.alpha.to_degrees(),
-                            l.d,
-                            l.theta.to_degrees(),
-                            l.joint.as_str(),
-                            if l.joint == JointType::Revolute {
-                                " (q adds to theta)"
-                            } else {
-                                " (q adds to d)"
-                            }
-                        ));
+                        let how = if l.joint == JointType::Revolute {
+                            "(q adds to theta)"
+                        } else {
+                            "(q adds to d)"
+                        };
+                        rows.push([
+                            (i + 1).to_string(),
+                            format!("{}", l.a),
+                            angle(l.alpha),
+                            format!("{}", l.d),
+                            angle(l.theta),
+                            format!("{} {how}", l.joint.as_str()),
+                        ]);
+                    }
+                    let mut width = [0usize; 6];
+                    for r in &rows {
+                        for (w, c) in width.iter_mut().zip(r) {
+                            *w = (*w).max(c.len());
+                        }
+                    }
+                    for r in &rows {
+                        s.push_str(&format!("  {:>w$}", r[0], w = width[0]));
+                        for (c, w) in r[1..5].iter().zip(&width[1..5]) {
+                            s.push_str(&format!("  {c:<w$}"));
+                        }
+                        s.push_str(&format!("  {}\n", r[5]));
                     }
                     s.pop();
                 } else {

@@ -135,7 +135,9 @@ def test_zero_dof_robots_load_and_evaluate():
 
 def test_unknown_elements_meshes_and_transmissions_are_ignored():
     robot = dv.Robot.from_urdf(os.path.join(ODD_URDF, "unknown_elements.urdf"))
-    assert robot.joint_names == ["j1"] and robot.warnings == []
+    assert robot.joint_names == ["j1"]
+    # Only the axis note: the unknown elements pass without a word.
+    assert len(robot.warnings) == 1 and "axis [1.0, 1.0, 0.0] is not a unit vector" in robot.warnings[0]
     # The axis [1, 1, 0] is normalised: a quarter turn maps x to (x+y)/2 + z/sqrt(2) ...
     t = robot.fk([np.pi], frame="l1")
     assert np.allclose(t[:3, :3], [[0, 1, 0], [1, 0, 0], [0, 0, -1]], atol=1e-12)
