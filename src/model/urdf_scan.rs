@@ -167,6 +167,8 @@ pub(crate) fn check(xml: &str) -> Result<()> {
     let mut stack: Vec<(&str, bool)> = Vec::new();
     // The named owner of the current element (link 'x', joint 'y', material 'z').
     let mut owner: Vec<(usize, String)> = Vec::new();
+    // How many links, joints and materials came so far (to name one without a name).
+    let mut seen: std::collections::BTreeMap<&str, usize> = Default::default();
     let mut i = 0usize;
     while let Some(lt) = find(i, "<") {
         let rest = &xml[lt + 1..];
@@ -226,7 +228,12 @@ pub(crate) fn check(xml: &str) -> Result<()> {
                 .map(|(_, v)| v.as_str())
         };
         if matches!(tag.name, "link" | "joint" | "material") {
-            let label = format!("{} '{}'", tag.name, attr("name").unwrap_or(""));
+            let count = seen.entry(tag.name).or_insert(0usize);
+            *count += 1;
+            let label = match attr("name") {
+                Some(n) => format!("{} '{n}'", tag.name),
+                None => format!("{} #{count}", tag.name),
+            };
             owner.push((stack.len(), label));
         }
         let locate = |stack: &[(&str, bool)], owner: &[(usize, String)]| {

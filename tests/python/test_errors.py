@@ -65,7 +65,7 @@ URDF_CASES = [
     ("mimic_nan_multiplier", dv.UrdfError, "joint 'j2' <mimic>: multiplier NaN"),
     ("deep_nesting", dv.UrdfError, "nested more than 128 deep"),
     ("joint_without_parent", dv.UrdfError, "missing field `parent`"),
-    ("link_without_name", dv.UrdfError, "missing field `name`"),
+    ("link_without_name", dv.UrdfError, "link #1: <link>: the required attribute 'name' is missing (line 3)"),
     ("not_psd_body", dv.UrdfError, "body moved by joint 'j1'"),
 ]
 
