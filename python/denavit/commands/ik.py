@@ -15,8 +15,9 @@ HELP = """Inverse kinematics for a target given as x y z (position only) or x y 
 (a full pose; rpy in the URDF convention R = Rz(yaw) Ry(pitch) Rx(roll), radians unless --deg).
 
 Numeric (default): Levenberg-Marquardt with adaptive damping, joint limits honoured, seeded
-random restarts; prints q, the status (converged / not_converged / unreachable / singular) and
-the position and orientation errors. Exit status 0 when it converged, 1 otherwise.
+random restarts; prints q, the status (converged / not_converged / unreachable / singular),
+the position and orientation errors and, when it missed, why (outside the workspace, or only
+outside the joint limits). Exit status 0 when it converged, 1 otherwise.
 
 --all: every closed-form solution (PPP, planar 2R, spherical-wrist 6R arms such as the Puma 560
 and the notes' elbow arm, UR-type arms), each marked inside or outside the joint limits, with the
@@ -34,7 +35,7 @@ Examples:
 
 
 #: The fields of an IkResult the CLI prints as JSON.
-RESULT_FIELDS = ("q", "success", "status", "iterations", "attempts", "position_error", "orientation_error")
+RESULT_FIELDS = ("q", "success", "status", "iterations", "attempts", "position_error", "orientation_error", "detail")
 
 
 def register(sub) -> None:
@@ -121,6 +122,8 @@ def run_many(robot, args) -> int:
             ori = "" if is_position else f", ori {res.orientation_error[k]:.1e} rad"
             print(f"  {k + 1:>4}: {res.status[k]:<13} pos {res.position_error[k]:.1e} m{ori}"
                   f"  q = {fmt_vector(_angles(robot, res.q[k], args.deg))}")
+            if res.detail[k]:
+                print(f"        {res.detail[k]}")
     return 0 if ok == n else 1
 
 
@@ -172,6 +175,8 @@ def run(args) -> int:
         print(f"  q = {fmt_vector(_angles(robot, res.q, args.deg), prec=6)}  ({unit})")
         ori = "" if is_position else f", orientation error {res.orientation_error:.3e} rad"
         print(f"  position error {res.position_error:.3e} m{ori}")
+        if res.detail:
+            print(f"  {res.detail}")
     return 0 if res.success else 1
 
 
