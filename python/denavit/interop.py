@@ -163,9 +163,12 @@ def _pin_joint(pin, j, name: str):
     if short in unaligned:
         t, cont = unaligned[short]
         return t, np.array(j.extract().axis, dtype=float), cont
+    hint = ""
+    if short == "JointModelFreeFlyer":
+        hint = "; for a floating-base robot convert the model built without a root joint (pin.buildModelFromUrdf(path))"
     raise _core.UnsupportedJointError(
         f"joint '{name}' is a Pinocchio {short} (nq={j.nq}, nv={j.nv}); denavit models revolute and "
-        "prismatic joints only (JointModelR*/P*, RUB* and their Unaligned forms)"
+        f"prismatic joints only (JointModelR*/P*, RUB* and their Unaligned forms){hint}"
     )
 
 
