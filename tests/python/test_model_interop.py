@@ -267,9 +267,9 @@ def test_from_toolbox_matches_the_toolbox(case):
         qd, qdd = RNG.normal(size=tb.n), RNG.normal(size=tb.n)
         np.testing.assert_allclose(robot.fk(q), tb.fkine(q).A, atol=1e-12)
         np.testing.assert_allclose(robot.jacobian(q), tb.jacob0(q), atol=1e-12)
-        np.testing.assert_allclose(robot.inverse_dynamics(q, qd, qdd), tb.rne(q, qd, qdd), atol=1e-9)
-        np.testing.assert_allclose(robot.mass_matrix(q), tb.inertia(q), atol=1e-10)
-        np.testing.assert_allclose(robot.gravity_torques(q), tb.gravload(q), atol=1e-9)
+        np.testing.assert_allclose(robot.inverse_dynamics(q, qd, qdd), tb.rne(q, qd, qdd), atol=1e-12)
+        np.testing.assert_allclose(robot.mass_matrix(q), tb.inertia(q), atol=1e-12)
+        np.testing.assert_allclose(robot.gravity_torques(q), tb.gravload(q), atol=1e-12)
 
 
 def test_from_toolbox_refuses_non_dh_robots():
