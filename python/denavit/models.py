@@ -20,9 +20,16 @@ def elbow_spherical_wrist(d1: float = 0.4, a2: float = 0.4, a3: float = 0.35, d6
     return _core.model_elbow_spherical_wrist(d1, a2, a3, d6)
 
 
-def puma560() -> Robot:
-    """Puma 560, standard DH (Corke) with Armstrong-Khatib-Burdick inertial parameters, no motor inertia."""
-    return _core.model_puma560()
+def puma560(motors: bool = False) -> Robot:
+    """Puma 560, standard DH (Corke) with Armstrong-Khatib-Burdick inertial parameters.
+
+    ``motors=False`` (default): the rigid links only. ``motors=True``: with the motor inertias
+    ``Jm``, gear ratios ``G``, viscous ``B`` and Coulomb ``Tc`` friction of the Robotics
+    Toolbox's ``mdl_puma560`` / ``models.DH.Puma560`` (Corke and Armstrong-Helouvry, ICRA 1994),
+    on the joints as ``armature = Jm G^2``, ``viscous_friction = B G^2``,
+    ``coulomb_friction = |G| (Tc+, Tc-)``.
+    """
+    return _core.model_puma560(motors)
 
 
 def stanford() -> Robot:

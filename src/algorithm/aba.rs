@@ -1,14 +1,19 @@
 //! Articulated-body algorithm (ABA): forward dynamics
-//! `qddot = D(q)^-1 (tau - C(q, qdot) qdot - g(q) + sum_i J_i^T f_ext_i)` in O(n).
+//! `qddot = D(q)^-1 (tau - C(q, qdot) qdot - g(q) - F(qdot) + sum_i J_i^T f_ext_i)` in O(n), with
+//! `D` including the armature and `F` the joint friction of [`super::actuator`] (the exact
+//! inverse of [`super::rnea`]).
 //!
 //! Featherstone's three passes in local joint frames (as Pinocchio): forward `0..n` for body
 //! velocities `v_i`, velocity-product accelerations `c_i = v_i x S_i qdot_i` and bias forces
 //! `pA_i = v_i x* I_i v_i - f_ext_i`; backward `n..0` for the articulated inertias
-//! `IA_i` (6x6) and biases, with `U_i = IA_i S_i`, `D_i = S_i^T U_i`, `u_i = tau_i - S_i^T pA_i`;
+//! `IA_i` (6x6) and biases, with `U_i = IA_i S_i`, `D_i = S_i^T U_i + armature_i` (the rotor
+//! turns with the joint only, so it adds to the joint's own inertia and nothing else),
+//! `u_i = tau_i - F_i(qdot_i) - S_i^T pA_i`;
 //! forward `0..n` for `qddot_i = (u_i - U_i^T a'_i) / D_i`. Gravity enters as the base
 //! accelerating at `-g`. A joint whose `D_i` is not positive (a massless subtree, so `D(q)` is
 //! singular) is reported as [`Error::NotPositiveDefinite`] rather than dividing by zero.
 
+use super::actuator::friction_torque;
 use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -104,6 +109,17 @@ pub fn aba_unchecked(
     f_ext: Option<&[Force]>,
 ) -> Result<()> {
     forward_kinematics_unchecked(model, data, q);
+    aba_passes(model, data, v, tau, f_ext)
+}
+
+/// The ABA's three passes with the kinematics already at `q` (`data.parent_from_joint`).
+pub(crate) fn aba_passes(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<()> {
     let n = model.dof();
     let a_base = Motion::new(-model.gravity, Vector3::zeros());
     // Pass 1 (forward): velocities, velocity-product terms c_i, rigid inertias and bias forces.
@@ -144,7 +160,8 @@ pub fn aba_unchecked(
                 (u, s.dot(&u), s.dot(&pa))
             }
         };
-        let scale = ia.max_diagonal();
+        let d = d + model.armature[i];
+        let scale = ia.max_diagonal().max(model.armature[i]);
         if !d.is_finite() || d <= 1e-12 * scale {
             return Err(Error::NotPositiveDefinite {
                 what: "joint-space inertia D(q)".into(),
@@ -154,7 +171,7 @@ pub fn aba_unchecked(
                 ),
             });
         }
-        let u = tau[i] - s_pa;
+        let u = tau[i] - friction_torque(model, i, v[i]) - s_pa;
         data.aba_u[i] = u_vec.to_vector();
         data.aba_d[i] = d;
         data.aba_bias[i] = u;

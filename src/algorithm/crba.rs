@@ -1,5 +1,7 @@
 //! Composite rigid-body algorithm (CRBA): the joint-space mass matrix
-//! `D(q) = sum_b J_b^T I_b J_b` (n x n, symmetric positive definite for a fully massive tree).
+//! `D(q) = sum_b J_b^T I_b J_b + diag(armature)` (n x n, symmetric positive definite for a fully
+//! massive tree; the armature, the reflected rotor inertias of [`super::actuator`], is zero
+//! unless the model has it).
 //!
 //! Featherstone's two passes, with the composite inertias in world coordinates: the forward
 //! pass is forward kinematics (`0..n`) plus each body's inertia (a [`crate::spatial::SpatialInertia`] about the
@@ -61,7 +63,7 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     for i in (0..n).rev() {
         let s_i = data.world_axis[i];
         let f = data.world_ycrb[i].mul_motion(&s_i);
-        m[i * n + i] = s_i.dot(&f);
+        m[i * n + i] = s_i.dot(&f) + model.armature[i];
         let mut j = model.parents[i];
         while let Some(k) = j {
             let d_ik = data.world_axis[k].dot(&f);

@@ -5,6 +5,7 @@
 //! the checks for callers that have already made them (batches, inner loops).
 
 pub mod aba;
+pub mod actuator;
 pub mod batch;
 pub mod crba;
 pub mod ik;
@@ -14,6 +15,7 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod rnea;
 pub mod singularity;
+pub mod wrench;
 
 pub use aba::{aba, aba_with_external};
 pub use crba::crba;

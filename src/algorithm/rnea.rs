@@ -1,6 +1,8 @@
 //! Recursive Newton-Euler algorithm (RNEA): inverse dynamics
-//! `tau = D(q) qddot + C(q, qdot) qdot + g(q) - sum_i J_i^T f_ext_i`, and its special cases
-//! [`nonlinear_effects`] (`C qdot + g`) and [`gravity_torques`] (`g`).
+//! `tau = D(q) qddot + C(q, qdot) qdot + g(q) + tau_act(qdot, qddot) - sum_i J_i^T f_ext_i`, and
+//! its special cases [`nonlinear_effects`] (`C qdot + g + F(qdot)`, friction included) and
+//! [`gravity_torques`] (`g`). `tau_act = armature qddot + F(qdot)` are the actuator terms of
+//! [`super::actuator`] (zero unless the model has them); `D(q)` here is the rigid-body one.
 //!
 //! Featherstone's two passes in local joint frames (as Pinocchio): a forward pass over joints
 //! `0..n` propagates body velocities `v_i` and accelerations `a_i` (gravity enters as the base
@@ -9,6 +11,7 @@
 //! What does not live here: the mass matrix (`crba`), forward dynamics (`aba`), the Coriolis
 //! matrix and energies (`lagrange`).
 
+use super::actuator::actuator_torque;
 use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -16,7 +19,8 @@ use crate::model::Model;
 use crate::spatial::{Force, Motion};
 use nalgebra::DVector;
 
-/// RNEA inverse dynamics `tau = D(q) qddot + C(q, qdot) qdot + g(q)` (n each); the result is
+/// RNEA inverse dynamics `tau = D(q) qddot + C(q, qdot) qdot + g(q) + tau_act` (n each;
+/// `tau_act` the actuator terms, see [`super::actuator`]); the result is
 /// `data.tau`. Also fills `data.v`, `data.a` (gravity included) and `data.f` (joint frames).
 /// Checks that `q`, `v`, `a` have `dof` finite entries.
 ///
@@ -58,7 +62,8 @@ pub fn rnea_with_external<'a>(
     Ok(&data.tau)
 }
 
-/// Nonlinear effects `h(q, qdot) = C(q, qdot) qdot + g(q)` (n) by the RNEA with `qddot = 0`;
+/// Nonlinear effects `h(q, qdot) = C(q, qdot) qdot + g(q) + F(qdot)` (n; `F` the joint
+/// friction, zero unless the model has it) by the RNEA with `qddot = 0`;
 /// the result is `data.tau`.
 pub fn nonlinear_effects<'a>(
     model: &Model,
@@ -95,6 +100,17 @@ pub fn rnea_unchecked(
     f_ext: Option<&[Force]>,
 ) {
     forward_kinematics_unchecked(model, data, q);
+    rnea_passes(model, data, v, a, f_ext);
+}
+
+/// The RNEA's two passes with the kinematics already at `q` (`data.parent_from_joint`).
+pub(crate) fn rnea_passes(
+    model: &Model,
+    data: &mut Data,
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+) {
     let n = model.dof();
     // The base accelerates upwards at -g: every body then feels gravity through its inertia.
     let a_base = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
@@ -120,10 +136,12 @@ pub fn rnea_unchecked(
         data.a[i] = ai;
         data.f[i] = fi;
     }
-    // Backward pass: project on the joint axes, pass the force to the parent.
+    // Backward pass: project on the joint axes (plus the joint's actuator torque), pass the
+    // force to the parent.
     for i in (0..n).rev() {
         let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
-        data.tau[i] = s.dot(&data.f[i]);
+        let (qd, qdd) = (v.map_or(0.0, |v| v[i]), a.map_or(0.0, |a| a[i]));
+        data.tau[i] = s.dot(&data.f[i]) + actuator_torque(model, i, qd, qdd);
         if let Some(p) = model.parents[i] {
             let f_parent = data.parent_from_joint[i].act_force(&data.f[i]);
             data.f[p] += f_parent;

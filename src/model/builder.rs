@@ -42,6 +42,9 @@ impl ModelBuilder {
                 upper_limits: vec![],
                 velocity_limits: vec![],
                 effort_limits: vec![],
+                armature: vec![],
+                viscous_friction: vec![],
+                coulomb_friction: vec![],
                 children: vec![],
                 frames: vec![],
                 end_effector: 0,
@@ -100,6 +103,9 @@ impl ModelBuilder {
         m.upper_limits.push(hi);
         m.velocity_limits.push(f64::INFINITY);
         m.effort_limits.push(f64::INFINITY);
+        m.armature.push(0.0);
+        m.viscous_friction.push(0.0);
+        m.coulomb_friction.push([0.0, 0.0]);
         m.children.push(vec![]);
         if let Some(p) = parent {
             m.children[p].push(idx);
@@ -111,6 +117,31 @@ impl ModelBuilder {
     pub fn set_joint_dynamics_limits(&mut self, joint: usize, velocity: f64, effort: f64) {
         self.model.velocity_limits[joint] = velocity;
         self.model.effort_limits[joint] = effort;
+    }
+
+    /// Set a joint's actuator terms, link side: `armature` (reflected rotor inertia `Jm G^2`),
+    /// `viscous` friction (`B G^2`) and Coulomb friction `[tau_plus, tau_minus]`
+    /// (`|G| (Tc+, Tc-)`, `tau_plus >= 0 >= tau_minus`). See [`crate::algorithm::actuator`].
+    pub fn set_joint_actuator(
+        &mut self,
+        joint: usize,
+        armature: f64,
+        viscous: f64,
+        coulomb: [f64; 2],
+    ) -> Result<()> {
+        let Some(name) = self.model.joint_names.get(joint) else {
+            return Err(Error::InvalidParameter {
+                what: "joint index".into(),
+                message: format!("no joint {joint} (have {})", self.model.joint_names.len()),
+            });
+        };
+        super::check_actuator_value(&format!("armature of joint '{name}'"), armature)?;
+        super::check_actuator_value(&format!("viscous friction of joint '{name}'"), viscous)?;
+        super::check_coulomb(&format!("Coulomb friction of joint '{name}'"), coulomb)?;
+        self.model.armature[joint] = armature;
+        self.model.viscous_friction[joint] = viscous;
+        self.model.coulomb_friction[joint] = coulomb;
+        Ok(())
     }
 
     /// Add an inertia (expressed in the joint's frame, or world frame for `None`) to a body.

@@ -39,6 +39,10 @@
 //! mass = 1.0                 # optional, kg
 //! com = [0.0, 0.0, 0.1]      # optional, in link frame i, m
 //! inertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]  # optional [ixx, iyy, izz, ixy, ixz, iyz] about the com, link-frame axes
+//! motor_inertia = 200e-6     # optional, motor side (the Robotics Toolbox's Jm), kg m^2
+//! gear_ratio = -62.6111      # optional, default 1 (the Toolbox's G)
+//! viscous_friction = 1.48e-3 # optional, motor side (the Toolbox's B), N m s/rad
+//! coulomb_friction = [0.395, -0.435]  # optional, motor side [Tc+, Tc-] N m, or one number c = [c, -c]
 //! ```
 //! Unknown keys are an error, so that a misspelt key is never silently ignored.
 
@@ -110,6 +114,18 @@ pub struct DhLink {
     pub com: Vector3<f64>,
     /// Inertia about the centre of mass, link-frame axes, kg m^2.
     pub inertia: Matrix3<f64>,
+    /// Motor (rotor) inertia `Jm`, motor side, kg m^2 (the Robotics Toolbox's `Jm`). The joint
+    /// gets armature `Jm G^2`.
+    pub motor_inertia: f64,
+    /// Gear ratio `G` (motor turns per joint turn, may be negative; the Toolbox's `G`).
+    /// Default 1.
+    pub gear_ratio: f64,
+    /// Viscous friction `B`, motor side, N m s/rad (the Toolbox's `B`). The joint gets `B G^2`.
+    pub viscous_friction: f64,
+    /// Coulomb friction `[Tc+, Tc-]`, motor side, N m: the friction torque for positive and for
+    /// negative joint velocity, `Tc+ >= 0 >= Tc-` (the Toolbox's `Tc`). The joint gets
+    /// `|G| [Tc+, Tc-]`.
+    pub coulomb_friction: [f64; 2],
 }
 
 impl DhLink {
@@ -128,6 +144,10 @@ impl DhLink {
             mass: 0.0,
             com: Vector3::zeros(),
             inertia: Matrix3::zeros(),
+            motor_inertia: 0.0,
+            gear_ratio: 1.0,
+            viscous_friction: 0.0,
+            coulomb_friction: [0.0, 0.0],
         }
     }
 
@@ -151,6 +171,28 @@ impl DhLink {
         self.com = Vector3::from(com);
         self.inertia = inertia;
         self
+    }
+
+    /// With a motor, motor side as in the Robotics Toolbox: rotor inertia `jm`, gear ratio `g`,
+    /// viscous friction `b` and Coulomb friction `tc = [Tc+, Tc-]`.
+    pub fn with_motor(mut self, jm: f64, g: f64, b: f64, tc: [f64; 2]) -> Self {
+        self.motor_inertia = jm;
+        self.gear_ratio = g;
+        self.viscous_friction = b;
+        self.coulomb_friction = tc;
+        self
+    }
+
+    /// The link-side actuator terms `(armature, viscous, [coulomb+, coulomb-])` =
+    /// `(Jm G^2, B G^2, |G| [Tc+, Tc-])` (the Toolbox's `Link.friction` and its `rne`).
+    pub fn link_side_actuator(&self) -> (f64, f64, [f64; 2]) {
+        let g = self.gear_ratio;
+        let [tp, tm] = self.coulomb_friction;
+        (
+            self.motor_inertia * g * g,
+            self.viscous_friction * g * g,
+            [g.abs() * tp, g.abs() * tm],
+        )
     }
 
     /// With a joint name.
@@ -310,6 +352,30 @@ impl DhTable {
                 l.velocity_limit.unwrap_or(f64::INFINITY),
                 l.effort_limit.unwrap_or(f64::INFINITY),
             );
+            let motor = [
+                l.motor_inertia,
+                l.gear_ratio,
+                l.viscous_friction,
+                l.coulomb_friction[0],
+                l.coulomb_friction[1],
+            ];
+            if let Some(x) = motor
+                .iter()
+                .find(|x| !x.is_finite() || x.abs() > MAX_MAGNITUDE)
+            {
+                return Err(Error::DhTable {
+                    message: format!(
+                        "link {i}: motor parameter {x:e} (Jm, G, B or Tc) is not finite or huge"
+                    ),
+                });
+            }
+            let (armature, viscous, coulomb) = l.link_side_actuator();
+            b.set_joint_actuator(j, armature, viscous, coulomb)
+                .map_err(|e| Error::DhTable {
+                    message: format!(
+                        "link {i}: {e} (motor side: Jm >= 0, B >= 0, Tc = [Tc+ >= 0, Tc- <= 0])"
+                    ),
+                })?;
             let inertia = Inertia::try_new(l.mass, l.com, l.inertia, &format!("link {i}"))?;
             for issue in inertia.physical_issues() {
                 b.warn(format!("link {i} inertia: {issue}"));
@@ -401,6 +467,18 @@ struct LinkFile {
     mass: Option<f64>,
     com: Option<[f64; 3]>,
     inertia: Option<Vec<f64>>,
+    motor_inertia: Option<f64>,
+    gear_ratio: Option<f64>,
+    viscous_friction: Option<f64>,
+    coulomb_friction: Option<OneOrTwo>,
+}
+
+/// A Coulomb friction entry: `c` (symmetric, `[c, -c]`) or `[Tc+, Tc-]`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum OneOrTwo {
+    One(f64),
+    Two([f64; 2]),
 }
 
 impl DhFile {
@@ -470,6 +548,14 @@ impl DhFile {
                 mass: l.mass.unwrap_or(0.0),
                 com: Vector3::from(l.com.unwrap_or([0.0; 3])),
                 inertia,
+                motor_inertia: l.motor_inertia.unwrap_or(0.0),
+                gear_ratio: l.gear_ratio.unwrap_or(1.0),
+                viscous_friction: l.viscous_friction.unwrap_or(0.0),
+                coulomb_friction: match l.coulomb_friction {
+                    None => [0.0, 0.0],
+                    Some(OneOrTwo::One(c)) => [c, -c],
+                    Some(OneOrTwo::Two(c)) => c,
+                },
             });
         }
         let table = DhTable {

@@ -5,6 +5,7 @@
 //! | [`cartesian`] | the course notes' PPP arm (example 5) | 3 prismatic |
 //! | [`elbow_spherical_wrist`] | the notes' 6-DOF elbow arm with spherical wrist (example 6) | 6 revolute |
 //! | [`puma560`] | Unimation Puma 560, standard DH, Armstrong/Corke inertial parameters | 6 revolute |
+//! | [`puma560_with_motors`] | the same with the Toolbox's motor inertias, gear ratios and friction | 6 revolute |
 //! | [`stanford`] | the Stanford arm (Scheinman), standard DH | 5 revolute + 1 prismatic |
 //! | [`ur5`] | Universal Robots UR5, UR's DH and masses | 6 revolute |
 //! | [`planar_2r`] | a planar elbow arm with uniform rods, gravity along -y | 2 revolute |
@@ -195,6 +196,40 @@ pub fn puma560() -> Result<Model> {
         .map(|(l, (lo, hi))| l.with_limits(lo * DEG, hi * DEG))
         .collect();
     DhTable::new(DhConvention::Standard, links).to_model("puma560")
+}
+
+/// The [`puma560`] with its motors, as in the Robotics Toolbox's `mdl_puma560` (MATLAB) and
+/// `models.DH.Puma560` (Python), from Corke and Armstrong-Helouvry, "A search for consensus among
+/// model parameters reported for the PUMA 560 robot" (ICRA 1994), motor side:
+/// rotor inertia `Jm = [200, 200, 200, 33, 33, 33] 1e-6` kg m^2, gear ratio
+/// `G = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686]`, viscous friction
+/// `B = [1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6]` N m s/rad and Coulomb friction
+/// `Tc = [Tc+, Tc-]` = `[0.395, -0.435]`, `[0.126, -0.071]`, `[0.132, -0.105]`,
+/// `[11.2e-3, -16.9e-3]`, `[9.26e-3, -14.5e-3]`, `[3.96e-3, -10.5e-3]` N m. The joints get
+/// armature `Jm G^2`, viscous friction `B G^2` and Coulomb friction `|G| Tc`
+/// ([`crate::algorithm::actuator`]).
+pub fn puma560_with_motors() -> Result<Model> {
+    const JM: [f64; 6] = [200e-6, 200e-6, 200e-6, 33e-6, 33e-6, 33e-6];
+    const G: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
+    const B: [f64; 6] = [1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6];
+    const TC: [[f64; 2]; 6] = [
+        [0.395, -0.435],
+        [0.126, -0.071],
+        [0.132, -0.105],
+        [11.2e-3, -16.9e-3],
+        [9.26e-3, -14.5e-3],
+        [3.96e-3, -10.5e-3],
+    ];
+    let rigid = puma560()?;
+    let Some(mut table) = rigid.dh else {
+        return Err(crate::Error::DhTable {
+            message: "puma560 lost its DH table".into(),
+        });
+    };
+    for (k, l) in table.links.iter_mut().enumerate() {
+        *l = l.clone().with_motor(JM[k], G[k], B[k], TC[k]);
+    }
+    table.to_model("puma560")
 }
 
 /// The Stanford arm (Scheinman 1969), standard DH as in Corke's `mdl_stanford` (Robotics

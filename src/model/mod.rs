@@ -96,6 +96,17 @@ pub struct Model {
     pub velocity_limits: Vec<f64>,
     /// Effort limits (n), N m or N; `+inf` when unknown.
     pub effort_limits: Vec<f64>,
+    /// Armature (n), kg m^2 or kg: the rotor inertia reflected through the gearbox,
+    /// `Jm G^2`, added to `D_ii` (as Pinocchio's `model.armature`). Zero by default.
+    /// See [`crate::algorithm::actuator`].
+    pub armature: Vec<f64>,
+    /// Viscous friction (n), N m s/rad or N s/m, link side (`B G^2` of a motor-side `B`):
+    /// inverse dynamics adds `viscous_friction[i] * qdot[i]`. Zero by default.
+    pub viscous_friction: Vec<f64>,
+    /// Coulomb friction (n) as `[tau_plus, tau_minus]`, N m or N, link side (`|G| (Tc+, Tc-)`):
+    /// inverse dynamics adds `tau_plus` when `qdot[i] > 0`, `tau_minus` (<= 0) when
+    /// `qdot[i] < 0` and nothing at `qdot[i] = 0` (no stiction). Zero by default.
+    pub coulomb_friction: Vec<[f64; 2]>,
     /// Children of each joint (n).
     pub children: Vec<Vec<usize>>,
     /// The named frames.
@@ -112,6 +123,38 @@ pub struct Model {
     pub dh: Option<dh::DhTable>,
     /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
     pub warnings: Vec<String>,
+}
+
+/// Largest armature or friction coefficient accepted (larger finite numbers are surely a unit
+/// error and overflow the torques).
+pub const MAX_ACTUATOR_VALUE: f64 = 1e9;
+
+/// An armature or viscous coefficient must be finite, `>= 0` and at most
+/// [`MAX_ACTUATOR_VALUE`].
+pub(crate) fn check_actuator_value(what: &str, x: f64) -> Result<()> {
+    if !x.is_finite() || x < 0.0 || x > MAX_ACTUATOR_VALUE {
+        return Err(Error::InvalidParameter {
+            what: what.into(),
+            message: format!("{x} must be a finite number in [0, {MAX_ACTUATOR_VALUE:e}]"),
+        });
+    }
+    Ok(())
+}
+
+/// A Coulomb pair `[tau_plus, tau_minus]` must have `tau_plus >= 0 >= tau_minus` (friction opposes
+/// the motion: the Robotics Toolbox's `Tc = [Tc+, Tc-]` with `Tc- < 0`).
+pub(crate) fn check_coulomb(what: &str, c: [f64; 2]) -> Result<()> {
+    let ok = |x: f64| x.is_finite() && x.abs() <= MAX_ACTUATOR_VALUE;
+    if !ok(c[0]) || !ok(c[1]) || c[0] < 0.0 || c[1] > 0.0 {
+        return Err(Error::InvalidParameter {
+            what: what.into(),
+            message: format!(
+                "[{}, {}] must be [tau_plus >= 0, tau_minus <= 0] (the torque for positive and for negative joint velocity; a single number c means [c, -c])",
+                c[0], c[1]
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The default gravity, `[0, 0, -9.81]` m/s^2.
@@ -170,6 +213,60 @@ impl Model {
         crate::error::check_finite("gravity", g.as_slice())?;
         self.gravity = g;
         Ok(())
+    }
+
+    /// Set the armature of every joint (n values, kg m^2 or kg, each finite and >= 0).
+    pub fn set_armature(&mut self, armature: &[f64]) -> Result<()> {
+        crate::error::check_vector("armature", armature, self.dof())?;
+        for (i, &x) in armature.iter().enumerate() {
+            check_actuator_value(&format!("armature of joint '{}'", self.joint_names[i]), x)?;
+        }
+        self.armature = armature.to_vec();
+        Ok(())
+    }
+
+    /// Set the link-side viscous friction of every joint (n values, each finite and >= 0).
+    pub fn set_viscous_friction(&mut self, viscous: &[f64]) -> Result<()> {
+        crate::error::check_vector("viscous_friction", viscous, self.dof())?;
+        for (i, &x) in viscous.iter().enumerate() {
+            let what = format!("viscous friction of joint '{}'", self.joint_names[i]);
+            check_actuator_value(&what, x)?;
+        }
+        self.viscous_friction = viscous.to_vec();
+        Ok(())
+    }
+
+    /// Set the link-side Coulomb friction of every joint, `[tau_plus, tau_minus]` (n pairs,
+    /// `tau_plus >= 0`, `tau_minus <= 0`, the Robotics Toolbox's sign convention).
+    pub fn set_coulomb_friction(&mut self, coulomb: &[[f64; 2]]) -> Result<()> {
+        if coulomb.len() != self.dof() {
+            return Err(Error::SizeMismatch {
+                what: "coulomb_friction (one [tau_plus, tau_minus] per joint)".into(),
+                expected: self.dof(),
+                got: coulomb.len(),
+            });
+        }
+        for (i, c) in coulomb.iter().enumerate() {
+            check_coulomb(
+                &format!("Coulomb friction of joint '{}'", self.joint_names[i]),
+                *c,
+            )?;
+        }
+        self.coulomb_friction = coulomb.to_vec();
+        Ok(())
+    }
+
+    /// Whether any joint has armature or friction (otherwise the dynamics are the rigid-body
+    /// ones).
+    pub fn has_actuators(&self) -> bool {
+        self.armature
+            .iter()
+            .chain(&self.viscous_friction)
+            .any(|&x| x != 0.0)
+            || self
+                .coulomb_friction
+                .iter()
+                .any(|c| c[0] != 0.0 || c[1] != 0.0)
     }
 
     /// Set the default end-effector frame by name.

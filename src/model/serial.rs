@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 
 const MAGIC: &[u8; 4] = b"DNVT";
 /// Bump when `Model` (or anything in it) changes shape; old bytes are then refused by name.
-const VERSION: u8 = 1;
+const VERSION: u8 = 2;
 
 fn bad(message: impl Into<String>) -> Error {
     Error::InvalidParameter {
@@ -81,6 +81,9 @@ impl Model {
             ("upper_limits", self.upper_limits.len()),
             ("velocity_limits", self.velocity_limits.len()),
             ("effort_limits", self.effort_limits.len()),
+            ("armature", self.armature.len()),
+            ("viscous_friction", self.viscous_friction.len()),
+            ("coulomb_friction", self.coulomb_friction.len()),
             ("children", self.children.len()),
         ];
         for (what, len) in sizes {
@@ -119,6 +122,12 @@ impl Model {
             if self.velocity_limits[i].is_nan() || self.effort_limits[i].is_nan() {
                 return Err(bad(format!("velocity/effort limit of joint {i} is NaN")));
             }
+        }
+        for i in 0..n {
+            let what = format!("actuator of joint {i}");
+            super::check_actuator_value(&what, self.armature[i])?;
+            super::check_actuator_value(&what, self.viscous_friction[i])?;
+            super::check_coulomb(&what, self.coulomb_friction[i])?;
         }
         let se3_finite = |t: &crate::SE3| t.rot.iter().chain(t.trans.iter()).all(|x| x.is_finite());
         let inertia_finite = |i: &crate::Inertia| {

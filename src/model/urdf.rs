@@ -56,6 +56,12 @@ pub struct UrdfOptions {
     /// (Talos, Romeo, Tiago) break the triangle inequality or PSD by round-off, and Pinocchio
     /// loads them.
     pub strict_inertia: bool,
+    /// Load each joint's `<dynamics damping friction>` as link-side viscous friction
+    /// (`damping`) and symmetric Coulomb friction (`[friction, -friction]`), see
+    /// [`crate::algorithm::actuator`]. Default `false`, as Pinocchio, whose algorithms ignore
+    /// them: URDF damping is often a simulator setting (the Panda's 0.003, the iiwa's 0.5), and
+    /// turning it on by default would change every existing result.
+    pub friction: bool,
 }
 
 /// Parse URDF text into a model (default options).
@@ -374,6 +380,12 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                         f64::INFINITY
                     };
                     b.set_joint_dynamics_limits(ji, vel, eff);
+                    if let (true, Some(dy)) = (options.friction, &j.dynamics) {
+                        b.set_joint_actuator(ji, 0.0, dy.damping, [dy.friction, -dy.friction])
+                            .map_err(|e| {
+                                urdf_err(&el, format!("<dynamics damping friction>: {e}"))
+                            })?;
+                    }
                     urdf_to_joint.insert(k, ji);
                     link_at[c] = Some((Some(ji), SE3::identity()));
                     b.add_inertia(ji, inertia);

@@ -23,6 +23,10 @@
 //! that `Rz(yaw) Ry(pitch) Rx(roll)` reproduces the matrix to rounding even at pitch = ±90 deg, so
 //! reading the URDF back gives the same kinematics and dynamics to ~1e-15.
 //!
+//! A joint's viscous and symmetric Coulomb friction become `<dynamics damping friction>` (read
+//! back with `UrdfOptions::friction`); armature and asymmetric Coulomb friction have no URDF
+//! element and are recorded in a comment on the joint.
+//!
 //! Joints are written depth first with each body's children in joint order, so reading the file
 //! back gives the same joint (coordinate) order; the end-effector frame is written last, so
 //! denavit's URDF reader picks it as the default end effector again. Gravity and DH parameters
@@ -419,6 +423,25 @@ fn write_joint(out: &mut String, model: &Model, j: usize, parent: &str, child: &
             "    <limit lower=\"0\" upper=\"0\" effort=\"{}\" velocity=\"{}\"/>",
             finite_or_zero(eff),
             finite_or_zero(vel)
+        );
+    }
+    let (viscous, [cp, cm]) = (model.viscous_friction[j], model.coulomb_friction[j]);
+    let symmetric = cp == -cm;
+    if viscous != 0.0 || (symmetric && cp != 0.0) {
+        let _ = writeln!(
+            out,
+            "    <dynamics damping=\"{}\" friction=\"{}\"/>",
+            num(viscous),
+            num(if symmetric { cp } else { 0.0 })
+        );
+    }
+    if model.armature[j] != 0.0 || !symmetric {
+        let _ = writeln!(
+            out,
+            "    <!-- denavit: armature {}, Coulomb friction [{}, {}] (URDF has no element for armature or asymmetric friction; not read back) -->",
+            num(model.armature[j]),
+            num(cp),
+            num(cm)
         );
     }
     for m in model.mimics.iter().filter(|m| m.joint == j) {

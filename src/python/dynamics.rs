@@ -5,10 +5,11 @@
 use super::convert::{self, Rows};
 use super::errors::{guard, DimensionError, NonFiniteError};
 use super::robot::{PyRobot, MAX_INPUTS};
-use crate::algorithm::{aba, crba, lagrange, rnea};
+use crate::algorithm::{aba, crba, lagrange, rnea, wrench, Reference};
 use crate::{Data, Force, Model};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// `f_ext` as rows of `dof * 6`: shape `(dof, 6)` (one wrench per joint body, joint frame,
 /// `[force; moment]`) or `(N, dof, 6)`.
@@ -40,16 +41,172 @@ fn wrench_rows<'a>(obj: &'a Bound<'_, PyAny>, dof: usize) -> PyResult<Rows<'a>> 
     })
 }
 
-/// Copy a flat `dof x 6` row of wrenches into `data.tmp_force` and run `f` with it, without
-/// allocating (the buffer is moved out of `data` for the call and put back).
-fn with_wrenches<R>(data: &mut Data, row: &[f64], f: impl FnOnce(&mut Data, &[Force]) -> R) -> R {
-    let mut buf = std::mem::take(&mut data.tmp_force);
+/// `wrenches={frame: w}` as the frame indices and one row of `6 k` values per batch row (`k`
+/// frames, `w` of shape (6,) or (N, 6), unbatched ones broadcast), or `None` for no wrenches.
+fn frame_wrench_rows(
+    model: &Model,
+    obj: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<(Vec<usize>, Rows<'static>)>> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let dict = obj.cast::<PyDict>().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "wrenches: expected a dict {{frame name: [fx, fy, fz, mx, my, mz]}}, got {}",
+            obj.get_type()
+                .name()
+                .map_or_else(|_| "?".to_string(), |n| n.to_string())
+        ))
+    })?;
+    if dict.is_empty() {
+        return Ok(None);
+    }
+    let mut frames = Vec::with_capacity(dict.len());
+    let mut values: Vec<(Vec<f64>, Option<usize>)> = Vec::with_capacity(dict.len());
+    let mut n_rows: Option<usize> = None;
+    for (key, value) in dict.iter() {
+        let name: String = key.extract().map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "wrenches: keys must be frame names (str), got {}",
+                key.repr()
+                    .map_or_else(|_| "?".to_string(), |r| r.to_string())
+            ))
+        })?;
+        frames.push(model.frame_index(&name).map_err(super::errors::to_py)?);
+        let what = format!("wrenches['{name}']");
+        let (data, shape) = convert::to_f64_array(&value, &what)?;
+        let rows = match shape.as_slice() {
+            [6] => None,
+            [n, 6] => Some(*n),
+            _ => {
+                return Err(DimensionError::new_err(format!(
+                    "{what}: expected shape (6,) [fx, fy, fz, mx, my, mz] or (N, 6), got {}",
+                    convert::shape_str(&shape)
+                )))
+            }
+        };
+        if let Some(k) = data.iter().position(|x| !x.is_finite()) {
+            return Err(NonFiniteError::new_err(format!(
+                "{what}: element {k} is not finite ({})",
+                data[k]
+            )));
+        }
+        match (n_rows, rows) {
+            (Some(a), Some(b)) if a != b => {
+                return Err(DimensionError::new_err(format!(
+                    "wrenches: batched wrenches disagree on N: {a} and {b}"
+                )))
+            }
+            (None, Some(b)) => n_rows = Some(b),
+            _ => {}
+        }
+        values.push((data, rows));
+    }
+    let k = frames.len();
+    let rows = n_rows.unwrap_or(1);
+    let mut flat = convert::alloc(rows * 6 * k, "wrenches")?;
+    for r in 0..rows {
+        for (f, (data, batched)) in values.iter().enumerate() {
+            let src = if batched.is_some() {
+                &data[6 * r..6 * r + 6]
+            } else {
+                &data[..6]
+            };
+            flat[(r * k + f) * 6..(r * k + f) * 6 + 6].copy_from_slice(src);
+        }
+    }
+    Ok(Some((
+        frames,
+        Rows {
+            data: flat.into(),
+            rows,
+            cols: 6 * k,
+            batched: n_rows.is_some(),
+        },
+    )))
+}
+
+/// Frame wrenches (frame indices and a row of `6 k` values) as `(index, Force)` pairs.
+fn frame_wrench_iter<'a>(
+    frames: &'a [usize],
+    row: &'a [f64],
+) -> impl Iterator<Item = (usize, Force)> + 'a {
+    frames.iter().zip(row.chunks_exact(6)).map(|(&f, c)| {
+        (
+            f,
+            Force::new(
+                Vector3::new(c[0], c[1], c[2]),
+                Vector3::new(c[3], c[4], c[5]),
+            ),
+        )
+    })
+}
+
+/// The inverse or forward dynamics of one row with optional per-joint `f_ext` (`ins[3]` when
+/// `has_f_ext`) and optional frame wrenches (the input after it).
+fn dynamics_row(
+    m: &Model,
+    d: &mut Data,
+    ins: &[&[f64]],
+    has_f_ext: bool,
+    frames: &[usize],
+    reference: Reference,
+    recursion: wrench::Recursion,
+) -> crate::Result<()> {
+    let f_ext_row = if has_f_ext { ins.get(3) } else { None };
+    let wrench_row = ins.get(3 + usize::from(has_f_ext));
+    match (f_ext_row, wrench_row) {
+        (_, Some(w)) => {
+            let init = |buf: &mut [Force]| match f_ext_row {
+                Some(row) => fill_wrenches(buf, row),
+                None => buf.fill(Force::zero()),
+            };
+            wrench::frame_wrench_dynamics_with(
+                m,
+                d,
+                ins[0],
+                ins[1],
+                ins[2],
+                frame_wrench_iter(frames, w),
+                reference,
+                init,
+                recursion,
+            )
+        }
+        (Some(fe_row), None) => with_wrenches(d, fe_row, |d, fe| match recursion {
+            wrench::Recursion::Inverse => {
+                rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe));
+                Ok(())
+            }
+            wrench::Recursion::Forward => {
+                aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
+            }
+        }),
+        (None, None) => match recursion {
+            wrench::Recursion::Inverse => {
+                rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
+                Ok(())
+            }
+            wrench::Recursion::Forward => aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None),
+        },
+    }
+}
+
+/// A flat `dof x 6` row of wrenches into `buf`.
+fn fill_wrenches(buf: &mut [Force], row: &[f64]) {
     for (w, c) in buf.iter_mut().zip(row.chunks_exact(6)) {
         *w = Force::new(
             Vector3::new(c[0], c[1], c[2]),
             Vector3::new(c[3], c[4], c[5]),
         );
     }
+}
+
+/// Copy a flat `dof x 6` row of wrenches into `data.tmp_force` and run `f` with it, without
+/// allocating (the buffer is moved out of `data` for the call and put back).
+fn with_wrenches<R>(data: &mut Data, row: &[f64], f: impl FnOnce(&mut Data, &[Force]) -> R) -> R {
+    let mut buf = std::mem::take(&mut data.tmp_force);
+    fill_wrenches(&mut buf, row);
     let r = f(data, &buf);
     data.tmp_force = buf;
     r
@@ -71,19 +228,38 @@ impl PyRobot {
     where
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
+        self.map_joint_rows_extra(py, named, extra, item, out, f)
+    }
+
+    /// [`Self::map_joint_rows`] with any number of extra converted inputs (after the named).
+    pub(super) fn map_joint_rows_extra<'a, 'py, F>(
+        &self,
+        py: Python<'py>,
+        named: &[(&'a Bound<'py, PyAny>, &str)],
+        extra: impl IntoIterator<Item = Rows<'a>>,
+        item: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
+    {
         let model = self.model();
         let n = model.dof();
         // a fixed array, not a Vec: no allocation for the inputs of a single call
         let mut rows: [Rows<'a>; MAX_INPUTS] = Default::default();
-        if named.len() + usize::from(extra.is_some()) > MAX_INPUTS {
-            return Err(DimensionError::new_err("internal: too many inputs"));
-        }
         let mut k = 0;
         for (obj, what) in named {
+            if k == MAX_INPUTS {
+                return Err(DimensionError::new_err("internal: too many inputs"));
+            }
             rows[k] = convert::rows(obj, what, n)?;
             k += 1;
         }
-        if let Some(e) = extra {
+        for e in extra {
+            if k == MAX_INPUTS {
+                return Err(DimensionError::new_err("internal: too many inputs"));
+            }
             rows[k] = e;
             k += 1;
         }
@@ -95,6 +271,45 @@ impl PyRobot {
         } else {
             r.call_method0("item")
         }
+    }
+
+    /// Inverse or forward dynamics with optional `f_ext` and frame `wrenches` (see
+    /// `inverse_dynamics`).
+    #[allow(clippy::too_many_arguments)]
+    fn dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        inputs: &[(&Bound<'py, PyAny>, &str); 3],
+        f_ext: Option<&Bound<'py, PyAny>>,
+        wrenches: Option<&Bound<'py, PyAny>>,
+        wrench_reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
+        recursion: wrench::Recursion,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let n = model.dof();
+        let reference = Reference::parse(wrench_reference).map_err(|e| {
+            super::errors::to_py(crate::Error::InvalidParameter {
+                what: "wrench_reference".into(),
+                message: e.to_string(),
+            })
+        })?;
+        let fe = self.wrenches(f_ext)?;
+        let has_f_ext = fe.is_some();
+        let (frames, frame_rows) = match frame_wrench_rows(&model, wrenches)? {
+            Some((f, r)) => (f, Some(r)),
+            None => (Vec::new(), None),
+        };
+        let extra = fe.into_iter().chain(frame_rows);
+        let f = move |m: &Model, d: &mut Data, ins: &[&[f64]], out: &mut [f64]| {
+            dynamics_row(m, d, ins, has_f_ext, &frames, reference, recursion)?;
+            match recursion {
+                wrench::Recursion::Inverse => out.copy_from_slice(d.tau.as_slice()),
+                wrench::Recursion::Forward => out.copy_from_slice(d.ddq.as_slice()),
+            }
+            Ok(())
+        };
+        self.map_joint_rows_extra(py, inputs, extra, &[n], out, f)
     }
 
     /// `f_ext` as wrench rows when given (not None).
@@ -109,10 +324,17 @@ impl PyRobot {
 #[pymethods]
 impl PyRobot {
     /// Inverse dynamics by the recursive Newton-Euler algorithm:
-    /// `tau = D(q) a + C(q, v) v + g(q) - sum_i J_i^T f_ext_i`, shape (dof,) or (N, dof).
-    /// `f_ext` (optional) is one wrench `[force; moment]` per joint body, in that joint's frame
-    /// (moment about the joint origin, as Pinocchio's `fext`), shape (dof, 6) or (N, dof, 6).
-    #[pyo3(signature = (q, v, a, f_ext=None, *, out=None))]
+    /// `tau = D(q) a + C(q, v) v + g(q) + tau_act(v, a) - sum_i J_i^T f_ext_i - sum_k J_k^T w_k`,
+    /// shape (dof,) or (N, dof). `tau_act = armature a + viscous v + Coulomb(sign v)` (zero
+    /// unless the robot has actuators). `f_ext` (optional) is one wrench `[force; moment]` per
+    /// joint body, in that joint's frame (moment about the joint origin, as Pinocchio's
+    /// `fext`), shape (dof, 6) or (N, dof, 6). `wrenches` (optional) is `{frame name: w}`, `w`
+    /// = `[force; moment about the frame's origin]` (6,) or (N, 6) that the environment applies
+    /// on the robot, in world axes (`wrench_reference="world"`), the frame's own axes
+    /// (`"local"`) or world axes about the world origin (`"spatial"`), `J_k` the frame Jacobian
+    /// in the same reference. Both may be given; they add.
+    #[pyo3(signature = (q, v, a, f_ext=None, *, wrenches=None, wrench_reference="world", out=None))]
+    #[allow(clippy::too_many_arguments)]
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -120,28 +342,20 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         a: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        wrenches: Option<&Bound<'py, PyAny>>,
+        wrench_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let (n, w) = (self.model().dof(), self.wrenches(f_ext)?);
-            self.map_joint_rows(
+            let inputs = [(q, "q"), (v, "v"), (a, "a")];
+            self.dynamics(
                 py,
-                &[(q, "q"), (v, "v"), (a, "a")],
-                w,
-                &[n],
+                &inputs,
+                f_ext,
+                wrenches,
+                wrench_reference,
                 out,
-                |m: &Model, d, ins, out| {
-                    match ins.get(3) {
-                        None => {
-                            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None)
-                        }
-                        Some(w) => with_wrenches(d, w, |d, fe| {
-                            rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), Some(fe))
-                        }),
-                    }
-                    out.copy_from_slice(d.tau.as_slice());
-                    Ok(())
-                },
+                wrench::Recursion::Inverse,
             )
         })
     }
@@ -173,10 +387,12 @@ impl PyRobot {
     }
 
     /// Forward dynamics by the articulated-body algorithm:
-    /// `qddot = D^-1 (tau - C v - g + sum_i J_i^T f_ext_i)`, (dof,) or (N, dof). Raises
-    /// NotPositiveDefiniteError when D(q) is singular (a massless chain). `f_ext` as in
-    /// `inverse_dynamics`.
-    #[pyo3(signature = (q, v, tau, f_ext=None, *, out=None))]
+    /// `qddot = (D + diag(armature))^-1 (tau - C v - g - F(v) + sum_i J_i^T f_ext_i +
+    /// sum_k J_k^T w_k)`, (dof,) or (N, dof): the exact inverse of `inverse_dynamics`. Raises
+    /// NotPositiveDefiniteError when D(q) is singular (a massless chain). `f_ext`, `wrenches`,
+    /// `wrench_reference` as in `inverse_dynamics`.
+    #[pyo3(signature = (q, v, tau, f_ext=None, *, wrenches=None, wrench_reference="world", out=None))]
+    #[allow(clippy::too_many_arguments)]
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -184,26 +400,20 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
         f_ext: Option<&Bound<'py, PyAny>>,
+        wrenches: Option<&Bound<'py, PyAny>>,
+        wrench_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
-            let (n, w) = (self.model().dof(), self.wrenches(f_ext)?);
-            self.map_joint_rows(
+            let inputs = [(q, "q"), (v, "v"), (tau, "tau")];
+            self.dynamics(
                 py,
-                &[(q, "q"), (v, "v"), (tau, "tau")],
-                w,
-                &[n],
+                &inputs,
+                f_ext,
+                wrenches,
+                wrench_reference,
                 out,
-                |m: &Model, d, ins, out| {
-                    match ins.get(3) {
-                        None => aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None),
-                        Some(w) => with_wrenches(d, w, |d, fe| {
-                            aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], Some(fe))
-                        }),
-                    }?;
-                    out.copy_from_slice(d.ddq.as_slice());
-                    Ok(())
-                },
+                wrench::Recursion::Forward,
             )
         })
     }

@@ -6,6 +6,7 @@
 //! `#[pymethods] impl PyRobot` block in its own file (pyo3's `multiple-pymethods`).
 //! Every entry point returns `PyResult`; nothing here may panic (see `guard`).
 
+mod actuators;
 mod convert;
 mod dynamics;
 mod errors;

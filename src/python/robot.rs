@@ -274,7 +274,7 @@ pub struct PyDHLink {
 #[pymethods]
 impl PyDHLink {
     #[new]
-    #[pyo3(signature = (a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="revolute", limits=None, mass=0.0, com=None, inertia=None, name=None, velocity_limit=None, effort_limit=None))]
+    #[pyo3(signature = (a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="revolute", limits=None, mass=0.0, com=None, inertia=None, name=None, velocity_limit=None, effort_limit=None, motor_inertia=0.0, gear_ratio=1.0, viscous_friction=0.0, coulomb_friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn py_new(
         a: f64,
@@ -289,6 +289,10 @@ impl PyDHLink {
         name: Option<String>,
         velocity_limit: Option<f64>,
         effort_limit: Option<f64>,
+        motor_inertia: f64,
+        gear_ratio: f64,
+        viscous_friction: f64,
+        coulomb_friction: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         guard(|| {
             for (w, v) in [
@@ -297,6 +301,9 @@ impl PyDHLink {
                 ("d", d),
                 ("theta", theta),
                 ("mass", mass),
+                ("motor_inertia", motor_inertia),
+                ("gear_ratio", gear_ratio),
+                ("viscous_friction", viscous_friction),
             ] {
                 if !v.is_finite() {
                     return Err(super::errors::NonFiniteError::new_err(format!(
@@ -322,6 +329,13 @@ impl PyDHLink {
                     mass,
                     com: Vector3::new(com[0], com[1], com[2]),
                     inertia: inertia_matrix(inertia)?,
+                    motor_inertia,
+                    gear_ratio,
+                    viscous_friction,
+                    coulomb_friction: super::actuators::coulomb_pair(
+                        coulomb_friction,
+                        "coulomb_friction",
+                    )?,
                 },
             })
         })
@@ -371,6 +385,26 @@ impl PyDHLink {
     #[getter]
     fn name(&self) -> PyResult<Option<String>> {
         guard(|| Ok(self.link.name.clone()))
+    }
+    /// Motor (rotor) inertia Jm, motor side, kg m^2.
+    #[getter]
+    fn motor_inertia(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.motor_inertia))
+    }
+    /// Gear ratio G (motor turns per joint turn).
+    #[getter]
+    fn gear_ratio(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.gear_ratio))
+    }
+    /// Viscous friction B, motor side, N m s/rad.
+    #[getter]
+    fn viscous_friction(&self) -> PyResult<f64> {
+        guard(|| Ok(self.link.viscous_friction))
+    }
+    /// Coulomb friction (Tc+, Tc-), motor side, N m.
+    #[getter]
+    fn coulomb_friction(&self) -> PyResult<(f64, f64)> {
+        guard(|| Ok((self.link.coulomb_friction[0], self.link.coulomb_friction[1])))
     }
 
     fn __repr__(&self) -> PyResult<String> {
@@ -454,13 +488,15 @@ impl PyRobot {
     }
 
     /// A robot from a URDF file. `strict=True` refuses physically inconsistent inertias
-    /// (otherwise they are accepted and listed in `warnings`).
+    /// (otherwise they are accepted and listed in `warnings`); `friction=True` loads each
+    /// joint's `<dynamics damping friction>` as viscous and symmetric Coulomb friction.
     #[staticmethod]
-    #[pyo3(signature = (path, strict=false))]
-    fn from_urdf(path: std::path::PathBuf, strict: bool) -> PyResult<Self> {
+    #[pyo3(signature = (path, strict=false, friction=false))]
+    fn from_urdf(path: std::path::PathBuf, strict: bool, friction: bool) -> PyResult<Self> {
         guard(|| {
             let opts = crate::model::urdf::UrdfOptions {
                 strict_inertia: strict,
+                friction,
             };
             Ok(Self::new(
                 crate::model::urdf::from_file_with(&path, opts).py()?,
@@ -470,11 +506,12 @@ impl PyRobot {
 
     /// A robot from URDF text (see `from_urdf`).
     #[staticmethod]
-    #[pyo3(signature = (xml, strict=false))]
-    fn from_urdf_string(xml: &str, strict: bool) -> PyResult<Self> {
+    #[pyo3(signature = (xml, strict=false, friction=false))]
+    fn from_urdf_string(xml: &str, strict: bool, friction: bool) -> PyResult<Self> {
         guard(|| {
             let opts = crate::model::urdf::UrdfOptions {
                 strict_inertia: strict,
+                friction,
             };
             Ok(Self::new(
                 crate::model::urdf::from_str_with(xml, opts).py()?,
@@ -838,10 +875,6 @@ fn model_elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> PyResult<P
     })
 }
 #[pyfunction]
-fn model_puma560() -> PyResult<PyRobot> {
-    guard(|| Ok(PyRobot::new(library::puma560().py()?)))
-}
-#[pyfunction]
 fn model_stanford() -> PyResult<PyRobot> {
     guard(|| Ok(PyRobot::new(library::stanford().py()?)))
 }
@@ -859,7 +892,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyDHLink>()?;
     m.add_function(wrap_pyfunction!(model_cartesian, m)?)?;
     m.add_function(wrap_pyfunction!(model_elbow_spherical_wrist, m)?)?;
-    m.add_function(wrap_pyfunction!(model_puma560, m)?)?;
+    m.add_function(wrap_pyfunction!(super::actuators::model_puma560, m)?)?;
     m.add_function(wrap_pyfunction!(model_stanford, m)?)?;
     m.add_function(wrap_pyfunction!(model_ur5, m)?)?;
     m.add_function(wrap_pyfunction!(model_planar_2r, m)?)?;
