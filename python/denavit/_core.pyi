@@ -83,7 +83,23 @@ class DHLink:
         name: Optional[str] = None,
         velocity_limit: Optional[float] = None,
         effort_limit: Optional[float] = None,
+        motor_inertia: float = 0.0,
+        gear_ratio: float = 1.0,
+        viscous_friction: float = 0.0,
+        coulomb_friction: Union[float, tuple[float, float], None] = None,
     ) -> DHLink: ...
+    @property
+    def motor_inertia(self) -> float:
+        """Rotor inertia Jm, motor side (the Robotics Toolbox's Jm), kg m^2."""
+    @property
+    def gear_ratio(self) -> float:
+        """Gear ratio G (the Toolbox's G; may be negative)."""
+    @property
+    def viscous_friction(self) -> float:
+        """Viscous friction B, motor side, N m s/rad."""
+    @property
+    def coulomb_friction(self) -> tuple[float, float]:
+        """Coulomb friction (Tc+, Tc-), motor side, N m (a number c was stored as (c, -c))."""
     @property
     def a(self) -> float: ...
     @property
@@ -184,10 +200,12 @@ class Robot:
     def from_dh_file(path: Union[str, PathLike[str]]) -> Robot:
         """A robot from a DH table file (TOML, or JSON by extension)."""
     @staticmethod
-    def from_urdf(path: Union[str, PathLike[str]], strict: bool = False) -> Robot:
-        """A robot from a URDF file; ``strict`` refuses physically inconsistent inertias."""
+    def from_urdf(path: Union[str, PathLike[str]], strict: bool = False, friction: bool = False) -> Robot:
+        """A robot from a URDF file; ``strict`` refuses physically inconsistent inertias;
+        ``friction`` loads ``<dynamics damping friction>`` as viscous and symmetric Coulomb
+        friction (default off, as Pinocchio)."""
     @staticmethod
-    def from_urdf_string(xml: str, strict: bool = False) -> Robot:
+    def from_urdf_string(xml: str, strict: bool = False, friction: bool = False) -> Robot:
         """A robot from URDF text."""
     @staticmethod
     def builtin(name: str) -> Robot:
@@ -215,6 +233,25 @@ class Robot:
         """Gravity in world axes, m/s^2 (default [0, 0, -9.81])."""
     @gravity.setter
     def gravity(self, g: ArrayLike) -> None: ...
+    @property
+    def armature(self) -> FloatArray:
+        """(dof,) reflected rotor inertia Jm G^2, link side, added to the mass matrix diagonal."""
+    @armature.setter
+    def armature(self, value: ArrayLike) -> None: ...
+    @property
+    def viscous_friction(self) -> FloatArray:
+        """(dof,) viscous friction B G^2, link side: inverse dynamics adds viscous * v."""
+    @viscous_friction.setter
+    def viscous_friction(self, value: ArrayLike) -> None: ...
+    @property
+    def coulomb_friction(self) -> FloatArray:
+        """(dof, 2) Coulomb friction |G| (Tc+, Tc-), link side: column 0 is added for v > 0,
+        column 1 (<= 0) for v < 0, nothing at v = 0. A (dof,) value c sets (c, -c)."""
+    @coulomb_friction.setter
+    def coulomb_friction(self, value: ArrayLike) -> None: ...
+    @property
+    def has_actuators(self) -> bool:
+        """Whether any joint has armature or friction."""
     @property
     def lower_limits(self) -> FloatArray: ...
     @property
@@ -275,17 +312,45 @@ class Robot:
         their joint frames and carry the inertias; other frames are massless links on fixed
         joints. Reading it back gives the same kinematics and dynamics to ~1e-15."""
     # --- dynamics (D(q) qddot + C(q, qdot) qdot + g(q) = tau); (N, dof) batches broadcast ---
-    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, f_ext: Optional[ArrayLike] = None, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Recursive Newton-Euler: tau = D a + C v + g - sum_i J_i^T f_ext_i, (dof,) or (N, dof).
+    def inverse_dynamics(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        a: ArrayLike,
+        f_ext: Optional[ArrayLike] = None,
+        *,
+        wrenches: Optional[dict[str, ArrayLike]] = None,
+        wrench_reference: str = "world",
+        out: Optional[FloatArray] = None,
+    ) -> FloatArray:
+        """Recursive Newton-Euler: tau = D a + C v + g + armature a + F(v) - sum_i J_i^T f_ext_i
+        - sum_k J_k^T w_k, (dof,) or (N, dof); F(v) = viscous v + Coulomb(sign v).
         ``f_ext``: one wrench [force; moment] per joint body in that joint's frame (moment about
-        the joint origin, as Pinocchio's fext), shape (dof, 6) or (N, dof, 6)."""
+        the joint origin, as Pinocchio's fext), shape (dof, 6) or (N, dof, 6).
+        ``wrenches``: {frame name: w}, w = [force; moment about the frame origin] (6,) or (N, 6)
+        that the environment applies on the robot, in world axes (``wrench_reference="world"``),
+        the frame's axes ("local") or world axes about the world origin ("spatial"); J_k is
+        the frame Jacobian in that reference. ``f_ext`` and ``wrenches`` add."""
     def mass_matrix(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or (N, dof, dof)."""
-    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, f_ext: Optional[ArrayLike] = None, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Articulated-body algorithm: qddot = D^-1 (tau - C v - g + sum_i J_i^T f_ext_i).
-        Raises NotPositiveDefiniteError when D(q) is singular (massless chain)."""
+        """Mass matrix D(q) + diag(armature) by the composite rigid-body algorithm, (dof, dof)
+        or (N, dof, dof)."""
+    def forward_dynamics(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        tau: ArrayLike,
+        f_ext: Optional[ArrayLike] = None,
+        *,
+        wrenches: Optional[dict[str, ArrayLike]] = None,
+        wrench_reference: str = "world",
+        out: Optional[FloatArray] = None,
+    ) -> FloatArray:
+        """Articulated-body algorithm, the exact inverse of inverse_dynamics:
+        qddot = (D + diag(armature))^-1 (tau - C v - g - F(v) + sum_i J_i^T f_ext_i
+        + sum_k J_k^T w_k). Raises NotPositiveDefiniteError when D(q) is singular (massless
+        chain)."""
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """C(q, v) v + g(q), (dof,) or (N, dof)."""
+        """C(q, v) v + g(q) + F(v) (friction included), (dof,) or (N, dof)."""
     def gravity_torques(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """g(q) = dV/dq, (dof,) or (N, dof)."""
     def coriolis_matrix(self, q: ArrayLike, v: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
@@ -419,7 +484,7 @@ class IkSolutions:
 
 def model_cartesian() -> Robot: ...
 def model_elbow_spherical_wrist(d1: float, a2: float, a3: float, d6: float) -> Robot: ...
-def model_puma560() -> Robot: ...
+def model_puma560(motors: bool = False) -> Robot: ...
 def model_stanford() -> Robot: ...
 def model_ur5() -> Robot: ...
 def model_planar_2r(l1: float, l2: float, m1: float, m2: float) -> Robot: ...
