@@ -55,6 +55,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 fn models() -> Vec<Model> {
     let mut v = vec![
         denavit::models::ur5().unwrap(),
+        denavit::models::puma560_with_motors().unwrap(),
         denavit::models::puma560().unwrap(),
     ];
     // a branching tree with prismatic joints and general axes
@@ -106,6 +107,35 @@ fn jacobian_and_dynamics_do_not_allocate() {
             alg::aba(&m, d, &q, &v, &a).unwrap();
             alg::lagrange::coriolis_matrix(&m, d, &q, &v).unwrap();
             alg::lagrange::christoffel(&m, d, &q).unwrap();
+            let push = alg::wrench::FrameWrench {
+                frame: m.end_effector,
+                wrench: denavit::Force::new(
+                    nalgebra::Vector3::new(1.0, 2.0, 3.0),
+                    nalgebra::Vector3::zeros(),
+                ),
+            };
+            alg::wrench::rnea_with_frame_wrenches(
+                &m,
+                d,
+                &q,
+                &v,
+                &a,
+                &[push],
+                Reference::World,
+                None,
+            )
+            .unwrap();
+            alg::wrench::aba_with_frame_wrenches(
+                &m,
+                d,
+                &q,
+                &v,
+                &a,
+                &[push],
+                Reference::Local,
+                None,
+            )
+            .unwrap();
         };
         run(&mut d);
         let count = allocations(|| run(&mut d));
