@@ -119,6 +119,7 @@ fn urdf_acceptances() {
     let strict = |n: &str| {
         let opts = UrdfOptions {
             strict_inertia: true,
+            ..Default::default()
         };
         urdf::from_file_with(&data_path(&format!("urdf/odd/{n}.urdf")), opts).unwrap_err()
     };

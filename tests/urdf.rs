@@ -186,6 +186,7 @@ fn inconsistent_inertia_is_a_warning_or_a_strict_error() {
         &xml,
         urdf::UrdfOptions {
             strict_inertia: true,
+            ..Default::default()
         },
     )
     .unwrap_err();

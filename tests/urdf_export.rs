@@ -149,6 +149,7 @@ fn puma_is_written_as_published_and_flagged_as_not_physical() {
     // ... a strict reader refuses it and names the link.
     let strict = urdf::UrdfOptions {
         strict_inertia: true,
+        ..Default::default()
     };
     let err = urdf::from_str_with(&xml, strict).unwrap_err().to_string();
     assert!(err.contains("joint1_body"), "{err}");
