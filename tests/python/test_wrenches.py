@@ -143,3 +143,44 @@ def test_wrench_errors():
         robot.inverse_dynamics(q, q, q, wrenches=[np.zeros(6)])
     with pytest.raises(TypeError, match="frame names"):
         robot.inverse_dynamics(q, q, q, wrenches={3: np.zeros(6)})
+
+
+def test_toolbox_fext_is_minus_our_local_wrench():
+    rtb = pytest.importorskip("roboticstoolbox")
+    p, r = rtb.models.DH.Puma560(), dv.models.puma560(motors=True)
+    q, v, a = np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6]), np.array([0.5, -0.3, 0.2, -0.7, 0.1, -0.4]), np.array([0.3, 0.1, -0.2, 0.5, -0.4, 0.2])
+    W = np.array([1.0, -2.0, 3.0, 0.5, 0.2, -0.4])
+    ours = r.inverse_dynamics(q, v, a, wrenches={"tool": -W}, wrench_reference="local")
+    assert_rel(ours, p.rne(q, v, a, fext=W), tol=1e-13)
+
+
+def skew(x):
+    return np.array([[0, -x[2], x[1]], [x[2], 0, -x[0]], [-x[1], x[0], 0]])
+
+
+def test_modern_robotics_ftip_maps_onto_our_wrench():
+    """Modern Robotics' InverseDynamics on the UR5 DH model rebuilt here in its own terms (link
+    frames {i} = DH frames, G_i about their origins in [w; v] order, space screw axes), then
+    Ftip = [m; f] exerted by the robot in {n+1} against wrenches={"tool": -[f; m]} local."""
+    mr = pytest.importorskip("modern_robotics")
+    robot = dv.models.ur5()
+    n = robot.dof
+    home = robot.fk_all(np.zeros(n))
+    frames = [home["base"]] + [home[f"link{i + 1}"] for i in range(n)] + [home["tool"]]
+    mlist = [np.linalg.inv(frames[i]) @ frames[i + 1] for i in range(n + 1)]
+    glist, slist = [], []
+    for i, link in enumerate(robot.dh_links()):
+        m, c, ic = link.mass, np.asarray(link.com), np.asarray(link.inertia)
+        io = ic + m * (c @ c * np.eye(3) - np.outer(c, c))
+        glist.append(np.block([[io, m * skew(c)], [m * skew(c).T, m * np.eye(3)]]))
+        w, p = frames[i][:3, 2], frames[i][:3, 3]  # joint i turns about z_{i-1}
+        slist.append(np.r_[w, -np.cross(w, p)])
+    slist = np.array(slist).T
+    rng = np.random.default_rng(9)
+    q, v, a = rng.uniform(-1, 1, (3, n))
+    g = robot.gravity
+    assert_rel(mr.InverseDynamics(q, v, a, g, np.zeros(6), mlist, glist, slist), robot.inverse_dynamics(q, v, a), what="rigid")
+    ftip = rng.uniform(-10, 10, 6)
+    expect = mr.InverseDynamics(q, v, a, g, ftip, mlist, glist, slist)
+    ours = robot.inverse_dynamics(q, v, a, wrenches={"tool": -np.r_[ftip[3:], ftip[:3]]}, wrench_reference="local")
+    assert_rel(ours, expect, what="Ftip")
