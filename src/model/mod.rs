@@ -132,7 +132,7 @@ pub const MAX_ACTUATOR_VALUE: f64 = 1e9;
 /// An armature or viscous coefficient must be finite, `>= 0` and at most
 /// [`MAX_ACTUATOR_VALUE`].
 pub(crate) fn check_actuator_value(what: &str, x: f64) -> Result<()> {
-    if !x.is_finite() || x < 0.0 || x > MAX_ACTUATOR_VALUE {
+    if !(0.0..=MAX_ACTUATOR_VALUE).contains(&x) {
         return Err(Error::InvalidParameter {
             what: what.into(),
             message: format!("{x} must be a finite number in [0, {MAX_ACTUATOR_VALUE:e}]"),
