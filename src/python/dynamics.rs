@@ -288,12 +288,16 @@ impl PyRobot {
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model();
         let n = model.dof();
-        let reference = Reference::parse(wrench_reference).map_err(|e| {
-            super::errors::to_py(crate::Error::InvalidParameter {
-                what: "wrench_reference".into(),
-                message: e.to_string(),
-            })
-        })?;
+        // the default without `parse`'s lower-casing (an allocation on every call)
+        let reference = match wrench_reference {
+            "world" => Reference::World,
+            other => Reference::parse(other).map_err(|e| {
+                super::errors::to_py(crate::Error::InvalidParameter {
+                    what: "wrench_reference".into(),
+                    message: e.to_string(),
+                })
+            })?,
+        };
         let fe = self.wrenches(f_ext)?;
         let has_f_ext = fe.is_some();
         let (frames, frame_rows) = match frame_wrench_rows(&model, wrenches)? {
