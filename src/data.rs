@@ -6,7 +6,7 @@
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, InertiaMatrix, Motion, SpatialInertia, SE3};
-use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// Workspace and results for one model. See the module docs.
 #[derive(Debug, Clone)]
@@ -86,6 +86,55 @@ pub struct Data {
     pub kinetic_energy: f64,
     /// Potential energy `-sum_i m_i g . c_i`, J (after `potential_energy`).
     pub potential_energy: f64,
+    /// Analytic derivatives of inverse and forward dynamics and the joint-torque regressor;
+    /// empty until first needed ([`Data::ensure_derivatives`], [`Data::ensure_regressor`]).
+    pub derivatives: DerivativeData,
+}
+
+/// Outputs and temporaries of [`crate::algorithm::derivatives`] and
+/// [`crate::algorithm::regressor`]. Every buffer is empty until the first call that needs it
+/// sizes it (fallibly), so a [`Data`] for a model that never asks for derivatives stays small.
+#[derive(Debug, Clone, Default)]
+pub struct DerivativeData {
+    /// (n x n) `d tau / d q` of inverse dynamics (gravity included, as Pinocchio's).
+    pub dtau_dq: DMatrix<f64>,
+    /// (n x n) `d tau / d qdot` of inverse dynamics.
+    pub dtau_dv: DMatrix<f64>,
+    /// (n x n) `d tau / d qddot = D(q)` (both triangles).
+    pub dtau_da: DMatrix<f64>,
+    /// (n x n) `d qddot / d q` of forward dynamics, `-D^-1 d tau/d q` at `qddot = ABA(q, qdot, tau)`.
+    pub ddq_dq: DMatrix<f64>,
+    /// (n x n) `d qddot / d qdot` of forward dynamics, `-D^-1 d tau/d qdot`.
+    pub ddq_dv: DMatrix<f64>,
+    /// (n x n) `d qddot / d tau = D(q)^-1` (both triangles).
+    pub ddq_dtau: DMatrix<f64>,
+    /// (n x n) lower Cholesky factor `L` of `D = L L^T` (forward-dynamics derivatives; the
+    /// upper triangle is not used).
+    pub cholesky: DMatrix<f64>,
+    /// (n) spatial velocity `V_i` of each body, world frame about the world origin.
+    pub world_v: Vec<Motion>,
+    /// (n) spatial acceleration `A_i` of each body (the base accelerating at `-g`), world frame.
+    pub world_a: Vec<Motion>,
+    /// (n) world spatial axis `S_i` of each joint (about the world origin).
+    pub world_axis: Vec<Motion>,
+    /// (n) net force on each body, then (backward pass) on its subtree, world frame.
+    pub world_f: Vec<Force>,
+    /// (n) body inertia, then the subtree's composite inertia, world frame about the origin.
+    pub world_ycrb: Vec<SpatialInertia>,
+    /// (n) `B_i = V_i x* I_i - I_i V_i x + (. x* I_i V_i)` (the velocity part of the force's
+    /// derivative), then its subtree sum, world frame, a 6x6 on `[linear; angular]`.
+    pub world_b: Vec<Matrix6<f64>>,
+    /// (n) `dV/dq_i = V_parent x S_i` (the joint's velocity column), world frame.
+    pub dv_dq: Vec<Motion>,
+    /// (n) `dA/dq_i = A_parent x S_i + V_parent x (V_parent x S_i)`, world frame.
+    pub da_dq: Vec<Motion>,
+    /// (n) `dA/dqdot_i = (V_i + V_parent) x S_i`, world frame.
+    pub da_dv: Vec<Motion>,
+    /// (n) a copy of the accelerations the derivatives were taken at (forward dynamics).
+    pub ddq: Vec<f64>,
+    /// (n x 10 n) joint-torque regressor `Y(q, qdot, qddot)`: `tau = Y pi` with `pi` the
+    /// inertial parameters ([`crate::algorithm::regressor::inertial_parameters`]).
+    pub regressor: DMatrix<f64>,
 }
 
 impl Data {
@@ -127,9 +176,83 @@ impl Data {
             com: Vector3::zeros(),
             kinetic_energy: 0.0,
             potential_energy: 0.0,
+            derivatives: DerivativeData::default(),
         }
     }
 
+    /// Size the derivative buffers of [`Data::derivatives`] (seven n x n matrices and the
+    /// per-joint vectors) for a model with `n` joints, once; an error instead of an abort when
+    /// they cannot be allocated. A no-op when they already have that size.
+    pub fn ensure_derivatives(&mut self, n: usize) -> crate::Result<()> {
+        let d = &mut self.derivatives;
+        if d.world_b.len() == n && d.dtau_dq.nrows() == n {
+            return Ok(());
+        }
+        let fail = || {
+            crate::Error::InvalidParameter {
+            what: "model size".into(),
+            message: format!(
+                "{n} joints need n x n = {n}^2 numbers per derivative matrix, which cannot be allocated"
+            ),
+        }
+        };
+        for m in [
+            &mut d.dtau_dq,
+            &mut d.dtau_dv,
+            &mut d.dtau_da,
+            &mut d.ddq_dq,
+            &mut d.ddq_dv,
+            &mut d.ddq_dtau,
+            &mut d.cholesky,
+        ] {
+            *m = try_zeros(n, n).ok_or_else(fail)?;
+        }
+        d.world_v = try_vec(n, Motion::zero()).ok_or_else(fail)?;
+        d.world_a = try_vec(n, Motion::zero()).ok_or_else(fail)?;
+        d.world_axis = try_vec(n, Motion::zero()).ok_or_else(fail)?;
+        d.world_f = try_vec(n, Force::zero()).ok_or_else(fail)?;
+        d.world_ycrb = try_vec(n, SpatialInertia::zero()).ok_or_else(fail)?;
+        d.world_b = try_vec(n, Matrix6::zeros()).ok_or_else(fail)?;
+        d.dv_dq = try_vec(n, Motion::zero()).ok_or_else(fail)?;
+        d.da_dq = try_vec(n, Motion::zero()).ok_or_else(fail)?;
+        d.da_dv = try_vec(n, Motion::zero()).ok_or_else(fail)?;
+        d.ddq = try_vec(n, 0.0).ok_or_else(fail)?;
+        Ok(())
+    }
+
+    /// Size [`DerivativeData::regressor`] (n x 10 n) once; an error instead of an abort when it
+    /// cannot be allocated.
+    pub fn ensure_regressor(&mut self, n: usize) -> crate::Result<()> {
+        let r = &mut self.derivatives.regressor;
+        if r.nrows() == n && r.ncols() == 10 * n {
+            return Ok(());
+        }
+        *r = n
+            .checked_mul(10)
+            .and_then(|c| try_zeros(n, c))
+            .ok_or_else(|| crate::Error::InvalidParameter {
+                what: "model size".into(),
+                message: format!("the {n} x {} regressor cannot be allocated", 10 * n),
+            })?;
+        Ok(())
+    }
+}
+
+/// A vector of `len` copies of `x`, or `None` when it cannot be allocated.
+fn try_vec<T: Clone>(len: usize, x: T) -> Option<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).ok()?;
+    v.resize(len, x);
+    Some(v)
+}
+
+/// An `r x c` zero matrix, or `None` when it cannot be allocated.
+fn try_zeros(r: usize, c: usize) -> Option<DMatrix<f64>> {
+    let len = r.checked_mul(c)?;
+    Some(DMatrix::from_vec(r, c, try_vec(len, 0.0)?))
+}
+
+impl Data {
     /// Size `mass_matrix_derivative` and `christoffel` (n^3 each) for a model with `n` joints,
     /// once; an error instead of an abort when they cannot be allocated.
     pub fn ensure_cubic(&mut self, n: usize) -> crate::Result<()> {

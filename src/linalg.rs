@@ -230,3 +230,58 @@ pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
     s.sort_by(|x, y| y.total_cmp(x));
     Ok(s)
 }
+
+/// A QR decomposition with column pivoting `A P = Q R` of an m x n matrix, with `Q^T b` for one
+/// right-hand side (least squares and rank-revealing; the regressor's base parameters).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColPivQr {
+    /// (n) the pivot order: column `j` of `A P` is column `perm[j]` of `A`.
+    pub perm: Vec<usize>,
+    /// (min(m, n) x n) the upper-trapezoidal `R`, `|R_jj|` non-increasing.
+    pub r: DMatrix<f64>,
+    /// (min(m, n)) the first entries of `Q^T b`.
+    pub qtb: Vec<f64>,
+}
+
+/// Column-pivoted QR of `a` (m x n) by faer, with `Q^T b` for `b` (m).
+///
+/// Errors: [`Error::NonFinite`] for a non-finite entry of `a` or `b`, [`Error::SizeMismatch`]
+/// when `b` does not have m entries.
+pub fn col_piv_qr(a: &DMatrix<f64>, b: &[f64]) -> Result<ColPivQr> {
+    check(a)?;
+    let (m, n) = a.shape();
+    if b.len() != m {
+        return Err(Error::SizeMismatch {
+            what: "right-hand side of the QR".into(),
+            expected: m,
+            got: b.len(),
+        });
+    }
+    if let Some(k) = b.iter().position(|x| !x.is_finite()) {
+        return Err(Error::NonFinite {
+            what: "right-hand side of the QR".into(),
+            index: k,
+            value: b[k],
+        });
+    }
+    let k = m.min(n);
+    if k == 0 {
+        return Ok(ColPivQr {
+            perm: (0..n).collect(),
+            r: DMatrix::zeros(k, n),
+            qtb: vec![],
+        });
+    }
+    let fa = faer::Mat::<f64>::from_fn(m, n, |i, j| a[(i, j)]);
+    let qr = fa.col_piv_qr();
+    let r = qr.thin_R();
+    let q = qr.compute_thin_Q();
+    let perm = qr.P().arrays().0.to_vec();
+    Ok(ColPivQr {
+        perm,
+        r: DMatrix::from_fn(k, n, |i, j| if i <= j { r[(i, j)] } else { 0.0 }),
+        qtb: (0..k)
+            .map(|j| (0..m).map(|i| q[(i, j)] * b[i]).sum())
+            .collect(),
+    })
+}

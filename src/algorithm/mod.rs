@@ -7,16 +7,19 @@
 pub mod aba;
 pub mod batch;
 pub mod crba;
+pub mod derivatives;
 pub mod ik;
 pub mod ik_closed;
 pub mod jacobian;
 pub mod kinematics;
 pub mod lagrange;
+pub mod regressor;
 pub mod rnea;
 pub mod singularity;
 
 pub use aba::{aba, aba_with_external};
 pub use crba::crba;
+pub use derivatives::{aba_derivatives, rnea_derivatives};
 pub use jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_dot, frame_jacobian_dot_unchecked,
     frame_jacobian_unchecked, EulerConvention, Reference,
@@ -26,6 +29,7 @@ pub use lagrange::{
     center_of_mass, christoffel, coriolis_matrix, kinetic_energy, mass_matrix_derivative,
     potential_energy,
 };
+pub use regressor::{identify, inertial_parameters, regressor, Identification};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_external};
 pub use singularity::{
     find_singularity, manipulability, manipulability_scan, singularity, Axes, SingularityKind,

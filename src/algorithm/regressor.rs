@@ -1,0 +1,354 @@
+//! The joint-torque regressor `tau = Y(q, qdot, qddot) pi`, linear in the inertial parameters
+//! `pi` (10 per moving body, as Pinocchio's `computeJointTorqueRegressor`), and the
+//! identification of the base parameters from measured torques by least squares.
+//!
+//! Body `j`'s net force in its joint frame is linear in its 10 parameters
+//! `pi_j = [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]` (`c` the centre of mass,
+//! `I` the rotational inertia about the joint frame's origin, both in joint `j`'s frame; the
+//! order of Pinocchio's `Inertia::toDynamicParameters`): `f_j = Phi(v_j, a_j) pi_j` with the
+//! RNEA's body velocity and acceleration (base at `-g`), a 6 x 10 matrix. Joint `i` carries the
+//! forces of its subtree, so `Y[i, 10 j..10 j + 10] = S_i^T X*_{i <- j} Phi_j` for every `j` in the
+//! subtree of `i` (columns moved up the chain by force transforms), zero elsewhere.
+//!
+//! Not every parameter shows in the torques: some columns of `Y` are zero or combinations of
+//! others for every motion. [`identify`] stacks `Y` over samples, finds independent columns by
+//! QR with column pivoting (the base parameters `beta = E pi`, with `Y = Y_b E` and `Y_b` the
+//! independent columns) and solves `Y_b beta = tau` by least squares.
+//! What does not live here: the dynamics (`rnea`), actuator and friction terms.
+
+use super::rnea::rnea_unchecked;
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion};
+use nalgebra::{DMatrix, Vector3};
+
+impl Inertia {
+    /// The 10 inertial parameters `[m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz,
+    /// I_zz]` (kg, kg m, kg m^2) with `I` the rotational inertia about the frame's origin, in its
+    /// axes; Pinocchio's `Inertia::toDynamicParameters` order.
+    pub fn to_dynamic_parameters(&self) -> [f64; 10] {
+        let o = self.about_origin();
+        let (h, r) = (o.h, o.rot);
+        [
+            o.mass,
+            h.x,
+            h.y,
+            h.z,
+            r[(0, 0)],
+            r[(0, 1)],
+            r[(1, 1)],
+            r[(0, 2)],
+            r[(1, 2)],
+            r[(2, 2)],
+        ]
+    }
+}
+
+/// The inertial parameters of every moving body (`10 n`, joint order), each as
+/// [`Inertia::to_dynamic_parameters`] in its joint frame: `tau = Y pi` for [`regressor`].
+pub fn inertial_parameters(model: &Model) -> Vec<f64> {
+    model
+        .inertias
+        .iter()
+        .flat_map(|i| i.to_dynamic_parameters())
+        .collect()
+}
+
+/// The 6 x 10 body regressor: `f = Phi(v, a) pi` is the net force `I a + v x* I v` of a body
+/// with parameters `pi` moving with twist `v` and acceleration `a` (its frame).
+fn body_regressor(v: &Motion, a: &Motion) -> [Force; 10] {
+    let (vl, w) = (&v.linear, &v.angular);
+    let (al, aw) = (&a.linear, &a.angular);
+    let z = Vector3::zeros();
+    let acc = al + w.cross(vl);
+    let mut phi = [Force::zero(); 10];
+    phi[0] = Force::new(acc, z);
+    for k in 0..3 {
+        let e = Vector3::ith(k, 1.0);
+        // force: (aw x + w x w x) h; moment: h x (al + w x vl)
+        phi[1 + k] = Force::new(aw.cross(&e) + w.cross(&w.cross(&e)), e.cross(&acc));
+    }
+    // moment I aw + w x (I w) for I = each symmetric basis matrix (xx, xy, yy, xz, yz, zz)
+    let basis = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
+    for (c, &(r, s)) in basis.iter().enumerate() {
+        let apply = |x: &Vector3<f64>| {
+            let mut y = Vector3::zeros();
+            y[r] += x[s];
+            if r != s {
+                y[s] += x[r];
+            }
+            y
+        };
+        phi[4 + c] = Force::new(z, apply(aw) + w.cross(&apply(w)));
+    }
+    phi
+}
+
+/// The joint-torque regressor `Y(q, qdot, qddot)` (n x 10 n, gravity included) in
+/// `data.derivatives.regressor`, with `Y pi = RNEA(q, qdot, qddot)` for
+/// `pi = `[`inertial_parameters`]; also leaves the torques in `data.tau`. Checks the inputs;
+/// sizes the buffer on first use and allocates nothing afterwards.
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::{inertial_parameters, regressor};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let (q, v, a) = ([0.3, -0.2], [0.5, 1.0], [0.1, -0.4]);
+/// let y = regressor(&model, &mut data, &q, &v, &a).unwrap().clone();
+/// let pi = nalgebra::DVector::from_vec(inertial_parameters(&model));
+/// assert!((y * pi - &data.tau).amax() < 1e-12);
+/// ```
+pub fn regressor<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) -> Result<&'a DMatrix<f64>> {
+    super::rnea::check_qva(model, q, v, a)?;
+    data.ensure_regressor(model.dof())?;
+    regressor_unchecked(model, data, q, v, a);
+    Ok(&data.derivatives.regressor)
+}
+
+/// [`regressor`] without the input checks; the buffer must have been sized by
+/// [`Data::ensure_regressor`].
+pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
+    rnea_unchecked(model, data, q, Some(v), Some(a), None);
+    let n = model.dof();
+    let y = &mut data.derivatives.regressor;
+    y.fill(0.0);
+    for j in 0..n {
+        let mut phi = body_regressor(&data.v[j], &data.a[j]);
+        let mut i = j;
+        loop {
+            let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
+            for (c, f) in phi.iter().enumerate() {
+                y[(i, 10 * j + c)] = s.dot(f);
+            }
+            match model.parents[i] {
+                Some(p) => {
+                    let x = &data.parent_from_joint[i];
+                    for f in phi.iter_mut() {
+                        *f = x.act_force(f);
+                    }
+                    i = p;
+                }
+                None => break,
+            }
+        }
+    }
+}
+
+/// Regressors for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one shared row), `out` is
+/// `N x dof x 10 dof` (row-major per matrix).
+pub fn regressor_batch(
+    model: &Model,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    out: &mut [f64],
+) -> Result<()> {
+    let n = model.dof();
+    super::batch::for_each_row(
+        model,
+        &[(q, n), (v, n), (a, n)],
+        out,
+        10 * n * n,
+        |m, d, ins, o| {
+            let y = regressor(m, d, ins[0], ins[1], ins[2])?;
+            for r in 0..n {
+                for c in 0..10 * n {
+                    o[r * 10 * n + c] = y[(r, c)];
+                }
+            }
+            Ok(())
+        },
+    )
+}
+
+/// The result of [`identify`]: base parameters estimated by least squares and how they map to
+/// the inertial parameters `pi` ([`inertial_parameters`]' order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identification {
+    /// (r) the estimated base parameters `beta = E pi`.
+    pub base_parameters: Vec<f64>,
+    /// (r) the columns of `Y` (entries of `pi`) that stay independent, ascending: `Y_b` is `Y`
+    /// restricted to them.
+    pub base_indices: Vec<usize>,
+    /// (r x 10 n) `E`, with `Y = Y_b E` for every motion (the regrouping of `pi` into `beta`;
+    /// column `base_indices[k]` is the unit vector `e_k`).
+    pub base_map: DMatrix<f64>,
+    /// Root mean square of `Y_b beta - tau` over all samples and joints, N m.
+    pub residual: f64,
+    /// Condition number `sigma_max / sigma_min` of the stacked `Y_b` (its `R` factor).
+    pub condition_number: f64,
+    /// Number of samples (rows of `q`) used.
+    pub samples: usize,
+}
+
+impl Identification {
+    /// Inertial parameters (10 n) that reproduce the identified torques: `beta` at
+    /// `base_indices`, zero elsewhere (one of many `pi` with `E pi = beta`; not physical).
+    pub fn parameters(&self) -> Vec<f64> {
+        let mut pi = vec![0.0; self.base_map.ncols()];
+        for (k, &c) in self.base_indices.iter().enumerate() {
+            pi[c] = self.base_parameters[k];
+        }
+        pi
+    }
+
+    /// Predicted torques `Y_b(q, qdot, qddot) beta` (n) into `tau`.
+    pub fn predict(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        v: &[f64],
+        a: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        let n = model.dof();
+        if self.base_map.ncols() != 10 * n || tau.len() != n {
+            return Err(Error::SizeMismatch {
+                what: "identification for this model (10 parameters per joint)".into(),
+                expected: 10 * n,
+                got: self.base_map.ncols(),
+            });
+        }
+        let y = regressor(model, data, q, v, a)?;
+        for (r, t) in tau.iter_mut().enumerate() {
+            *t = self
+                .base_indices
+                .iter()
+                .zip(&self.base_parameters)
+                .map(|(&c, b)| y[(r, c)] * b)
+                .sum();
+        }
+        Ok(())
+    }
+}
+
+/// Identify the base inertial parameters from `N` samples: `q`, `v`, `a`, `tau` are flat
+/// `N x dof` (row-major) measured positions, velocities, accelerations and joint torques. The
+/// regressors are stacked (`N dof x 10 dof`), QR with column pivoting keeps the columns whose
+/// `|R_kk|` exceeds `rank_tolerance * |R_00|` (relative, e.g. `1e-8`), and `Y_b beta = tau` is
+/// solved by least squares.
+///
+/// Errors: sizes or finiteness of the inputs (naming the row), [`Error::InvalidParameter`] for
+/// no samples, a negative tolerance or a regressor without any independent column.
+pub fn identify(
+    model: &Model,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: &[f64],
+    rank_tolerance: f64,
+) -> Result<Identification> {
+    let n = model.dof();
+    let np = 10 * n;
+    if !(rank_tolerance >= 0.0 && rank_tolerance.is_finite()) {
+        return Err(Error::InvalidParameter {
+            what: "rank_tolerance".into(),
+            message: format!("must be finite and non-negative, got {rank_tolerance}"),
+        });
+    }
+    let samples = if n == 0 { 0 } else { q.len() / n };
+    for (what, x) in [("q", q), ("v", v), ("a", a), ("tau", tau)] {
+        if x.len() != samples * n || x.len() % n.max(1) != 0 {
+            return Err(Error::SizeMismatch {
+                what: format!("{what} (N x dof samples, N = {samples})"),
+                expected: samples * n,
+                got: x.len(),
+            });
+        }
+        crate::error::check_finite(what, x)?;
+    }
+    if samples == 0 {
+        return Err(Error::InvalidParameter {
+            what: "samples".into(),
+            message: "identification needs at least one sample".into(),
+        });
+    }
+    let rows = samples * n;
+    let mut flat = Vec::new();
+    flat.try_reserve_exact(rows * np)
+        .map_err(|_| Error::InvalidParameter {
+            what: "samples".into(),
+            message: format!("the stacked {rows} x {np} regressor cannot be allocated"),
+        })?;
+    flat.resize(rows * np, 0.0);
+    regressor_batch(model, q, v, a, &mut flat)?;
+    let y = DMatrix::from_row_slice(rows, np, &flat);
+    drop(flat);
+    let qr = crate::linalg::col_piv_qr(&y, tau)?;
+    let k = qr.r.nrows();
+    let r00 = if k > 0 { qr.r[(0, 0)].abs() } else { 0.0 };
+    let rank = (0..k)
+        .take_while(|&j| qr.r[(j, j)].abs() > rank_tolerance * r00 && qr.r[(j, j)] != 0.0)
+        .count();
+    if rank == 0 {
+        return Err(Error::InvalidParameter {
+            what: "samples".into(),
+            message: "the stacked regressor is zero: the torques depend on no parameter".into(),
+        });
+    }
+    // R11 beta = (Q^T tau)_1..r and R11 K = R12 by back substitution
+    let r11 = qr.r.view((0, 0), (rank, rank)).into_owned();
+    let back = |rhs: &mut [f64]| {
+        for i in (0..rank).rev() {
+            let mut s = rhs[i];
+            for j in i + 1..rank {
+                s -= r11[(i, j)] * rhs[j];
+            }
+            rhs[i] = s / r11[(i, i)];
+        }
+    };
+    let mut beta_piv = qr.qtb[..rank].to_vec();
+    back(&mut beta_piv);
+    let mut e_piv = DMatrix::zeros(rank, np);
+    for t in 0..rank {
+        e_piv[(t, qr.perm[t])] = 1.0;
+    }
+    let mut col = vec![0.0; rank];
+    for l in rank..np {
+        for i in 0..rank {
+            col[i] = qr.r[(i, l)];
+        }
+        back(&mut col);
+        for i in 0..rank {
+            e_piv[(i, qr.perm[l])] = col[i];
+        }
+    }
+    // report the base columns in ascending order
+    let mut order: Vec<usize> = (0..rank).collect();
+    order.sort_by_key(|&t| qr.perm[t]);
+    let base_indices: Vec<usize> = order.iter().map(|&t| qr.perm[t]).collect();
+    let base_parameters: Vec<f64> = order.iter().map(|&t| beta_piv[t]).collect();
+    let base_map = DMatrix::from_fn(rank, np, |t, c| e_piv[(order[t], c)]);
+    let mut sq = 0.0;
+    for r in 0..rows {
+        let pred: f64 = base_indices
+            .iter()
+            .zip(&base_parameters)
+            .map(|(&c, b)| y[(r, c)] * b)
+            .sum();
+        sq += (pred - tau[r]).powi(2);
+    }
+    let sv = r11.singular_values();
+    let (smax, smin) = (sv.max(), sv.min());
+    Ok(Identification {
+        base_parameters,
+        base_indices,
+        base_map,
+        residual: (sq / rows as f64).sqrt(),
+        condition_number: if smin > 0.0 {
+            smax / smin
+        } else {
+            f64::INFINITY
+        },
+        samples,
+    })
+}
