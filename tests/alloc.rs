@@ -106,6 +106,9 @@ fn jacobian_and_dynamics_do_not_allocate() {
             alg::aba(&m, d, &q, &v, &a).unwrap();
             alg::lagrange::coriolis_matrix(&m, d, &q, &v).unwrap();
             alg::lagrange::christoffel(&m, d, &q).unwrap();
+            alg::rnea_derivatives(&m, d, &q, &v, &a).unwrap();
+            alg::aba_derivatives(&m, d, &q, &v, &a).unwrap();
+            alg::regressor(&m, d, &q, &v, &a).unwrap();
         };
         run(&mut d);
         let count = allocations(|| run(&mut d));

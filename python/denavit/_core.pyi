@@ -298,6 +298,22 @@ class Robot:
         """1/2 v^T D(q) v in J: a float, or (N,) when batched."""
     def potential_energy(self, q: ArrayLike) -> Any:
         """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
+    def inverse_dynamics_derivatives(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Analytic (dtau_dq, dtau_dv, dtau_da) of inverse dynamics (gravity included, as
+        Pinocchio's computeRNEADerivatives); each (dof, dof) or (N, dof, dof); dtau_da = D(q)."""
+    def forward_dynamics_derivatives(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Analytic (dqdd_dq, dqdd_dv, dqdd_dtau) of forward dynamics (as Pinocchio's
+        computeABADerivatives); each (dof, dof) or (N, dof, dof); dqdd_dtau = D(q)^-1."""
+    def inertial_parameters(self) -> FloatArray:
+        """(10 dof,) pi: per moving body (joint order) m, m c (3), and the rotational inertia
+        about the joint frame's origin in its axes as xx, xy, yy, xz, yz, zz."""
+    def regressor(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
+        """Joint-torque regressor Y with Y @ inertial_parameters() = inverse_dynamics(q, v, a);
+        (dof, 10 dof) or (N, dof, 10 dof)."""
+    def identify(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, tau: ArrayLike, *, rank_tolerance: float = 1e-8) -> Identification:
+        """Base inertial parameters from samples (rows of (N, dof) q, v, a, tau) by least
+        squares on the stacked regressor (QR with column pivoting; columns with |R_kk| <=
+        rank_tolerance |R_00| are dependent)."""
     def center_of_mass(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
         """World centre of mass of the moving links, (3,) or (N, 3). NumericalError without mass."""
 
@@ -391,6 +407,33 @@ class IkResult:
     @property
     def orientation_error(self) -> Any:
         """Rotation angle of R* R(q)^T in rad: float, or (N,) array."""
+
+@final
+class Identification:
+    """Result of ``Robot.identify``."""
+    @property
+    def base_parameters(self) -> FloatArray:
+        """(r,) estimated base parameters beta = E pi."""
+    @property
+    def base_indices(self) -> npt.NDArray[np.uintp]:
+        """(r,) independent columns of the regressor (entries of pi), ascending."""
+    @property
+    def base_map(self) -> FloatArray:
+        """(r, 10 dof) E, with Y = Y[:, base_indices] @ E for every motion."""
+    @property
+    def parameters(self) -> FloatArray:
+        """(10 dof,) pi reproducing the identified torques (beta at base_indices, zero elsewhere)."""
+    @property
+    def residual(self) -> float:
+        """Root mean square of Y_b beta - tau over all samples and joints (N m)."""
+    @property
+    def condition_number(self) -> float:
+        """Condition number of the stacked Y_b."""
+    @property
+    def samples(self) -> int:
+        """Number of samples used."""
+    def predict(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
+        """Y_b(q, v, a) beta: (dof,) or (N, dof)."""
 
 @final
 class IkSolutions:

@@ -7,6 +7,7 @@
 //! Every entry point returns `PyResult`; nothing here may panic (see `guard`).
 
 mod convert;
+mod derivatives;
 mod dynamics;
 mod errors;
 mod export;
@@ -30,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         lagrangian::register(m)?;
         ik::register(m)?;
         pickle::register(m)?;
+        derivatives::register(m)?;
         Ok(())
     })
 }

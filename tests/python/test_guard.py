@@ -49,7 +49,13 @@ def _instances():
         "SimulationResult": _core.simulate(arm, [0.0, 0.0], [0.0, 0.0], 0.01, method="rk4", dt=0.005),
         "IkResult": robot.ik(robot.fk(q), restarts=0),
         "IkSolutions": robot.ik_all(robot.fk(q)),
+        "Identification": _identification(robot),
     }
+
+
+def _identification(robot):
+    rows = np.random.default_rng(0).uniform(-1, 1, (3, 4, robot.dof))
+    return robot.identify(*rows, robot.inverse_dynamics(*rows[:3]))
 
 
 #: A value of the right Python type for each parameter name (what the parameter is for does
