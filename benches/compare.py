@@ -46,7 +46,8 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "target" / "compare"
 ROBOTS = ["ur5", "panda7", "panda9", "talos", "puma560"]
-OPS = ["fk_all", "jacobian", "rnea", "crba", "aba", "coriolis", "christoffel"]
+OPS = ["fk_all", "jacobian", "rnea", "crba", "aba", "coriolis", "christoffel", "rnea_derivatives", "aba_derivatives",
+       "regressor"]
 OP_TITLES = {
     "fk_all": "FK, all frames",
     "jacobian": "end-effector Jacobian",
@@ -55,6 +56,9 @@ OP_TITLES = {
     "aba": "ABA",
     "coriolis": "Coriolis matrix",
     "christoffel": "Christoffel symbols",
+    "rnea_derivatives": "RNEA derivatives",
+    "aba_derivatives": "ABA derivatives",
+    "regressor": "joint-torque regressor",
 }
 ROBOT_TITLES = {
     "ur5": "UR5 (6)",
@@ -281,6 +285,9 @@ def python_rows(name: str) -> dict:
         "aba": lambda i: pin.aba(model, data, Ql[i], Vl[i], Al[i]),
         "coriolis": lambda i: pin.computeCoriolisMatrix(model, data, Ql[i], Vl[i]),
         "christoffel": None,  # no Python binding of ComputeRNEASecondOrderDerivatives in pin 4.1
+        "rnea_derivatives": lambda i: pin.computeRNEADerivatives(model, data, Ql[i], Vl[i], Al[i]),
+        "aba_derivatives": lambda i: pin.computeABADerivatives(model, data, Ql[i], Vl[i], Al[i]),
+        "regressor": lambda i: pin.computeJointTorqueRegressor(model, data, Ql[i], Vl[i], Al[i]),
     }
     den = {
         "fk_all": first_attr(robot, ["fk_frames", "fk_all"]),
@@ -290,6 +297,9 @@ def python_rows(name: str) -> dict:
         "aba": first_attr(robot, ["forward_dynamics", "aba"]),
         "coriolis": first_attr(robot, ["coriolis_matrix", "coriolis"]),
         "christoffel": first_attr(robot, ["christoffel_symbols", "christoffel"]),
+        "rnea_derivatives": first_attr(robot, ["inverse_dynamics_derivatives"]),
+        "aba_derivatives": first_attr(robot, ["forward_dynamics_derivatives"]),
+        "regressor": first_attr(robot, ["regressor"]),
     }
     args = {
         "fk_all": lambda i: (Ql[i],),
@@ -299,6 +309,9 @@ def python_rows(name: str) -> dict:
         "aba": lambda i: (Ql[i], Vl[i], Al[i]),
         "coriolis": lambda i: (Ql[i], Vl[i]),
         "christoffel": lambda i: (Ql[i],),
+        "rnea_derivatives": lambda i: (Ql[i], Vl[i], Al[i]),
+        "aba_derivatives": lambda i: (Ql[i], Vl[i], Al[i]),
+        "regressor": lambda i: (Ql[i], Vl[i], Al[i]),
     }
     out = {}
     for op in OPS:
@@ -310,10 +323,12 @@ def python_rows(name: str) -> dict:
             try:
                 res = dc(*pre[0])
                 d_ns = time_py(lambda i: dc(*pre[i]), k)
-                # the same call writing into a preallocated array (as Pinocchio writes into data)
-                buf = np.empty_like(res)
-                dc(*pre[0], out=buf)
-                d_out_ns = time_py(lambda i: dc(*pre[i], out=buf), k)
+                # the same call writing into a preallocated array (as Pinocchio writes into data);
+                # tuple-valued calls (the derivatives) have no out=
+                if isinstance(res, np.ndarray):
+                    buf = np.empty_like(res)
+                    dc(*pre[0], out=buf)
+                    d_out_ns = time_py(lambda i: dc(*pre[i], out=buf), k)
             except Exception as e:  # an op whose signature differs is reported, not fatal
                 print(f"python {name} {op}: {e}", file=sys.stderr)
         out[op] = {"denavit": d_ns, "denavit_out": d_out_ns, "pinocchio": p_ns}

@@ -1,5 +1,5 @@
-//! Dynamics benchmarks (criterion): RNEA, CRBA, ABA, the Coriolis matrix, Christoffel symbols
-//! and gravity on the UR5, the Puma 560 and a long random branching tree (40 joints).
+//! Dynamics benchmarks (criterion): RNEA, CRBA, ABA, the Coriolis matrix, Christoffel symbols,
+//! gravity, the RNEA/ABA derivatives and the regressor on the UR5, the Puma 560 and a long random branching tree (40 joints).
 //! Run with `cargo bench --bench dynamics`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -93,6 +93,22 @@ fn bench_model(c: &mut Criterion, model: &Model) {
     });
     g.bench_function("christoffel", |b| {
         b.iter(|| algorithm::christoffel(model, &mut data, black_box(&q)).unwrap()[0])
+    });
+    g.bench_function("rnea_derivatives", |b| {
+        b.iter(|| {
+            algorithm::rnea_derivatives(model, &mut data, black_box(&q), &v, &a).unwrap();
+            data.derivatives.dtau_dq[(0, 0)]
+        })
+    });
+    g.bench_function("aba_derivatives", |b| {
+        b.iter(|| {
+            algorithm::aba_derivatives(model, &mut data, black_box(&q), &v, tau.as_slice())
+                .unwrap();
+            data.derivatives.ddq_dq[(0, 0)]
+        })
+    });
+    g.bench_function("regressor", |b| {
+        b.iter(|| algorithm::regressor(model, &mut data, black_box(&q), &v, &a).unwrap()[(0, 0)])
     });
     g.finish();
 }

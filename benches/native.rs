@@ -127,6 +127,46 @@ fn christoffel_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
         .collect()
 }
 
+fn rnea_derivatives(m: &Model, d: &mut Data, c: &Conf) {
+    let _ = d.ensure_derivatives(m.dof());
+    alg::derivatives::rnea_derivatives_unchecked(m, d, &c.0, &c.1, &c.2);
+}
+
+fn row_major(x: &nalgebra::DMatrix<f64>) -> impl Iterator<Item = f64> + '_ {
+    (0..x.nrows()).flat_map(move |r| (0..x.ncols()).map(move |k| x[(r, k)]))
+}
+
+/// `dtau_dq` then `dtau_dv`, row-major.
+fn rnea_derivatives_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    rnea_derivatives(m, d, c);
+    let dd = &d.derivatives;
+    row_major(&dd.dtau_dq)
+        .chain(row_major(&dd.dtau_dv))
+        .collect()
+}
+
+fn aba_derivatives(m: &Model, d: &mut Data, c: &Conf) {
+    let _ = d.ensure_derivatives(m.dof());
+    let _ = alg::derivatives::aba_derivatives_unchecked(m, d, &c.0, &c.1, &c.2);
+}
+
+/// `ddq_dq` then `ddq_dv`, row-major.
+fn aba_derivatives_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    aba_derivatives(m, d, c);
+    let dd = &d.derivatives;
+    row_major(&dd.ddq_dq).chain(row_major(&dd.ddq_dv)).collect()
+}
+
+fn regressor(m: &Model, d: &mut Data, c: &Conf) {
+    let _ = d.ensure_regressor(m.dof());
+    alg::regressor::regressor_unchecked(m, d, &c.0, &c.1, &c.2);
+}
+
+fn regressor_check(m: &Model, d: &mut Data, c: &Conf) -> Vec<f64> {
+    regressor(m, d, c);
+    row_major(&d.derivatives.regressor).collect()
+}
+
 fn ops() -> Vec<Op> {
     vec![
         Op {
@@ -163,6 +203,21 @@ fn ops() -> Vec<Op> {
             name: "christoffel",
             run: christoffel,
             check: christoffel_check,
+        },
+        Op {
+            name: "rnea_derivatives",
+            run: rnea_derivatives,
+            check: rnea_derivatives_check,
+        },
+        Op {
+            name: "aba_derivatives",
+            run: aba_derivatives,
+            check: aba_derivatives_check,
+        },
+        Op {
+            name: "regressor",
+            run: regressor,
+            check: regressor_check,
         },
     ]
 }

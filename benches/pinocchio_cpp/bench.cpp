@@ -16,6 +16,9 @@
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/rnea-second-order-derivatives.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
+#include <pinocchio/algorithm/regressor.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -264,6 +267,37 @@ int main(int argc, char **argv) {
         pin::ComputeRNEASecondOrderDerivatives(model, data, cs[i % K].q, cs[i % K].v, cs[i % K].a);
       });
       emit("christoffel", ns, chk, "ComputeRNEASecondOrderDerivatives (d2tau_dvdv = 2 Gamma)");
+    }
+
+    // First-order derivatives of the RNEA; the check is dtau_dq then dtau_dv (row-major).
+    {
+      pin::computeRNEADerivatives(model, data, c0.q, c0.v, c0.a);
+      std::vector<double> chk = row_major(data.dtau_dq), dv = row_major(data.dtau_dv);
+      chk.insert(chk.end(), dv.begin(), dv.end());
+      double ns = time_it([&](size_t i) {
+        pin::computeRNEADerivatives(model, data, cs[i % K].q, cs[i % K].v, cs[i % K].a);
+      });
+      emit("rnea_derivatives", ns, chk, "computeRNEADerivatives");
+    }
+    // First-order derivatives of the ABA at tau = the configuration's `a` column; the check is
+    // ddq_dq then ddq_dv (row-major).
+    {
+      pin::computeABADerivatives(model, data, c0.q, c0.v, c0.a);
+      std::vector<double> chk = row_major(data.ddq_dq), dv = row_major(data.ddq_dv);
+      chk.insert(chk.end(), dv.begin(), dv.end());
+      double ns = time_it([&](size_t i) {
+        pin::computeABADerivatives(model, data, cs[i % K].q, cs[i % K].v, cs[i % K].a);
+      });
+      emit("aba_derivatives", ns, chk, "computeABADerivatives");
+    }
+    // Joint-torque regressor (columns in joint order, as denavit's).
+    {
+      pin::computeJointTorqueRegressor(model, data, c0.q, c0.v, c0.a);
+      std::vector<double> chk = row_major(data.jointTorqueRegressor);
+      double ns = time_it([&](size_t i) {
+        pin::computeJointTorqueRegressor(model, data, cs[i % K].q, cs[i % K].v, cs[i % K].a);
+      });
+      emit("regressor", ns, chk, "computeJointTorqueRegressor");
     }
 
     std::cout << (r > 2 ? ", " : "") << "\"" << robot << "\": {\"dof\": " << n
