@@ -236,23 +236,7 @@ impl Data {
             })?;
         Ok(())
     }
-}
 
-/// A vector of `len` copies of `x`, or `None` when it cannot be allocated.
-fn try_vec<T: Clone>(len: usize, x: T) -> Option<Vec<T>> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(len).ok()?;
-    v.resize(len, x);
-    Some(v)
-}
-
-/// An `r x c` zero matrix, or `None` when it cannot be allocated.
-fn try_zeros(r: usize, c: usize) -> Option<DMatrix<f64>> {
-    let len = r.checked_mul(c)?;
-    Some(DMatrix::from_vec(r, c, try_vec(len, 0.0)?))
-}
-
-impl Data {
     /// Size `mass_matrix_derivative` and `christoffel` (n^3 each) for a model with `n` joints,
     /// once; an error instead of an abort when they cannot be allocated.
     pub fn ensure_cubic(&mut self, n: usize) -> crate::Result<()> {
@@ -273,4 +257,18 @@ impl Data {
         }
         Ok(())
     }
+}
+
+/// A vector of `len` copies of `x`, or `None` when it cannot be allocated.
+fn try_vec<T: Clone>(len: usize, x: T) -> Option<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).ok()?;
+    v.resize(len, x);
+    Some(v)
+}
+
+/// An `r x c` zero matrix, or `None` when it cannot be allocated.
+fn try_zeros(r: usize, c: usize) -> Option<DMatrix<f64>> {
+    let len = r.checked_mul(c)?;
+    Some(DMatrix::from_vec(r, c, try_vec(len, 0.0)?))
 }
