@@ -28,8 +28,8 @@
 //!
 //! Actuator terms (armature, viscous and Coulomb friction) are not rigid-body terms and are not
 //! added here: they add `diag(armature)` to `dtau_da`, `diag(viscous)` to `dtau_dv` and nothing
-//! (away from `qdot = 0`) for Coulomb friction, in [`rnea_derivatives_unchecked`] after the
-//! passes; the forward-dynamics derivatives then follow from `dtau_da`.
+//! (away from `qdot = 0`) for Coulomb friction, at the end of `derivative_passes` (shared by the
+//! inverse and forward derivatives), which then follow from `dtau_da`.
 //! What does not live here: the dynamics themselves (`rnea`, `crba`, `aba`), the regressor
 //! (`regressor`).
 
@@ -114,6 +114,11 @@ fn pair(f: &Force, m: &Motion) -> f64 {
 /// [`Data::ensure_derivatives`] for this model.
 pub fn rnea_derivatives_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
     forward_kinematics_unchecked(model, data, q);
+    derivative_passes(model, data, v, a);
+}
+
+/// The two passes of [`rnea_derivatives_unchecked`] on the kinematics already in `data`.
+fn derivative_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64]) {
     let n = model.dof();
     let d = &mut data.derivatives;
     let a_base = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
@@ -218,44 +223,77 @@ pub fn aba_derivatives_unchecked(
     super::aba::aba_unchecked(model, data, q, v, tau, None)?;
     let mut ddq = std::mem::take(&mut data.derivatives.ddq);
     ddq.copy_from_slice(data.ddq.as_slice());
-    rnea_derivatives_unchecked(model, data, q, v, &ddq);
+    // the ABA has just run the kinematics at q
+    derivative_passes(model, data, v, &ddq);
     data.derivatives.ddq = ddq;
-    let d = &mut data.derivatives;
-    cholesky_in_place(&d.dtau_da, &mut d.cholesky)?;
-    let n = model.dof();
-    d.ddq_dtau.fill(0.0);
-    for i in 0..n {
-        d.ddq_dtau[(i, i)] = 1.0;
-    }
-    d.ddq_dq.copy_from(&d.dtau_dq);
-    d.ddq_dv.copy_from(&d.dtau_dv);
-    for x in [&mut d.ddq_dq, &mut d.ddq_dv] {
-        x.neg_mut();
-    }
-    for x in [&mut d.ddq_dtau, &mut d.ddq_dq, &mut d.ddq_dv] {
-        cholesky_solve_in_place(&d.cholesky, x);
-    }
+    let crate::data::DerivativeData {
+        dtau_dq,
+        dtau_dv,
+        dtau_da,
+        ddq_dq,
+        ddq_dv,
+        ddq_dtau,
+        cholesky,
+        ..
+    } = &mut data.derivatives;
+    cholesky_in_place(dtau_da, cholesky)?;
+    // D^-1 = L^-T L^-1 by two triangular solves on the identity (columns, contiguous)
+    ddq_dtau.fill(0.0);
+    ddq_dtau.fill_diagonal(1.0);
+    cholesky.solve_lower_triangular_mut(ddq_dtau);
+    cholesky.tr_solve_lower_triangular_mut(ddq_dtau);
     // D^-1 is symmetric; make it exactly so
+    let n = model.dof();
     for c in 0..n {
         for r in c + 1..n {
-            let m = 0.5 * (d.ddq_dtau[(r, c)] + d.ddq_dtau[(c, r)]);
-            d.ddq_dtau[(r, c)] = m;
-            d.ddq_dtau[(c, r)] = m;
+            let m = 0.5 * (ddq_dtau[(r, c)] + ddq_dtau[(c, r)]);
+            ddq_dtau[(r, c)] = m;
+            ddq_dtau[(c, r)] = m;
         }
     }
+    neg_mul_into(ddq_dtau, dtau_dq, ddq_dq);
+    neg_mul_into(ddq_dtau, dtau_dv, ddq_dv);
     Ok(())
 }
 
-/// Lower Cholesky factor of the symmetric `a` into `l` (same size; only the lower triangle is
-/// written), without allocating; [`Error::NotPositiveDefinite`] for a pivot `<= 1e-14 max|a_ii|`.
+/// `out = -a b` for square n x n matrices, by columns (axpy on contiguous columns of `a`;
+/// nalgebra's `gemm` would allocate packing buffers).
+fn neg_mul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    let (a, b, o) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
+    for c in 0..n {
+        let oc = &mut o[c * n..(c + 1) * n];
+        oc.fill(0.0);
+        for k in 0..n {
+            let bkc = b[c * n + k];
+            if bkc != 0.0 {
+                for (x, y) in oc.iter_mut().zip(&a[k * n..(k + 1) * n]) {
+                    *x -= bkc * y;
+                }
+            }
+        }
+    }
+}
+
+/// Lower Cholesky factor of the symmetric `a` into `l` (same size; the strict upper triangle is
+/// zeroed), without allocating; [`Error::NotPositiveDefinite`] for a pivot `<= 1e-14 max|a_ii|`.
+/// Left-looking by columns: `l_j = a_j - sum_k l_jk l_k` on contiguous column slices.
 fn cholesky_in_place(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<()> {
     let n = a.nrows();
     let scale = (0..n).map(|i| a[(i, i)].abs()).fold(0.0, f64::max);
+    l.copy_from(a);
+    let s = l.as_mut_slice();
     for j in 0..n {
-        let mut djj = a[(j, j)];
+        let (done, rest) = s.split_at_mut(j * n);
+        let col = &mut rest[..n];
         for k in 0..j {
-            djj -= l[(j, k)] * l[(j, k)];
+            let lk = &done[k * n..(k + 1) * n];
+            let ljk = lk[j];
+            for i in j..n {
+                col[i] -= ljk * lk[i];
+            }
         }
+        let djj = col[j];
         if !(djj > 1e-14 * scale) {
             return Err(Error::NotPositiveDefinite {
                 what: "joint-space inertia D(q)".into(),
@@ -263,38 +301,14 @@ fn cholesky_in_place(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<()> {
             });
         }
         let ljj = djj.sqrt();
-        l[(j, j)] = ljj;
-        for i in j + 1..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s / ljj;
+        col[..j].fill(0.0);
+        col[j] = ljj;
+        let inv = 1.0 / ljj;
+        for x in &mut col[j + 1..] {
+            *x *= inv;
         }
     }
     Ok(())
-}
-
-/// Solve `L L^T X = B` in place (`b` becomes `X`), `L` lower triangular.
-fn cholesky_solve_in_place(l: &DMatrix<f64>, b: &mut DMatrix<f64>) {
-    let n = l.nrows();
-    for c in 0..b.ncols() {
-        let mut col = b.column_mut(c);
-        for i in 0..n {
-            let mut s = col[i];
-            for k in 0..i {
-                s -= l[(i, k)] * col[k];
-            }
-            col[i] = s / l[(i, i)];
-        }
-        for i in (0..n).rev() {
-            let mut s = col[i];
-            for k in i + 1..n {
-                s -= l[(k, i)] * col[k];
-            }
-            col[i] = s / l[(i, i)];
-        }
-    }
 }
 
 /// Inverse-dynamics derivatives for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one
