@@ -8,6 +8,7 @@
 
 mod actuators;
 mod convert;
+mod derivatives;
 mod dynamics;
 mod errors;
 mod export;
@@ -32,6 +33,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         lagrangian::register(m)?;
         ik::register(m)?;
         pickle::register(m)?;
+        derivatives::register(m)?;
         Ok(())
     })
 }
