@@ -26,10 +26,10 @@
 //! Forward dynamics: `d qddot = -D^-1 d tau` at `qddot = ABA(q, qdot, tau)`, and
 //! `d qddot / d tau = D^-1`, by a Cholesky factor of `D`.
 //!
-//! Actuator terms (armature, viscous and Coulomb friction) are not rigid-body terms and are not
-//! added here: they add `diag(armature)` to `dtau_da`, `diag(viscous)` to `dtau_dv` and nothing
-//! (away from `qdot = 0`) for Coulomb friction, at the end of `derivative_passes` (shared by the
-//! inverse and forward derivatives), which then follow from `dtau_da`.
+//! Actuator terms (armature, viscous and Coulomb friction, [`super::actuator`]) add
+//! `diag(armature)` to `dtau_da`, `diag(viscous)` to `dtau_dv` and nothing (away from
+//! `qdot = 0`) for Coulomb friction, at the end of `derivative_passes` (shared by the inverse
+//! and forward derivatives, which then follow from `dtau_da = D(q) + diag(armature)`).
 //! What does not live here: the dynamics themselves (`rnea`, `crba`, `aba`), the regressor
 //! (`regressor`).
 
@@ -188,8 +188,10 @@ fn derivative_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64]) {
             d.world_f[p] += fc;
         }
     }
-    // Actuator terms go here (one line each): dtau_da += diag(armature),
-    // dtau_dv += diag(viscous); Coulomb friction has no derivative away from qdot = 0.
+    // Actuator terms: dtau_da += diag(armature), dtau_dv += diag(viscous); Coulomb friction has
+    // no derivative away from qdot = 0. The torques get the actuator torques too.
+    super::actuator::add_actuator_derivatives(model, &mut d.dtau_dv, &mut d.dtau_da);
+    super::actuator::add_actuator_torques(model, Some(v), Some(a), data.tau.as_mut_slice());
 }
 
 /// Analytic derivatives of the ABA forward dynamics at `(q, qdot, tau)`: fills

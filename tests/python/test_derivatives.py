@@ -77,8 +77,13 @@ def central(f, x, h=1e-5):
     return np.stack(cols, axis=1)
 
 
-@pytest.mark.parametrize("robot", [dv.models.puma560(), dv.models.stanford()], ids=["puma560", "stanford"])
+@pytest.mark.parametrize(
+    "robot",
+    [dv.models.puma560(), dv.models.stanford(), dv.models.puma560(motors=True)],
+    ids=["puma560", "stanford", "puma560_motors"],
+)
 def test_derivatives_match_central_differences_on_dh_robots(robot):
+    """Also with the Toolbox's motors (armature, viscous and Coulomb friction; qdot away from 0)."""
     rng = np.random.default_rng(5)
     q, v, a = random_state(robot, rng)
     q = np.clip(q, robot.lower_limits + 0.01, robot.upper_limits - 0.01)
