@@ -380,7 +380,8 @@ fn explicit_tolerance_and_bad_axes() {
         None,
     )
     .unwrap();
-    assert!(!r.is_singular && (r.tol - 1e-8 * r.singular_values[0]).abs() < 1e-20);
+    // The default tolerance is relative to the unit-free singular values.
+    assert!(!r.is_singular && (r.tol - 1e-8 * r.unit_free_singular_values[0]).abs() < 1e-20);
     assert!(singularity(
         &m,
         &mut d,

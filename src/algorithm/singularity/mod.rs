@@ -4,29 +4,47 @@
 //! self-motions (a null-space basis), and the kind of singularity; plus a search for a nearby
 //! singular configuration and manipulability scans over one or two joints.
 //!
-//! **Rank tolerance.** By default a singular value counts as zero when it is at most
-//! [`DEFAULT_RELATIVE_TOL`]` * sigma_max` (1e-8 times the largest one). Reasons: (1) near a
-//! simple singularity `sigma_min` grows linearly with the distance (in rad or m, scaled by the
-//! arm's size, which `sigma_max` carries), so 1e-8 relative flags configurations within about
-//! 1e-8 rad of the singular set, far below what any controller or encoder resolves; (2) it is
-//! seven orders of magnitude above the round-off of a Jacobian computed in double precision
-//! (about 1e-15 relative; `sin(pi)` is 1.2e-16), so configurations that are singular exactly on
-//! paper (`q5 = 0`, `q3 = pi`) are always recognised although their computed `sigma_min` is not
-//! exactly zero; (3) relative, so it does not depend on the unit of length. A caller may pass
-//! an absolute tolerance instead (the same units as `J`: m/rad or rad/rad).
+//! **Unit-free verdict.** Rank, `is_singular`, kind, causes, lost directions and self-motions
+//! are decided on the unit-free Jacobian `J~ = diag(I/L, I) J diag(c)` ([`unit_free`]: `L` the
+//! [`characteristic_length`] of the frame's support, `c_j = L` for prismatic joints, 1 for
+//! revolute ones), so that scaling every length of a robot changes none of them. The singular
+//! values, manipulability and condition number of a report are those of `J` itself.
 //!
-//! **Kinds.** For a 6-DOF support (6 task rows) whose last three joints are revolute with axes
-//! through one point (a spherical wrist; detected from the geometry, at any configuration since
-//! the intersection is structural), `J` at the wrist centre `c` is block lower-triangular,
-//! `[J11 0; J21 J22]`, and `det J = det J11 det J22`: a rank drop of the wrist block `J22`
-//! (angular velocities of the wrist axes) is a *wrist* singularity (two wrist axes aligned); of
-//! the arm block `J11` (velocity of `c` from the first three joints) an *elbow* singularity when
-//! already the second and third arm columns are dependent (the arm stretched or folded), else a
-//! *shoulder* singularity (the first column falls into their span: the wrist centre in the plane
-//! through the first axis spanned by the first and the second axes, which is "on the first axis"
-//! when the second and third axes are parallel and there is no shoulder offset). Otherwise the
-//! kind is *translational* (the lost directions are translations only), *rotational*
-//! (rotations only) or *mixed*.
+//! **Rank tolerance.** By default a singular value of `J~` counts as zero when it is at most
+//! [`DEFAULT_RELATIVE_TOL`]` * sigma_max(J~)`. Reasons: (1) near a simple singularity `sigma_min`
+//! grows linearly with the distance (rad, or lengths over `L`), so 1e-8 relative flags
+//! configurations within about 1e-8 rad of the singular set, far below what any controller or
+//! encoder resolves; (2) it is seven orders of magnitude above the round-off of a Jacobian
+//! computed in double precision (about 1e-15 relative; `sin(pi)` is 1.2e-16), so configurations
+//! that are singular exactly on paper (`q5 = 0`, `q3 = pi`) are always recognised although their
+//! computed `sigma_min` is not exactly zero. A caller may pass an absolute tolerance instead; it
+//! applies to the singular values of `J` itself (its own units, m/rad or rad/rad) and turns the
+//! scaling off.
+//!
+//! **Generic rank.** `generic_rank` is the rank of the selected rows at generic configurations:
+//! the largest rank of `J~` at `q` itself, at two first-order perturbations of `q` (steps of 1e-3
+//! rad in seeded random directions) and at three seeded random configurations within the joint
+//! limits. `is_singular` is `rank < generic_rank`, so a planar arm analysed with all three
+//! position rows is not singular merely because it cannot leave its plane. The left null space
+//! of `J~` at `q` (basis `N`) splits into the `lost_directions` (`generic_rank - rank` of them:
+//! the directions the arm produces at generic nearby configurations) and the
+//! `structural_directions` (the rest: never produced with these rows). To first order in a step
+//! `delta d` the singular values that come back are `delta` times those of `N^T (dJ~/dq . d) V`
+//! (`V` the null space of `J~`), so the lost directions are the leading left singular vectors of
+//! `[N^T dJ~_1 V, N^T dJ~_2 V]` over the two seeded directions, mapped back by `N`.
+//!
+//! **Causes and kinds.** At a singular `q` the [`causes`](mod@causes) are the minimal sets of
+//! joints whose columns become dependent, each described geometrically from the joint axes as
+//! lines (collinear, parallel, coplanar, concurrent, a point on an axis or in a plane of two
+//! axes). The kind follows from them for a 6-joint support analysed on all six rows (the
+//! industrial arms: spherical wrists, the UR family), with support positions 1-3 the arm and
+//! 4-6 the wrist: a cause containing two wrist joints with parallel axes is a *wrist*
+//! singularity, else one containing the first joint a *shoulder* singularity, else one
+//! containing the second or third joint an *elbow* singularity. Otherwise (other arms, other
+//! rows, or no cause) the kind is *translational* (the lost directions are translations only),
+//! *rotational* (rotations only) or *mixed*. For spherical-wrist arms the `notes` keep the
+//! decoupled description (the wrist block `J22` and the arm block `J11` of `J` at the wrist
+//! centre, `det J = det J11 det J22`).
 
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -38,6 +56,13 @@ use super::jacobian::{
     check_frame, frame_jacobian_dot_unchecked, frame_jacobian_unchecked, Reference,
 };
 use super::kinematics::{forward_kinematics, forward_kinematics_unchecked, frame_placement};
+
+pub mod causes;
+pub mod unit_free;
+
+pub use causes::{Cause, Relation};
+pub use unit_free::characteristic_length;
+use unit_free::Scaling;
 
 /// Default relative rank tolerance: `sigma <= 1e-8 * sigma_max` counts as zero (see the module
 /// docs for the reasoning).
@@ -158,31 +183,47 @@ pub struct SingularityReport {
     pub jacobian: DMatrix<f64>,
     /// (k) singular values, descending.
     pub singular_values: Vec<f64>,
-    /// Numerical rank: the number of singular values above `tol`.
+    /// Numerical rank: the number of singular values of the unit-free Jacobian above `tol`
+    /// (of `J` itself when a tolerance was given).
     pub rank: usize,
-    /// The absolute tolerance used (given, or `DEFAULT_RELATIVE_TOL * sigma_max`).
+    /// The absolute tolerance used: `DEFAULT_RELATIVE_TOL * sigma_max` of the unit-free
+    /// Jacobian, or the given one (on the singular values of `J`).
     pub tol: f64,
-    /// Whether `rank < k`.
+    /// The rank of these rows at generic configurations (see the module docs).
+    pub generic_rank: usize,
+    /// Whether `rank < generic_rank`.
     pub is_singular: bool,
+    /// The characteristic length `L` (m) the linear rows were divided by (1 when a tolerance
+    /// was given).
+    pub characteristic_length: f64,
+    /// (k) singular values of the unit-free Jacobian, descending (those the rank counts).
+    pub unit_free_singular_values: Vec<f64>,
     /// Yoshikawa manipulability, the product of the `k` singular values (`sqrt(det(J J^T))`
     /// when `r <= n`).
     pub manipulability: f64,
     /// `sigma_max / sigma_min` (`inf` when `sigma_min` is 0).
     pub condition_number: f64,
-    /// (r x (k - rank)) unit task-space directions (rows as selected) the frame cannot move in,
-    /// sign chosen so that the largest entry is positive.
+    /// (r x (generic_rank - rank)) orthonormal task-space directions (rows as selected) the
+    /// singularity removes: the frame cannot move in them here but can at generic nearby
+    /// configurations; sign chosen so that the largest entry is positive.
     pub lost_directions: DMatrix<f64>,
+    /// (r x (r - generic_rank)) orthonormal task-space directions the frame never produces with
+    /// these rows (a planar arm's plane normal), orthogonal to the range of `J` here.
+    pub structural_directions: DMatrix<f64>,
     /// A plain description of each lost direction ("translation along [0.00, 0.71, 0.71]").
     pub lost_descriptions: Vec<String>,
     /// (n x (n - rank)) orthonormal joint velocities that do not move the frame (including
     /// joints that do not carry it).
     pub self_motions: DMatrix<f64>,
+    /// The geometric causes at a singular configuration (empty otherwise), see [`causes`](mod@causes).
+    pub causes: Vec<Cause>,
     /// The primary kind (the first of `kinds`, or `None`).
     pub kind: SingularityKind,
     /// Every kind that applies (for example wrist and elbow at once), primary first.
     pub kinds: Vec<SingularityKind>,
-    /// Plain-words explanations of the wrist / elbow / shoulder kinds (which axes are aligned,
-    /// which way the wrist centre cannot move); empty otherwise.
+    /// Plain-words explanations: for spherical-wrist arms the decoupled wrist / elbow /
+    /// shoulder description (which axes are aligned, which way the wrist centre cannot move),
+    /// for other arms the causes' sentences; empty when not singular.
     pub notes: Vec<String>,
     /// The spherical wrist used for the decoupling, when there is one.
     pub spherical_wrist: Option<SphericalWrist>,
@@ -239,14 +280,28 @@ impl std::fmt::Display for SingularityReport {
                 "SINGULAR ({}): rank {} of {} (tol {:.1e})",
                 self.kinds_str(),
                 self.rank,
-                k,
+                self.generic_rank,
                 self.tol
             )?;
         } else {
             writeln!(
                 f,
                 "not singular: rank {} of {} (tol {:.1e})",
-                self.rank, k, self.tol
+                self.rank, self.generic_rank, self.tol
+            )?;
+        }
+        if self.generic_rank < k {
+            writeln!(
+                f,
+                "  generic rank {} of these {} rows ({} structural direction{})",
+                self.generic_rank,
+                self.rows.len(),
+                self.structural_directions.ncols(),
+                if self.structural_directions.ncols() == 1 {
+                    ""
+                } else {
+                    "s"
+                }
             )?;
         }
         let rows: Vec<&str> = self.rows.iter().map(|&r| row_name(r)).collect();
@@ -269,11 +324,23 @@ impl std::fmt::Display for SingularityReport {
                 fmt_vec(&w.centre)
             )?;
         }
+        for c in &self.causes {
+            writeln!(f, "  cause: {c}")?;
+        }
         for n in &self.notes {
-            writeln!(f, "  why: {n}")?;
+            if !self.causes.iter().any(|c| c.to_string() == *n) {
+                writeln!(f, "  why: {n}")?;
+            }
         }
         for d in &self.lost_descriptions {
             writeln!(f, "  cannot move: {d}")?;
+        }
+        for c in 0..self.structural_directions.ncols() {
+            let d = describe_direction(&self.rows, self.structural_directions.column(c).as_slice());
+            writeln!(f, "  structural: {d}")?;
+        }
+        if self.self_motions.ncols() > 0 {
+            writeln!(f, "  self-motion dimension: {}", self.self_motions.ncols())?;
         }
         for c in 0..self.self_motions.ncols() {
             let v: Vec<String> = self
@@ -400,17 +467,37 @@ pub fn singularity_unchecked(
 ) -> Result<SingularityReport> {
     let n = model.dof();
     let rows = axes.rows();
+    let length = characteristic_length(model, frame);
+    let scaling = Scaling {
+        length: if tol.is_some() { 1.0 } else { length },
+    };
     let mut full = std::mem::replace(&mut data.jacobian, Matrix6xX::zeros(0));
     frame_jacobian_unchecked(model, data, frame, Reference::World, &mut full);
     let jac = DMatrix::from_fn(rows.len(), n, |i, j| full[(rows[i], j)]);
+    let jt = scaling.unit_free(model, &full, &rows);
     data.jacobian = full;
-    let svd = linalg::svd_full(&jac)?;
-    let s = &svd.singular_values;
-    let k = s.len();
+    let s = linalg::singular_values(&jac)?;
+    let svd = linalg::svd_full(&jt)?;
+    let st = &svd.singular_values;
+    let k = st.len();
+    let tmax = st.first().copied().unwrap_or(0.0);
+    let given = tol;
+    let tol = tol.unwrap_or(DEFAULT_RELATIVE_TOL * tmax);
+    let rank = st.iter().filter(|&&x| x > tol).count();
+    let generic = if rank == k {
+        unit_free::Generic {
+            rank,
+            samples: Vec::new(),
+            derivatives: Vec::new(),
+        }
+    } else {
+        let mut g = unit_free::generic(model, data, frame, &rows, scaling, &jt, given)?;
+        g.rank = g.rank.max(rank);
+        g
+    };
+    let generic_rank = generic.rank;
+    let is_singular = rank < generic_rank;
     let smax = s.first().copied().unwrap_or(0.0);
-    let tol = tol.unwrap_or(DEFAULT_RELATIVE_TOL * smax);
-    let rank = s.iter().filter(|&&x| x > tol).count();
-    let is_singular = rank < k;
     let manipulability = s.iter().product::<f64>();
     let smin = s.last().copied().unwrap_or(0.0);
     let condition_number = if smin > 0.0 {
@@ -419,25 +506,37 @@ pub fn singularity_unchecked(
         f64::INFINITY
     };
 
-    let mut lost = svd.u.columns(rank, k - rank).into_owned();
-    for mut c in lost.column_iter_mut() {
-        let imax = c.iamax();
-        if c[imax] < 0.0 {
-            c.neg_mut();
-        }
-    }
+    let null = svd.u.columns(rank, rows.len() - rank).into_owned();
+    let (lost_t, structural_t) = if is_singular {
+        let kernel = svd.v.columns(rank, n - rank).into_owned();
+        unit_free::split_null_space(&null, &kernel, &generic.derivatives, generic_rank - rank)?
+    } else {
+        (DMatrix::zeros(rows.len(), 0), null)
+    };
+    let lost = scaling.task_directions(&rows, &lost_t);
+    let structural = scaling.task_directions(&rows, &structural_t);
     let lost_descriptions = lost
         .column_iter()
         .map(|c| describe_direction(&rows, c.as_slice()))
         .collect();
-    let mut self_motions = svd.v.columns(rank, n - rank).into_owned();
-    for mut c in self_motions.column_iter_mut() {
-        let imax = c.iamax();
-        if c[imax] < 0.0 {
-            c.neg_mut();
-        }
-    }
+    let self_motions = scaling.joint_directions(model, &svd.v.columns(rank, n - rank).into_owned());
 
+    let causes = if is_singular {
+        causes::causes(
+            model,
+            data,
+            frame,
+            &jt,
+            tol,
+            &generic.samples,
+            length,
+            rows.iter().any(|&r| r < 3),
+            rank,
+            generic_rank,
+        )?
+    } else {
+        Vec::new()
+    };
     let wrist = if axes.is_all() {
         spherical_wrist(model, data, frame)
     } else {
@@ -446,30 +545,22 @@ pub fn singularity_unchecked(
     let mut kinds = Vec::new();
     let mut notes = Vec::new();
     if is_singular {
+        kinds = named_kinds(model, frame, &rows, &causes);
         if let Some(w) = &wrist {
-            (kinds, notes) =
-                decoupled_kinds(model, data, frame, w, tol / smax.max(f64::MIN_POSITIVE));
+            notes = decoupled_kinds(model, data, frame, w, tol / tmax.max(f64::MIN_POSITIVE)).1;
+        } else if !kinds.is_empty() {
+            notes = causes.iter().map(|c| c.to_string()).collect();
         }
         if kinds.is_empty() {
-            let lin_rows: Vec<usize> = rows
-                .iter()
-                .enumerate()
-                .filter(|(_, &r)| r < 3)
-                .map(|(i, _)| i)
-                .collect();
-            let ang_rows: Vec<usize> = rows
-                .iter()
-                .enumerate()
-                .filter(|(_, &r)| r >= 3)
-                .map(|(i, _)| i)
-                .collect();
-            let part = |idx: &[usize]| {
-                idx.iter()
-                    .map(|&i| lost.row(i).norm_squared())
+            let part = |lin: bool| {
+                rows.iter()
+                    .enumerate()
+                    .filter(|(_, &r)| (r < 3) == lin)
+                    .map(|(i, _)| lost.row(i).norm_squared())
                     .sum::<f64>()
                     .sqrt()
             };
-            let (lin, ang) = (part(&lin_rows), part(&ang_rows));
+            let (lin, ang) = (part(true), part(false));
             kinds.push(if ang <= PART_TOL {
                 SingularityKind::Translational
             } else if lin <= PART_TOL {
@@ -484,20 +575,70 @@ pub fn singularity_unchecked(
         frame,
         rows,
         jacobian: jac,
-        singular_values: s.clone(),
+        singular_values: s,
         rank,
         tol,
+        generic_rank,
         is_singular,
+        characteristic_length: scaling.length,
+        unit_free_singular_values: st.clone(),
         manipulability,
         condition_number,
         lost_directions: lost,
         lost_descriptions,
+        structural_directions: structural,
         self_motions,
+        causes,
         kind,
         kinds,
         notes,
         spherical_wrist: wrist,
     })
+}
+
+/// The wrist / elbow / shoulder kinds that follow from the causes, for a 6-joint support on all
+/// six rows (see the module docs), in that order; empty when none applies.
+fn named_kinds(
+    model: &Model,
+    frame: usize,
+    rows: &[usize],
+    causes: &[Cause],
+) -> Vec<SingularityKind> {
+    let support = support_of(model, frame);
+    if support.len() != 6 || rows.len() != 6 {
+        return Vec::new();
+    }
+    let pos = |j: usize| support.iter().position(|&s| s == j);
+    let (mut wrist, mut elbow, mut shoulder) = (false, false, false);
+    let axis = |j: usize| model.joint_types[j];
+    for c in causes {
+        let p: Vec<usize> = c.joints.iter().filter_map(|&j| pos(j)).collect();
+        let wj: Vec<usize> = c
+            .joints
+            .iter()
+            .copied()
+            .filter(|&j| pos(j).is_some_and(|k| k >= 3))
+            .collect();
+        let aligned = matches!(c.relation, Relation::Parallel | Relation::Collinear)
+            && wj.len() >= 2
+            && wj.iter().all(|&j| axis(j) == JointType::Revolute);
+        if aligned {
+            wrist = true;
+        } else if p.contains(&0) {
+            shoulder = true;
+        } else if p.contains(&1) || p.contains(&2) {
+            elbow = true;
+        }
+    }
+    [
+        (wrist, SingularityKind::Wrist),
+        (elbow, SingularityKind::Elbow),
+        (shoulder, SingularityKind::Shoulder),
+    ]
+    .into_iter()
+    .filter(|(b, _)| *b)
+    .map(|(_, k)| k)
+    .collect()
 }
 
 /// The kinds of a singular spherical-wrist arm, from the arm block `J11` and the wrist block
@@ -693,18 +834,22 @@ pub struct SearchResult {
     pub report: SingularityReport,
 }
 
-/// `sigma_min`, its singular vectors, and `sigma_max` of the selected rows at the current FK.
+/// The `g`-th singular value of the selected rows of the unit-free Jacobian at the current FK
+/// (the smallest one that is nonzero at generic configurations), its singular vectors, and
+/// `sigma_max`.
 fn smallest(
     model: &Model,
     data: &mut Data,
     frame: usize,
     rows: &[usize],
+    scaling: Scaling,
+    g: usize,
     jac: &mut Matrix6xX<f64>,
 ) -> Result<(f64, f64, DVector<f64>, DVector<f64>)> {
     frame_jacobian_unchecked(model, data, frame, Reference::World, jac);
-    let sel = DMatrix::from_fn(rows.len(), model.dof(), |i, j| jac[(rows[i], j)]);
+    let sel = scaling.unit_free(model, jac, rows);
     let svd = linalg::svd_full(&sel)?;
-    let k = svd.singular_values.len();
+    let k = g.min(svd.singular_values.len());
     if k == 0 {
         return Ok((
             0.0,
@@ -713,12 +858,15 @@ fn smallest(
             DVector::zeros(model.dof()),
         ));
     }
-    Ok((
-        svd.singular_values[k - 1],
-        svd.singular_values[0],
-        svd.u.column(k - 1).into_owned(),
-        svd.v.column(k - 1).into_owned(),
-    ))
+    let (sigma, u) = (svd.singular_values[k - 1], svd.u.column(k - 1).into_owned());
+    // A consistent pair (nalgebra's U and V of a non-square matrix may differ in sign):
+    // v = J~^T u / sigma.
+    let v = if sigma > 0.0 {
+        sel.transpose() * &u / sigma
+    } else {
+        svd.v.column(k - 1).into_owned()
+    };
+    Ok((sigma, svd.singular_values[0], u, v))
 }
 
 fn clamp_to_limits(model: &Model, q: &mut [f64]) {
@@ -753,7 +901,17 @@ pub fn find_singularity(
     let mut e = vec![0.0; n];
     let mut grad = DVector::zeros(n);
     forward_kinematics_unchecked(model, data, &q);
-    let (mut sigma, smax0, mut u, mut v) = smallest(model, data, frame, &rows, &mut jac)?;
+    // The generic rank of these rows: the singular value to drive to zero.
+    let grank = singularity_unchecked(model, data, frame, axes, options.tol)?.generic_rank;
+    let scaling = Scaling {
+        length: if options.tol.is_some() {
+            1.0
+        } else {
+            characteristic_length(model, frame)
+        },
+    };
+    let (mut sigma, smax0, mut u, mut v) =
+        smallest(model, data, frame, &rows, scaling, grank, &mut jac)?;
     let stop = options.tol.unwrap_or(DEFAULT_RELATIVE_TOL * smax0) * 1e-3;
     let mut it = 0;
     while it < options.max_iterations && sigma > stop {
@@ -762,12 +920,8 @@ pub fn find_singularity(
             e.fill(0.0);
             e[j] = 1.0;
             frame_jacobian_dot_unchecked(model, data, &e, frame, Reference::World, &mut djac);
-            let mut g = 0.0;
-            for (a, &r) in rows.iter().enumerate() {
-                for b in 0..n {
-                    g += u[a] * djac[(r, b)] * v[b];
-                }
-            }
+            let dj = scaling.unit_free(model, &djac, &rows);
+            let g = (u.transpose() * &dj * &v)[(0, 0)];
             // Joints at a limit and pushing outward are frozen (projected gradient).
             let at_lo = q[j] <= model.lower_limits[j] && g > 0.0;
             let at_hi = q[j] >= model.upper_limits[j] && g < 0.0;
@@ -792,7 +946,7 @@ pub fn find_singularity(
                 .collect();
             clamp_to_limits(model, &mut qt);
             forward_kinematics_unchecked(model, data, &qt);
-            let (st, _, ut, vt) = smallest(model, data, frame, &rows, &mut jac)?;
+            let (st, _, ut, vt) = smallest(model, data, frame, &rows, scaling, grank, &mut jac)?;
             if st < sigma {
                 q = qt;
                 sigma = st;
