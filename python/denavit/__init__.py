@@ -9,6 +9,7 @@ from . import _core
 from ._core import (
     DHLink,
     Robot,
+    SingularityCause,
     SingularityReport,
     IkResult,
     IkSolutions,
@@ -51,6 +52,7 @@ Robot.symbolic = _symbolic  # pure-Python method on the compiled class (sympy im
 __all__ = [
     "DHLink",
     "Robot",
+    "SingularityCause",
     "SingularityReport",
     "IkResult",
     "IkSolutions",

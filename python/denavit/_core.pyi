@@ -114,13 +114,13 @@ class SingularityReport:
         """(k,) singular values of the selected rows of the world Jacobian, descending."""
     @property
     def rank(self) -> int:
-        """Number of singular values above ``tol``."""
+        """Number of singular values of the unit-free Jacobian above ``tol``."""
     @property
     def tol(self) -> float:
         """The absolute rank tolerance used."""
     @property
     def is_singular(self) -> bool:
-        """rank < k."""
+        """rank < generic_rank."""
     @property
     def manipulability(self) -> float:
         """Yoshikawa manipulability (product of the singular values)."""
@@ -129,7 +129,8 @@ class SingularityReport:
         """sigma_max / sigma_min; inf at an exact singularity."""
     @property
     def lost_directions(self) -> FloatArray:
-        """(rows, k - rank) unit task directions (twists, selected rows) the frame cannot move in."""
+        """(rows, generic_rank - rank) unit task directions the singularity removes (produced at
+        generic nearby configurations, not here)."""
     @property
     def lost_descriptions(self) -> list[str]:
         """Plain words per lost direction, e.g. "translation along [0.00, 0.71, 0.71]"."""
@@ -138,8 +139,8 @@ class SingularityReport:
         """(dof, dof - rank) orthonormal joint velocities that do not move the frame."""
     @property
     def kind(self) -> str:
-        """"wrist", "elbow", "shoulder" (spherical-wrist arms, by arm/wrist decoupling),
-        "translational", "rotational", "mixed", or "none" when not singular."""
+        """"wrist", "elbow", "shoulder" (6-joint arms on all rows, from the causes),
+        "translational", "rotational", "mixed" (otherwise), or "none" when not singular."""
     @property
     def kinds(self) -> list[str]:
         """Every kind that applies, primary first."""
@@ -161,6 +162,48 @@ class SingularityReport:
         """{"arm": [3 joint names], "wrist": [3 joint names], "centre": (3,)} or None."""
     def to_dict(self) -> dict[str, Any]:
         """The report as plain Python values (for JSON)."""
+    @property
+    def generic_rank(self) -> int:
+        """The rank of the selected rows at generic configurations; is_singular is rank < it."""
+    @property
+    def characteristic_length(self) -> float:
+        """L (m): the verdict divides the linear rows by it (1 when ``tol`` was given)."""
+    @property
+    def unit_free_singular_values(self) -> FloatArray:
+        """(k,) singular values of the unit-free Jacobian (those ``rank`` counts)."""
+    @property
+    def structural_directions(self) -> FloatArray:
+        """(rows, rows - generic_rank) task directions these rows never produce."""
+    @property
+    def causes(self) -> list[SingularityCause]:
+        """The geometric causes of the singularity (empty when not singular)."""
+    @property
+    def self_motion_dimension(self) -> int:
+        """dof - rank: the number of independent self-motions here."""
+
+@final
+class SingularityCause:
+    """A geometric cause: a minimal set of joints whose Jacobian columns are dependent here and
+    the relation of their axes. ``str()`` counts joints from 1."""
+    @property
+    def joints(self) -> tuple[int, ...]:
+        """The joints of the dependent set, 0-based, increasing."""
+    @property
+    def joint_names(self) -> list[str]:
+        """Their names."""
+    @property
+    def relation(self) -> str:
+        """"collinear", "parallel", "coplanar", "concurrent", "point_on_axis",
+        "point_in_plane" or "dependent"."""
+    @property
+    def point_joints(self) -> tuple[int, ...]:
+        """Point relations: the joints whose axes meet in the point (empty: the frame origin)."""
+    @property
+    def axes(self) -> tuple[int, ...]:
+        """Point relations: the axis the point lies on, or the two axes spanning the plane."""
+    @property
+    def point(self) -> Optional[FloatArray]:
+        """(3,) the point of a point relation or where concurrent axes meet, or None."""
 
 @final
 class Robot:
@@ -315,9 +358,16 @@ class Robot:
         """Analytic Jacobian (6, dof): rows d/dt of the frame origin (world) and of the angles
         ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz": R = Rz(a) Ry(b) Rz(c)). Raises
         NumericalError at a representation singularity (pitch = +-pi/2; b = 0 or pi)."""
-    def manipulability(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None) -> Any:
-        """Yoshikawa manipulability sqrt(det(J J^T)) of the ``axes`` rows of the world Jacobian
-        ("all", "position", "orientation" or row indices 0-5): a float, or (N,) when batched."""
+    def manipulability(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
+                       method: str = "yoshikawa") -> Any:
+        """Manipulability of the ``axes`` rows of the world Jacobian ("all", "position",
+        "orientation" or row indices 0-5) by the Robotics Toolbox's ``method``: "yoshikawa"
+        sqrt(det(J J^T)), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min, "asada"
+        lambda_min / lambda_max of (J^+T M J^+) on the rows (0 when rank J < 6). A float, or
+        (N,) when batched."""
+    def operational_space_inertia(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray:
+        """(J M^-1 J^T)^-1, (6, 6) world axes at the frame origin (pseudo-inverse, eigenvalues
+        below 1e-10 of the largest dropped, at singularities); (N, 6, 6) when batched."""
     def singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
                     tol: Optional[float] = None) -> Any:
         """Singularity report (a ``SingularityReport``) at one q (dof,); for q (N, dof) a list of

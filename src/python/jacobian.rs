@@ -18,7 +18,7 @@ use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 
 /// `axes`: "all", "position", "orientation", or a list of row indices (0-2 linear, 3-5 angular).
-fn parse_axes(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Axes> {
+pub(super) fn parse_axes(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Axes> {
     let Some(o) = obj else { return Ok(Axes::All) };
     if o.is_none() {
         return Ok(Axes::All);
@@ -48,9 +48,9 @@ fn with_jac<R>(d: &mut Data, f: impl FnOnce(&mut Data, &mut Matrix6xX<f64>) -> R
 /// The singularity report of a configuration (see `Robot.singularity`).
 #[pyclass(name = "SingularityReport", module = "denavit._core", frozen)]
 pub struct PySingularityReport {
-    report: SingularityReport,
+    pub(super) report: SingularityReport,
     frame_name: String,
-    joint_names: Vec<String>,
+    pub(super) joint_names: Vec<String>,
 }
 
 #[pymethods]
@@ -187,6 +187,22 @@ impl PySingularityReport {
             d.set_item("lost_descriptions", r.lost_descriptions.clone())?;
             d.set_item("notes", r.notes.clone())?;
             d.set_item("self_motions", cols(&r.self_motions))?;
+            d.set_item("generic_rank", r.generic_rank)?;
+            d.set_item("characteristic_length", r.characteristic_length)?;
+            d.set_item("structural_directions", cols(&r.structural_directions))?;
+            d.set_item(
+                "causes",
+                r.causes
+                    .iter()
+                    .map(|c| {
+                        let e = PyDict::new(py);
+                        e.set_item("joints", c.joints.clone())?;
+                        e.set_item("relation", c.relation.as_str())?;
+                        e.set_item("text", c.to_string())?;
+                        Ok(e)
+                    })
+                    .collect::<PyResult<Vec<_>>>()?,
+            )?;
             Ok(d)
         })
     }
@@ -330,22 +346,26 @@ impl PyRobot {
         })
     }
 
-    /// Yoshikawa manipulability sqrt(det(J J^T)) of the `axes` rows ("all", "position",
-    /// "orientation" or a list of rows) of the world Jacobian; a float, or (N,) for q (N, dof).
-    #[pyo3(signature = (q, frame=None, axes=None))]
+    /// Manipulability of the `axes` rows ("all", "position", "orientation" or a list of rows)
+    /// of the world Jacobian by `method` (the Robotics Toolbox's definitions): "yoshikawa"
+    /// sqrt(det(J J^T)), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min,
+    /// "asada" lambda_min / lambda_max of (J^+T M J^+) on the rows; a float, or (N,) for q
+    /// (N, dof).
+    #[pyo3(signature = (q, frame=None, axes=None, method="yoshikawa"))]
     fn manipulability<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         axes: Option<&Bound<'py, PyAny>>,
+        method: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
         guard(|| {
             let f = self.model().frame_or_ee(frame).py()?;
             let rows = parse_axes(axes)?.rows();
+            let method = sing::ManipulabilityMethod::parse(method).py()?;
             self.map_joint_rows(py, &[(q, "q")], None, &[], None, move |m, d, ins, out| {
-                forward_kinematics_unchecked(m, d, ins[0]);
-                out[0] = sing::manipulability_unchecked(m, d, f, &rows);
+                out[0] = sing::manipulability_measure_unchecked(m, d, ins[0], f, &rows, method)?;
                 Ok(())
             })
         })
@@ -555,6 +575,7 @@ impl PyRobot {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySingularityReport>()?;
+    super::singularity::register(m)?;
     m.add("DEFAULT_RELATIVE_TOL", sing::DEFAULT_RELATIVE_TOL)?;
     let _ = jacobian::REPRESENTATION_SINGULARITY_TOL;
     Ok(())

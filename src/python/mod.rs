@@ -15,6 +15,7 @@ mod jacobian;
 mod lagrangian;
 mod pickle;
 mod robot;
+mod singularity;
 
 use errors::guard;
 use pyo3::prelude::*;

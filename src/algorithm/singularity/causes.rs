@@ -319,7 +319,7 @@ fn point_patterns(
         let rest: Vec<usize> = s.iter().copied().filter(|j| !group.contains(j)).collect();
         let mut consider = |axes: Vec<usize>, relation: Relation| {
             let left = s.len() - group.len() - axes.len();
-            if best.as_ref().is_none_or(|(l, _)| left < *l) {
+            if best.as_ref().map_or(true, |(l, _)| left < *l) {
                 best = Some((
                     left,
                     Cause {
@@ -363,6 +363,7 @@ fn subset_rank(m: &DMatrix<f64>, cols: &[usize], tol: f64) -> Result<usize> {
 /// `samples` the unit-free Jacobians (with their tolerances) at generic configurations,
 /// `length` the characteristic length, `rows_linear` whether any linear row is selected, `rank`
 /// and `generic_rank` those of `jt`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn causes(
     model: &Model,
     data: &Data,

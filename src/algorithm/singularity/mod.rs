@@ -58,9 +58,14 @@ use super::jacobian::{
 use super::kinematics::{forward_kinematics, forward_kinematics_unchecked, frame_placement};
 
 pub mod causes;
+pub mod measures;
 pub mod unit_free;
 
 pub use causes::{Cause, Relation};
+pub use measures::{
+    manipulability_measure, manipulability_measure_unchecked, operational_space_inertia,
+    operational_space_inertia_unchecked, ManipulabilityMethod,
+};
 pub use unit_free::characteristic_length;
 use unit_free::Scaling;
 
