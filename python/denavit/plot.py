@@ -346,6 +346,28 @@ def singularity_map(
     return xs, ys, values
 
 
+def singular_set_causes(robot, joints, xs, ys, v, q0=None, frame=None, axes="all", samples: int = 8) -> list[str]:
+    """Legend texts for a singularity map: the kind and causes of the singular configurations
+    that :meth:`Robot.find_singularity` reaches from up to ``samples`` grid points in the
+    near-singular set (below 1% of the largest value), distinct texts in order."""
+    i, j = joints
+    rows, cols = np.nonzero(v < 0.01 * v.max())
+    if len(rows) == 0:
+        return []
+    pick = np.unique(np.linspace(0, len(rows) - 1, min(samples, len(rows))).astype(int))
+    out: list[str] = []
+    for k in pick:
+        q = np.zeros(robot.dof) if q0 is None else np.asarray(q0, float).copy()
+        q[i], q[j] = xs[cols[k]], ys[rows[k]]
+        res = robot.find_singularity(q, frame=frame, axes=axes)
+        r = res["report"]
+        if res["converged"] and r.causes:
+            text = f"{r.kind}: " + "; ".join(str(c) for c in r.causes)
+            if text not in out:
+                out.append(text)
+    return out
+
+
 def plot_singularity_map(robot, joints: Sequence[int] = (0, 1), ax=None, out: Optional[str] = None, degrees: bool = True,
                          **kwargs):
     """Draw :func:`singularity_map` (same keyword arguments) as a colour map with the
@@ -365,6 +387,14 @@ def plot_singularity_map(robot, joints: Sequence[int] = (0, 1), ax=None, out: Op
     ax.figure.colorbar(m, ax=ax, label=kwargs.get("measure", "manipulability"))
     if v.max() > 0:
         ax.contour(X, Y, v, levels=[0.01 * v.max()], colors="r", linewidths=1.2)
+        sl = _rows(robot, kwargs.get("rows", "auto"))
+        axes = {0: "position", 3: "orientation"}[sl.start] if sl.stop - sl.start == 3 else "all"
+        labels = singular_set_causes(robot, joints, xs, ys, v, kwargs.get("q0"), kwargs.get("frame"), axes)
+        if labels:
+            from matplotlib.lines import Line2D
+
+            handles = [Line2D([], [], color="r", lw=1.2, label=t) for t in labels]
+            ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.8)
     ax.set_xlabel(f"q{i + 1} {robot.joint_names[i]} ({xu})")
     ax.set_ylabel(f"q{j + 1} {robot.joint_names[j]} ({yu})")
     ax.set_title(f"{robot.name}: singularity map (red: < 1% of max)", fontsize=9)

@@ -20,7 +20,8 @@ def test_attribute_contract_and_str():
     assert np.all(np.diff(r.singular_values) <= 0)
     assert r.rank == 5 and r.is_singular and r.kind == "wrist"
     assert r.lost_directions.shape == (6, 1) and r.self_motions.shape == (6, 1)
-    assert r.tol == pytest.approx(dv._core.DEFAULT_RELATIVE_TOL * r.singular_values[0])
+    # the default tolerance is relative to the unit-free singular values (linear rows over L)
+    assert r.tol == pytest.approx(dv._core.DEFAULT_RELATIVE_TOL * r.unit_free_singular_values[0])
     s = str(r)
     assert "SINGULAR (wrist)" in s and "rank 5 of 6" in s and "cannot move" in s and "self-motion" in s
     assert "wrist" in repr(r)

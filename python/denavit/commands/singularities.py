@@ -79,9 +79,11 @@ KIND_COLORS = {"wrist": "red", "elbow": "orange", "shoulder": "magenta", "transl
 
 
 def locus_kinds(robot, q, scan, frame=None, axes="all"):
-    """The kind of each locus point (the scanned joints set, the others at q)."""
+    """The kind of each locus point (the scanned joints set, the others at q); the first cause
+    of each point goes to ``scan["causes"]`` (for the map's legend)."""
     js = [robot.joint_names.index(n) for n in scan["joints"]]
     kinds = []
+    causes = scan.setdefault("causes", [])
     for p in np.asarray(scan["loci"]):
         qq = np.array(q, dtype=float)
         qq[js] = p
@@ -89,7 +91,15 @@ def locus_kinds(robot, q, scan, frame=None, axes="all"):
         if not rep.is_singular:  # refined to sigma_min / sigma_max <= 1e-7 on the grid line
             rep = robot.singularity(qq, frame=frame, axes=axes, tol=1e-6 * rep.singular_values[0])
         kinds.append(rep.kind)
+        causes.append(str(rep.causes[0]) if rep.causes else "")
     return kinds
+
+
+def kind_label(scan, kinds, kind):
+    """Legend text of a kind: the kind and the cause of its first locus point."""
+    causes = scan.get("causes") or []
+    cause = next((c for k, c in zip(kinds, causes) if k == kind and c), "")
+    return f"{kind} singularity" + (f": {cause}" if cause else "")
 
 
 def plot_scan(robot, scan, path, title=""):
@@ -113,7 +123,7 @@ def plot_scan(robot, scan, path, title=""):
         for kind in dict.fromkeys(kinds):
             sel = np.array([k == kind for k in kinds])
             ax.plot(loci[sel, 1], loci[sel, 0], "o", color=KIND_COLORS.get(kind, "red"), ms=2.0,
-                    label=f"{kind} singularity")
+                    label=kind_label(scan, kinds, kind))
         if len(loci):
             ax.legend(loc="upper right", fontsize=8, framealpha=0.8)
         ax.set_xlabel(f"{names[1]} (rad or m)")
@@ -126,7 +136,7 @@ def plot_scan(robot, scan, path, title=""):
         seen = set()
         for x, kind in zip(loci[:, 0] if len(loci) else [], kinds):
             ax.axvline(x, color=KIND_COLORS.get(kind, "red"), lw=1.0,
-                       label=None if kind in seen else f"{kind} singularity")
+                       label=None if kind in seen else kind_label(scan, kinds, kind))
             seen.add(kind)
         ax.set_xlabel(f"{names[0]} (rad or m)")
         ax.set_ylabel("manipulability sqrt(det(J J^T))")
@@ -219,10 +229,12 @@ def report_section(robot, q, args):
         fmt_matrix(j),
         "",
         f"singular values: {fmt_vector(rep.singular_values)}",
-        f"rank {rep.rank} of {len(rep.singular_values)} (tol {rep.tol:.1e} = 1e-8 * sigma_max), "
+        f"rank {rep.rank} of {rep.generic_rank} (tol {rep.tol:.1e} = 1e-8 * sigma_max of the unit-free J), "
         f"manipulability {rep.manipulability:.4g}, condition number {rep.condition_number:.4g}",
         "diagnosis: " + (f"SINGULAR ({' + '.join(rep.kinds)})" if rep.is_singular else "not singular"),
     ]
+    for c in rep.causes:
+        lines.append(f"  cause: {c}")
     for n in rep.notes:
         lines.append(f"  why: {n}")
     for d in rep.lost_descriptions:

@@ -51,21 +51,6 @@ impl ManipulabilityMethod {
     }
 }
 
-/// Moore-Penrose pseudo-inverse `A^+` by SVD, singular values at most `rcond * sigma_max`
-/// dropped.
-fn pinv(a: &DMatrix<f64>, rcond: f64) -> Result<DMatrix<f64>> {
-    let svd = linalg::svd_full(a)?;
-    let s = &svd.singular_values;
-    let tol = rcond * s.first().copied().unwrap_or(0.0);
-    let mut out = DMatrix::zeros(a.ncols(), a.nrows());
-    for (i, &x) in s.iter().enumerate() {
-        if x > tol {
-            out += svd.v.column(i) * svd.u.column(i).transpose() / x;
-        }
-    }
-    Ok(out)
-}
-
 /// The manipulability measure `method` of `frame` on `axes` at `q` (see the module docs; no
 /// allocation beyond small matrices). Runs forward kinematics (and CRBA for `asada`).
 ///
@@ -137,7 +122,13 @@ pub fn manipulability_measure_unchecked(
             if s.iter().filter(|&&x| x > tol).count() < 6 {
                 return Ok(0.0);
             }
-            let ji = pinv(&j6, 6f64.max(n as f64) * f64::EPSILON)?;
+            // Full row rank: J^+ = J^T (J J^T)^-1.
+            let jjt = &j6 * j6.transpose();
+            let inv = jjt.cholesky().ok_or_else(|| Error::Numerical {
+                what: "asada manipulability".into(),
+                message: "J J^T is not positive definite at rank 6".into(),
+            })?;
+            let ji = j6.transpose() * inv.inverse();
             let mx = ji.transpose() * &data.mass_matrix * &ji;
             let sub = DMatrix::from_fn(rows.len(), rows.len(), |a, b| mx[(rows[a], rows[b])]);
             let sym = (&sub + sub.transpose()) * 0.5;
