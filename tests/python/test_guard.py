@@ -43,6 +43,7 @@ def _instances():
         "Robot": robot,
         "DHLink": _core.DHLink(a=0.1),
         "SingularityReport": robot.singularity(q),
+        "SingularityCause": robot.singularity([0.3, 0.3, 0.3, 0.3, 0.0, 0.3]).causes[0],
         "PlanarElbow": arm,
         "Coupling": arm.coupling(samples=4),
         "JointTrajectory": traj,
