@@ -229,6 +229,14 @@ fn stanford_arm_singularity_when_the_arm_points_along_axis_1() {
     let r = report(&m, &q);
     assert!(r.is_singular && r.rank == 5, "{r}");
     assert_eq!(r.kind, SingularityKind::Shoulder, "{r}");
+    // The wrist centre is then in the plane of axes 1 and 2 (they meet at the shoulder).
+    let c = has(&r, &[0, 1, 3, 4, 5], Relation::PointInPlane);
+    assert_eq!(
+        (c.point_axes.clone(), c.axes.clone()),
+        (vec![3, 4, 5], vec![0, 1])
+    );
+    let (w, (o1, z1), (_, z2)) = (meet(&m, &q, 3, 4), line(&m, &q, 0), line(&m, &q, 1));
+    assert!((w - o1).dot(&z1.cross(&z2)).abs() < 1e-12);
 }
 
 #[test]
