@@ -245,6 +245,15 @@ def test_against_the_toolbox_where_installed():
     for method in ("yoshikawa", "invcondition", "minsingular"):
         np.testing.assert_allclose(robot.manipulability(q, method=method),
                                    puma.manipulability(q, method=method), rtol=1e-6)
+    # asada: the Toolbox's Puma without motor inertia has our mass matrix; compared with J given
+    # (the Toolbox's call without J, which goes through its ETS, returned 1.08e-6 instead of
+    # 1.99e-6 at this q with Toolbox 1.5.0; its definition applied to its own jacob0 agrees)
+    bare = puma.nofriction()
+    for link in bare.links:
+        link.Jm = 0.0
+    np.testing.assert_allclose(bare.inertia(q), robot.mass_matrix(q), atol=1e-12)
+    np.testing.assert_allclose(robot.manipulability(q, method="asada"),
+                               bare.manipulability(q, J=bare.jacob0(q), method="asada"), rtol=1e-6)
 
 
 def test_singularity_map_legend_and_cli_show_causes(tmp_path):
