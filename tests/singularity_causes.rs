@@ -478,3 +478,45 @@ fn search_finds_rank_deficient_configurations_of_a_redundant_arm() {
     }
     assert_eq!(found, 3);
 }
+
+#[test]
+fn a_general_arm_gets_a_dependent_cause_and_no_named_kind() {
+    // No parallel or intersecting axes: its singularities need all six columns.
+    let links = vec![
+        DhLink::revolute(0.13, 1.1, 0.31, 0.0),
+        DhLink::revolute(0.42, -0.4, 0.05, 0.0),
+        DhLink::revolute(0.27, 0.9, -0.12, 0.0),
+        DhLink::revolute(0.08, -1.3, 0.22, 0.0),
+        DhLink::revolute(0.11, 0.7, 0.09, 0.0),
+        DhLink::revolute(0.05, 0.0, 0.1, 0.0),
+    ];
+    let m = DhTable::new(DhConvention::Standard, links)
+        .to_model("general")
+        .unwrap();
+    let mut d = Data::new(&m);
+    let q0 = [0.3, 0.5, -0.4, 0.8, 0.2, 0.1];
+    let res = find_singularity(
+        &m,
+        &mut d,
+        &q0,
+        m.end_effector,
+        &Axes::All,
+        &SearchOptions::default(),
+    )
+    .unwrap();
+    let r = &res.report;
+    assert!(res.converged && r.rank == 5, "{r}");
+    assert_eq!(r.causes.len(), 1, "{r}");
+    has(r, &[0, 1, 2, 3, 4, 5], Relation::Dependent);
+    assert_eq!(
+        r.causes[0].to_string(),
+        "the motions of joints 1, 2, 3, 4, 5 and 6 are linearly dependent"
+    );
+    assert!(
+        matches!(
+            r.kind,
+            SingularityKind::Translational | SingularityKind::Rotational | SingularityKind::Mixed
+        ),
+        "{r}"
+    );
+}

@@ -40,8 +40,9 @@
 //! industrial arms: spherical wrists, the UR family), with support positions 1-3 the arm and
 //! 4-6 the wrist: a cause containing two wrist joints with parallel axes is a *wrist*
 //! singularity, else one containing the first joint a *shoulder* singularity, else one
-//! containing the second or third joint an *elbow* singularity. Otherwise (other arms, other
-//! rows, or no cause) the kind is *translational* (the lost directions are translations only),
+//! containing the second or third joint an *elbow* singularity (causes with the relation
+//! `dependent` name no kind). Otherwise (other arms, other rows, or no named cause) the kind
+//! is *translational* (the lost directions are translations only),
 //! *rotational* (rotations only) or *mixed*. For spherical-wrist arms the `notes` keep the
 //! decoupled description (the wrist block `J22` and the arm block `J11` of `J` at the wrist
 //! centre, `det J = det J11 det J22`).
@@ -616,7 +617,8 @@ fn named_kinds(
     let pos = |j: usize| support.iter().position(|&s| s == j);
     let (mut wrist, mut elbow, mut shoulder) = (false, false, false);
     let axis = |j: usize| model.joint_types[j];
-    for c in causes {
+    // Only causes with a geometric pattern name a kind; a bare linear dependence does not.
+    for c in causes.iter().filter(|c| c.relation != Relation::Dependent) {
         let p: Vec<usize> = c.joints.iter().filter_map(|&j| pos(j)).collect();
         let wj: Vec<usize> = c
             .joints
