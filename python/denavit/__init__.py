@@ -9,6 +9,7 @@ from . import _core
 from ._core import (
     DHLink,
     Robot,
+    SingularityCause,
     SingularityReport,
     IkResult,
     IkSolutions,
@@ -62,6 +63,7 @@ __all__ = [
     "BUILTIN_NAMES",
     "DHLink",
     "Robot",
+    "SingularityCause",
     "SingularityReport",
     "IkResult",
     "IkSolutions",

@@ -18,6 +18,7 @@ mod jacobian;
 mod lagrangian;
 mod pickle;
 mod robot;
+mod singularity;
 
 use errors::guard;
 use pyo3::prelude::*;
