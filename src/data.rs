@@ -108,8 +108,8 @@ pub struct DerivativeData {
     pub ddq_dv: DMatrix<f64>,
     /// (n x n) `d qddot / d tau = D(q)^-1` (both triangles).
     pub ddq_dtau: DMatrix<f64>,
-    /// (n x n) lower Cholesky factor `L` of `D = L L^T` (forward-dynamics derivatives; the
-    /// upper triangle is not used).
+    /// (n x n) the factor `L` of `D = L^T L` (Featherstone's; `L_ki` non-zero only for `i` an
+    /// ancestor of `k`), forward-dynamics derivatives; the other entries are not used.
     pub cholesky: DMatrix<f64>,
     /// (n) spatial velocity `V_i` of each body, world frame about the world origin.
     pub world_v: Vec<Motion>,

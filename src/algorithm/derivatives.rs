@@ -24,7 +24,8 @@
 //! - zero between joints on different branches.
 //!
 //! Forward dynamics: `d qddot = -D^-1 d tau` at `qddot = ABA(q, qdot, tau)`, and
-//! `d qddot / d tau = D^-1`, by a Cholesky factor of `D`.
+//! `d qddot / d tau = D^-1`, by Featherstone's sparse `D = L^T L` factorisation (no fill-in on a
+//! tree).
 //!
 //! Actuator terms (armature, viscous and Coulomb friction) are not rigid-body terms and are not
 //! added here: they add `diag(armature)` to `dtau_da`, `diag(viscous)` to `dtau_dv` and nothing
@@ -236,14 +237,23 @@ pub fn aba_derivatives_unchecked(
         cholesky,
         ..
     } = &mut data.derivatives;
-    cholesky_in_place(dtau_da, cholesky)?;
-    // D^-1 = L^-T L^-1 by two triangular solves on the identity (columns, contiguous)
+    let parents = &model.parents;
+    ltl_in_place(parents, dtau_da, cholesky)?;
+    let n = model.dof();
+    // D^-1 and -D^-1 dtau/dq, -D^-1 dtau/dqdot, column by column through D = L^T L
     ddq_dtau.fill(0.0);
     ddq_dtau.fill_diagonal(1.0);
-    cholesky.solve_lower_triangular_mut(ddq_dtau);
-    cholesky.tr_solve_lower_triangular_mut(ddq_dtau);
+    ddq_dq.copy_from(dtau_dq);
+    ddq_dv.copy_from(dtau_dv);
+    ddq_dq.neg_mut();
+    ddq_dv.neg_mut();
+    let l = cholesky.as_slice();
+    for x in [&mut *ddq_dtau, &mut *ddq_dq, &mut *ddq_dv] {
+        for col in x.as_mut_slice().chunks_exact_mut(n) {
+            ltl_solve(parents, l, col);
+        }
+    }
     // D^-1 is symmetric; make it exactly so
-    let n = model.dof();
     for c in 0..n {
         for r in c + 1..n {
             let m = 0.5 * (ddq_dtau[(r, c)] + ddq_dtau[(c, r)]);
@@ -251,64 +261,72 @@ pub fn aba_derivatives_unchecked(
             ddq_dtau[(c, r)] = m;
         }
     }
-    neg_mul_into(ddq_dtau, dtau_dq, ddq_dq);
-    neg_mul_into(ddq_dtau, dtau_dv, ddq_dv);
     Ok(())
 }
 
-/// `out = -a b` for square n x n matrices, by columns (axpy on contiguous columns of `a`;
-/// nalgebra's `gemm` would allocate packing buffers).
-fn neg_mul_into(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let n = a.nrows();
-    let (a, b, o) = (a.as_slice(), b.as_slice(), out.as_mut_slice());
-    for c in 0..n {
-        let oc = &mut o[c * n..(c + 1) * n];
-        oc.fill(0.0);
-        for k in 0..n {
-            let bkc = b[c * n + k];
-            if bkc != 0.0 {
-                for (x, y) in oc.iter_mut().zip(&a[k * n..(k + 1) * n]) {
-                    *x -= bkc * y;
-                }
-            }
-        }
-    }
-}
-
-/// Lower Cholesky factor of the symmetric `a` into `l` (same size; the strict upper triangle is
-/// zeroed), without allocating; [`Error::NotPositiveDefinite`] for a pivot `<= 1e-14 max|a_ii|`.
-/// Left-looking by columns: `l_j = a_j - sum_k l_jk l_k` on contiguous column slices.
-fn cholesky_in_place(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<()> {
+/// Featherstone's `L^T L` factorisation of the joint-space inertia (RBDA section 6.5): `D =
+/// L^T L` with `L` lower triangular and `L_ki` non-zero only for `i` an ancestor of `k` (or `k`
+/// itself), so the tree's sparsity is kept (no fill-in) and the work is O(n depth^2). Written
+/// into `l` (its other entries are copies of `a` and not used); no allocation;
+/// [`Error::NotPositiveDefinite`] for a pivot `<= 1e-14 max|a_ii|`.
+fn ltl_in_place(parents: &[Option<usize>], a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> Result<()> {
     let n = a.nrows();
     let scale = (0..n).map(|i| a[(i, i)].abs()).fold(0.0, f64::max);
     l.copy_from(a);
-    let s = l.as_mut_slice();
-    for j in 0..n {
-        let (done, rest) = s.split_at_mut(j * n);
-        let col = &mut rest[..n];
-        for k in 0..j {
-            let lk = &done[k * n..(k + 1) * n];
-            let ljk = lk[j];
-            for i in j..n {
-                col[i] -= ljk * lk[i];
-            }
-        }
-        let djj = col[j];
-        if !(djj > 1e-14 * scale) {
+    let h = l.as_mut_slice();
+    // entry (r, c) is at c * n + r
+    for k in (0..n).rev() {
+        let dkk = h[k * n + k];
+        if !(dkk > 1e-14 * scale) {
             return Err(Error::NotPositiveDefinite {
                 what: "joint-space inertia D(q)".into(),
-                detail: format!("Cholesky pivot {j} is {djj:e} (a massless subtree?)"),
+                detail: format!("L^T L pivot {k} is {dkk:e} (a massless subtree?)"),
             });
         }
-        let ljj = djj.sqrt();
-        col[..j].fill(0.0);
-        col[j] = ljj;
-        let inv = 1.0 / ljj;
-        for x in &mut col[j + 1..] {
-            *x *= inv;
+        let lkk = dkk.sqrt();
+        h[k * n + k] = lkk;
+        let mut i = parents[k];
+        while let Some(ii) = i {
+            h[ii * n + k] /= lkk;
+            i = parents[ii];
+        }
+        let mut i = parents[k];
+        while let Some(ii) = i {
+            let lki = h[ii * n + k];
+            let mut j = Some(ii);
+            while let Some(jj) = j {
+                h[jj * n + ii] -= lki * h[jj * n + k];
+                j = parents[jj];
+            }
+            i = parents[ii];
         }
     }
     Ok(())
+}
+
+/// Solve `L^T L x = b` in place (`x` holds `b`, then the solution) with `L` from
+/// [`ltl_in_place`] (column-major slice): `L^T y = b` leaf to root, then `L x = y` root to leaf,
+/// each O(n depth).
+fn ltl_solve(parents: &[Option<usize>], l: &[f64], x: &mut [f64]) {
+    let n = x.len();
+    for k in (0..n).rev() {
+        x[k] /= l[k * n + k];
+        let xk = x[k];
+        let mut j = parents[k];
+        while let Some(jj) = j {
+            x[jj] -= l[jj * n + k] * xk;
+            j = parents[jj];
+        }
+    }
+    for k in 0..n {
+        let mut s = x[k];
+        let mut j = parents[k];
+        while let Some(jj) = j {
+            s -= l[jj * n + k] * x[jj];
+            j = parents[jj];
+        }
+        x[k] = s / l[k * n + k];
+    }
 }
 
 /// Inverse-dynamics derivatives for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one

@@ -8,7 +8,8 @@
 //! order of Pinocchio's `Inertia::toDynamicParameters`): `f_j = Phi(v_j, a_j) pi_j` with the
 //! RNEA's body velocity and acceleration (base at `-g`), a 6 x 10 matrix. Joint `i` carries the
 //! forces of its subtree, so `Y[i, 10 j..10 j + 10] = S_i^T X*_{i <- j} Phi_j` for every `j` in the
-//! subtree of `i` (columns moved up the chain by force transforms), zero elsewhere.
+//! subtree of `i`, zero elsewhere; computed as `S_i^world . (X*_{world <- j} Phi_j)` (each body's
+//! columns moved to world axes once, one dot product per ancestor).
 //!
 //! Not every parameter shows in the torques: some columns of `Y` are zero or combinations of
 //! others for every motion. [`identify`] stacks `Y` over samples, finds independent columns by
@@ -118,26 +119,29 @@ pub fn regressor<'a>(
 pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
     rnea_unchecked(model, data, q, Some(v), Some(a), None);
     let n = model.dof();
+    // world axes about the world origin, so each body's 10 columns are moved to world axes once
+    // and every ancestor's entry is a dot product (instead of a force transform per ancestor)
+    for i in 0..n {
+        data.world_axis[i] =
+            model.joint_types[i].subspace_in(&data.world_from_joint[i], &model.joint_axes[i]);
+    }
     let y = &mut data.derivatives.regressor;
     y.fill(0.0);
+    let ys = y.as_mut_slice();
     for j in 0..n {
         let mut phi = body_regressor(&data.v[j], &data.a[j]);
-        let mut i = j;
-        loop {
-            let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
+        let x = &data.world_from_joint[j];
+        for f in phi.iter_mut() {
+            *f = x.act_force(f);
+        }
+        // column 10 j + c starts at (10 j + c) n; entry (i, 10 j + c) is at (10 j + c) n + i
+        let mut i = Some(j);
+        while let Some(ii) = i {
+            let s = &data.world_axis[ii];
             for (c, f) in phi.iter().enumerate() {
-                y[(i, 10 * j + c)] = s.dot(f);
+                ys[(10 * j + c) * n + ii] = s.dot(f);
             }
-            match model.parents[i] {
-                Some(p) => {
-                    let x = &data.parent_from_joint[i];
-                    for f in phi.iter_mut() {
-                        *f = x.act_force(f);
-                    }
-                    i = p;
-                }
-                None => break,
-            }
+            i = model.parents[ii];
         }
     }
 }
