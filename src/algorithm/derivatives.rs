@@ -42,9 +42,10 @@ use crate::spatial::{skew, Force, Motion, SpatialInertia};
 use nalgebra::{DMatrix, Matrix6};
 
 /// Analytic derivatives of the RNEA inverse dynamics at `(q, qdot, qddot)`: fills
-/// `data.derivatives.dtau_dq`, `dtau_dv` and `dtau_da = D(q)` (each n x n, row `i` is joint
-/// `i`'s torque, column `k` the variable; gravity included in `dtau_dq`, as Pinocchio's) and
-/// `data.tau` (the torques themselves). Checks the inputs; sizes the buffers on first use and
+/// `data.derivatives.dtau_dq`, `dtau_dv` and `dtau_da = D(q) + diag(armature)` (each n x n, row
+/// `i` is joint `i`'s torque, column `k` the variable; gravity included in `dtau_dq`, as
+/// Pinocchio's; viscous friction in `dtau_dv`) and `data.tau` (the torques themselves, actuator
+/// terms included). Checks the inputs; sizes the buffers on first use and
 /// allocates nothing afterwards.
 ///
 /// # Example
