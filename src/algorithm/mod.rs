@@ -9,6 +9,7 @@ pub mod batch;
 pub mod crba;
 pub mod ik;
 pub mod ik_closed;
+pub mod ik_geo;
 pub mod jacobian;
 pub mod kinematics;
 pub mod lagrange;

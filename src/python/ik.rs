@@ -3,9 +3,12 @@
 
 use super::convert;
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
+use super::ik_geo::PyIkFree;
 use super::robot::PyRobot;
 use crate::algorithm::ik::{check_batch, ik_batch_from, IkAxes, IkOptions, IkReport, IkResult};
-use crate::algorithm::ik_closed::{ik_closed_form, ClosedFormTarget};
+use crate::algorithm::ik_closed::{
+    closed_form_solver, ik_closed_form, ClosedFormSolver, ClosedFormTarget,
+};
 use crate::spatial::SE3;
 use nalgebra::{Matrix3, Vector3};
 use numpy::{IntoPyArray, PyArray1};
@@ -67,22 +70,23 @@ impl PyIkResult {
 pub struct PyIkSolutions {
     /// (k, dof) array of solutions (k = 0 when unreachable).
     #[pyo3(get)]
-    solutions: Py<PyAny>,
+    pub(super) solutions: Py<PyAny>,
     /// (k,) bool array: each solution inside every joint limit.
     #[pyo3(get)]
-    within_limits: Py<PyAny>,
+    pub(super) within_limits: Py<PyAny>,
     /// "ok", "singular" or "unreachable".
     #[pyo3(get)]
-    status: String,
-    /// For a family of solutions, which combination is determined and which is free; else None.
+    pub(super) status: String,
+    /// For a family of solutions, the `IkFree` record (joints, direction, fixed combination);
+    /// else None.
     #[pyo3(get)]
-    free: Option<String>,
+    pub(super) free: Option<Py<PyIkFree>>,
     /// A sentence on the singularity or the reason the target is unreachable ("" when ok).
     #[pyo3(get)]
-    detail: String,
-    /// The closed form used: "cartesian", "planar_2r", "spherical_wrist" or "ur".
+    pub(super) detail: String,
+    /// The solver used: "spherical_wrist", "three_parallel", "cartesian" or "planar_2r".
     #[pyo3(get)]
-    solver: String,
+    pub(super) solver: String,
 }
 
 #[pymethods]
@@ -92,12 +96,15 @@ impl PyIkSolutions {
     }
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         guard(|| {
+            let free = match &self.free {
+                Some(f) => f.bind(py).repr()?.to_string(),
+                None => "None".into(),
+            };
             Ok(format!(
-                "IkSolutions(status='{}', solver='{}', k={}, free={:?})",
+                "IkSolutions(status='{}', solver='{}', k={}, free={free})",
                 self.status,
                 self.solver,
                 self.__len__(py)?,
-                self.free
             ))
         })
     }
@@ -370,15 +377,17 @@ impl PyRobot {
     }
 
     /// Every closed-form IK solution of `frame` (default: the end effector) for `target`: a (4, 4)
-    /// pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. The solver is
-    /// chosen from the DH geometry (PPP, planar 2R, spherical wrist by Pieper, UR family);
-    /// InvalidParameterError when none applies.
-    #[pyo3(signature = (target, frame=None))]
+    /// pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. Six-joint
+    /// chains are solved from their geometry (`ik_geo`); `locked={name or index: value}` fixes
+    /// chain joints until six remain, `q_rest` gives the joints off the chain.
+    #[pyo3(signature = (target, frame=None, locked=None, q_rest=None))]
     fn ik_all<'py>(
         &self,
         py: Python<'py>,
         target: &Bound<'py, PyAny>,
         frame: Option<&str>,
+        locked: Option<&Bound<'py, PyDict>>,
+        q_rest: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<PyIkSolutions> {
         guard(|| {
             let model = self.model();
@@ -389,6 +398,21 @@ impl PyRobot {
                 ));
             }
             let f = model.frame_or_ee(frame).py()?;
+            let dh_form = matches!(
+                closed_form_solver(&model),
+                Ok(ClosedFormSolver::Cartesian | ClosedFormSolver::Planar2R)
+            );
+            if !dh_form && !is_position {
+                let opts = super::ik_geo::options(&model, locked, q_rest)?;
+                return self.with_data(&model, |d| {
+                    super::ik_geo::solve(py, &model, d, &t[0], f, &opts)
+                });
+            }
+            if locked.is_some() || q_rest.is_some() {
+                return Err(InvalidParameterError::new_err(
+                    "locked= and q_rest= apply to six-joint chains solved from their geometry",
+                ));
+            }
             let goal = if is_position {
                 ClosedFormTarget::Position(t[0].trans)
             } else {
@@ -400,13 +424,17 @@ impl PyRobot {
             let n = model.dof();
             let k = r.solutions.len();
             let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
+            let free = match &r.free {
+                Some(text) => Some(super::ik_geo::free_text(py, n, text)?),
+                None => None,
+            };
             Ok(PyIkSolutions {
                 solutions: convert::array(py, &[k, n], flat)?.unbind(),
                 within_limits: PyArray1::from_vec(py, r.within_limits.clone())
                     .into_any()
                     .unbind(),
                 status: r.status.as_str().to_string(),
-                free: r.free.clone(),
+                free,
                 detail: r.detail.clone(),
                 solver: r.solver.as_str().to_string(),
             })

@@ -11,6 +11,7 @@ mod dynamics;
 mod errors;
 mod export;
 mod ik;
+mod ik_geo;
 mod jacobian;
 mod lagrangian;
 mod pickle;
@@ -29,6 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         jacobian::register(m)?;
         lagrangian::register(m)?;
         ik::register(m)?;
+        ik_geo::register(m)?;
         pickle::register(m)?;
         Ok(())
     })

@@ -1,0 +1,350 @@
+//! The Paden-Kahan subproblems as in IK-Geo (Elias and Wen): each finds the angles of one or
+//! two rotations about unit axes through the origin, returning every solution and flags for the
+//! least-squares (no exact solution) and continuum (every angle solves it) cases.
+//!
+//! `rot(k, theta) p = p_par + cos(theta) p_perp + sin(theta) k x p` (Rodrigues), with
+//! `p_par = (k . p) k` and `p_perp = p - p_par`. Lengths are the caller's: the tolerances here
+//! are relative to the sizes of the vectors handed in.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Relative tolerance below which a quantity counts as zero (degenerate subproblem).
+pub const SP_TOL: f64 = 1e-9;
+/// Relative margin within which `|cos| = 1` counts as a double root (coinciding branches).
+pub const TANGENT_TOL: f64 = 1e-9;
+
+/// `rot(k, theta)`: the rotation by `theta` about the unit axis `k` (Rodrigues).
+#[inline]
+pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+    let (s, c) = theta.sin_cos();
+    let t = 1.0 - c;
+    let (x, y, z) = (k.x, k.y, k.z);
+    Matrix3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
+/// What a subproblem found besides its angles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SpFlags {
+    /// No exact solution: the angles returned minimise the residual.
+    pub least_squares: bool,
+    /// Every angle solves it (the angle is free; one representative, 0, is returned).
+    pub continuum: bool,
+    /// Two solutions coincide (a double root), returned once.
+    pub tangent: bool,
+}
+
+/// Subproblem 1: `theta` with `rot(k, theta) p1 = p2` (least squares when `|p1_perp| != |p2_perp|`
+/// or the axial parts differ).
+pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> (f64, SpFlags) {
+    let kp1 = k.dot(p1);
+    let kp2 = k.dot(p2);
+    let y = k.dot(&p1.cross(p2));
+    let x = p1.dot(p2) - kp1 * kp2;
+    let mut f = SpFlags::default();
+    let scale = p1.norm() * p2.norm();
+    if x.hypot(y) <= SP_TOL * scale.max(f64::MIN_POSITIVE) {
+        f.continuum = true;
+        return (0.0, f);
+    }
+    let n1 = (p1.norm_squared() - kp1 * kp1).max(0.0).sqrt();
+    let n2 = (p2.norm_squared() - kp2 * kp2).max(0.0).sqrt();
+    let size = p1.norm().max(p2.norm());
+    if (n1 - n2).abs() > 1e-7 * size || (kp1 - kp2).abs() > 1e-7 * size {
+        f.least_squares = true;
+    }
+    (y.atan2(x), f)
+}
+
+/// Subproblem 4: every `theta` with `h . rot(k, theta) p = d` (at most 2).
+pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec<f64>, SpFlags) {
+    let kp = k.dot(p);
+    let a = h.dot(&(p - k * kp));
+    let b = h.dot(&k.cross(p));
+    let c = h.dot(k) * kp;
+    let mut f = SpFlags::default();
+    let r = a.hypot(b);
+    let rhs = d - c;
+    let scale = h.norm() * p.norm();
+    if r <= SP_TOL * scale.max(f64::MIN_POSITIVE) {
+        f.continuum = true;
+        if rhs.abs() > 1e-7 * scale.max(d.abs()) {
+            f.least_squares = true;
+        }
+        return (vec![0.0], f);
+    }
+    let phi = b.atan2(a);
+    let x = rhs / r;
+    if x.abs() > 1.0 + TANGENT_TOL {
+        f.least_squares = true;
+        return (
+            vec![if x > 0.0 {
+                phi
+            } else {
+                phi + std::f64::consts::PI
+            }],
+            f,
+        );
+    }
+    if x.abs() >= 1.0 - TANGENT_TOL {
+        f.tangent = true;
+        return (
+            vec![if x > 0.0 {
+                phi
+            } else {
+                phi + std::f64::consts::PI
+            }],
+            f,
+        );
+    }
+    let t = x.acos();
+    (vec![phi + t, phi - t], f)
+}
+
+/// Subproblem 3: every `theta` with `|rot(k, theta) p1 - p2| = d` (at most 2), as subproblem 4
+/// on `p2 . rot(k, theta) p1 = (|p1|^2 + |p2|^2 - d^2) / 2`.
+pub fn sp3(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec<f64>, SpFlags) {
+    sp4(
+        p2,
+        p1,
+        k,
+        0.5 * (p1.norm_squared() + p2.norm_squared() - d * d),
+    )
+}
+
+/// Subproblem 2: every `(theta1, theta2)` with `rot(k1, theta1) p1 = rot(k2, theta2) p2`
+/// (at most 2; `k1` and `k2` not parallel). The common image `x` satisfies `k1 . x = k1 . p1`,
+/// `k2 . x = k2 . p2` and `|x| = |p1|`.
+pub fn sp2(
+    p1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    k1: &Vector3<f64>,
+    k2: &Vector3<f64>,
+) -> (Vec<(f64, f64)>, SpFlags) {
+    let mut f = SpFlags::default();
+    let n = k1.cross(k2);
+    let n2 = n.norm_squared();
+    let size = p1.norm().max(p2.norm());
+    if n2 <= SP_TOL * SP_TOL {
+        f.continuum = true;
+        return (Vec::new(), f);
+    }
+    let c12 = k1.dot(k2);
+    let (b1, b2) = (k1.dot(p1), k2.dot(p2));
+    // x = alpha k1 + beta k2 + gamma n with k1.x = b1, k2.x = b2
+    let alpha = (b1 - c12 * b2) / n2;
+    let beta = (b2 - c12 * b1) / n2;
+    let x0 = k1 * alpha + k2 * beta;
+    let r2 = p1.norm() * p2.norm();
+    if (p1.norm() - p2.norm()).abs() > 1e-7 * size {
+        f.least_squares = true;
+    }
+    let g2 = (r2 - x0.norm_squared()) / n2;
+    let gammas: Vec<f64> = if g2 < -2.0 * TANGENT_TOL * r2.max(f64::MIN_POSITIVE) / n2 {
+        f.least_squares = true;
+        vec![0.0]
+    } else if g2 <= 2.0 * TANGENT_TOL * r2 / n2 {
+        f.tangent = true;
+        vec![0.0]
+    } else {
+        let g = g2.sqrt();
+        vec![g, -g]
+    };
+    let sols = gammas
+        .into_iter()
+        .map(|g| {
+            let x = x0 + n * g;
+            (sp1(p1, &x, k1).0, sp1(p2, &x, k2).0)
+        })
+        .collect();
+    (sols, f)
+}
+
+/// Every real root of the quartic `c[0] t^4 + c[1] t^3 + c[2] t^2 + c[3] t + c[4] = 0` (lower
+/// degree when leading coefficients vanish), from the companion matrix's eigenvalues, each
+/// refined by Newton steps.
+pub fn real_roots(c: &[f64; 5]) -> Vec<f64> {
+    let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 {
+        return Vec::new();
+    }
+    let mut lead = 0;
+    while lead < 4 && c[lead].abs() <= 1e-14 * scale {
+        lead += 1;
+    }
+    let deg = 4 - lead;
+    let a: Vec<f64> = c[lead..].iter().map(|x| x / c[lead]).collect();
+    let mut roots = Vec::new();
+    match deg {
+        0 => {}
+        1 => roots.push(-a[1]),
+        2 => {
+            let disc = a[1] * a[1] - 4.0 * a[2];
+            if disc >= -1e-12 * (a[1] * a[1]).max(a[2].abs()) {
+                let s = disc.max(0.0).sqrt();
+                let q = -0.5 * (a[1] + a[1].signum() * s);
+                if q != 0.0 {
+                    roots.push(q);
+                    roots.push(a[2] / q);
+                } else {
+                    roots.push(0.0);
+                }
+            }
+        }
+        _ => {
+            let mut m = nalgebra::DMatrix::<f64>::zeros(deg, deg);
+            for j in 0..deg {
+                m[(0, j)] = -a[j + 1];
+            }
+            for i in 1..deg {
+                m[(i, i - 1)] = 1.0;
+            }
+            let ev = m.complex_eigenvalues();
+            let mag = ev.iter().fold(1.0f64, |s, z| s.max(z.norm()));
+            for z in ev.iter() {
+                if z.im.abs() <= 1e-6 * mag {
+                    roots.push(z.re);
+                }
+            }
+        }
+    }
+    let poly = |t: f64| {
+        let mut v = 0.0;
+        let mut dv = 0.0;
+        for x in &a {
+            dv = dv * t + v;
+            v = v * t + x;
+        }
+        (v, dv)
+    };
+    for r in roots.iter_mut() {
+        for _ in 0..4 {
+            let (v, dv) = poly(*r);
+            if dv == 0.0 {
+                break;
+            }
+            let step = v / dv;
+            *r -= step;
+            if step.abs() <= 1e-16 * r.abs().max(1.0) {
+                break;
+            }
+        }
+    }
+    roots
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small deterministic generator (xorshift) for random instances.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+        fn vec(&mut self) -> Vector3<f64> {
+            Vector3::new(self.next(), self.next(), self.next())
+        }
+        fn unit(&mut self) -> Vector3<f64> {
+            self.vec().normalize()
+        }
+    }
+
+    fn ang_close(a: f64, b: f64) -> bool {
+        let d = (a - b).rem_euclid(2.0 * std::f64::consts::PI);
+        // near-double roots lose half the digits (the square root of a small discriminant)
+        d.min(2.0 * std::f64::consts::PI - d) < 1e-6
+    }
+
+    #[test]
+    fn sp1_random() {
+        let mut r = Rng(7);
+        for _ in 0..200 {
+            let (k, p1, th) = (r.unit(), r.vec(), 3.0 * r.next());
+            let p2 = rot(&k, th) * p1;
+            let (t, f) = sp1(&p1, &p2, &k);
+            assert!(ang_close(t, th) && !f.least_squares, "{t} {th}");
+        }
+    }
+
+    #[test]
+    fn sp2_random_contains_generator() {
+        let mut r = Rng(11);
+        for _ in 0..200 {
+            let (k1, k2, p2) = (r.unit(), r.unit(), r.vec());
+            let (t1, t2) = (3.0 * r.next(), 3.0 * r.next());
+            let x = rot(&k2, t2) * p2;
+            let p1 = rot(&k1, -t1) * x;
+            let (sols, f) = sp2(&p1, &p2, &k1, &k2);
+            assert!(!f.least_squares);
+            for (a, b) in &sols {
+                assert!((rot(&k1, *a) * p1 - rot(&k2, *b) * p2).norm() < 1e-9);
+            }
+            assert!(
+                sols.iter()
+                    .any(|(a, b)| ang_close(*a, t1) && ang_close(*b, t2)),
+                "{sols:?} {t1} {t2} {f:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn sp3_sp4_random_contain_generator() {
+        let mut r = Rng(5);
+        for _ in 0..200 {
+            let (k, p1, p2, th) = (r.unit(), r.vec(), r.vec(), 3.0 * r.next());
+            let d = (rot(&k, th) * p1 - p2).norm();
+            let (s3, f3) = sp3(&p1, &p2, &k, d);
+            assert!(!f3.least_squares);
+            for t in &s3 {
+                assert!(((rot(&k, *t) * p1 - p2).norm() - d).abs() < 1e-9);
+            }
+            assert!(s3.iter().any(|t| ang_close(*t, th)));
+            let h = r.unit();
+            let d4 = h.dot(&(rot(&k, th) * p1));
+            let (s4, _) = sp4(&h, &p1, &k, d4);
+            for t in &s4 {
+                assert!((h.dot(&(rot(&k, *t) * p1)) - d4).abs() < 1e-9);
+            }
+            assert!(s4.iter().any(|t| ang_close(*t, th)));
+        }
+    }
+
+    #[test]
+    fn sp4_unreachable_and_continuum_flags() {
+        let k = Vector3::z();
+        let p = Vector3::new(1.0, 0.0, 0.0);
+        let (_, f) = sp4(&Vector3::x(), &p, &k, 2.0);
+        assert!(f.least_squares);
+        let (_, f) = sp4(&Vector3::z(), &p, &k, 0.0);
+        assert!(f.continuum && !f.least_squares);
+        let (s, f) = sp4(&Vector3::x(), &p, &k, 1.0);
+        assert!(f.tangent && s.len() == 1);
+    }
+
+    #[test]
+    fn quartic_roots() {
+        // (t - 1)(t + 2)(t - 0.5)(t^2 + 1) has degree 5: use (t-1)(t+2)(t-0.5)(t-3)
+        let r = [1.0, -2.5, -4.0, 8.5, -3.0];
+        let mut got = real_roots(&r);
+        got.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let want = [-2.0, 0.5, 1.0, 3.0];
+        assert_eq!(got.len(), 4);
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,170 @@
+//! `Robot.ik_all`'s geometric path (`ik_geo::ik_all`): the `IkFree` record of a solution family,
+//! the parsing of `locked=` and `q_rest=`, and the conversion of the result.
+
+use super::convert;
+use super::errors::{guard, IntoPyResult, InvalidParameterError};
+use super::ik::PyIkSolutions;
+use crate::algorithm::ik_geo::{ik_all, FreeFamily, IkAllOptions};
+use crate::model::Model;
+use crate::spatial::SE3;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyInt, PyString};
+
+/// A one-parameter family of IK solutions at a singular target, as data.
+#[pyclass(name = "IkFree", module = "denavit._core", frozen)]
+pub struct PyIkFree {
+    /// "wrist" or "shoulder" ("" for the DH closed forms' families).
+    #[pyo3(get)]
+    kind: String,
+    /// Joint indices (0-based, into q) that move along the family.
+    #[pyo3(get)]
+    joints: Vec<usize>,
+    /// (dof,) unit tangent of the family at the first solution.
+    #[pyo3(get)]
+    direction: Py<PyAny>,
+    /// The combination that stays fixed ("q4 + q6"), or the free joint ("q6").
+    #[pyo3(get)]
+    combination: String,
+    /// The value of `combination` on the first solution (rad), or None.
+    #[pyo3(get)]
+    value: Option<f64>,
+    /// The same in a sentence.
+    #[pyo3(get)]
+    text: String,
+}
+
+#[pymethods]
+impl PyIkFree {
+    fn __str__(&self) -> PyResult<String> {
+        guard(|| Ok(self.text.clone()))
+    }
+    fn __repr__(&self) -> PyResult<String> {
+        guard(|| {
+            Ok(format!(
+                "IkFree(kind='{}', joints={:?}, combination='{}', value={:?})",
+                self.kind, self.joints, self.combination, self.value
+            ))
+        })
+    }
+    /// `"q4 + q6" in free`: substring of the sentence (as when `free` was a string).
+    fn __contains__(&self, item: &str) -> PyResult<bool> {
+        guard(|| Ok(self.text.contains(item)))
+    }
+    /// The record as a dict (JSON-ready).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            let d = PyDict::new(py);
+            d.set_item("kind", &self.kind)?;
+            d.set_item("joints", self.joints.clone())?;
+            d.set_item("direction", self.direction.bind(py).call_method0("tolist")?)?;
+            d.set_item("combination", &self.combination)?;
+            d.set_item("value", self.value)?;
+            d.set_item("text", &self.text)?;
+            Ok(d)
+        })
+    }
+}
+
+/// An `IkFree` from the geometric solver's family.
+pub fn free_family(py: Python<'_>, f: &FreeFamily) -> PyResult<Py<PyIkFree>> {
+    Py::new(
+        py,
+        PyIkFree {
+            kind: f.kind.to_string(),
+            joints: f.joints.clone(),
+            direction: PyArray1::from_vec(py, f.direction.clone())
+                .into_any()
+                .unbind(),
+            combination: f.combination.clone(),
+            value: f.value,
+            text: f.text.clone(),
+        },
+    )
+}
+
+/// An `IkFree` carrying only the sentence of the DH closed forms (PPP, planar 2R).
+pub fn free_text(py: Python<'_>, dof: usize, text: &str) -> PyResult<Py<PyIkFree>> {
+    Py::new(
+        py,
+        PyIkFree {
+            kind: String::new(),
+            joints: Vec::new(),
+            direction: PyArray1::from_vec(py, vec![0.0; dof]).into_any().unbind(),
+            combination: String::new(),
+            value: None,
+            text: text.to_string(),
+        },
+    )
+}
+
+/// `locked={name or index: value}` and `q_rest` as options.
+pub fn options(
+    model: &Model,
+    locked: Option<&Bound<'_, PyDict>>,
+    q_rest: Option<&Bound<'_, PyAny>>,
+) -> PyResult<IkAllOptions> {
+    let mut opts = IkAllOptions::default();
+    if let Some(d) = locked {
+        for (k, v) in d.iter() {
+            let j = if let Ok(s) = k.cast::<PyString>() {
+                model.joint_index(s.to_str()?).py()?
+            } else if k.cast::<PyInt>().is_ok() {
+                let i: i64 = k.extract()?;
+                if i < 0 || i as usize >= model.dof() {
+                    return Err(InvalidParameterError::new_err(format!(
+                        "locked: joint index {i} is not in 0..{}",
+                        model.dof()
+                    )));
+                }
+                i as usize
+            } else {
+                return Err(InvalidParameterError::new_err(
+                    "locked: keys are joint names or indices",
+                ));
+            };
+            let x: f64 = v.extract().map_err(|_| {
+                InvalidParameterError::new_err(format!(
+                    "locked: the value of joint '{}' is not a number",
+                    model.joint_names[j]
+                ))
+            })?;
+            opts.locked.push((j, x));
+        }
+    }
+    if let Some(q) = q_rest {
+        opts.q_rest = Some(convert::vector(q, "q_rest", model.dof())?);
+    }
+    Ok(opts)
+}
+
+/// Solve and convert: the geometric path of `Robot.ik_all`.
+pub fn solve(
+    py: Python<'_>,
+    model: &Model,
+    data: &mut crate::data::Data,
+    target: &SE3,
+    frame: usize,
+    opts: &IkAllOptions,
+) -> PyResult<PyIkSolutions> {
+    let r = ik_all(model, data, target, frame, opts).py()?;
+    let n = model.dof();
+    let k = r.solutions.len();
+    let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
+    let free = match &r.free {
+        Some(f) => Some(free_family(py, f)?),
+        None => None,
+    };
+    Ok(PyIkSolutions {
+        solutions: convert::array(py, &[k, n], flat)?.unbind(),
+        within_limits: r.within_limits.clone().into_pyarray(py).into_any().unbind(),
+        status: r.status.as_str().to_string(),
+        free,
+        detail: r.detail,
+        solver: r.solver.to_string(),
+    })
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyIkFree>()
+}

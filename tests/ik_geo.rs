@@ -1,0 +1,368 @@
+//! Closed-form IK from the geometry (`ik_geo::ik_all`) on many arms, each checked against
+//! forward kinematics, against the configuration that made the target, and against a dense
+//! numeric multistart (`ik::ik` from hundreds of random starts finds nothing `ik_all` missed).
+
+use denavit::algorithm::ik::{ik, IkOptions, IkStatus};
+use denavit::algorithm::ik_closed::ClosedFormStatus;
+use denavit::algorithm::ik_geo::{ik_all, IkAllOptions};
+use denavit::algorithm::{forward_kinematics, frame_placement};
+use denavit::{models, Data, DhConvention, DhLink, DhTable, JointType, Model, SE3};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+fn fk(model: &Model, q: &[f64], frame: usize) -> SE3 {
+    let mut d = Data::new(model);
+    forward_kinematics(model, &mut d, q).unwrap();
+    frame_placement(model, &d, frame)
+}
+
+/// Position error and rotation angle, from `asin(|vee(R^T R' - R'^T R)| / 2)` (accurate near 0).
+fn pose_error(a: &SE3, b: &SE3) -> (f64, f64) {
+    let r = a.rot.transpose() * b.rot;
+    let v = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    );
+    let c = 0.5 * (r.trace() - 1.0);
+    let s = (0.5 * v.norm()).min(1.0).asin();
+    ((a.trans - b.trans).norm(), if c > 0.0 { s } else { PI - s })
+}
+
+fn dist(model: &Model, a: &[f64], b: &[f64]) -> f64 {
+    (0..model.dof())
+        .map(|i| {
+            let d = a[i] - b[i];
+            if model.joint_types[i] == JointType::Revolute {
+                let d = d.rem_euclid(2.0 * PI);
+                d.min(2.0 * PI - d)
+            } else {
+                d.abs()
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    (0..model.dof())
+        .map(|i| {
+            let (lo, hi) = (
+                model.lower_limits[i].max(-PI),
+                model.upper_limits[i].min(PI),
+            );
+            rng.random_range(lo..hi)
+        })
+        .collect()
+}
+
+/// The checks of the issue on `targets` random reachable targets: every solution reproduces
+/// the target to 1e-9, the generating `q0` is among them, and `starts` numeric solves from
+/// random starts converge only to solutions in the set. Returns the solution counts.
+fn check_arm(model: &Model, solver: &str, targets: usize, starts: usize, seed: u64) -> Vec<usize> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut data = Data::new(model);
+    let frame = model.end_effector;
+    let mut counts = Vec::new();
+    for _ in 0..targets {
+        let q0 = random_q(model, &mut rng);
+        let t = fk(model, &q0, frame);
+        let r = ik_all(model, &mut data, &t, frame, &IkAllOptions::default()).unwrap();
+        assert_eq!(r.solver, solver);
+        assert_eq!(
+            r.status,
+            ClosedFormStatus::Ok,
+            "{} at {q0:?}: {}",
+            model.name,
+            r.detail
+        );
+        for s in &r.solutions {
+            let (ep, er) = pose_error(&fk(model, s, frame), &t);
+            assert!(ep < 1e-9 && er < 1e-9, "{}: {ep:e} {er:e}", model.name);
+        }
+        assert!(
+            r.solutions.iter().any(|s| dist(model, s, &q0) < 1e-7),
+            "{}: q0 {q0:?} not among {:?}",
+            model.name,
+            r.solutions
+        );
+        let opts = IkOptions {
+            respect_limits: false,
+            restarts: 0,
+            max_iterations: 200,
+            ..IkOptions::default()
+        };
+        for _ in 0..starts {
+            let qs = random_q(model, &mut rng);
+            let n = ik(model, &mut data, &t, Some(&qs), frame, &opts).unwrap();
+            if n.report.status == IkStatus::Converged
+                && n.report.position_error < 1e-10
+                && n.report.orientation_error < 1e-10
+            {
+                assert!(
+                    r.solutions.iter().any(|s| dist(model, s, &n.q) < 1e-5),
+                    "{}: numeric solution {:?} missed by ik_all ({} solutions)",
+                    model.name,
+                    n.q,
+                    r.solutions.len()
+                );
+            }
+        }
+        counts.push(r.solutions.len());
+    }
+    counts
+}
+
+fn std_dh(rows: &[(f64, f64, f64, f64)], name: &str) -> Model {
+    let links = rows
+        .iter()
+        .map(|&(a, alpha, d, theta)| {
+            DhLink::revolute(a, alpha, d, theta).with_limits(-2.0 * PI, 2.0 * PI)
+        })
+        .collect();
+    DhTable::new(DhConvention::Standard, links)
+        .to_model(name)
+        .unwrap()
+}
+
+#[test]
+fn puma560_standard_dh() {
+    let c = check_arm(&models::puma560().unwrap(), "spherical_wrist", 6, 150, 1);
+    assert!(c.iter().all(|k| *k == 8), "{c:?}");
+}
+
+#[test]
+fn puma560_modified_dh_craig() {
+    // Craig's table (a_{i-1}, alpha_{i-1}, d_i)
+    let rows = [
+        (0.0, 0.0, 0.0),
+        (0.0, -FRAC_PI_2, 0.0),
+        (0.4318, 0.0, 0.15005),
+        (0.0203, -FRAC_PI_2, 0.4318),
+        (0.0, FRAC_PI_2, 0.0),
+        (0.0, -FRAC_PI_2, 0.0),
+    ];
+    let links = rows
+        .iter()
+        .map(|&(a, alpha, d)| DhLink::revolute(a, alpha, d, 0.0).with_limits(-PI, PI))
+        .collect();
+    let m = DhTable::new(DhConvention::Modified, links)
+        .to_model("puma_craig")
+        .unwrap();
+    let c = check_arm(&m, "spherical_wrist", 5, 150, 2);
+    assert!(c.iter().all(|k| *k == 8), "{c:?}");
+}
+
+#[test]
+fn kr5_alpha2_pi() {
+    // the MATLAB Toolbox's mdl_KR5 (theta, d, a, alpha)
+    let m = std_dh(
+        &[
+            (0.18, -FRAC_PI_2, 0.4, 0.0),
+            (0.6, PI, 0.0, 0.0),
+            (0.12, FRAC_PI_2, 0.0, 0.0),
+            (0.0, FRAC_PI_2, -0.62, 0.0),
+            (0.0, -FRAC_PI_2, 0.0, 0.0),
+            (0.0, PI, -0.115, 0.0),
+        ],
+        "kr5",
+    );
+    let c = check_arm(&m, "spherical_wrist", 5, 150, 3);
+    // with a shoulder offset one shoulder branch may miss the elbow's reach: 4 or 8
+    assert!(
+        c.iter().all(|k| *k == 8 || *k == 4) && c.contains(&8),
+        "{c:?}"
+    );
+}
+
+#[test]
+fn stanford_rrprrr() {
+    let m = models::stanford().unwrap();
+    check_arm(&m, "spherical_wrist", 6, 150, 4);
+}
+
+#[test]
+fn notes_elbow_arm() {
+    let m = models::elbow_spherical_wrist(0.4, 0.4, 0.35, 0.1).unwrap();
+    check_arm(&m, "spherical_wrist", 5, 150, 5);
+}
+
+fn ur(d1: f64, a2: f64, a3: f64, d4: f64, d5: f64, d6: f64) -> Model {
+    std_dh(
+        &[
+            (0.0, FRAC_PI_2, d1, 0.0),
+            (a2, 0.0, 0.0, 0.0),
+            (a3, 0.0, 0.0, 0.0),
+            (0.0, FRAC_PI_2, d4, 0.0),
+            (0.0, -FRAC_PI_2, d5, 0.0),
+            (0.0, 0.0, d6, 0.0),
+        ],
+        "ur",
+    )
+}
+
+#[test]
+fn ur_family_three_parallel() {
+    for (i, m) in [
+        models::ur5().unwrap(),
+        ur(0.1519, -0.24365, -0.21325, 0.11235, 0.08535, 0.0819),
+        ur(0.1273, -0.612, -0.5723, 0.163941, 0.1157, 0.0922),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let c = check_arm(m, "three_parallel", 5, 150, 10 + i as u64);
+        // q1 (2) x q5 (2) x elbow (2, where the planar two-link reaches)
+        assert!(
+            c.iter().all(|k| k % 2 == 0 && *k <= 8) && c.contains(&8),
+            "{c:?}"
+        );
+    }
+}
+
+#[test]
+fn random_spherical_wrist_arms() {
+    // random shoulders of each closed-form kind, then a spherical wrist
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    for k in 0..12 {
+        let mut r = |s: f64| rng.random_range(-s..s);
+        let a1 = if k % 3 == 1 { 0.0 } else { r(0.3) };
+        let alpha2 = if k % 3 == 0 { 0.0 } else { r(3.0) };
+        let rows = [
+            (a1, r(3.0), r(0.4), r(1.0)),
+            (0.3 + r(0.2), alpha2, r(0.3), r(1.0)),
+            (r(0.2), r(3.0), r(0.3), r(1.0)),
+            (0.0, r(3.0), 0.3 + r(0.1), r(1.0)),
+            (0.0, r(3.0), 0.0, r(1.0)),
+            (r(0.1), r(3.0), r(0.2), r(1.0)),
+        ];
+        let m = std_dh(&rows, "random_wrist");
+        if k % 3 == 2 {
+            // neither 2 || 3 nor 1 meeting 2 (a1 != 0, alpha2 random): only the other cases solve it
+            continue;
+        }
+        check_arm(&m, "spherical_wrist", 3, 100, 100 + k);
+    }
+}
+
+#[test]
+fn wrist_at_the_base_by_reversal() {
+    // the Puma read backwards: the spherical wrist at the base
+    let p = models::puma560().unwrap();
+    let dh = p.dh.clone().unwrap();
+    let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
+    // a reversed Puma-like chain built by hand: a spherical joint at the base, then 2 || 3
+    rows.push((0.0, -FRAC_PI_2, 0.3, 0.0));
+    rows.push((0.0, FRAC_PI_2, 0.0, 0.0));
+    rows.push((0.0, -FRAC_PI_2, 0.15, 0.0));
+    rows.push((0.4, 0.0, 0.1, 0.0));
+    rows.push((0.35, FRAC_PI_2, 0.0, 0.0));
+    rows.push((0.1, 0.0, 0.05, 0.0));
+    let m = std_dh(&rows, "wrist_base");
+    let _ = dh;
+    check_arm(&m, "spherical_wrist", 5, 100, 55);
+}
+
+#[test]
+fn singular_and_unreachable_targets() {
+    let mut data;
+    // Puma wrist singularity q5 = 0: q4 + q6 fixed, as data
+    let p = models::puma560().unwrap();
+    data = Data::new(&p);
+    let q = [0.4, 0.7, -0.5, 0.3, 0.0, 0.2];
+    let t = fk(&p, &q, p.end_effector);
+    let r = ik_all(&p, &mut data, &t, p.end_effector, &IkAllOptions::default()).unwrap();
+    assert_eq!(r.status, ClosedFormStatus::Singular);
+    let f = r.free.clone().unwrap();
+    assert_eq!(
+        (f.kind, f.joints.clone(), f.combination.as_str()),
+        ("wrist", vec![3, 5], "q4 + q6")
+    );
+    assert!((f.value.unwrap() - 0.5).abs() < 1e-9);
+    // the family is exact: q4 + s, q6 - s reproduces the target
+    let on_family: Vec<_> = r
+        .solutions
+        .iter()
+        .filter(|s| s[4].sin().abs() < 1e-9)
+        .collect();
+    assert!(!on_family.is_empty());
+    for s in on_family {
+        let mut x = s.clone();
+        x[3] += 0.7;
+        x[5] -= 0.7;
+        let (ep, er) = pose_error(&fk(&p, &x, p.end_effector), &t);
+        assert!(ep < 1e-9 && er < 1e-9);
+    }
+    // UR5 wrist q5 = 0: joints 2, 3, 4, 6 parallel; the family moves q2, q3, q4, q6
+    let u = models::ur5().unwrap();
+    data = Data::new(&u);
+    let t = fk(&u, &[0.4, -1.1, 1.2, -0.5, 0.0, 0.7], u.end_effector);
+    let r = ik_all(&u, &mut data, &t, u.end_effector, &IkAllOptions::default()).unwrap();
+    assert_eq!(r.status, ClosedFormStatus::Singular, "{}", r.detail);
+    let f = r.free.clone().unwrap();
+    assert_eq!(f.kind, "wrist");
+    assert!(
+        f.joints.contains(&5) && !f.joints.contains(&0) && !f.joints.contains(&4),
+        "{f:?}"
+    );
+    // elbow stretched (q3 = 0 on the Puma is not stretched: a3 and d4 offset); UR elbow q3 = 0
+    let q0 = [0.4, -1.1, 0.0, -0.5, 0.9, 0.7];
+    let t = fk(&u, &q0, u.end_effector);
+    let r = ik_all(&u, &mut data, &t, u.end_effector, &IkAllOptions::default()).unwrap();
+    assert_eq!(r.status, ClosedFormStatus::Singular, "{}", r.detail);
+    // the other branches do not reach the stretched elbow's distance: q0 alone, reported once
+    assert!(r.free.is_none() && r.solutions.iter().any(|s| dist(&u, s, &q0) < 1e-7));
+    assert!(r.solutions.iter().filter(|s| s[2].abs() < 1e-6).count() == 1);
+    // unreachable
+    let mut far = SE3::identity();
+    far.trans = Vector3::new(2.0, 2.0, 2.0);
+    let r = ik_all(
+        &u,
+        &mut data,
+        &far,
+        u.end_effector,
+        &IkAllOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(r.status, ClosedFormStatus::Unreachable);
+    assert!(r.solutions.is_empty() && !r.detail.is_empty());
+    data = Data::new(&p);
+    let r = ik_all(
+        &p,
+        &mut data,
+        &far,
+        p.end_effector,
+        &IkAllOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(r.status, ClosedFormStatus::Unreachable);
+}
+
+#[test]
+fn same_set_from_dh_and_from_urdf() {
+    for m in [
+        models::puma560().unwrap(),
+        models::ur5().unwrap(),
+        models::stanford().unwrap(),
+    ] {
+        let u = denavit::model::urdf::from_str(&m.to_urdf().unwrap()).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (mut d1, mut d2) = (Data::new(&m), Data::new(&u));
+        for _ in 0..4 {
+            let q0 = random_q(&m, &mut rng);
+            let t = fk(&m, &q0, m.end_effector);
+            let tu = fk(&u, &q0, u.end_effector);
+            let a = ik_all(&m, &mut d1, &t, m.end_effector, &IkAllOptions::default()).unwrap();
+            let b = ik_all(&u, &mut d2, &tu, u.end_effector, &IkAllOptions::default()).unwrap();
+            assert_eq!(a.solutions.len(), b.solutions.len(), "{}", m.name);
+            for s in &a.solutions {
+                assert!(
+                    b.solutions.iter().any(|x| dist(&m, x, s) < 1e-8),
+                    "{}",
+                    m.name
+                );
+            }
+        }
+    }
+}
