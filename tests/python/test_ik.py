@@ -4,6 +4,7 @@ iiwa from example-robot-data are checked against Pinocchio's forward kinematics.
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -167,7 +168,8 @@ def test_ik_all_planar_2r_both_elbows_and_errors():
     sol = robot.ik_all([1.0, 0.8, 0.0])
     assert sol.status == "ok" and len(sol) == 2
     assert abs(sol.solutions[0, 1] + sol.solutions[1, 1]) < 1e-12
-    with pytest.raises(denavit.InvalidParameterError, match="closed-form"):
+    # a 7-joint chain: the error names the joints to lock
+    with pytest.raises(denavit.InvalidParameterError, match="panda_joint7"):
         denavit.Robot.from_urdf(erd_urdf("panda")).ik_all(np.eye(4))
 
 
@@ -192,4 +194,7 @@ def test_report_has_an_ik_section(capsys):
     sec = out["inverse kinematics"]["closed_form"]
     assert sec["status"] == "ok" and len(sec["solutions"]) == 8
     assert main(["report", "stanford"]) == 0
+    assert "closed form 'spherical_wrist'" in capsys.readouterr().out
+    general = os.path.join(os.path.dirname(__file__), "..", "data", "dh", "general_6r.toml")
+    assert main(["report", general]) == 0
     assert "numeric IK of FK(q)" in capsys.readouterr().out

@@ -18,7 +18,8 @@ Numeric (default): Levenberg-Marquardt with adaptive damping, joint limits honou
 random restarts; prints q, the status (converged / not_converged / unreachable / singular) and
 the position and orientation errors. Exit status 0 when it converged, 1 otherwise.
 
---all: every closed-form solution (PPP, planar 2R, spherical-wrist 6R arms such as the Puma 560
+--all: every closed-form solution (PPP, planar 2R, and any six-joint chain of a DH or URDF model
+with a spherical wrist at either end or three parallel axes, e.g. the Puma 560
 and the notes' elbow arm, UR-type arms), each marked inside or outside the joint limits, with the
 status ok / singular / unreachable and, for a singular family, the free joint combination.
 
@@ -147,7 +148,7 @@ def run(args) -> int:
             "status": sol.status,
             "solutions": sol.solutions,
             "within_limits": sol.within_limits.tolist(),
-            "free": sol.free,
+            "free": None if sol.free is None else sol.free.to_dict(),
             "detail": sol.detail,
         }
         if args.json:
@@ -199,5 +200,6 @@ def report_section(robot, q, args):
         lines.append(f"  family: {sol.free}")
     if sol.detail:
         lines.append(f"  {sol.detail}")
-    data = {"solver": sol.solver, "status": sol.status, "solutions": sol.solutions, "within_limits": sol.within_limits.tolist(), "free": sol.free}
+    data = {"solver": sol.solver, "status": sol.status, "solutions": sol.solutions, "within_limits": sol.within_limits.tolist(),
+            "free": None if sol.free is None else sol.free.to_dict()}
     return "Inverse kinematics", "\n".join(lines), {"closed_form": data}

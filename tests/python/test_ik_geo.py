@@ -1,0 +1,184 @@
+"""Robot.ik_all solved from the geometry on real URDFs (example-robot-data's UR5, UR10, UR3,
+Kinova j2s6s200, Panda with joint 7 locked) and a KUKA iiwa built from its published DH: every
+solution reproduces the target (Pinocchio's FK for the URDFs), the generating q is among them,
+and a dense numeric multistart (denavit's numeric ik from hundreds of random starts) finds no
+solution ik_all missed."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import denavit
+from denavit import models
+from conftest import erd_urdf, pin_q
+
+
+def pose_error(a, b):
+    r = a[:3, :3].T @ b[:3, :3]
+    v = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return np.linalg.norm(a[:3, 3] - b[:3, 3]), np.arcsin(min(1.0, 0.5 * np.linalg.norm(v)))
+
+
+def wrapped(a, b, revolute):
+    d = a - b
+    d = np.where(revolute, np.angle(np.exp(1j * d)), d)
+    return np.max(np.abs(d), axis=-1)
+
+
+def check(robot, frame=None, locked=None, targets=4, starts=200, seed=0, chain=None, pin_model=None, solver=None):
+    rng = np.random.default_rng(seed)
+    rev = np.array([t == "revolute" for t in robot.joint_types])
+    lo = np.maximum(robot.lower_limits, -np.pi)
+    hi = np.minimum(robot.upper_limits, np.pi)
+    chain = np.arange(robot.dof) if chain is None else np.asarray(chain)
+    counts = []
+    for _ in range(targets):
+        q0 = np.zeros(robot.dof)
+        q0[chain] = rng.uniform(lo[chain], hi[chain])
+        for k, v in (locked or {}).items():
+            q0[robot.joint_names.index(k) if isinstance(k, str) else k] = v
+        t = robot.fk(q0, frame=frame)
+        sol = robot.ik_all(t, frame=frame, locked=locked)
+        assert sol.status == "ok", (sol, q0)
+        if solver:
+            assert sol.solver == solver
+        assert sol.solutions.shape[1] == robot.dof
+        for s in sol.solutions:
+            e = pose_error(robot.fk(s, frame=frame), t)
+            assert e[0] < 1e-9 and e[1] < 1e-9, e
+            if pin_model is not None:
+                import pinocchio as pin
+
+                pm, pd = pin_model
+                pin.framesForwardKinematics(pm, pd, pin_q(pm, robot.joint_names, s))
+                e = pose_error(pd.oMf[pm.getFrameId(frame)].homogeneous, t)
+                assert e[0] < 1e-9 and e[1] < 1e-9, e
+        assert np.min(wrapped(sol.solutions, q0, rev)) < 1e-7, (q0, sol.solutions)
+        inside = np.all((sol.solutions >= robot.lower_limits) & (sol.solutions <= robot.upper_limits), axis=1)
+        assert np.array_equal(inside, sol.within_limits)
+        if starts and not locked:
+            q_starts = rng.uniform(-np.pi, np.pi, (starts, robot.dof))
+            res = robot.ik(np.repeat(t[None], starts, axis=0), q0=q_starts, frame=frame, restarts=0,
+                           respect_limits=False, tol=1e-11)
+            found = res.q[res.success]
+            assert len(found) > starts // 4
+            for qn in found:
+                assert np.min(wrapped(sol.solutions, qn, rev)) < 1e-5, ("missed", qn, sol.solutions)
+        counts.append(len(sol))
+    return counts
+
+
+def pin_of(path):
+    pin = pytest.importorskip("pinocchio")
+    pm = pin.buildModelFromUrdf(path)
+    return pm, pm.createData()
+
+
+@pytest.mark.parametrize("name", ["ur5", "ur10"])
+def test_ur_urdf_three_parallel(name):
+    path = erd_urdf(name)
+    robot = denavit.Robot.from_urdf(path)
+    counts = check(robot, frame="tool0", pin_model=pin_of(path), solver="three_parallel")
+    assert max(counts) == 8
+
+
+def test_ur3_urdf():
+    path = erd_urdf("ur_description/urdf/ur3_robot.urdf")
+    robot = denavit.Robot.from_urdf(path)
+    assert max(check(robot, frame="tool0", pin_model=pin_of(path), solver="three_parallel")) == 8
+
+
+def test_kinova_urdf_spherical_wrist():
+    path = erd_urdf("kinova")
+    robot = denavit.Robot.from_urdf(path)
+    frame = "j2s6s200_end_effector"
+    assert max(check(robot, frame=frame, pin_model=pin_of(path), solver="spherical_wrist")) == 8
+
+
+def test_panda_joint7_locked_fingers_from_q_rest():
+    path = erd_urdf("panda")
+    robot = denavit.Robot.from_urdf(path)
+    frame = "panda_hand_tcp"
+    with pytest.raises(denavit.InvalidParameterError, match="panda_joint7"):
+        robot.ik_all(robot.fk(np.zeros(robot.dof), frame=frame), frame=frame)
+    check(robot, frame=frame, locked={"panda_joint7": 0.4}, chain=range(6), pin_model=pin_of(path))
+    # fingers off the chain keep q_rest; the locked joint keeps its value
+    q_rest = np.zeros(robot.dof)
+    q_rest[7:] = [0.02, 0.03]
+    q = np.array([0.3, -0.5, 0.2, -2.0, 0.3, 1.5, -0.6, 0.02, 0.03])
+    sol = robot.ik_all(robot.fk(q, frame=frame), frame=frame, locked={6: -0.6}, q_rest=q_rest)
+    assert sol.status == "ok" and len(sol) >= 2
+    assert np.allclose(sol.solutions[:, 6], -0.6) and np.allclose(sol.solutions[:, 7:], [0.02, 0.03])
+
+
+def iiwa():
+    # KUKA LBR iiwa 14 R820, standard DH (the Robotics Toolbox's LBR model): d1 = 0.36, d3 = 0.42,
+    # d5 = 0.4, d7 = 0.126, alternating twists +-90 deg
+    d = [0.36, 0.0, 0.42, 0.0, 0.4, 0.0, 0.126]
+    alpha = [-np.pi / 2, np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2, np.pi / 2, 0.0]
+    links = [denavit.DHLink(a=0.0, alpha=alpha[i], d=d[i], limits=(-2.96, 2.96)) for i in range(7)]
+    return denavit.Robot.from_dh(links, name="iiwa")
+
+
+def test_iiwa_joint3_locked():
+    robot = iiwa()
+    with pytest.raises(denavit.InvalidParameterError, match="lock 1"):
+        robot.ik_all(robot.fk(np.zeros(7)))
+    counts = check(robot, locked={2: 0.3}, chain=[0, 1, 3, 4, 5, 6], solver="spherical_wrist")
+    assert max(counts) >= 4
+    # the same arm from its URDF export
+    u = denavit.Robot.from_urdf_string(robot.to_urdf())
+    q = np.array([0.3, -0.7, 0.3, 1.1, 0.4, -0.9, 0.5])
+    a = robot.ik_all(robot.fk(q), locked={2: 0.3})
+    b = u.ik_all(u.fk(q), locked={u.joint_names[2]: 0.3})
+    rev = np.ones(7, bool)
+    assert len(a) == len(b) and all(np.min(wrapped(b.solutions, s, rev)) < 1e-8 for s in a.solutions)
+
+
+def test_builtin_arms_dh_and_urdf_same_set():
+    for robot in [models.puma560(), models.ur5(), models.stanford(), models.elbow_spherical_wrist()]:
+        u = denavit.Robot.from_urdf_string(robot.to_urdf())
+        rev = np.array([t == "revolute" for t in robot.joint_types])
+        for q in np.random.default_rng(3).uniform(-1.2, 1.2, (3, 6)):
+            if not rev[2]:
+                q[2] = 0.6
+            a = robot.ik_all(robot.fk(q))
+            b = u.ik_all(u.fk(q))
+            assert a.status == b.status == "ok" and len(a) == len(b)
+            for s in a.solutions:
+                assert np.min(wrapped(b.solutions, s, rev)) < 1e-8
+
+
+def test_singular_targets_report_the_free_combination():
+    path = erd_urdf("ur5")
+    robot = denavit.Robot.from_urdf(path)
+    t = robot.fk(np.array([0.4, -1.1, 1.2, -0.5, 0.0, 0.7]), frame="tool0")
+    sol = robot.ik_all(t, frame="tool0")
+    assert sol.status == "singular" and sol.free.kind == "wrist"
+    assert 5 in sol.free.joints and 0 not in sol.free.joints and 4 not in sol.free.joints
+    assert sol.free.direction.shape == (6,) and "free" in sol.free
+    d = sol.free.to_dict()
+    json.dumps(d)
+    # the notes' arm at q5 = 0: only q4 + q6 (or q4 - q6) is determined
+    p = models.elbow_spherical_wrist()
+    sol = p.ik_all(p.fk(np.array([0.4, 0.7, -0.5, 0.3, 0.0, 0.2])))
+    assert sol.status == "singular" and sol.free.joints == [3, 5]
+    assert sol.free.combination in ("q4 + q6", "q4 - q6") and sol.free.value is not None
+    # unreachable
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.5]
+    sol = robot.ik_all(far, frame="tool0")
+    assert sol.status == "unreachable" and sol.solutions.shape == (0, 6) and sol.detail
+
+
+def test_cli_ik_all_on_urdf(capsys):
+    from denavit.cli import main
+
+    path = erd_urdf("ur5")
+    assert main(["ik", path, "--target", "0.4", "0.2", "0.3", "3.1", "0.2", "0.1", "--all", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["solver"] == "three_parallel" and out["status"] == "ok" and len(out["solutions"]) == 8
