@@ -360,11 +360,22 @@ class Robot:
         100 calls for N >= 10; counts increasing, the last one N; once (0, 0) for N = 0); an
         exception it raises stops the solve and propagates, as does Ctrl-C. Results do not
         depend on it."""
-    def ik_all(self, target: Any, frame: Optional[str] = None) -> IkSolutions:
-        """Every closed-form IK solution, the solver chosen from the DH geometry: 3 prismatic
-        joints, planar 2R (both elbows), 6R with a spherical wrist by Pieper's decoupling (Puma 560,
-        the notes' elbow arm: up to 8), UR family (up to 8). ``target``: a (4, 4) pose (or ``.A``),
-        or a (3,) position for PPP / 2R arms. InvalidParameterError when no closed form applies."""
+    def ik_all(
+        self,
+        target: Any,
+        frame: Optional[str] = None,
+        locked: Optional[dict[Union[str, int], float]] = None,
+        q_rest: Optional[ArrayLike] = None,
+    ) -> IkSolutions:
+        """Every closed-form IK solution of ``frame`` (default: the end effector). A six-joint
+        chain (root to ``frame``, after ``locked={name or index: value}`` fixes joints of longer
+        chains) is solved from its geometry, the joint axes as lines in space, whatever the model
+        was loaded from (standard or modified DH, URDF): a spherical wrist at either end
+        ("spherical_wrist", revolute or prismatic third joint) or three parallel axes
+        ("three_parallel", the UR family). Joints off the chain take ``q_rest`` (default zeros).
+        PPP and planar 2R models keep their DH closed forms ("cartesian", "planar_2r"; a (3,)
+        position target is accepted there). InvalidParameterError when no closed form applies,
+        naming the geometry, or naming the joints to lock."""
 
 
 @final
@@ -405,16 +416,42 @@ class IkSolutions:
     def status(self) -> str:
         """"ok", "singular" or "unreachable"."""
     @property
-    def free(self) -> Optional[str]:
-        """For a family (e.g. a wrist singularity), which combination is fixed (q4 + q6 or
-        q4 - q6) and which joint is free; None otherwise."""
+    def free(self) -> Optional[IkFree]:
+        """For a family of solutions (e.g. a wrist singularity) the ``IkFree`` record: which
+        joints move, the family's tangent, the fixed combination (q4 + q6 or q4 - q6); None
+        otherwise. ``"q4 + q6" in free`` and ``str(free)`` read its sentence."""
     @property
     def detail(self) -> str:
         """The singularity, or why the target is unreachable; "" when ok."""
     @property
     def solver(self) -> str:
-        """"cartesian", "planar_2r", "spherical_wrist" or "ur"."""
+        """"spherical_wrist", "three_parallel", "cartesian" or "planar_2r"."""
     def __len__(self) -> int: ...
+
+@final
+class IkFree:
+    """A one-parameter family of IK solutions at a singular target, as data."""
+    @property
+    def kind(self) -> str:
+        """"wrist" or "shoulder" ("" for the PPP / planar 2R closed forms)."""
+    @property
+    def joints(self) -> list[int]:
+        """Joint indices (0-based, into q) that move along the family."""
+    @property
+    def direction(self) -> FloatArray:
+        """(dof,) unit tangent of the family at the first solution on it."""
+    @property
+    def combination(self) -> str:
+        """The combination that stays fixed ("q4 + q6"), or the free joint ("q6")."""
+    @property
+    def value(self) -> Optional[float]:
+        """The value of ``combination`` on that solution (rad, mod 2 pi), or None."""
+    @property
+    def text(self) -> str:
+        """The same in a sentence."""
+    def __contains__(self, item: str) -> bool: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The record as a JSON-ready dict."""
 
 
 def model_cartesian() -> Robot: ...

@@ -398,10 +398,11 @@ impl PyRobot {
                 ));
             }
             let f = model.frame_or_ee(frame).py()?;
-            let dh_form = matches!(
-                closed_form_solver(&model),
-                Ok(ClosedFormSolver::Cartesian | ClosedFormSolver::Planar2R)
-            );
+            let dh_form = model.dof() <= 3
+                && matches!(
+                    closed_form_solver(&model),
+                    Ok(ClosedFormSolver::Cartesian | ClosedFormSolver::Planar2R)
+                );
             if !dh_form && !is_position {
                 let opts = super::ik_geo::options(&model, locked, q_rest)?;
                 return self.with_data(&model, |d| {

@@ -4,7 +4,16 @@
 use super::convert;
 use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::ik::PyIkSolutions;
-use crate::algorithm::ik_geo::{ik_all, FreeFamily, IkAllOptions};
+use crate::algorithm::ik_geo::families::Family;
+use crate::algorithm::ik_geo::geometry::Chain;
+use crate::algorithm::ik_geo::{ik_all_family, ik_all_on, FreeFamily, IkAllOptions};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+thread_local! {
+    /// The last (model, frame) chain solved on this thread, with its family.
+    static LAST: RefCell<Option<(Arc<Model>, usize, Chain, Family)>> = const { RefCell::new(None) };
+}
 use crate::model::Model;
 use crate::spatial::SE3;
 use numpy::{IntoPyArray, PyArray1};
@@ -141,13 +150,35 @@ pub fn options(
 /// Solve and convert: the geometric path of `Robot.ik_all`.
 pub fn solve(
     py: Python<'_>,
-    model: &Model,
+    model: &Arc<Model>,
     data: &mut crate::data::Data,
     target: &SE3,
     frame: usize,
     opts: &IkAllOptions,
 ) -> PyResult<PyIkSolutions> {
-    let r = ik_all(model, data, target, frame, opts).py()?;
+    // the chain and its family depend on the model, the frame and the options only: keep the
+    // last one per thread (the Arc held here keeps the pointer from being reused)
+    let plain = opts.locked.is_empty() && opts.q_rest.is_none();
+    let cached = if plain {
+        LAST.with(|c| {
+            c.borrow().as_ref().and_then(|(m, f, ch, fam)| {
+                (Arc::ptr_eq(m, model) && *f == frame).then(|| (ch.clone(), *fam))
+            })
+        })
+    } else {
+        None
+    };
+    let (chain, fam) = match cached {
+        Some(x) => x,
+        None => {
+            let x = ik_all_family(model, data, frame, opts).py()?;
+            if plain {
+                LAST.with(|c| *c.borrow_mut() = Some((model.clone(), frame, x.0.clone(), x.1)));
+            }
+            x
+        }
+    };
+    let r = ik_all_on(model, &chain, fam, target).py()?;
     let n = model.dof();
     let k = r.solutions.len();
     let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();

@@ -287,7 +287,11 @@ fn position3(c: &Chain, w: &Vector3<f64>, pw: &Vector3<f64>, raw: &mut Raw) -> V
                 raw.least_squares.push(
                     "the wrist centre is closer to the shoulder than the prismatic joint reaches",
                 );
-                vec![-b]
+                if disc < -super::subproblems::LS_KEEP * s2 {
+                    Vec::new()
+                } else {
+                    vec![-b]
+                }
             } else if disc <= SING_TOL * s2 * 1e-2 {
                 raw.tangent = true;
                 vec![-b]
@@ -540,11 +544,15 @@ fn solve_cos_sin(
         let x = e / r;
         if x.abs() > 1.0 + 1e-9 {
             f.least_squares = true;
-            vec![if x > 0.0 {
-                phi
+            if x.abs() > 1.0 + super::subproblems::LS_KEEP {
+                Vec::new()
             } else {
-                phi + std::f64::consts::PI
-            }]
+                vec![if x > 0.0 {
+                    phi
+                } else {
+                    phi + std::f64::consts::PI
+                }]
+            }
         } else if x.abs() >= 1.0 - 1e-9 {
             f.tangent = true;
             vec![if x > 0.0 {

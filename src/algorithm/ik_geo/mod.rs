@@ -144,6 +144,15 @@ pub fn ik_all(
 ) -> Result<IkAllResult> {
     check_finite("target", target.rot.as_slice())?;
     check_finite("target", target.trans.as_slice())?;
+    let (chain, fam) = ik_all_family(model, data, frame, opts)?;
+    ik_all_on(model, &chain, fam, target)
+}
+
+/// [`ik_all`] on a chain and family already found by [`ik_all_family`] (for callers that solve
+/// many targets on one chain).
+pub fn ik_all_on(model: &Model, chain: &Chain, fam: Family, target: &SE3) -> Result<IkAllResult> {
+    check_finite("target", target.rot.as_slice())?;
+    check_finite("target", target.trans.as_slice())?;
     if (target.rot.transpose() * target.rot - Matrix3::identity()).amax() > 1e-6
         || target.rot.determinant() < 0.0
     {
@@ -152,9 +161,8 @@ pub fn ik_all(
             message: "the rotation block is not a rotation matrix".into(),
         });
     }
-    let (chain, fam) = ik_all_family(model, data, frame, opts)?;
-    let raw = solve(&chain, fam, target);
-    Ok(finish(model, &chain, fam, target, raw))
+    let raw = solve(chain, fam, target);
+    Ok(finish(model, chain, fam, target, raw))
 }
 
 /// Pose error `[p* - p; log(R* R^T)]`, world frame.
@@ -190,7 +198,8 @@ fn polish(c: &Chain, t: &SE3, q: &mut [f64; 6]) -> bool {
         p.max(r)
     };
     let mut err = f64::INFINITY;
-    for it in 0..12 {
+    let mut last = f64::INFINITY;
+    for it in 0..10 {
         let (x, j) = if it == 0 {
             let x = c.fk(q);
             let e = pose_error(t, &x);
@@ -207,6 +216,12 @@ fn polish(c: &Chain, t: &SE3, q: &mut [f64; 6]) -> bool {
         if err <= 1e-12 {
             return true;
         }
+        // Newton converges quadratically from a closed-form candidate; stalling means the
+        // candidate was a least-squares point of an unreachable branch
+        if it >= 3 && err > 0.5 * last {
+            return false;
+        }
+        last = err;
         let dq = match j.lu().solve(&e) {
             Some(d) if d.iter().all(|v| v.is_finite()) && d.amax() < 1.0 => d,
             _ => {

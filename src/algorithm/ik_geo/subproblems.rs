@@ -12,6 +12,9 @@ use nalgebra::{Matrix3, Vector3};
 pub const SP_TOL: f64 = 1e-9;
 /// Relative margin within which `|cos| = 1` counts as a double root (coinciding branches).
 pub const TANGENT_TOL: f64 = 1e-9;
+/// Relative margin beyond reach within which the least-squares angle is still returned (a
+/// geometry idealised from rounded URDF numbers may miss a reachable target by this much).
+pub const LS_KEEP: f64 = 1e-5;
 
 /// `rot(k, theta)`: the rotation by `theta` about the unit axis `k` (Rodrigues).
 #[inline]
@@ -86,6 +89,10 @@ pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec
     let x = rhs / r;
     if x.abs() > 1.0 + TANGENT_TOL {
         f.least_squares = true;
+        // far beyond reach: no candidate (Newton from a least-squares point would only fail)
+        if x.abs() > 1.0 + LS_KEEP {
+            return (Vec::new(), f);
+        }
         return (
             vec![if x > 0.0 {
                 phi
@@ -151,6 +158,9 @@ pub fn sp2(
     let g2 = (r2 - x0.norm_squared()) / n2;
     let gammas: Vec<f64> = if g2 < -2.0 * TANGENT_TOL * r2.max(f64::MIN_POSITIVE) / n2 {
         f.least_squares = true;
+        if g2 < -2.0 * LS_KEEP * r2 / n2 {
+            return (Vec::new(), f);
+        }
         vec![0.0]
     } else if g2 <= 2.0 * TANGENT_TOL * r2 / n2 {
         f.tangent = true;

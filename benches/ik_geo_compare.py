@@ -1,0 +1,96 @@
+"""Closed-form IK per target from Python, side by side in one run: denavit's Robot.ik_all (the
+UR5 URDF from example-robot-data, geometry detected from the model) against the `ik-geo` PyPI
+package (Elias and Wen's IK-Geo, Rust core) given the same UR5's axes by hand (its
+`three_parallel_two_intersecting` family) and its hard-coded `ur5()`. Also times denavit on a
+general 6R (which ik_all refuses: no closed form) and ik-geo's general-6R 2-D search on it.
+
+Not a test: run `python benches/ik_geo_compare.py` with `pip install ik-geo` in the venv.
+Reports ratios (denavit / ik-geo); the goal is <= 1.0 on the UR5 URDF."""
+
+from __future__ import annotations
+
+import os
+import sysconfig
+import time
+
+import numpy as np
+
+import denavit
+
+try:
+    import ik_geo
+except ImportError:  # pragma: no cover
+    raise SystemExit("pip install ik-geo to run this benchmark")
+
+ROOT = os.path.join(sysconfig.get_paths()["purelib"], "cmeel.prefix", "share", "example-robot-data", "robots")
+UR5 = os.path.join(ROOT, "ur_description", "urdf", "ur5_robot.urdf")
+
+
+def axes_and_points(robot, frame):
+    """IK-Geo's (h, p) of a serial chain: unit axes h (6, 3) and the displacements p (7, 3)
+    between successive joint origins (base to joint 1, ..., joint 6 to the frame) at q = 0."""
+    poses = np.asarray(robot.joint_poses(np.zeros(robot.dof)))
+    h = np.array([poses[i, :3, :3] @ robot.joint_axes[i] for i in range(6)])
+    origins = [np.zeros(3)] + [poses[i, :3, 3] for i in range(6)] + [robot.fk(np.zeros(6), frame=frame)[:3, 3]]
+    p = np.array([origins[i + 1] - origins[i] for i in range(7)])
+    tool_rot = robot.fk(np.zeros(6), frame=frame)[:3, :3]
+    return h, p, tool_rot
+
+
+def best_of(fn, targets, repeat=7):
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for t in targets:
+            fn(t)
+        best = min(best, (time.perf_counter() - t0) / len(targets))
+    return best
+
+
+def main():
+    rng = np.random.default_rng(0)
+    robot = denavit.Robot.from_urdf(UR5)
+    frame = "tool0"
+    h, p, tool_rot = axes_and_points(robot, frame)
+    geo = ik_geo.Robot.three_parallel_two_intersecting(h.tolist(), p.tolist())
+    qs = rng.uniform(-np.pi, np.pi, (300, 6))
+    targets = [robot.fk(q, frame=frame) for q in qs]
+    # ik-geo's end frame keeps the base orientation at q = 0: R_ikgeo = R_target R_tool(0)^T,
+    # and its Python binding reads a numpy (3, 3) transposed (as its forward_kinematics returns it)
+    geo_targets = [(np.ascontiguousarray((t[:3, :3] @ tool_rot.T).T), t[:3, 3].copy()) for t in targets]
+
+    # agreement first: the same solution counts and ik-geo's exact solutions all in denavit's set
+    agree = 0
+    for t, (r, x) in zip(targets[:50], geo_targets[:50]):
+        ours = robot.ik_all(t, frame=frame).solutions
+        theirs = [np.array(q) for q, ls in geo.get_ik(r, x) if not ls]
+        ok = all(np.min(np.max(np.abs(np.angle(np.exp(1j * (ours - q)))), axis=1)) < 1e-6 for q in theirs)
+        agree += ok and len(theirs) == len(ours)
+    print(f"UR5 URDF: {agree} of 50 targets with the same solution set in denavit and ik-geo")
+
+    t_dv = best_of(lambda t: robot.ik_all(t, frame=frame), targets)
+    t_geo = best_of(lambda rt: geo.get_ik(rt[0], rt[1]), geo_targets)
+    hard = ik_geo.Robot.ur5()
+    t_hard = best_of(lambda rt: hard.get_ik(rt[0], rt[1]), geo_targets)
+    print(f"denavit ik_all (UR5 URDF, family detected)      {t_dv * 1e6:8.2f} us/target")
+    print(f"ik-geo three_parallel_two_intersecting (h, p)   {t_geo * 1e6:8.2f} us/target")
+    print(f"ik-geo Robot.ur5() (hard-coded)                 {t_hard * 1e6:8.2f} us/target")
+    print(f"ratio denavit / ik-geo (h, p): {t_dv / t_geo:.2f}x;  / ik-geo ur5(): {t_dv / t_hard:.2f}x")
+
+    # a general 6R: denavit has no closed form (ik_all refuses); ik-geo's 2-D search
+    here = os.path.dirname(os.path.abspath(__file__))
+    g = denavit.Robot.from_dh_file(os.path.join(here, "..", "tests", "data", "dh", "general_6r.toml"))
+    gh, gp, grot = axes_and_points(g, g.frame_names[-1])
+    gen = ik_geo.Robot.gen_six_dof(gh.tolist(), gp.tolist())
+    gt = [g.fk(q, frame=g.frame_names[-1]) for q in qs[:5]]
+    t_gen = best_of(lambda t: gen.get_ik(np.ascontiguousarray((t[:3, :3] @ grot.T).T), t[:3, 3]), gt, repeat=1)
+    try:
+        g.ik_all(gt[0])
+        print("denavit ik_all solved the general 6R")
+    except denavit.InvalidParameterError as e:
+        print(f"denavit ik_all on the general 6R: refused ({str(e)[:80]}...)")
+    print(f"ik-geo gen_six_dof (2-D search) on it           {t_gen * 1e3:8.2f} ms/target")
+
+
+if __name__ == "__main__":
+    main()
