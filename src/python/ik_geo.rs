@@ -159,27 +159,32 @@ pub fn solve(
     // the chain and its family depend on the model, the frame and the options only: keep the
     // last one per thread (the Arc held here keeps the pointer from being reused)
     let plain = opts.locked.is_empty() && opts.q_rest.is_none();
-    let cached = if plain {
-        LAST.with(|c| {
-            c.borrow().as_ref().and_then(|(m, f, ch, fam)| {
-                (Arc::ptr_eq(m, model) && *f == frame).then(|| (ch.clone(), *fam))
-            })
-        })
-    } else {
-        None
-    };
-    let (chain, fam) = match cached {
-        Some(x) => x,
-        None => {
-            let x = ik_all_family(model, data, frame, opts).py()?;
-            if plain {
-                LAST.with(|c| *c.borrow_mut() = Some((model.clone(), frame, x.0.clone(), x.1)));
-            }
-            x
+    let hit = |c: &Option<(Arc<Model>, usize, Chain, Family)>| matches!(c, Some((m, f, _, _)) if Arc::ptr_eq(m, model) && *f == frame);
+    if !plain || !LAST.with(|c| hit(&c.borrow())) {
+        let (chain, fam) = ik_all_family(model, data, frame, opts).py()?;
+        if !plain {
+            let r = ik_all_on(model, &chain, fam, target).py()?;
+            return convert_result(py, model.dof(), r);
         }
-    };
-    let r = ik_all_on(model, &chain, fam, target).py()?;
-    let n = model.dof();
+        LAST.with(|c| *c.borrow_mut() = Some((model.clone(), frame, chain, fam)));
+    }
+    let r = LAST.with(|c| match &*c.borrow() {
+        Some((_, _, chain, fam)) => ik_all_on(model, chain, *fam, target),
+        None => Err(crate::Error::InvalidParameter {
+            what: "ik_all".into(),
+            message: "internal: the chain cache is empty".into(),
+        }),
+    });
+    convert_result(py, model.dof(), r.py()?)
+}
+
+/// `IkSolutions` from the geometric solver's result.
+fn convert_result(
+    py: Python<'_>,
+    dof: usize,
+    r: crate::algorithm::ik_geo::IkAllResult,
+) -> PyResult<PyIkSolutions> {
+    let n = dof;
     let k = r.solutions.len();
     let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
     let free = match &r.free {

@@ -121,14 +121,20 @@ pub fn classify(c: &Chain) -> Option<Family> {
 
 /// Every candidate for `target` (`world_from_frame`) on a chain of family `fam`.
 pub fn solve(c: &Chain, fam: Family, target: &SE3) -> Raw {
-    let mut raw = Raw::default();
+    let mut raw = Raw {
+        q: Vec::with_capacity(16),
+        ..Raw::default()
+    };
     match fam {
         Family::SphericalWrist(w) => spherical_wrist(c, target, &w, &mut raw),
         Family::ThreeParallel => three_parallel(c, target, &mut raw),
         Family::SphericalWristBase | Family::ThreeParallelBase => {
             let r = c.reversed();
             let t = target.inverse();
-            let mut sub = Raw::default();
+            let mut sub = Raw {
+                q: Vec::with_capacity(16),
+                ..Raw::default()
+            };
             match fam {
                 Family::SphericalWristBase => {
                     if let Some(w) = r.common_point(3, 4, 5) {
@@ -413,7 +419,7 @@ fn three_parallel(c: &Chain, t: &SE3, raw: &mut Raw) {
     let m1 = Matrix2::new(a1 / s, b1 / s, c1, d1);
     let m5 = Matrix2::new(a5 / s, b5 / s, c5, d5);
     let d = Vector2::new((e5 + k - e1) / s, f5 - f1);
-    let mut pairs: Vec<(f64, f64)> = Vec::new();
+    let mut pairs: Vec<(f64, f64)> = Vec::with_capacity(4);
     let det = m5.determinant();
     let n5 = m5.norm();
     if det.abs() <= 1e-9 * (n5 * n5).max(1e-300) {
@@ -440,7 +446,8 @@ fn three_parallel(c: &Chain, t: &SE3, raw: &mut Raw) {
             "the wrist is inside the cylinder the shoulder offset sweeps",
         );
         for q1 in q1s {
-            let x1 = Vector2::new(q1.cos(), q1.sin());
+            let (s1, c1) = q1.sin_cos();
+            let x1 = Vector2::new(c1, s1);
             let rhs = wv.dot(&(m1 * x1 - d));
             let (a, b) = (wv.dot(&m5.column(0)), wv.dot(&m5.column(1)));
             for q5 in solve_cos_sin(
@@ -530,7 +537,7 @@ fn solve_cos_sin(
     free: Option<FreeKind>,
     why: &'static str,
 ) -> Vec<f64> {
-    let r = a.hypot(b);
+    let r = (a * a + b * b).sqrt();
     let scale = r.max(e.abs()).max(1e-300);
     let mut f = super::subproblems::SpFlags::default();
     let out = if r <= 1e-9 * scale.max(1.0) {

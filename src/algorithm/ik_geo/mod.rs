@@ -200,18 +200,8 @@ fn polish(c: &Chain, t: &SE3, q: &mut [f64; 6]) -> bool {
     let mut err = f64::INFINITY;
     let mut last = f64::INFINITY;
     for it in 0..10 {
-        let (x, j) = if it == 0 {
-            let x = c.fk(q);
-            let e = pose_error(t, &x);
-            err = tol(&e);
-            if err <= 1e-12 {
-                return true;
-            }
-            c.fk_jacobian(q)
-        } else {
-            c.fk_jacobian(q)
-        };
-        let e = pose_error(t, &x);
+        // the cheap FK first: exact closed forms stop here, near-ideal geometries after one step
+        let e = pose_error(t, &c.fk(q));
         err = tol(&e);
         if err <= 1e-12 {
             return true;
@@ -222,6 +212,7 @@ fn polish(c: &Chain, t: &SE3, q: &mut [f64; 6]) -> bool {
             return false;
         }
         last = err;
+        let (_, j) = c.fk_jacobian(q);
         let dq = match j.lu().solve(&e) {
             Some(d) if d.iter().all(|v| v.is_finite()) && d.amax() < 1.0 => d,
             _ => {
@@ -254,7 +245,7 @@ fn wrap(x: f64) -> f64 {
 }
 
 fn finish(model: &Model, c: &Chain, fam: Family, target: &SE3, raw: families::Raw) -> IkAllResult {
-    let mut found: Vec<[f64; 6]> = Vec::new();
+    let mut found: Vec<[f64; 6]> = Vec::with_capacity(raw.q.len());
     let mut merged = false;
     for mut q in raw.q {
         if q.iter().any(|x| !x.is_finite()) || !polish(c, target, &mut q) {

@@ -55,7 +55,7 @@ pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> (f64, SpFl
     let x = p1.dot(p2) - kp1 * kp2;
     let mut f = SpFlags::default();
     let scale = p1.norm() * p2.norm();
-    if x.hypot(y) <= SP_TOL * scale.max(f64::MIN_POSITIVE) {
+    if (x * x + y * y).sqrt() <= SP_TOL * scale.max(f64::MIN_POSITIVE) {
         f.continuum = true;
         return (0.0, f);
     }
@@ -75,7 +75,7 @@ pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec
     let b = h.dot(&k.cross(p));
     let c = h.dot(k) * kp;
     let mut f = SpFlags::default();
-    let r = a.hypot(b);
+    let r = (a * a + b * b).sqrt();
     let rhs = d - c;
     let scale = h.norm() * p.norm();
     if r <= SP_TOL * scale.max(f64::MIN_POSITIVE) {
