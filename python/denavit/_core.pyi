@@ -449,7 +449,7 @@ class IkFree:
     @property
     def text(self) -> str:
         """The same in a sentence."""
-    def __contains__(self, item: str) -> bool: ...
+    def __contains__(self, key: object, /) -> bool: ...
     def to_dict(self) -> dict[str, Any]:
         """The record as a JSON-ready dict."""
 

@@ -57,8 +57,13 @@ impl PyIkFree {
         })
     }
     /// `"q4 + q6" in free`: substring of the sentence (as when `free` was a string).
-    fn __contains__(&self, item: &str) -> PyResult<bool> {
-        guard(|| Ok(self.text.contains(item)))
+    fn __contains__(&self, item: &Bound<'_, PyAny>) -> PyResult<bool> {
+        guard(|| {
+            Ok(match item.cast::<PyString>() {
+                Ok(s) => self.text.contains(s.to_str()?),
+                Err(_) => false,
+            })
+        })
     }
     /// The record as a dict (JSON-ready).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -26,7 +26,8 @@ from denavit import _core
 
 #: Fields pyo3 reads itself (``#[pyo3(get)]``): no code of ours runs, nothing to guard.
 GENERATED_GETTERS = {("IkSolutions", "solver"), ("IkSolutions", "free"), ("IkSolutions", "detail"),
-                     ("IkSolutions", "status")}
+                     ("IkSolutions", "status")} | {("IkFree", f) for f in ("kind", "joints", "direction", "combination",
+                                                                              "value", "text")}
 
 
 def _robot():
@@ -49,6 +50,7 @@ def _instances():
         "SimulationResult": _core.simulate(arm, [0.0, 0.0], [0.0, 0.0], 0.01, method="rk4", dt=0.005),
         "IkResult": robot.ik(robot.fk(q), restarts=0),
         "IkSolutions": robot.ik_all(robot.fk(q)),
+        "IkFree": robot.ik_all(robot.fk(np.array([0.3, 0.3, 0.3, 0.3, 0.0, 0.3]))).free,
     }
 
 
