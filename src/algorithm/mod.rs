@@ -12,6 +12,7 @@ pub mod derivatives;
 pub mod ik;
 pub mod ik_closed;
 pub mod ik_explain;
+pub mod ik_geo;
 pub mod jacobian;
 pub mod kinematics;
 pub mod lagrange;

@@ -14,6 +14,7 @@ mod errors;
 mod export;
 mod ik;
 mod interop;
+mod ik_geo;
 mod jacobian;
 mod lagrangian;
 mod pickle;
@@ -33,6 +34,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         jacobian::register(m)?;
         lagrangian::register(m)?;
         ik::register(m)?;
+        ik_geo::register(m)?;
         pickle::register(m)?;
         derivatives::register(m)?;
         Ok(())
