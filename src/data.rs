@@ -38,9 +38,11 @@ pub struct Data {
     pub tmp_motion: Vec<Motion>,
     /// (n) a spare force per joint.
     pub tmp_force: Vec<Force>,
-    /// (n x n) joint-space mass matrix D(q).
+    /// (n x n) joint-space mass matrix D(q). Sized by [`Data::new`] up to [`EAGER_SQUARE`]
+    /// joints; larger models get it on first use ([`Data::ensure_square`]).
     pub mass_matrix: DMatrix<f64>,
-    /// (n x n) Coriolis matrix C(q, qdot), or the Cholesky factor of D (see the algorithm).
+    /// (n x n) Coriolis matrix C(q, qdot), or the Cholesky factor of D (see the algorithm);
+    /// sized as `mass_matrix`.
     pub matrix_nn: DMatrix<f64>,
     /// (n) joint torques (the output of inverse dynamics).
     pub tau: DVector<f64>,
@@ -69,7 +71,8 @@ pub struct Data {
     /// (n) subtree sum of the Coriolis factor `B_b = 1/2 (v x* I - I v x + (I v) x-bar)`, world
     /// frame, in 12 numbers (Coriolis).
     pub world_coriolis_b: Vec<crate::algorithm::lagrange::CoriolisFactor>,
-    /// (n x n) Christoffel-consistent Coriolis matrix C(q, qdot): `C_kj = sum_i c_ijk qdot_i`.
+    /// (n x n) Christoffel-consistent Coriolis matrix C(q, qdot): `C_kj = sum_i c_ijk qdot_i`;
+    /// sized as `mass_matrix`.
     pub coriolis: DMatrix<f64>,
     /// (n^3, flat) `dD/dq`: entry `i*n*n + j*n + k` is `d D_jk / d q_i`. Empty until the first
     /// call that needs it (see [`Data::ensure_cubic`]): n^3 is 64 GB for a 2000-joint chain.
@@ -88,10 +91,16 @@ pub struct Data {
     pub potential_energy: f64,
 }
 
+/// Models with up to this many joints get their n x n buffers in [`Data::new`] (8 MB each at
+/// the limit); larger ones on first use, fallibly: a 100,000-joint tree that is only used for
+/// kinematics never asks for 80 GB.
+pub const EAGER_SQUARE: usize = 1024;
+
 impl Data {
-    /// A workspace sized for `model`.
+    /// A workspace sized for `model` (n x n buffers only up to [`EAGER_SQUARE`] joints).
     pub fn new(model: &Model) -> Self {
         let n = model.dof();
+        let sq = if n <= EAGER_SQUARE { n } else { 0 };
         Self {
             parent_from_joint: vec![SE3::identity(); n],
             world_from_joint: vec![SE3::identity(); n],
@@ -106,8 +115,8 @@ impl Data {
             ycrb: vec![Inertia::zero(); n],
             tmp_motion: vec![Motion::zero(); n],
             tmp_force: vec![Force::zero(); n],
-            mass_matrix: DMatrix::zeros(n, n),
-            matrix_nn: DMatrix::zeros(n, n),
+            mass_matrix: DMatrix::zeros(sq, sq),
+            matrix_nn: DMatrix::zeros(sq, sq),
             tau: DVector::zeros(n),
             ddq: DVector::zeros(n),
             vec_n: DVector::zeros(n),
@@ -120,7 +129,7 @@ impl Data {
             world_axis_dot: vec![Motion::zero(); n],
             world_ycrb: vec![SpatialInertia::zero(); n],
             world_coriolis_b: vec![Default::default(); n],
-            coriolis: DMatrix::zeros(n, n),
+            coriolis: DMatrix::zeros(sq, sq),
             mass_matrix_derivative: Vec::new(),
             christoffel: Vec::new(),
             chain: Vec::with_capacity(n),
@@ -130,22 +139,45 @@ impl Data {
         }
     }
 
+    /// Size `mass_matrix`, `matrix_nn` and `coriolis` (n x n each, n = the model's dof) if
+    /// [`Data::new`] left them empty; [`crate::Error::OutOfMemory`] instead of an abort when
+    /// they cannot be allocated. The checked algorithms that use them call this.
+    pub fn ensure_square(&mut self) -> crate::Result<()> {
+        let n = self.tau.len();
+        if self.mass_matrix.nrows() == n
+            && self.matrix_nn.nrows() == n
+            && self.coriolis.nrows() == n
+        {
+            return Ok(());
+        }
+        let what = || format!("{n} x {n} joint-space matrix");
+        let len = n.checked_mul(n).unwrap_or(usize::MAX);
+        for m in [
+            &mut self.mass_matrix,
+            &mut self.matrix_nn,
+            &mut self.coriolis,
+        ] {
+            if m.nrows() != n {
+                // free the old one first, so at most one new buffer is in flight
+                *m = DMatrix::zeros(0, 0);
+                *m = DMatrix::from_vec(n, n, crate::error::try_zeroed(len, what)?);
+            }
+        }
+        Ok(())
+    }
+
     /// Size `mass_matrix_derivative` and `christoffel` (n^3 each) for a model with `n` joints,
     /// once; an error instead of an abort when they cannot be allocated.
     pub fn ensure_cubic(&mut self, n: usize) -> crate::Result<()> {
-        let len = n.checked_mul(n).and_then(|x| x.checked_mul(n));
-        let fail = || {
-            crate::Error::InvalidParameter {
-            what: "model size".into(),
-            message: format!("{n} joints need n^3 = {n}^3 numbers for dD/dq and the Christoffel symbols, which cannot be allocated"),
-        }
-        };
-        let len = len.ok_or_else(fail)?;
+        let len = n
+            .checked_mul(n)
+            .and_then(|x| x.checked_mul(n))
+            .unwrap_or(usize::MAX);
+        let what = || format!("{n} joints: n^3 numbers for dD/dq and the Christoffel symbols");
         for buf in [&mut self.mass_matrix_derivative, &mut self.christoffel] {
             if buf.len() != len {
-                buf.clear();
-                buf.try_reserve_exact(len).map_err(|_| fail())?;
-                buf.resize(len, 0.0);
+                *buf = Vec::new();
+                *buf = crate::error::try_zeroed(len, what)?;
             }
         }
         Ok(())

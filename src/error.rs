@@ -108,6 +108,51 @@ pub enum Error {
         /// What happened.
         message: String,
     },
+    /// A buffer whose size depends on the input cannot be allocated (or its size overflows).
+    #[error("{what}: cannot allocate {}", bytes_str(*.bytes))]
+    OutOfMemory {
+        /// What the buffer is for (for example `"mass matrix (12000 x 12000)"`).
+        what: String,
+        /// The size asked for, in bytes (`usize::MAX` when the size itself overflows).
+        bytes: usize,
+    },
+    /// The computation was interrupted (Ctrl-C, or the host asked it to stop).
+    #[error("interrupted")]
+    Interrupted,
+}
+
+fn bytes_str(b: usize) -> String {
+    if b == usize::MAX {
+        "more bytes than the address space holds".into()
+    } else if b >= 1 << 30 {
+        format!("{:.1} GiB ({b} bytes)", b as f64 / (1u64 << 30) as f64)
+    } else {
+        format!("{b} bytes")
+    }
+}
+
+/// A zeroed vector of `n` values, or [`Error::OutOfMemory`] (never an abort) when it cannot be
+/// had; `what` names the buffer in the error.
+pub fn try_zeroed<T: Clone + Default>(n: usize, what: impl FnOnce() -> String) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    match n.checked_mul(std::mem::size_of::<T>()) {
+        Some(bytes) if bytes <= isize::MAX as usize => {
+            if v.try_reserve_exact(n).is_err() {
+                return Err(Error::OutOfMemory {
+                    what: what(),
+                    bytes,
+                });
+            }
+        }
+        _ => {
+            return Err(Error::OutOfMemory {
+                what: what(),
+                bytes: usize::MAX,
+            })
+        }
+    }
+    v.resize(n, T::default());
+    Ok(v)
 }
 
 fn suggest(s: &[String]) -> String {
@@ -195,12 +240,24 @@ pub(crate) fn close_matches<'a>(
     name: &str,
     candidates: impl Iterator<Item = &'a str>,
 ) -> Vec<String> {
+    // Bounded work: a name or candidate longer than this is matched by nothing (an edit
+    // distance between long strings is quadratic, and no one mistypes a 1 MB name).
+    const LONGEST: usize = 128;
+    if name.len() > LONGEST {
+        return Vec::new();
+    }
     let lname = name.to_lowercase();
+    let candidates = candidates.filter(|c| c.len() <= LONGEST);
     let mut scored: Vec<(usize, String)> = candidates
         .filter_map(|c| {
             let lc = c.to_lowercase();
-            let d = levenshtein(&lname, &lc);
             let limit = (lname.len().max(lc.len()) / 3).max(2);
+            // the length difference bounds the distance from below: skip hopeless ones cheaply
+            let d = if lname.len().abs_diff(lc.len()) > limit {
+                usize::MAX
+            } else {
+                levenshtein(&lname, &lc)
+            };
             if d <= limit || lc.contains(&lname) || (!lc.is_empty() && lname.contains(&lc)) {
                 Some((d, c.to_string()))
             } else {

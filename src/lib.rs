@@ -7,6 +7,7 @@ pub mod error;
 pub mod lagrangian;
 pub mod linalg;
 pub mod model;
+pub mod parallel;
 pub mod spatial;
 
 #[cfg(feature = "python")]

@@ -53,9 +53,13 @@ def main(argv: list[str] | None = None) -> int:
     except DenavitError as e:
         print(f"denavit: error: {type(e).__name__}: {e}", file=sys.stderr)
         return 1
-    except (OSError, ValueError) as e:
-        print(f"denavit: error: {e}", file=sys.stderr)
+    except (OSError, ValueError, OverflowError, MemoryError) as e:
+        # user errors (bad values, files, sizes) read as one line, never a traceback
+        print(f"denavit: error: {type(e).__name__ + ': ' if isinstance(e, MemoryError) else ''}{e}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print("denavit: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

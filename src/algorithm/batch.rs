@@ -6,6 +6,7 @@
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::parallel::{self, Interrupt};
 use rayon::prelude::*;
 
 /// Rows per rayon task; small enough to balance two cores, large enough to amortise the
@@ -53,6 +54,7 @@ where
     if n_rows == 0 {
         return Ok(());
     }
+    let stop = Interrupt::new();
     let init = || {
         (
             Data::new(model),
@@ -70,6 +72,7 @@ where
         };
         let (data, row_inputs) = state;
         for r in 0..rows {
+            stop.check()?;
             let row = chunk_idx * CHUNK + r;
             row_inputs.clear();
             for ((buf, len), &shared) in inputs.iter().zip(&broadcast) {
@@ -85,17 +88,24 @@ where
         }
         Ok(())
     };
-    let results: Vec<Result<()>> = if out_len > 0 {
-        out.par_chunks_mut(CHUNK * out_len)
-            .enumerate()
-            .map_init(init, |st, (c, o)| run_chunk(st, c, o))
-            .collect()
-    } else {
-        (0..n_rows.div_ceil(CHUNK))
-            .into_par_iter()
-            .map_init(init, |st, c| run_chunk(st, c, &mut []))
-            .collect()
-    };
+    // in this process's pool (fork-safe), with the calling thread watching for Ctrl-C
+    let results: Vec<Result<()>> = stop.watch(|| {
+        parallel::install(|| {
+            if out_len > 0 {
+                out.par_chunks_mut(CHUNK * out_len)
+                    .enumerate()
+                    .map_init(init, |st, (c, o)| run_chunk(st, c, o))
+                    .collect()
+            } else {
+                (0..n_rows.div_ceil(CHUNK))
+                    .into_par_iter()
+                    .map_init(init, |st, c| run_chunk(st, c, &mut []))
+                    .collect()
+            }
+        })
+    });
+    // an interruption anywhere wins over row errors it caused elsewhere
+    stop.check()?;
     results.into_iter().collect::<Result<Vec<()>>>()?;
     Ok(())
 }

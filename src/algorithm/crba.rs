@@ -30,11 +30,13 @@ use nalgebra::DMatrix;
 /// ```
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
     model.check_q("q", q)?;
+    data.ensure_square()?;
     crba_unchecked(model, data, q);
     Ok(&data.mass_matrix)
 }
 
-/// [`crba`] without the checks on `q`.
+/// [`crba`] without the checks on `q` (`data.mass_matrix` must be sized: [`Data::new`] for
+/// small models, [`Data::ensure_square`] otherwise).
 ///
 /// World-frame variant of the backward pass (as Pinocchio's `Convention::WORLD`): each body's
 /// inertia is moved to world coordinates once, composite inertias are then plain sums of 10

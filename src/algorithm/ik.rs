@@ -750,8 +750,13 @@ pub fn ik_unchecked(
     let mut best_f = f64::INFINITY;
     let mut best_end = End::Stalled;
     let mut converged = false;
+    let stop = crate::parallel::Interrupt::new();
     for a in 0..=restarts {
         if a > 0 {
+            // Ctrl-C between attempts: the caller sees the interruption (Interrupt::check)
+            if stop.poll().is_err() {
+                break;
+            }
             random_start(ws);
         }
         attempts += 1;
@@ -938,10 +943,31 @@ pub fn ik_batch_from(
     options: &IkOptions,
     first: usize,
 ) -> Result<Vec<IkResult>> {
-    let n = model.dof();
     let per_target = check_batch(model, targets, q0, frame, options)?;
     let mask = options.axes.mask()?;
-    Ok(targets
+    let stop = crate::parallel::Interrupt::new();
+    let results = stop.watch(|| {
+        crate::parallel::install(|| {
+            ik_rows(model, targets, q0, frame, options, first, per_target, &mask)
+        })
+    });
+    stop.check()?;
+    Ok(results)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn ik_rows(
+    model: &Model,
+    targets: &[SE3],
+    q0: Option<&[f64]>,
+    frame: usize,
+    options: &IkOptions,
+    first: usize,
+    per_target: bool,
+    mask: &[bool; 6],
+) -> Vec<IkResult> {
+    let n = model.dof();
+    targets
         .par_iter()
         .enumerate()
         .map_init(
@@ -963,12 +989,12 @@ pub fn ik_batch_from(
                     start,
                     frame,
                     options,
-                    &mask,
+                    mask,
                     (first + i) as u64,
                     &mut q,
                 );
                 IkResult { q, report }
             },
         )
-        .collect())
+        .collect()
 }

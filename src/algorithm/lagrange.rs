@@ -156,11 +156,13 @@ pub fn coriolis_matrix<'a>(
 ) -> Result<&'a DMatrix<f64>> {
     model.check_q("q", q)?;
     model.check_q("v", v)?;
+    data.ensure_square()?;
     coriolis_matrix_unchecked(model, data, q, v);
     Ok(&data.coriolis)
 }
 
-/// [`coriolis_matrix`] without the input checks.
+/// [`coriolis_matrix`] without the input checks (`data.coriolis` sized, as for
+/// [`super::crba::crba_unchecked`]).
 pub fn coriolis_matrix_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     // Forward pass: world axes, velocities, per-body inertia and Coriolis factor.
     world_forward_pass(model, data, q, Some(v));

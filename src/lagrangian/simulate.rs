@@ -112,10 +112,13 @@ struct Rhs<'a, P: Plant + ?Sized, T> {
     n: usize,
     tau: Vec<f64>,
     evaluations: usize,
+    /// Ctrl-C while integrating (polled once per evaluation).
+    stop: crate::parallel::Interrupt,
 }
 
 impl<P: Plant + ?Sized, T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>> Rhs<'_, P, T> {
     fn eval(&mut self, t: f64, x: &[f64], xd: &mut [f64]) -> Result<()> {
+        self.stop.poll()?;
         let n = self.n;
         let (q, qd) = x.split_at(n);
         (self.torque)(t, q, qd, &mut self.tau)?;
@@ -139,6 +142,21 @@ impl<P: Plant + ?Sized, T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>>
         let n = self.n;
         let (q, qd) = x.split_at(n);
         (self.torque)(t, q, qd, &mut self.tau)?;
+        // the record grows with the number of steps: fallibly (amortised growth, as push)
+        let full = |what: &str, len: usize| Error::OutOfMemory {
+            what: format!("simulation record ({what}, {len} samples so far)"),
+            bytes: (len + 1).saturating_mul(8 * n.max(1)),
+        };
+        let len = out.t.len();
+        out.t.try_reserve(1).map_err(|_| full("t", len))?;
+        out.energy.try_reserve(1).map_err(|_| full("energy", len))?;
+        for (v, what) in [
+            (&mut out.q, "q"),
+            (&mut out.qd, "qd"),
+            (&mut out.tau, "tau"),
+        ] {
+            v.try_reserve(n).map_err(|_| full(what, len))?;
+        }
         out.t.push(t);
         out.q.extend_from_slice(q);
         out.qd.extend_from_slice(qd);
@@ -175,6 +193,7 @@ fn start<'a, P: Plant + ?Sized, T>(
             n,
             tau: vec![0.0; n],
             evaluations: 0,
+            stop: crate::parallel::Interrupt::new(),
         },
         x,
     ))

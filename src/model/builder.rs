@@ -24,6 +24,9 @@ use nalgebra::Vector3;
 pub struct ModelBuilder {
     model: Model,
     end_effector: Option<String>,
+    /// Names of the frames added so far (duplicate checks in O(1): no quadratic path for a
+    /// 100,000-link tree).
+    frame_names: std::collections::HashSet<String>,
 }
 
 impl ModelBuilder {
@@ -52,6 +55,7 @@ impl ModelBuilder {
                 warnings: vec![],
             },
             end_effector: None,
+            frame_names: Default::default(),
         }
     }
 
@@ -88,6 +92,13 @@ impl ModelBuilder {
             return Err(Error::InvalidParameter {
                 what: format!("limits of joint '{name}'"),
                 message: format!("need lower <= upper and no NaN, got lower {lo}, upper {hi}"),
+            });
+        }
+        // (inf, inf) or (-inf, -inf): lower <= upper holds, yet no coordinate lies between
+        if lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+            return Err(Error::InvalidParameter {
+                what: format!("limits of joint '{name}'"),
+                message: format!("the range [{lo}, {hi}] holds no value (use None for no limits)"),
             });
         }
         m.joint_names.push(name.to_string());
@@ -134,7 +145,7 @@ impl ModelBuilder {
         placement: SE3,
         kind: FrameKind,
     ) -> Result<usize> {
-        if self.model.frames.iter().any(|f| f.name == name) {
+        if !self.frame_names.insert(name.to_string()) {
             return Err(Error::InvalidParameter {
                 what: "frame name".into(),
                 message: format!("duplicate frame '{name}'"),
@@ -173,8 +184,9 @@ impl ModelBuilder {
     /// Validate and return the model.
     pub fn build(self) -> Result<Model> {
         let mut m = self.model;
-        for (i, name) in m.joint_names.iter().enumerate() {
-            if m.joint_names[..i].contains(name) {
+        let mut seen = std::collections::HashSet::with_capacity(m.joint_names.len());
+        for name in &m.joint_names {
+            if !seen.insert(name.as_str()) {
                 return Err(Error::InvalidParameter {
                     what: "joint name".into(),
                     message: format!("duplicate joint '{name}'"),

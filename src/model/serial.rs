@@ -1,18 +1,33 @@
 //! A lossless binary encoding of a [`Model`] (what Python's pickle uses), and the check that a
 //! decoded model keeps every invariant the algorithms rely on.
 //!
-//! Format: the 4 bytes `DNVT`, a format version byte, then the model in
-//! [postcard](https://docs.rs/postcard) (serde, little-endian IEEE doubles, so `+-inf` limits and
-//! every bit of every number survive). Bytes from elsewhere are untrusted: decoding never panics,
-//! and [`Model::validate`] refuses a model whose indices or sizes disagree, since the unchecked
-//! algorithm kernels index by them.
+//! Format: the 4 bytes `DNVT`, a format version byte, the CRC-32 (IEEE 802.3, little-endian) of
+//! the rest, then the model in [postcard](https://docs.rs/postcard) (serde, little-endian IEEE
+//! doubles, so `+-inf` limits and every bit of every number survive). Bytes from elsewhere are
+//! untrusted: the checksum catches accidental damage (every single-bit flip, every burst up to
+//! 32 bits), decoding never panics, and [`Model::validate`] refuses a model whose indices or sizes
+//! disagree (the unchecked algorithm kernels index by them) or that is not physical (placements
+//! that are not rotations, moving inertias that are not positive semi-definite), whoever made it.
 
 use super::Model;
 use crate::error::{Error, Result};
 
 const MAGIC: &[u8; 4] = b"DNVT";
 /// Bump when `Model` (or anything in it) changes shape; old bytes are then refused by name.
-const VERSION: u8 = 1;
+/// Version 2 added the checksum.
+const VERSION: u8 = 2;
+
+/// CRC-32 (IEEE 802.3 polynomial, reflected; the checksum of zip, PNG and Ethernet).
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = (crc >> 1) ^ (0xEDB8_8320 & (crc & 1).wrapping_neg());
+        }
+    }
+    !crc
+}
 
 fn bad(message: impl Into<String>) -> Error {
     Error::InvalidParameter {
@@ -36,6 +51,7 @@ impl Model {
         out.extend_from_slice(MAGIC);
         out.push(VERSION);
         let body = postcard::to_allocvec(self).map_err(|e| bad(format!("cannot encode: {e}")))?;
+        out.extend_from_slice(&crc32(&body).to_le_bytes());
         out.extend_from_slice(&body);
         Ok(out)
     }
@@ -48,7 +64,15 @@ impl Model {
             return Err(bad("not a denavit model (missing the DNVT header)"));
         };
         match rest.split_first() {
-            Some((&VERSION, body)) => {
+            Some((&VERSION, rest)) => {
+                let Some((sum, body)) = rest.split_first_chunk::<4>() else {
+                    return Err(bad("truncated in the header"));
+                };
+                if u32::from_le_bytes(*sum) != crc32(body) {
+                    return Err(bad(
+                        "checksum mismatch: the bytes were damaged or changed after to_bytes",
+                    ));
+                }
                 let (m, tail): (Model, &[u8]) =
                     postcard::take_from_bytes(body).map_err(|e| bad(format!("corrupt: {e}")))?;
                 if !tail.is_empty() {
@@ -58,7 +82,7 @@ impl Model {
                 Ok(m)
             }
             Some((v, _)) => Err(bad(format!(
-                "format version {v}, this denavit reads version {VERSION}"
+                "format version {v}, this denavit reads version {VERSION} (bytes from another denavit release: rebuild the model from its URDF or DH table)"
             ))),
             None => Err(bad("truncated after the header")),
         }
@@ -120,7 +144,30 @@ impl Model {
                 return Err(bad(format!("velocity/effort limit of joint {i} is NaN")));
             }
         }
+        for i in 0..n {
+            let (lo, hi) = (self.lower_limits[i], self.upper_limits[i]);
+            if lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+                return Err(bad(format!("limits of joint {i} hold no value")));
+            }
+        }
         let se3_finite = |t: &crate::SE3| t.rot.iter().chain(t.trans.iter()).all(|x| x.is_finite());
+        // A rigid placement: R^T R = I and det R = +1, to rounding (composed placements drift).
+        let rigid = |t: &crate::SE3| {
+            let r = &t.rot;
+            (r.transpose() * r - nalgebra::Matrix3::identity()).amax() <= 1e-6
+                && (r.determinant() - 1.0).abs() <= 1e-6
+        };
+        // As the builder: a moving body's rotational inertia is symmetric positive semi-definite.
+        let physical = |i: &crate::Inertia| {
+            let ic = i.inertia_com;
+            let scale = ic.amax();
+            scale == 0.0
+                || ((ic - ic.transpose()).amax() <= 1e-9 * scale
+                    && ic
+                        .symmetric_eigenvalues()
+                        .iter()
+                        .all(|&e| e >= -1e-9 * scale))
+        };
         let inertia_finite = |i: &crate::Inertia| {
             i.mass.is_finite()
                 && i.mass >= 0.0
@@ -135,13 +182,24 @@ impl Model {
         if !self.inertias.iter().all(inertia_finite) || !inertia_finite(&self.world_inertia) {
             return Err(bad("an inertia is not finite or has negative mass"));
         }
+        if let Some(i) = self.joint_placements.iter().position(|t| !rigid(t)) {
+            return Err(bad(format!(
+                "the placement of joint {i} is not a rotation (R^T R != I or det R != 1)"
+            )));
+        }
+        if let Some(i) = self.inertias.iter().position(|x| !physical(x)) {
+            return Err(bad(format!(
+                "the inertia of the body moved by joint {i} is not symmetric positive semi-definite"
+            )));
+        }
         if self.frames.is_empty() || self.end_effector >= self.frames.len() {
             return Err(bad("the end effector is not a frame"));
         }
         for f in &self.frames {
-            if f.parent.is_some_and(|j| j >= n) || !se3_finite(&f.placement) {
+            if f.parent.is_some_and(|j| j >= n) || !se3_finite(&f.placement) || !rigid(&f.placement)
+            {
                 return Err(bad(format!(
-                    "frame '{}' is attached to a missing joint or not finite",
+                    "frame '{}' is attached to a missing joint, or its placement is not finite or not a rotation",
                     f.name
                 )));
             }

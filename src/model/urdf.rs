@@ -77,6 +77,19 @@ pub fn from_file(path: &std::path::Path) -> Result<Model> {
 
 /// Read a URDF file into a model.
 pub fn from_file_with(path: &std::path::Path, options: UrdfOptions) -> Result<Model> {
+    // A FIFO, socket or device would block the read (forever, past Ctrl-C): refused up front.
+    if let Ok(meta) = std::fs::metadata(path) {
+        if !meta.is_file() {
+            return Err(Error::Io {
+                path: path.display().to_string(),
+                message: if meta.is_dir() {
+                    "is a directory, not a URDF file".into()
+                } else {
+                    "is not a regular file (a FIFO, socket or device): refused, reading it could block".into()
+                },
+            });
+        }
+    }
     let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
         path: path.display().to_string(),
         message: e.to_string(),
@@ -280,7 +293,7 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                     format!(
                         "has {} root links ({}); a URDF must be one tree",
                         names.len(),
-                        names.join(", ")
+                        first_few(&names)
                     ),
                 ));
             }
@@ -391,8 +404,9 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
             return Err(urdf_err(
                 "robot",
                 format!(
-                    "links not reachable from the root (a cycle?): {}",
-                    lost.join(", ")
+                    "{} links not reachable from the root (a cycle?): {}",
+                    lost.len(),
+                    first_few(&lost)
                 ),
             ));
         }
@@ -461,4 +475,19 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
             e => e,
         })
     }
+}
+
+/// At most the first five names, then how many more: a message stays short whatever the input.
+fn first_few(names: &[&str]) -> String {
+    const SHOWN: usize = 5;
+    let mut s = names
+        .iter()
+        .take(SHOWN)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        s += &format!(", and {} more", names.len() - SHOWN);
+    }
+    s
 }

@@ -37,7 +37,7 @@
 //! built-in robots with the same frames, mass matrix and gravity torques to 1e-12.
 
 use super::{JointType, Model};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::spatial::{Inertia, SE3};
 use nalgebra::Matrix3;
 use std::collections::HashSet;
@@ -109,6 +109,9 @@ fn denoise<const N: usize>(v: [f64; N]) -> [f64; N] {
     v.map(|x| if x.abs() <= 1e-15 * big { 0.0 } else { x })
 }
 
+/// `s` as the text of a double-quoted XML attribute value: markup characters as entities, and
+/// tab, newline and carriage return as character references (a parser would turn the raw
+/// characters into spaces: attribute-value normalisation), so the value reads back exactly.
 fn esc(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {
@@ -118,15 +121,56 @@ fn esc(s: &str) -> String {
             '>' => o.push_str("&gt;"),
             '"' => o.push_str("&quot;"),
             '\'' => o.push_str("&apos;"),
+            '\t' => o.push_str("&#9;"),
+            '\n' => o.push_str("&#10;"),
+            '\r' => o.push_str("&#13;"),
             c => o.push(c),
         }
     }
     o
 }
 
-/// Text safe inside an XML comment (no `--`).
+/// A name in the header comment, where nothing is interpreted: every `-` is written as `&#45;`
+/// (so no `--` and no `-->` can come from a name), and characters XML cannot hold are written
+/// as `\u{..}`. The comment is for people; the names that count are the attribute values.
 fn comment(s: &str) -> String {
-    s.replace("--", "- -")
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '-' => o.push_str("&#45;"),
+            c if c.is_control() => o.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o
+}
+
+/// Refuse a name XML 1.0 cannot represent at all (control characters other than tab, newline,
+/// carriage return; not even as character references), or that a URDF reader cannot accept
+/// (empty link or joint names).
+fn check_name(what: &str, s: &str, may_be_empty: bool) -> Result<()> {
+    if s.is_empty() && !may_be_empty {
+        return Err(Error::InvalidParameter {
+            what: what.into(),
+            message:
+                "an empty name cannot be written to URDF (links and joints are referred to by name)"
+                    .into(),
+        });
+    }
+    if let Some(c) = s
+        .chars()
+        .find(|&c| c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
+    {
+        return Err(Error::InvalidParameter {
+            what: what.into(),
+            message: format!(
+                "'{}' contains the control character U+{:04X}, which XML cannot represent",
+                s.escape_debug(),
+                c as u32
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn origin(t: &SE3) -> String {
@@ -234,6 +278,21 @@ impl Model {
 /// Write `model` as URDF text (the same as [`Model::to_urdf`]).
 pub fn to_string(model: &Model) -> Result<String> {
     let n = model.dof();
+    check_name("robot name", &model.name, true)?;
+    for (j, name) in model.joint_names.iter().enumerate() {
+        check_name("joint name", name, false)?;
+        // URDF has no locked joint: lower = upper = 0 is what an omitted <limit> reads as, so
+        // it would come back unlimited. Refused rather than written as something else.
+        if model.lower_limits[j] == 0.0 && model.upper_limits[j] == 0.0 {
+            return Err(Error::InvalidParameter {
+                what: format!("limits of joint '{name}'"),
+                message: "a locked joint (lower = upper = 0) cannot be written to URDF: a URDF reader takes lower = upper = 0 as no limits; lock it at another value, or make it a fixed frame".into(),
+            });
+        }
+    }
+    for f in &model.frames {
+        check_name("frame name", &f.name, false)?;
+    }
     // Link names: the root, one per joint body, one per remaining frame.
     let mut link_names = Names(model.frames.iter().map(|f| f.name.clone()).collect());
     let is_identity = |t: &SE3| *t == SE3::identity();

@@ -173,11 +173,31 @@ fn check_size(n: usize, what: &str) -> PyResult<()> {
 pub fn alloc(n: usize, what: &str) -> PyResult<Vec<f64>> {
     check_size(n, what)?;
     let mut v: Vec<f64> = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| PyMemoryError::new_err(format!("{what}: cannot allocate {n} elements")))?;
+    v.try_reserve_exact(n).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "{what}: cannot allocate {n} elements ({} bytes)",
+            n.saturating_mul(8)
+        ))
+    })?;
     v.resize(n, 0.0);
     Ok(v)
 }
+
+/// `MemoryError` when less than [`HEADROOM`] bytes of address space are left. Loops that build
+/// one Python object per row call it between blocks: Rust's small allocations abort the process
+/// when they fail (only Python's raise), so such a loop stops while both still succeed.
+pub fn check_headroom(what: &str, done: usize, total: usize) -> PyResult<()> {
+    let mut v: Vec<u8> = Vec::new();
+    // reserved, never touched: costs an mmap and an munmap, no memory
+    v.try_reserve_exact(HEADROOM).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "{what}: memory ran out after {done} of {total} rows (each row's result is a Python object); split the batch"
+        ))
+    })
+}
+
+/// Address space [`check_headroom`] wants left (64 MiB).
+const HEADROOM: usize = 64 << 20;
 
 fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
     // a branch-free reduction first (vectorised), the index only when something is wrong
@@ -414,7 +434,7 @@ pub fn fill_array<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let n = shape.iter().try_fold(1usize, |a, &b| a.checked_mul(b));
     check_size(n.unwrap_or(usize::MAX), "output")?;
-    let a = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    let a = zeros(py, shape)?;
     // SAFETY: just created by us (C-contiguous, aligned, `len` elements) and not yet visible to
     // Python or anything else; the slice does not outlive this call.
     let len: usize = a.shape().iter().product();
@@ -425,6 +445,37 @@ pub fn fill_array<'py>(
     let s = unsafe { std::slice::from_raw_parts_mut(a.data(), len) };
     f(s)?;
     Ok(a.into_any())
+}
+
+/// A zeroed C-ordered float64 numpy array of `shape`, or the `MemoryError` numpy raised (with
+/// the size asked for) when it cannot be allocated. (rust-numpy's `zeros` does not check for
+/// that and turns the failure into a null-pointer panic.)
+fn zeros<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    use numpy::npyffi::{npy_intp, PY_ARRAY_API};
+    use numpy::{Element, PyArrayDescrMethods};
+    let mut dims = shape
+        .iter()
+        .map(|&d| npy_intp::try_from(d))
+        .collect::<Result<Vec<npy_intp>, _>>()
+        .map_err(|_| {
+            PyMemoryError::new_err(format!("output of shape {} is too large", shape_str(shape)))
+        })?;
+    let nd = std::ffi::c_int::try_from(dims.len())
+        .map_err(|_| DimensionError::new_err("internal: too many dimensions"))?;
+    // SAFETY: `dims` holds `nd` dimensions and outlives the call; the descriptor reference is
+    // stolen by PyArray_Zeros (into_dtype_ptr hands one over); a null result carries the
+    // Python exception, which `from_owned_ptr_or_err` fetches.
+    unsafe {
+        let ptr = PY_ARRAY_API.PyArray_Zeros(
+            py,
+            nd,
+            dims.as_mut_ptr(),
+            f64::get_dtype(py).into_dtype_ptr(),
+            0,
+        );
+        let a = Bound::from_owned_ptr_or_err(py, ptr)?;
+        Ok(a.cast_into_unchecked())
+    }
 }
 
 /// A 4x4 matrix as a numpy array.

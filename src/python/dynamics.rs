@@ -164,6 +164,7 @@ impl PyRobot {
                 &[n, n],
                 out,
                 |m: &Model, d, ins, out| {
+                    d.ensure_square()?;
                     crba::crba_unchecked(m, d, ins[0]);
                     convert::write_row_major(&d.mass_matrix, out);
                     Ok(())
@@ -279,6 +280,7 @@ impl PyRobot {
                 &[n, n],
                 out,
                 |m: &Model, d, ins, out| {
+                    d.ensure_square()?;
                     lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
                     convert::write_row_major(&d.coriolis, out);
                     Ok(())

@@ -167,7 +167,31 @@ pub fn to_py(e: Error) -> PyErr {
             Ok(t) => PyErr::from_type(t.clone(), msg),
             Err(e) => e,
         }),
+        Error::OutOfMemory { .. } => pyo3::exceptions::PyMemoryError::new_err(msg),
+        // the exception the signal handler raised (KeyboardInterrupt for Ctrl-C)
+        Error::Interrupted => match PENDING_SIGNAL.lock().ok().and_then(|mut p| p.take()) {
+            Some(e) => e,
+            None => pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted"),
+        },
     }
+}
+
+/// The exception a signal handler raised while a computation ran with the GIL released; raised
+/// by the call once its work has stopped (see [`signal_pending`]).
+static PENDING_SIGNAL: std::sync::Mutex<Option<PyErr>> = std::sync::Mutex::new(None);
+
+/// The interruption hook of [`crate::parallel`]: runs Python's pending signal handlers (they
+/// only run on the main thread; elsewhere this is a no-op) and keeps the exception one raised.
+fn signal_pending() -> bool {
+    Python::attach(|py| match py.check_signals() {
+        Ok(()) => false,
+        Err(e) => {
+            if let Ok(mut p) = PENDING_SIGNAL.lock() {
+                *p = Some(e);
+            }
+            true
+        }
+    })
 }
 
 /// Extension for `Result<T, Error>` -> `PyResult<T>`.
@@ -205,7 +229,10 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
         }
         f()
     };
+    let stop = crate::parallel::Interrupt::new();
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        // a computation that stopped early for Ctrl-C returns what it had: not a result
+        Ok(Ok(_)) if stop.check().is_err() => Err(to_py(Error::Interrupted)),
         Ok(r) => r,
         Err(p) => {
             let what = p
@@ -233,6 +260,7 @@ fn _panic_next_guard(armed: bool) -> PyResult<()> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    crate::parallel::set_hook(signal_pending);
     m.add_function(wrap_pyfunction!(_panic_next_guard, m)?)?;
     m.add("DenavitError", py.get_type::<DenavitError>())?;
     m.add("DimensionError", py.get_type::<DimensionError>())?;

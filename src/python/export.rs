@@ -21,7 +21,7 @@ impl PyRobot {
             let model = self.model();
             let xml = model.to_urdf().py()?;
             if let Some(p) = path {
-                std::fs::write(&p, &xml)
+                write_atomically(&p, xml.as_bytes())
                     .map_err(|e| crate::Error::Io {
                         path: p.display().to_string(),
                         message: e.to_string(),
@@ -31,6 +31,31 @@ impl PyRobot {
             Ok(xml)
         })
     }
+}
+
+/// Write `bytes` to `path` so that a reader (or a crash) sees the old file or the new one,
+/// never half of one: a temporary file in the same folder, flushed, then renamed over `path`.
+fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 /// The tree's structure, for drawing and for tools that rebuild the model elsewhere.

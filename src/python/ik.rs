@@ -196,16 +196,58 @@ fn parse_targets(target: &Bound<'_, PyAny>, position_ok: bool) -> PyResult<(Vec<
             Err(DimensionError::new_err("target: a position (3,) needs axes='position' (or rows within 0..2); give a (4, 4) pose otherwise"))
         }
     };
+    // the list of targets has the batch's size: allocated fallibly
+    let reserve = |n: usize| -> PyResult<Vec<SE3>> {
+        let mut v = Vec::new();
+        v.try_reserve_exact(n).map_err(|_| {
+            pyo3::exceptions::PyMemoryError::new_err(format!(
+                "target: cannot allocate {n} poses ({} bytes)",
+                n.saturating_mul(std::mem::size_of::<SE3>())
+            ))
+        })?;
+        Ok(v)
+    };
+    // a homogeneous transform's last row is [0, 0, 0, 1]; anything else is not a pose
+    let last_row = |k: usize, c: &[f64], batched: bool| -> PyResult<()> {
+        let ok = [0.0, 0.0, 0.0, 1.0]
+            .iter()
+            .zip(&c[12..16])
+            .all(|(e, x)| (x - e).abs() <= 1e-9);
+        if ok {
+            return Ok(());
+        }
+        let at = if batched {
+            format!("row {k}: ")
+        } else {
+            String::new()
+        };
+        Err(InvalidParameterError::new_err(format!(
+            "{at}target: the last row of a 4x4 pose must be [0, 0, 0, 1], got {:?}",
+            &c[12..16]
+        )))
+    };
     match shape.as_slice() {
-        [4, 4] => Ok((vec![pose(&d)], false, false)),
-        [n, 4, 4] => Ok((d.chunks(16).take(*n).map(pose).collect(), true, false)),
+        [4, 4] => {
+            last_row(0, &d, false)?;
+            Ok((vec![pose(&d)], false, false))
+        }
+        [n, 4, 4] => {
+            let mut v = reserve(*n)?;
+            for (k, c) in d.chunks(16).take(*n).enumerate() {
+                last_row(k, c, true)?;
+                v.push(pose(c));
+            }
+            Ok((v, true, false))
+        }
         [3] => {
             need_position()?;
             Ok((vec![position(&d)], false, true))
         }
         [n, 3] => {
             need_position()?;
-            Ok((d.chunks(3).take(*n).map(position).collect(), true, true))
+            let mut v = reserve(*n)?;
+            v.extend(d.chunks(3).take(*n).map(position));
+            Ok((v, true, true))
         }
         _ => Err(DimensionError::new_err(format!(
             "target: expected a (4, 4) pose, (N, 4, 4) poses, or with axes='position' (3,) / (N, 3) positions, got {}",
@@ -234,7 +276,7 @@ fn solve_batch(
     // fewer than 10 reports (small batches are quick whatever the split).
     let chunk = total
         .div_ceil(100)
-        .max(rayon::current_num_threads())
+        .max(crate::parallel::num_threads())
         .min(total.div_ceil(10))
         .max(1);
     if total == 0 {

@@ -379,19 +379,29 @@ impl PyRobot {
                 return Ok(Bound::new(py, PySingularityReport::new(&model, r))?.into_any());
             }
             let m: &Model = &model;
-            let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
-                (0..q.rows)
-                    .into_par_iter()
-                    .map_init(
-                        || Data::new(m),
-                        |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
-                    )
-                    .collect()
-            });
+            // In blocks: the Rust reports of one block at a time (bounded memory; the Python
+            // list raises MemoryError itself), and Ctrl-C is seen between blocks.
+            const BLOCK: usize = 1024;
             let list = PyList::empty(py);
-            for (i, r) in reports.into_iter().enumerate() {
-                let r = r.map_err(|e| e.in_row(i)).py()?;
-                list.append(PySingularityReport::new(m, r))?;
+            for a in (0..q.rows).step_by(BLOCK) {
+                let b = (a + BLOCK).min(q.rows);
+                convert::check_headroom("singularity", a, q.rows)?;
+                let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
+                    crate::parallel::install(|| {
+                        (a..b)
+                            .into_par_iter()
+                            .map_init(
+                                || Data::new(m),
+                                |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
+                            )
+                            .collect()
+                    })
+                });
+                for (i, r) in (a..b).zip(reports) {
+                    let r = r.map_err(|e| e.in_row(i)).py()?;
+                    list.append(PySingularityReport::new(m, r))?;
+                }
+                py.check_signals()?;
             }
             Ok(list.into_any())
         })

@@ -29,9 +29,13 @@ fn map<'py>(
     let out_len: usize = item.iter().product();
     let batch = convert::batch_len(inputs)?;
     let (batched, n) = (batch.is_some(), batch.unwrap_or(1));
-    let mut out = vec![0.0; n * out_len];
+    let mut out = convert::alloc(n.checked_mul(out_len).unwrap_or(usize::MAX), "output")?;
+    let stop = crate::parallel::Interrupt::new();
     guard(|| {
         for s in 0..n {
+            if s % 1024 == 0 {
+                stop.poll().py()?;
+            }
             let rows: Vec<&[f64]> = inputs
                 .iter()
                 .map(|r| r.row(if r.batched { s } else { 0 }))
@@ -698,10 +702,11 @@ impl PyJointTrajectory {
                 ));
             }
             let n = self.tr.dof();
+            let len = n.checked_mul(ts.len()).unwrap_or(usize::MAX);
             let (mut q, mut v, mut a) = (
-                vec![0.0; n * ts.len()],
-                vec![0.0; n * ts.len()],
-                vec![0.0; n * ts.len()],
+                convert::alloc(len, "q(t)")?,
+                convert::alloc(len, "qd(t)")?,
+                convert::alloc(len, "qdd(t)")?,
             );
             for (s, &time) in ts.iter().enumerate() {
                 if !time.is_finite() {

@@ -333,7 +333,7 @@ OTHER_CASES = [
      "1000000 points of 1000000000 coordinates"),
     ("simulate non-system", lambda r: dv._core.simulate("arm", [0], [0], 1.0), TypeError,
      "system: a PlanarElbow, a Robot or an object with dof"),
-    ("ik bad target row", lambda r: r.ik(np.stack([np.eye(4), 2 * np.eye(4)])), dv.InvalidParameterError,
+    ("ik bad target row", lambda r: r.ik(np.stack([np.eye(4), np.diag([2.0, 2.0, 2.0, 1.0])])), dv.InvalidParameterError,
      "row 1: target: the rotation block is not a rotation matrix"),
     ("ik progress", lambda r: r.ik(np.stack([np.eye(4)]), progress="bar"), dv.InvalidParameterError,
      "progress must be a callable"),

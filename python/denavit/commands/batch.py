@@ -4,12 +4,13 @@ inside the joint limits), written as .npy, with a progress bar: datasets for lea
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import numpy as np
 
 from ..batch import ProgressBar, map_chunked, sampling_limits
-from .common import add_robot_args, dump_json, load_robot
+from .common import add_robot_args, dump_json, load_robot, non_negative_int, positive_int, save_npy_atomically
 
 #: quantity -> (Robot method, inputs it takes besides q, what one row of the result is)
 QUANTITIES = {
@@ -54,12 +55,12 @@ def register(sub) -> None:
     p.add_argument("quantity", choices=sorted(QUANTITIES), help="what to compute per row")
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--q-file", metavar="FILE", help="configurations: .npy (N, dof) or text, one row per line")
-    src.add_argument("--random", type=int, metavar="N", help="N uniform samples inside the joint limits")
+    src.add_argument("--random", type=non_negative_int, metavar="N", help="N uniform samples inside the joint limits")
     for name in ("v", "a", "tau"):
         p.add_argument(f"--{name}-file", metavar="FILE", help=f"{name} rows (same shape as q), when the quantity needs them")
-    p.add_argument("--seed", type=int, default=0, help="random seed for --random (default 0)")
+    p.add_argument("--seed", type=non_negative_int, default=0, help="random seed for --random (default 0)")
     p.add_argument("--frame", help="frame for fk / jacobian / manipulability (default: the end effector)")
-    p.add_argument("--chunk", type=int, default=65536, help="rows per batched call (default 65536)")
+    p.add_argument("--chunk", type=positive_int, default=65536, help="rows per batched call (default 65536)")
     p.add_argument("-o", "--output", metavar="FILE.npy", required=True, help="where to write the result")
     p.add_argument("--save-inputs", action="store_true", help="also write FILE_q.npy (and _v, _a, _tau) next to it")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -105,13 +106,19 @@ def run(args) -> int:
     kwargs = {"frame": args.frame} if args.frame and method in ("fk", "jacobian", "manipulability") else {}
     bar = ProgressBar(f"{args.quantity}: {q.shape[0]} rows", enabled=not args.no_progress)
     out = map_chunked(robot, method, *inputs.values(), chunk=args.chunk, progress=bar, **kwargs)
-    np.save(args.output, out)
-    saved = [args.output]
+    # every file this command reads; none of them is ever written
+    input_files = [args.q_file] + [getattr(args, f"{name}_file", None) for name in ("v", "a", "tau")]
+    stem = args.output[:-4] if args.output.endswith(".npy") else args.output
+    targets = [args.output] + ([f"{stem}_{name}.npy" for name in inputs] if args.save_inputs else [])
+    for t in targets:  # all checked before anything is written
+        for src in input_files:
+            tp = t if t.endswith(".npy") else t + ".npy"
+            if src and os.path.exists(src) and os.path.exists(tp) and os.path.samefile(src, tp):
+                raise ValueError(f"refusing to write {tp}: it is an input of this command (choose another -o)")
+    saved = [save_npy_atomically(args.output, out, input_files)]
     if args.save_inputs:
-        stem = args.output[:-4] if args.output.endswith(".npy") else args.output
         for name, x in inputs.items():
-            np.save(f"{stem}_{name}.npy", x)
-            saved.append(f"{stem}_{name}.npy")
+            saved.append(save_npy_atomically(f"{stem}_{name}.npy", x, input_files))
     summary = {
         "robot": robot.name,
         "quantity": args.quantity,

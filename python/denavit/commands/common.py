@@ -93,3 +93,57 @@ def dump_json(obj) -> str:
     return json.dumps(to_jsonable(obj), indent=2)
 
 
+
+
+def non_negative_int(s: str) -> int:
+    """argparse type: an integer >= 0 (a clear usage error otherwise, never a traceback)."""
+    import argparse
+
+    try:
+        v = int(s)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {s!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {v}")
+    if v > 2**63 - 1:
+        raise argparse.ArgumentTypeError(f"{v} is too large")
+    return v
+
+
+def positive_int(s: str) -> int:
+    """argparse type: an integer >= 1."""
+    import argparse
+
+    v = non_negative_int(s)
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {v}")
+    return v
+
+
+def save_npy_atomically(path: str, array, inputs=()) -> str:
+    """Write ``array`` as .npy to ``path`` (``.npy`` appended as ``np.save`` does) through a
+    temporary file in the same folder and ``os.replace``: a reader or a crash sees the old file
+    or the new one, never half of one. Refuses (ValueError) to write over any of ``inputs``.
+    Returns the path written."""
+    import tempfile
+
+    if not path.endswith(".npy"):
+        path += ".npy"
+    for src in inputs:
+        if src and os.path.exists(src) and os.path.exists(path) and os.path.samefile(src, path):
+            raise ValueError(f"refusing to write {path}: it is an input of this command")
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.save(f, array)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path

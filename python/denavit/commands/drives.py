@@ -25,7 +25,7 @@ import sys
 import numpy as np
 
 from .. import JointTrajectory, PlanarElbow, compare_drives
-from .common import dump_json
+from .common import dump_json, positive_int
 
 DRIVES = ("direct", "remote", "parallelogram")
 
@@ -40,7 +40,7 @@ def register(sub) -> None:
     p.add_argument("--plot", metavar="PNG", help="write a plot of the motor torques to PNG (needs matplotlib)")
     p.add_argument("--json", action="store_true", help="print JSON for scripts instead of a table")
     p.add_argument("--duration", type=float, default=1.0, help="duration of the motion in s (default 1.0)")
-    p.add_argument("--samples", type=int, default=501, help="time samples (default 501)")
+    p.add_argument("--samples", type=positive_int, default=501, help="time samples (default 501)")
     p.set_defaults(func=run)
 
 

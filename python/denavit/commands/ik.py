@@ -9,7 +9,7 @@ import numpy as np
 
 import denavit
 
-from .common import ProgressBar, add_robot_args, dump_json, fmt_vector, load_robot
+from .common import ProgressBar, add_robot_args, dump_json, fmt_vector, load_robot, non_negative_int
 
 HELP = """Inverse kinematics for a target given as x y z (position only) or x y z roll pitch yaw
 (a full pose; rpy in the URDF convention R = Rz(yaw) Ry(pitch) Rx(roll), radians unless --deg).
@@ -49,7 +49,7 @@ def register(sub) -> None:
     p.add_argument("--all", action="store_true", help="every closed-form solution")
     p.add_argument("--frame", default=None, help="the frame to place (default: the end effector)")
     p.add_argument("--q0", nargs="+", type=float, default=None, help="initial guess (rad / m)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random restarts (default 0)")
+    p.add_argument("--seed", type=non_negative_int, default=0, help="seed of the random restarts (default 0)")
     p.set_defaults(func=run)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .common import DEFAULT_Q_DEG, add_robot_args, dump_json, load_robot, read_q
+from .common import DEFAULT_Q_DEG, add_robot_args, dump_json, load_robot, read_q, positive_int
 
 HELP = """Draw a robot and save the picture (--out FILE.png; any format matplotlib writes).
 
@@ -34,8 +34,8 @@ def register(sub) -> None:
     p.add_argument("--ellipsoid", action="store_true", help="add the velocity manipulability ellipsoid at the end effector")
     p.add_argument("--force", action="store_true", help="with --ellipsoid: the force ellipsoid instead")
     p.add_argument("--scale", type=float, default=0.5, help="ellipsoid radii scale (default 0.5)")
-    p.add_argument("--map", nargs=2, type=int, metavar=("I", "J"), help="singularity map over joints I and J (1-based)")
-    p.add_argument("--n", type=int, default=101, help="grid points per joint for --map (default 101)")
+    p.add_argument("--map", nargs=2, type=positive_int, metavar=("I", "J"), help="singularity map over joints I and J (1-based)")
+    p.add_argument("--n", type=positive_int, default=101, help="grid points per joint for --map (default 101)")
     p.add_argument("--measure", default="manipulability", choices=["manipulability", "min_singular", "inverse_condition"],
                    help="what --map colours (default manipulability)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr for --map")

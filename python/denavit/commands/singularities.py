@@ -8,7 +8,7 @@ import argparse
 
 import numpy as np
 
-from .common import DEFAULT_Q_DEG, ProgressBar, add_robot_args, dump_json, fmt_matrix, fmt_vector, load_robot, read_q
+from .common import DEFAULT_Q_DEG, ProgressBar, add_robot_args, dump_json, fmt_matrix, fmt_vector, load_robot, read_q, positive_int
 
 HELP = """Velocity kinematics and singularities, [v; w] = J(q) qdot.
 
@@ -45,7 +45,7 @@ def register(sub) -> None:
     p.add_argument("--tol", type=float, help="absolute rank tolerance (default 1e-8 * sigma_max)")
     p.add_argument("--search", action="store_true", help="search for a nearby singular configuration from q")
     p.add_argument("--joints", nargs="+", metavar="I", help="one or two joints to scan (1-based indices or names)")
-    p.add_argument("--grid", type=int, default=60, metavar="K", help="grid points per scanned joint (default 60)")
+    p.add_argument("--grid", type=positive_int, default=60, metavar="K", help="grid points per scanned joint (default 60)")
     p.add_argument("--range", nargs=2, type=float, action="append", metavar=("LO", "HI"), dest="ranges",
                    help="scan range of a scanned joint (rad or m; repeat per joint; default: its limits)")
     p.add_argument("--out", metavar="PNG", help="write the heat map (or curve, for one joint) to this file")
