@@ -131,11 +131,42 @@ proptest! {
 
     #[test]
     fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..256)) {
-        let mut b = b"DNVT\x01".to_vec();
+        // with a valid checksum, so the bytes reach the decoder and `validate`
+        let mut b = b"DNVT\x02".to_vec();
+        b.extend_from_slice(&crc32(&bytes).to_le_bytes());
         b.extend_from_slice(&bytes);
         if let Ok(m) = Model::from_bytes(&b) {
             let mut d = Data::new(&m);
             let _ = forward_kinematics(&m, &mut d, &vec![0.0; m.dof()]);
         }
     }
+}
+
+/// CRC-32 (IEEE), written again here from its definition (the model bytes' checksum).
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = 0xFFFF_FFFFu32;
+    for &b in bytes {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    crc ^ 0xFFFF_FFFF
+}
+
+#[test]
+fn crc32_matches_the_standard_check_value() {
+    // the CRC-32 check value of "123456789" (every CRC catalogue lists 0xCBF43926)
+    assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
+    let m = denavit::models::puma560().unwrap();
+    let bytes = m.to_bytes().unwrap();
+    assert_eq!(&bytes[..5], b"DNVT\x02");
+    assert_eq!(
+        u32::from_le_bytes(bytes[5..9].try_into().unwrap()),
+        crc32(&bytes[9..])
+    );
 }

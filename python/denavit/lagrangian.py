@@ -179,11 +179,25 @@ class LagrangianSystem:
 
     # ------------------------------------------------------------------ single-row kernels
     def _mass(self, q: np.ndarray) -> np.ndarray:
-        d = np.asarray(self._D(q), dtype=float)
+        raw = np.asarray(self._D(q))
+        if np.iscomplexobj(raw):
+            # float() would drop the imaginary parts silently (and D would not be Hermitian-real)
+            if np.any(raw.imag != 0):
+                raise InvalidParameterError(f"mass_matrix(q) returned complex values at q = {q.tolist()}; D(q) must be real")
+            raw = raw.real
+        try:
+            d = np.asarray(raw, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidParameterError(f"mass_matrix(q) did not return real numbers (dtype {raw.dtype})") from None
         if d.shape != (self._n, self._n):
             raise DimensionError(f"mass_matrix(q) returned shape {d.shape}, expected ({self._n}, {self._n})")
         if not np.all(np.isfinite(d)):
             raise NumericalError(f"mass_matrix(q) is not finite at q = {q.tolist()}")
+        # D(q) is symmetric by definition (K = 1/2 qd^T D qd sees only its symmetric part, while
+        # forward and inverse dynamics would use all of it and disagree)
+        asym = float(np.max(np.abs(d - d.T))) if d.size else 0.0
+        if asym > 1e-9 * max(1.0, float(np.max(np.abs(d)))):
+            raise InvalidParameterError(f"mass_matrix(q) is not symmetric at q = {q.tolist()} (max |D - D^T| = {asym:.3g})")
         return d
 
     def _pot(self, q: np.ndarray) -> float:

@@ -175,23 +175,32 @@ impl PyRobot {
 /// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
 pub(super) const MAX_INPUTS: usize = 8;
 
-/// The last check before results reach Python: no NaN leaves silently. (Infinity may be a
-/// meaningful output, e.g. a condition number at an exact singularity; bindings whose outputs
-/// must be finite check that themselves, as `fk` does.)
+/// The last check before results reach Python: no NaN and no infinity leaves silently (a
+/// finite input whose result overflows or is undefined is a `NumericalError`, as the README
+/// promises; outputs that may be infinite on purpose, such as a condition number at an exact
+/// singularity, are not returned through `map_rows`).
 fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
     // a branch-free reduction first (vectorised), the position only when there is one
-    if !out.iter().fold(false, |a, x| a | x.is_nan()) {
+    if out.iter().fold(true, |a, x| a & x.is_finite()) {
         return Ok(());
     }
-    if let Some(k) = out.iter().position(|x| x.is_nan()) {
+    if let Some(k) = out.iter().position(|x| !x.is_finite()) {
         let at = if batched {
             format!("row {}, element {}", k / out_len.max(1), k % out_len.max(1))
         } else {
             format!("element {k}")
         };
+        let message = if out[k].is_nan() {
+            format!("{at} is NaN (the input is outside what this computation can handle)")
+        } else {
+            format!(
+                "{at} overflowed to {} (the input is too large for this computation)",
+                out[k]
+            )
+        };
         return Err(super::errors::to_py(crate::Error::Numerical {
             what: "result".into(),
-            message: format!("{at} is NaN (the input is outside what this computation can handle)"),
+            message,
         }));
     }
     Ok(())

@@ -363,3 +363,28 @@ def test_to_urdf_path_is_written_atomically(tmp_path):
     assert out.read_text() == xml
     assert sorted(os.listdir(tmp_path)) == ["r.urdf"]
 
+
+
+def test_finite_inputs_whose_result_overflows_raise_numerical_error():
+    r = dv.models.puma560()
+    q, big = np.zeros(6), np.full(6, 1e200)
+    with pytest.raises(dv.NumericalError, match="NaN|overflowed"):
+        r.inverse_dynamics(q, big, np.zeros(6))            # v^2 overflows
+    with pytest.raises(dv.NumericalError, match="row 1, element"):
+        r.inverse_dynamics(np.zeros((2, 6)), np.stack([np.zeros(6), big]), np.zeros((2, 6)))
+    # the same call within range is fine
+    assert np.isfinite(r.inverse_dynamics(q, np.ones(6), np.zeros(6))).all()
+
+
+@pytest.mark.parametrize("D, message", [
+    (lambda q: np.array([[2.0, 0.5], [0.0, 1.0]]), "not symmetric"),
+    (lambda q: np.array([[2.0, 0.1j], [0.1j, 1.0]]), "complex"),
+])
+def test_lagrangian_system_refuses_non_symmetric_or_complex_mass_matrices(D, message):
+    s = dv.LagrangianSystem(mass_matrix=D, potential=lambda q: 0.0, dof=2)
+    with pytest.raises(dv.InvalidParameterError, match=message):
+        s.forward_dynamics([0.1, 0.2], [0.0, 0.0], [1.0, 0.0])
+    # a complex dtype with zero imaginary parts is real numbers: accepted
+    ok = dv.LagrangianSystem(mass_matrix=lambda q: np.array([[2.0, 0.5], [0.5, 1.0]], dtype=complex),
+                             potential=lambda q: 0.0, dof=2)
+    np.testing.assert_allclose(ok.mass_matrix([0.1, 0.2]), [[2.0, 0.5], [0.5, 1.0]])
