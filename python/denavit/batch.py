@@ -117,7 +117,7 @@ def map_chunked(robot, method: str, *arrays, chunk: int = 65536, progress: Progr
     out = None
     for s in range(0, n, chunk):
         e = min(n, s + chunk)
-        r = np.asarray(f(*(a[s:e] for a in arrays), **kwargs))
+        r = _global_rows(lambda: np.asarray(f(*(a[s:e] for a in arrays), **kwargs)), s)
         if out is None:
             out = np.empty((n,) + r.shape[1:], dtype=r.dtype)
         out[s:e] = r
@@ -126,12 +126,36 @@ def map_chunked(robot, method: str, *arrays, chunk: int = 65536, progress: Progr
     return out
 
 
-def _block(*blocks, robot, method, item, kwargs):
+def _global_rows(call, offset: int):
+    """``call()``, with the row indices in a denavit error's message shifted by ``offset`` (the
+    first row of the chunk or block), so the message names the row of the whole input."""
+    import re
+
+    from . import DenavitError
+
+    try:
+        return call()
+    except DenavitError as e:
+        if offset == 0 or not e.args or not isinstance(e.args[0], str):
+            raise
+        msg = re.sub(r"\brow (\d+)", lambda m: f"row {int(m.group(1)) + offset}", e.args[0])
+        try:
+            shifted = type(e)(msg)
+        except Exception:  # an exception type that cannot be rebuilt from a message
+            raise e from None
+        raise shifted.with_traceback(e.__traceback__) from None
+
+
+def _block(*blocks, robot, method, item, kwargs, block_info=None):
     f = getattr(robot, method)
     n = blocks[0].shape[0]
     if n == 0:
         return np.zeros((0,) + tuple(item))
-    return np.asarray(f(*(np.ascontiguousarray(b, dtype=np.float64) for b in blocks), **kwargs))
+    offset = 0
+    if block_info and 0 in block_info:
+        offset = int(block_info[0]["array-location"][0][0])
+    args = [np.ascontiguousarray(b, dtype=np.float64) for b in blocks]
+    return _global_rows(lambda: np.asarray(f(*args, **kwargs)), offset)
 
 
 def map_blocks(robot, method: str, q, *more, **kwargs):

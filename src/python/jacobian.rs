@@ -3,7 +3,7 @@
 //! `manipulability_scan`.
 
 use super::convert;
-use super::errors::{guard, IntoPyResult};
+use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
 use crate::algorithm::jacobian::{
     frame_jacobian_at_unchecked, frame_jacobian_dot_unchecked, EulerConvention, Reference,
@@ -28,8 +28,10 @@ fn parse_axes(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Axes> {
     }
     match o.extract::<Vec<i64>>() {
         Ok(v) => {
-            if v.iter().any(|&x| !(0..6).contains(&x)) {
-                return Axes::from_rows(&[usize::MAX]).py();
+            if let Some(x) = v.iter().find(|&&x| !(0..6).contains(&x)) {
+                return Err(InvalidParameterError::new_err(format!(
+                    "invalid axes: row {x} is not an index in 0..5 (0-2 linear, 3-5 angular)"
+                )));
             }
             Axes::from_rows(&v.iter().map(|&x| x as usize).collect::<Vec<_>>()).py()
         }

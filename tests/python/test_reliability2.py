@@ -388,3 +388,37 @@ def test_lagrangian_system_refuses_non_symmetric_or_complex_mass_matrices(D, mes
     ok = dv.LagrangianSystem(mass_matrix=lambda q: np.array([[2.0, 0.5], [0.5, 1.0]], dtype=complex),
                              potential=lambda q: 0.0, dof=2)
     np.testing.assert_allclose(ok.mass_matrix([0.1, 0.2]), [[2.0, 0.5], [0.5, 1.0]])
+
+
+def test_cli_documented_range_option_works(tmp_path):
+    import json
+
+    p = _cli("singularities", "puma560", "--joints", "2", "3", "--grid", "5", "--range", "-1", "1", "--range", "-2", "2",
+             "--json", "--no-progress", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    values = json.loads(p.stdout)["scan"]["values"]
+    np.testing.assert_allclose(values[0], np.linspace(-1, 1, 5))
+    np.testing.assert_allclose(values[1], np.linspace(-2, 2, 5))
+
+
+def test_chunked_and_dask_block_errors_name_the_global_row():
+    from denavit.batch import map_blocks, map_chunked
+
+    r = dv.models.puma560()
+    q = np.zeros((10, 6))
+    v = np.zeros((10, 6))
+    v[7] = 1e200  # row 7 of the whole input overflows
+    with pytest.raises(dv.NumericalError, match=r"row 7\b"):
+        map_chunked(r, "inverse_dynamics", q, v, np.zeros((10, 6)), chunk=3)
+    da = pytest.importorskip("dask.array")
+    lazy = map_blocks(r, "inverse_dynamics", da.from_array(q, chunks=(3, 6)), da.from_array(v, chunks=(3, 6)),
+                      da.from_array(np.zeros((10, 6)), chunks=(3, 6)))
+    with pytest.raises(dv.NumericalError, match=r"row 7\b"):
+        lazy.compute(scheduler="synchronous")
+
+
+def test_messages_hold_no_internal_numbers():
+    r = dv.models.puma560()
+    with pytest.raises(dv.InvalidParameterError) as info:
+        r.singularity(np.zeros(6), axes=[-1])
+    assert "18446744073709551615" not in str(info.value) and "row -1" in str(info.value)

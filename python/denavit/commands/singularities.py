@@ -159,7 +159,9 @@ def run(args) -> int:
         if args.ranges is not None and len(args.ranges) != len(js):
             raise ValueError(f"give one --range per scanned joint ({len(js)})")
         bar = ProgressBar(f"scanning {', '.join(robot.joint_names[j] for j in js)}", enabled=not args.no_progress)
-        scan = robot.manipulability_scan(q, js, grid=args.grid, ranges=args.ranges, frame=args.frame, axes=axes, progress=bar)
+        # argparse gives [lo, hi] lists; the scan takes (lo, hi) pairs
+        ranges = [tuple(r) for r in args.ranges] if args.ranges is not None else None
+        scan = robot.manipulability_scan(q, js, grid=args.grid, ranges=ranges, frame=args.frame, axes=axes, progress=bar)
         loci = _dedupe(scan["loci"], 1.0) if len(scan["loci"]) else np.zeros((0, len(js)))
         scan["loci"] = loci
         scan["kinds"] = locus_kinds(robot, q, scan, args.frame, axes)
