@@ -145,6 +145,16 @@ fn comment(s: &str) -> String {
     o
 }
 
+/// denavit's own words in a comment (no user text: numbers and fixed phrases), kept readable;
+/// any `--` is still broken up, repeatedly, so the comment cannot end early.
+fn own_comment(s: &str) -> String {
+    let mut o = s.to_string();
+    while o.contains("--") {
+        o = o.replace("--", "- -");
+    }
+    o
+}
+
 /// Refuse a name XML 1.0 cannot represent at all (control characters other than tab, newline,
 /// carriage return; not even as character references), or that a URDF reader cannot accept
 /// (empty link or joint names).
@@ -198,7 +208,7 @@ fn write_link(out: &mut String, name: &str, i: &Inertia) {
         let _ = writeln!(
             out,
             "    <!-- not physically consistent: {}; strict readers refuse it -->",
-            comment(&why)
+            own_comment(&why)
         );
     }
     let m = &i.inertia_com;
