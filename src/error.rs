@@ -31,7 +31,7 @@ pub enum Error {
         value: f64,
     },
     /// A frame name that the model does not have.
-    #[error("unknown frame '{name}'{}", suggest(.suggestions))]
+    #[error("unknown frame '{}'{}", short(.name), suggest(.suggestions))]
     UnknownFrame {
         /// The name that was asked for.
         name: String,
@@ -39,7 +39,7 @@ pub enum Error {
         suggestions: Vec<String>,
     },
     /// A joint name that the model does not have.
-    #[error("unknown joint '{name}'{}", suggest(.suggestions))]
+    #[error("unknown joint '{}'{}", short(.name), suggest(.suggestions))]
     UnknownJoint {
         /// The name that was asked for.
         name: String,
@@ -153,6 +153,16 @@ pub fn try_zeroed<T: Clone + Default>(n: usize, what: impl FnOnce() -> String) -
     }
     v.resize(n, T::default());
     Ok(v)
+}
+
+/// A name as messages show it: at most 100 characters, then how long it was (a message stays
+/// short whatever was asked for).
+fn short(name: &str) -> String {
+    const SHOWN: usize = 100;
+    match name.char_indices().nth(SHOWN) {
+        None => name.to_string(),
+        Some((cut, _)) => format!("{}... ({} characters)", &name[..cut], name.chars().count()),
+    }
 }
 
 fn suggest(s: &[String]) -> String {

@@ -422,3 +422,10 @@ def test_messages_hold_no_internal_numbers():
     with pytest.raises(dv.InvalidParameterError) as info:
         r.singularity(np.zeros(6), axes=[-1])
     assert "18446744073709551615" not in str(info.value) and "row -1" in str(info.value)
+
+
+def test_unknown_name_messages_are_bounded():
+    r = dv.models.puma560()
+    with pytest.raises(dv.UnknownNameError) as info:
+        r.fk(np.zeros(6), frame="x" * 200_000)
+    assert "(200000 characters)" in str(info.value) and len(str(info.value)) < 300
