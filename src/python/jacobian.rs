@@ -3,7 +3,7 @@
 //! `manipulability_scan`.
 
 use super::convert;
-use super::errors::{guard, IntoPyResult};
+use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
 use crate::algorithm::jacobian::{
     frame_jacobian_at_unchecked, frame_jacobian_dot_unchecked, EulerConvention, Reference,
@@ -28,8 +28,10 @@ pub(super) fn parse_axes(obj: Option<&Bound<'_, PyAny>>) -> PyResult<Axes> {
     }
     match o.extract::<Vec<i64>>() {
         Ok(v) => {
-            if v.iter().any(|&x| !(0..6).contains(&x)) {
-                return Axes::from_rows(&[usize::MAX]).py();
+            if let Some(x) = v.iter().find(|&&x| !(0..6).contains(&x)) {
+                return Err(InvalidParameterError::new_err(format!(
+                    "invalid axes: row {x} is not an index in 0..5 (0-2 linear, 3-5 angular)"
+                )));
             }
             Axes::from_rows(&v.iter().map(|&x| x as usize).collect::<Vec<_>>()).py()
         }
@@ -399,19 +401,29 @@ impl PyRobot {
                 return Ok(Bound::new(py, PySingularityReport::new(&model, r))?.into_any());
             }
             let m: &Model = &model;
-            let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
-                (0..q.rows)
-                    .into_par_iter()
-                    .map_init(
-                        || Data::new(m),
-                        |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
-                    )
-                    .collect()
-            });
+            // In blocks: the Rust reports of one block at a time (bounded memory; the Python
+            // list raises MemoryError itself), and Ctrl-C is seen between blocks.
+            const BLOCK: usize = 1024;
             let list = PyList::empty(py);
-            for (i, r) in reports.into_iter().enumerate() {
-                let r = r.map_err(|e| e.in_row(i)).py()?;
-                list.append(PySingularityReport::new(m, r))?;
+            for a in (0..q.rows).step_by(BLOCK) {
+                let b = (a + BLOCK).min(q.rows);
+                convert::check_headroom("singularity", a, q.rows)?;
+                let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
+                    crate::parallel::install(|| {
+                        (a..b)
+                            .into_par_iter()
+                            .map_init(
+                                || Data::new(m),
+                                |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
+                            )
+                            .collect()
+                    })
+                });
+                for (i, r) in (a..b).zip(reports) {
+                    let r = r.map_err(|e| e.in_row(i)).py()?;
+                    list.append(PySingularityReport::new(m, r))?;
+                }
+                py.check_signals()?;
             }
             Ok(list.into_any())
         })
