@@ -135,21 +135,24 @@ pub fn explain_batch(
         respect_limits: false,
         ..options.clone()
     };
-    // One call per target keeps each target's own random stream (its index in the batch).
-    let again: Vec<IkResult> = recheck
-        .par_iter()
-        .map(|&i| {
-            ik_batch_from(
-                model,
-                std::slice::from_ref(&targets[i]),
-                None,
-                frame,
-                &free,
-                i,
-            )
-            .map(|mut v| v.remove(0))
-        })
-        .collect::<Result<_>>()?;
+    // One call per target keeps each target's own random stream (its index in the batch); run
+    // in denavit's fork-aware pool (`crate::parallel`), as every batch.
+    let again: Vec<IkResult> = crate::parallel::install(|| {
+        recheck
+            .par_iter()
+            .map(|&i| {
+                ik_batch_from(
+                    model,
+                    std::slice::from_ref(&targets[i]),
+                    None,
+                    frame,
+                    &free,
+                    i,
+                )
+                .map(|mut v| v.remove(0))
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
     for (&i, mut other) in recheck.iter().zip(again) {
         let rep = &results[i].report;
         details[i] = match other.report.status {

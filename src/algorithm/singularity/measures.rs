@@ -87,6 +87,7 @@ pub fn manipulability_measure_unchecked(
     method: ManipulabilityMethod,
 ) -> Result<f64> {
     if method == ManipulabilityMethod::Asada {
+        data.ensure_square()?;
         crba_unchecked(model, data, q);
     } else {
         forward_kinematics_unchecked(model, data, q);
@@ -165,6 +166,7 @@ pub fn operational_space_inertia_unchecked(
     q: &[f64],
     frame: usize,
 ) -> Result<Matrix6<f64>> {
+    data.ensure_square()?;
     crba_unchecked(model, data, q);
     let n = model.dof();
     let mut full = std::mem::replace(&mut data.jacobian, Matrix6xX::zeros(0));
