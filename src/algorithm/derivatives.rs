@@ -249,9 +249,7 @@ pub fn aba_derivatives_unchecked(
     ddq_dv.neg_mut();
     let l = cholesky.as_slice();
     for x in [&mut *ddq_dtau, &mut *ddq_dq, &mut *ddq_dv] {
-        for col in x.as_mut_slice().chunks_exact_mut(n) {
-            ltl_solve(parents, l, col);
-        }
+        ltl_solve_rows(parents, l, x.as_mut_slice(), n);
     }
     // D^-1 is symmetric; make it exactly so
     for c in 0..n {
@@ -304,28 +302,39 @@ fn ltl_in_place(parents: &[Option<usize>], a: &DMatrix<f64>, l: &mut DMatrix<f64
     Ok(())
 }
 
-/// Solve `L^T L x = b` in place (`x` holds `b`, then the solution) with `L` from
-/// [`ltl_in_place`] (column-major slice): `L^T y = b` leaf to root, then `L x = y` root to leaf,
-/// each O(n depth).
-fn ltl_solve(parents: &[Option<usize>], l: &[f64], x: &mut [f64]) {
-    let n = x.len();
+/// Solve `L^T L X = B` in place for an n x m column-major `x` (holding `B`, then `X`) with `L`
+/// from [`ltl_in_place`]: `L^T Y = B` leaf to root, then `L X = Y` root to leaf, each O(n depth)
+/// row operations over all m columns at once (independent multiply-adds rather than one
+/// dependent chain per column).
+fn ltl_solve_rows(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize) {
+    let m = x.len() / n.max(1);
     for k in (0..n).rev() {
-        x[k] /= l[k * n + k];
-        let xk = x[k];
+        let inv = 1.0 / l[k * n + k];
+        for c in 0..m {
+            x[c * n + k] *= inv;
+        }
         let mut j = parents[k];
         while let Some(jj) = j {
-            x[jj] -= l[jj * n + k] * xk;
+            let lkj = l[jj * n + k];
+            for c in 0..m {
+                x[c * n + jj] -= lkj * x[c * n + k];
+            }
             j = parents[jj];
         }
     }
     for k in 0..n {
-        let mut s = x[k];
         let mut j = parents[k];
         while let Some(jj) = j {
-            s -= l[jj * n + k] * x[jj];
+            let lkj = l[jj * n + k];
+            for c in 0..m {
+                x[c * n + k] -= lkj * x[c * n + jj];
+            }
             j = parents[jj];
         }
-        x[k] = s / l[k * n + k];
+        let inv = 1.0 / l[k * n + k];
+        for c in 0..m {
+            x[c * n + k] *= inv;
+        }
     }
 }
 

@@ -17,7 +17,7 @@
 //! independent columns) and solves `Y_b beta = tau` by least squares.
 //! What does not live here: the dynamics (`rnea`), actuator and friction terms.
 
-use super::rnea::rnea_unchecked;
+use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -88,7 +88,8 @@ fn body_regressor(v: &Motion, a: &Motion) -> [Force; 10] {
 
 /// The joint-torque regressor `Y(q, qdot, qddot)` (n x 10 n, gravity included) in
 /// `data.derivatives.regressor`, with `Y pi = RNEA(q, qdot, qddot)` for
-/// `pi = `[`inertial_parameters`]; also leaves the torques in `data.tau`. Checks the inputs;
+/// `pi = `[`inertial_parameters`]; also leaves the body velocities and accelerations in
+/// `data.v`, `data.a` (joint frames, gravity included). Checks the inputs;
 /// sizes the buffer on first use and allocates nothing afterwards.
 ///
 /// # Example
@@ -99,7 +100,8 @@ fn body_regressor(v: &Motion, a: &Motion) -> [Force; 10] {
 /// let (q, v, a) = ([0.3, -0.2], [0.5, 1.0], [0.1, -0.4]);
 /// let y = regressor(&model, &mut data, &q, &v, &a).unwrap().clone();
 /// let pi = nalgebra::DVector::from_vec(inertial_parameters(&model));
-/// assert!((y * pi - &data.tau).amax() < 1e-12);
+/// let tau = denavit::algorithm::rnea(&model, &mut data, &q, &v, &a).unwrap();
+/// assert!((y * pi - tau).amax() < 1e-12);
 /// ```
 pub fn regressor<'a>(
     model: &Model,
@@ -117,8 +119,23 @@ pub fn regressor<'a>(
 /// [`regressor`] without the input checks; the buffer must have been sized by
 /// [`Data::ensure_regressor`].
 pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
-    rnea_unchecked(model, data, q, Some(v), Some(a), None);
+    forward_kinematics_unchecked(model, data, q);
     let n = model.dof();
+    // the RNEA's forward pass for the body velocities and accelerations only (joint frames,
+    // the base accelerating at -g): the forces are what the regressor replaces
+    let a_base = Motion::new(-model.gravity, Vector3::zeros());
+    for i in 0..n {
+        let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
+        let x = &data.parent_from_joint[i];
+        let (v_parent, a_parent) = match model.parents[i] {
+            Some(p) => (data.v[p], data.a[p]),
+            None => (Motion::zero(), a_base),
+        };
+        let vj = s * v[i];
+        let vi = x.act_inv_motion(&v_parent) + vj;
+        data.a[i] = x.act_inv_motion(&a_parent) + s * a[i] + vi.cross(&vj);
+        data.v[i] = vi;
+    }
     // world axes about the world origin, so each body's 10 columns are moved to world axes once
     // and every ancestor's entry is a dot product (instead of a force transform per ancestor)
     for i in 0..n {
