@@ -241,16 +241,25 @@ pub fn aba_derivatives_unchecked(
     ltl_in_place(parents, dtau_da, cholesky)?;
     let n = model.dof();
     // D^-1 and -D^-1 dtau/dq, -D^-1 dtau/dqdot, column by column through D = L^T L
+    // The right-hand sides are stored row-major (the transposes, in nalgebra's column-major
+    // buffers) so that the solves' row operations run over contiguous memory, and transposed
+    // back after. The identity is its own transpose.
     ddq_dtau.fill(0.0);
     ddq_dtau.fill_diagonal(1.0);
-    ddq_dq.copy_from(dtau_dq);
-    ddq_dv.copy_from(dtau_dv);
-    ddq_dq.neg_mut();
-    ddq_dv.neg_mut();
+    for (src, dst) in [(&*dtau_dq, &mut *ddq_dq), (&*dtau_dv, &mut *ddq_dv)] {
+        let (s, d) = (src.as_slice(), dst.as_mut_slice());
+        for r in 0..n {
+            for c in 0..n {
+                d[r * n + c] = -s[c * n + r];
+            }
+        }
+    }
     let l = cholesky.as_slice();
     for x in [&mut *ddq_dtau, &mut *ddq_dq, &mut *ddq_dv] {
         ltl_solve_rows(parents, l, x.as_mut_slice(), n);
     }
+    ddq_dq.transpose_mut();
+    ddq_dv.transpose_mut();
     // D^-1 is symmetric; make it exactly so
     for c in 0..n {
         for r in c + 1..n {
@@ -302,22 +311,25 @@ fn ltl_in_place(parents: &[Option<usize>], a: &DMatrix<f64>, l: &mut DMatrix<f64
     Ok(())
 }
 
-/// Solve `L^T L X = B` in place for an n x m column-major `x` (holding `B`, then `X`) with `L`
-/// from [`ltl_in_place`]: `L^T Y = B` leaf to root, then `L X = Y` root to leaf, each O(n depth)
-/// row operations over all m columns at once (independent multiply-adds rather than one
-/// dependent chain per column).
+/// Solve `L^T L X = B` in place for an n x m row-major `x` (holding `B`, then `X`) with `L`
+/// from [`ltl_in_place`] (column-major): `L^T Y = B` leaf to root, then `L X = Y` root to leaf,
+/// each O(n depth) row operations, each an axpy over a contiguous row of m numbers.
 fn ltl_solve_rows(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize) {
     let m = x.len() / n.max(1);
+    // row jj (an ancestor, jj < k) and row k
+    fn rows(x: &mut [f64], m: usize, jj: usize, k: usize) -> (&mut [f64], &mut [f64]) {
+        let (head, tail) = x.split_at_mut(k * m);
+        (&mut head[jj * m..(jj + 1) * m], &mut tail[..m])
+    }
     for k in (0..n).rev() {
         let inv = 1.0 / l[k * n + k];
-        for c in 0..m {
-            x[c * n + k] *= inv;
-        }
+        x[k * m..(k + 1) * m].iter_mut().for_each(|v| *v *= inv);
         let mut j = parents[k];
         while let Some(jj) = j {
             let lkj = l[jj * n + k];
-            for c in 0..m {
-                x[c * n + jj] -= lkj * x[c * n + k];
+            let (rj, rk) = rows(x, m, jj, k);
+            for (a, b) in rj.iter_mut().zip(rk.iter()) {
+                *a -= lkj * b;
             }
             j = parents[jj];
         }
@@ -326,15 +338,14 @@ fn ltl_solve_rows(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize)
         let mut j = parents[k];
         while let Some(jj) = j {
             let lkj = l[jj * n + k];
-            for c in 0..m {
-                x[c * n + k] -= lkj * x[c * n + jj];
+            let (rj, rk) = rows(x, m, jj, k);
+            for (b, a) in rk.iter_mut().zip(rj.iter()) {
+                *b -= lkj * a;
             }
             j = parents[jj];
         }
         let inv = 1.0 / l[k * n + k];
-        for c in 0..m {
-            x[c * n + k] *= inv;
-        }
+        x[k * m..(k + 1) * m].iter_mut().for_each(|v| *v *= inv);
     }
 }
 
