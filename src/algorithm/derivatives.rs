@@ -244,18 +244,25 @@ pub fn aba_derivatives_unchecked(
     ltl_in_place(parents, dtau_da, cholesky)?;
     let n = model.dof();
     // D^-1 and -D^-1 dtau/dq, -D^-1 dtau/dqdot, column by column through D = L^T L
+    // The right-hand sides are stored row-major (the transposes, in nalgebra's column-major
+    // buffers) so that the solves' row operations run over contiguous memory, and transposed
+    // back after. The identity is its own transpose.
     ddq_dtau.fill(0.0);
     ddq_dtau.fill_diagonal(1.0);
-    ddq_dq.copy_from(dtau_dq);
-    ddq_dv.copy_from(dtau_dv);
-    ddq_dq.neg_mut();
-    ddq_dv.neg_mut();
-    let l = cholesky.as_slice();
-    for x in [&mut *ddq_dtau, &mut *ddq_dq, &mut *ddq_dv] {
-        for col in x.as_mut_slice().chunks_exact_mut(n) {
-            ltl_solve(parents, l, col);
+    for (src, dst) in [(&*dtau_dq, &mut *ddq_dq), (&*dtau_dv, &mut *ddq_dv)] {
+        let (s, d) = (src.as_slice(), dst.as_mut_slice());
+        for r in 0..n {
+            for c in 0..n {
+                d[r * n + c] = -s[c * n + r];
+            }
         }
     }
+    let l = cholesky.as_slice();
+    for x in [&mut *ddq_dtau, &mut *ddq_dq, &mut *ddq_dv] {
+        ltl_solve_rows(parents, l, x.as_mut_slice(), n);
+    }
+    ddq_dq.transpose_mut();
+    ddq_dv.transpose_mut();
     // D^-1 is symmetric; make it exactly so
     for c in 0..n {
         for r in c + 1..n {
@@ -307,28 +314,41 @@ fn ltl_in_place(parents: &[Option<usize>], a: &DMatrix<f64>, l: &mut DMatrix<f64
     Ok(())
 }
 
-/// Solve `L^T L x = b` in place (`x` holds `b`, then the solution) with `L` from
-/// [`ltl_in_place`] (column-major slice): `L^T y = b` leaf to root, then `L x = y` root to leaf,
-/// each O(n depth).
-fn ltl_solve(parents: &[Option<usize>], l: &[f64], x: &mut [f64]) {
-    let n = x.len();
+/// Solve `L^T L X = B` in place for an n x m row-major `x` (holding `B`, then `X`) with `L`
+/// from [`ltl_in_place`] (column-major): `L^T Y = B` leaf to root, then `L X = Y` root to leaf,
+/// each O(n depth) row operations, each an axpy over a contiguous row of m numbers.
+fn ltl_solve_rows(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize) {
+    let m = x.len() / n.max(1);
+    // row jj (an ancestor, jj < k) and row k
+    fn rows(x: &mut [f64], m: usize, jj: usize, k: usize) -> (&mut [f64], &mut [f64]) {
+        let (head, tail) = x.split_at_mut(k * m);
+        (&mut head[jj * m..(jj + 1) * m], &mut tail[..m])
+    }
     for k in (0..n).rev() {
-        x[k] /= l[k * n + k];
-        let xk = x[k];
+        let inv = 1.0 / l[k * n + k];
+        x[k * m..(k + 1) * m].iter_mut().for_each(|v| *v *= inv);
         let mut j = parents[k];
         while let Some(jj) = j {
-            x[jj] -= l[jj * n + k] * xk;
+            let lkj = l[jj * n + k];
+            let (rj, rk) = rows(x, m, jj, k);
+            for (a, b) in rj.iter_mut().zip(rk.iter()) {
+                *a -= lkj * b;
+            }
             j = parents[jj];
         }
     }
     for k in 0..n {
-        let mut s = x[k];
         let mut j = parents[k];
         while let Some(jj) = j {
-            s -= l[jj * n + k] * x[jj];
+            let lkj = l[jj * n + k];
+            let (rj, rk) = rows(x, m, jj, k);
+            for (b, a) in rk.iter_mut().zip(rj.iter()) {
+                *b -= lkj * a;
+            }
             j = parents[jj];
         }
-        x[k] = s / l[k * n + k];
+        let inv = 1.0 / l[k * n + k];
+        x[k * m..(k + 1) * m].iter_mut().for_each(|v| *v *= inv);
     }
 }
 
