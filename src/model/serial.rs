@@ -56,6 +56,19 @@ impl Model {
         Ok(out)
     }
 
+    /// The bytes [`Model::from_bytes`] reads for an encoded `body` (postcard of a `Model`): the
+    /// header and the checksum put in front. For fuzzing the decoder and [`Model::validate`]
+    /// behind the checksum, which random bytes almost never pass.
+    #[doc(hidden)]
+    pub fn bytes_from_body(body: &[u8]) -> Vec<u8> {
+        let mut out = Vec::with_capacity(body.len() + 9);
+        out.extend_from_slice(MAGIC);
+        out.push(VERSION);
+        out.extend_from_slice(&crc32(body).to_le_bytes());
+        out.extend_from_slice(body);
+        out
+    }
+
     /// A model from [`Model::to_bytes`] output, checked with [`Model::validate`]. Refused with
     /// [`Error::InvalidParameter`]: another format or version, truncated or corrupt bytes, and
     /// inconsistent contents.
