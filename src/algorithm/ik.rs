@@ -422,9 +422,14 @@ pub fn ik_into(
         });
     }
     let mask = options.axes.mask()?;
-    Ok(ik_unchecked(
+    // An interrupted solve (Ctrl-C between restarts) is an error, not a result: the caller
+    // must not go on (e.g. to `ik_explain`'s second solve) as if the restarts had run.
+    let stop = crate::parallel::Interrupt::new();
+    let report = ik_unchecked(
         model, data, ws, target, q0, frame, options, &mask, stream, q_out,
-    ))
+    );
+    stop.check()?;
+    Ok(report)
 }
 
 fn check_inputs(
