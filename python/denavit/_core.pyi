@@ -486,10 +486,12 @@ class Robot:
         """(10 dof,) pi: per moving body (joint order) m, m c (3), and the rotational inertia
         about the joint frame's origin in its axes as xx, xy, yy, xz, yz, zz."""
     def regressor(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Joint-torque regressor Y with Y @ inertial_parameters() = inverse_dynamics(q, v, a);
+        """Joint-torque regressor Y with Y @ inertial_parameters() = inverse_dynamics(q, v, a)
+        minus the actuator terms (armature * a + friction; the rigid-body part);
         (dof, 10 dof) or (N, dof, 10 dof)."""
     def identify(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, tau: ArrayLike, *, rank_tolerance: float = 1e-8) -> Identification:
-        """Base inertial parameters from samples (rows of (N, dof) q, v, a, tau) by least
+        """Base inertial parameters from samples (rows of (N, dof) q, v, a, tau), the robot's own
+        actuator terms (armature, friction: known, not identified) subtracted from tau first, by least
         squares on the stacked regressor (QR with column pivoting; columns with |R_kk| <=
         rank_tolerance |R_00| are dependent)."""
     def center_of_mass(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
@@ -625,7 +627,7 @@ class Identification:
     def samples(self) -> int:
         """Number of samples used."""
     def predict(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
-        """Y_b(q, v, a) beta: (dof,) or (N, dof)."""
+        """Y_b(q, v, a) beta + the robot's actuator terms (armature a + friction): (dof,) or (N, dof)."""
 
 @final
 class IkSolutions:

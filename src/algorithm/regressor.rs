@@ -15,8 +15,10 @@
 //! others for every motion. [`identify`] stacks `Y` over samples, finds independent columns by
 //! QR with column pivoting (the base parameters `beta = E pi`, with `Y = Y_b E` and `Y_b` the
 //! independent columns) and solves `Y_b beta = tau` by least squares.
-//! What does not live here: the dynamics (`rnea`), actuator and friction terms.
+//! What does not live here: the dynamics (`rnea`), actuator and friction terms (`Y pi` is the
+//! rigid-body part; [`identify`] subtracts the model's actuator terms before the fit).
 
+use super::actuator::{actuator_torque, add_actuator_torques};
 use super::rnea::rnea_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -204,7 +206,8 @@ impl Identification {
         pi
     }
 
-    /// Predicted torques `Y_b(q, qdot, qddot) beta` (n) into `tau`.
+    /// Predicted torques `Y_b(q, qdot, qddot) beta + tau_act(qdot, qddot)` (n) into `tau`, with
+    /// the model's actuator terms (armature and friction, zero unless set) added.
     pub fn predict(
         &self,
         model: &Model,
@@ -231,6 +234,7 @@ impl Identification {
                 .map(|(&c, b)| y[(r, c)] * b)
                 .sum();
         }
+        add_actuator_torques(model, Some(v), Some(a), tau);
         Ok(())
     }
 }
@@ -239,7 +243,9 @@ impl Identification {
 /// `N x dof` (row-major) measured positions, velocities, accelerations and joint torques. The
 /// regressors are stacked (`N dof x 10 dof`), QR with column pivoting keeps the columns whose
 /// `|R_kk|` exceeds `rank_tolerance * |R_00|` (relative, e.g. `1e-8`), and `Y_b beta = tau` is
-/// solved by least squares.
+/// solved by least squares. The model's actuator terms (armature, friction; known, not
+/// identified) are subtracted from `tau` first, so a robot that carries them fits its own
+/// `inverse_dynamics` exactly.
 ///
 /// Errors: sizes or finiteness of the inputs (naming the row), [`Error::InvalidParameter`] for
 /// no samples, a negative tolerance or a regressor without any independent column.
@@ -287,6 +293,13 @@ pub fn identify(
     regressor_batch(model, q, v, a, &mut flat)?;
     let y = DMatrix::from_row_slice(rows, np, &flat);
     drop(flat);
+    // The model's actuator terms (armature a + friction F(v)) are known, not identified: fit the
+    // rigid-body part of the measured torques, tau - tau_act; `predict` adds them back.
+    let mut tau_rb = tau.to_vec();
+    for (k, t) in tau_rb.iter_mut().enumerate() {
+        *t -= actuator_torque(model, k % n, v[k], a[k]);
+    }
+    let tau = &tau_rb[..];
     let qr = crate::linalg::col_piv_qr(&y, tau)?;
     let k = qr.r.nrows();
     let r00 = if k > 0 { qr.r[(0, 0)].abs() } else { 0.0 };

@@ -98,8 +98,8 @@ impl PyRobot {
         })
     }
 
-    /// Joint-torque regressor Y(q, v, a) with Y pi = inverse dynamics (gravity included),
-    /// (dof, 10 dof) or (N, dof, 10 dof).
+    /// Joint-torque regressor Y(q, v, a) with Y pi = the rigid-body inverse dynamics (gravity
+    /// included; without armature and friction), (dof, 10 dof) or (N, dof, 10 dof).
     #[pyo3(signature = (q, v, a, *, out=None))]
     fn regressor<'py>(
         &self,
@@ -128,7 +128,8 @@ impl PyRobot {
     }
 
     /// Identify the base inertial parameters from samples (rows of q, v, a, tau, each
-    /// (N, dof)) by least squares on the stacked regressor, QR with column pivoting.
+    /// (N, dof)) by least squares on the stacked regressor, QR with column pivoting, after
+    /// subtracting the robot's known actuator terms (armature a + friction) from tau.
     #[pyo3(signature = (q, v, a, tau, *, rank_tolerance=1e-8))]
     fn identify(
         &self,
@@ -230,7 +231,7 @@ impl PyIdentification {
         guard(|| Ok(self.id.samples))
     }
 
-    /// Predicted torques Y_b(q, v, a) beta, (dof,) or (N, dof).
+    /// Predicted torques Y_b(q, v, a) beta + the actuator terms, (dof,) or (N, dof).
     fn predict<'py>(
         &self,
         py: Python<'py>,
