@@ -92,7 +92,9 @@ def to_pinocchio(self: "_core.Robot"):
     ``JointModelRevoluteUnaligned`` (``PrismaticUnaligned``). Unlimited revolute joints stay
     one-angle joints (not Pinocchio's ``(cos, sin)`` continuous joints), so ``q`` maps 1:1.
     Every joint also gets its ``JOINT`` frame (as Pinocchio's URDF parser adds). Not carried:
-    the DH table (Pinocchio has none), mimic relations, the inertia of links welded to the world
+    the DH table (Pinocchio has none), mimic relations, asymmetric Coulomb friction (symmetric
+    friction goes to ``model.friction``, viscous to ``model.damping``, both ignored by Pinocchio's
+    algorithms; ``armature`` to ``model.armature``, which they add as denavit does), the inertia of links welded to the world
     (it takes no part in the dynamics), and the default end effector (a Pinocchio model has none; ``from_pinocchio`` picks the same one
     back for serial arms)."""
     pin = _import("pinocchio", "pin")
@@ -135,6 +137,15 @@ def to_pinocchio(self: "_core.Robot"):
         frame = pin.Frame(name, parent, joint_frame[parent], pin.SE3(p["frame_placements"][k]), kind)
         model.addFrame(frame, False)
     model.gravity = pin.Motion(np.array(p["gravity"]), np.zeros(3))
+    # Actuator terms, link side (one velocity per joint, so index i is Pinocchio's idx_v). Pinocchio's
+    # rnea, crba and aba add the armature as denavit does; its damping and friction are data only
+    # (its algorithms ignore them), written so that they travel; asymmetric Coulomb friction has
+    # no Pinocchio field and is not written.
+    model.armature = np.array(self.armature, dtype=float)
+    model.damping = np.array(self.viscous_friction, dtype=float)
+    coulomb = np.asarray(self.coulomb_friction, dtype=float)
+    if np.array_equal(coulomb[:, 0], -coulomb[:, 1]):
+        model.friction = coulomb[:, 0].copy()
     return model
 
 
@@ -190,15 +201,16 @@ def from_pinocchio(model, end_effector: Optional[str] = None, name: Optional[str
     ``SENSOR`` frame (a URDF model's links and added frames; ``JOINT`` and ``FIXED_JOINT``
     frames are Pinocchio's bookkeeping and are left out); ``OP_FRAME`` frames become tool frames,
     the first frame on the universe the base. ``end_effector`` defaults to denavit's rule (the
-    last frame on the deepest joint). Rotor inertia (``model.armature``) and joint friction and
-    damping have no place in denavit's model: non-zero values are dropped with a note in
+    last frame on the deepest joint). ``model.armature`` becomes ``robot.armature`` (both add it to
+    the mass matrix diagonal). Joint friction and damping, which Pinocchio's algorithms ignore,
+    are not applied (as ``from_urdf`` by default): non-zero values are dropped with a note in
     ``robot.warnings``. Limits of +-DBL_MAX (Pinocchio's "none") become +-inf."""
     pin = _import("pinocchio", "pin")
     if not isinstance(model, pin.Model):
         raise TypeError(f"from_pinocchio needs a pinocchio.Model, got {type(model).__name__}")
     joint_names, joint_types, axes, parents, placements = [], [], [], [], []
     masses, coms, inertias, lower, upper, vel, eff = [], [], [], [], [], [], []
-    warnings = []
+    warnings, armature = [], []
     for jid in range(1, model.njoints):
         j = model.joints[jid]
         jname = model.names[jid]
@@ -221,8 +233,7 @@ def from_pinocchio(model, end_effector: Optional[str] = None, name: Optional[str
             upper.append(_unbounded(model.upperPositionLimit[iq]))
         vel.append(_unbounded(model.velocityLimit[iv]))
         eff.append(_unbounded(model.effortLimit[iv]))
-        if model.armature[iv] != 0.0:
-            warnings.append(f"joint '{jname}': Pinocchio armature {model.armature[iv]} dropped (denavit has no rotor inertia)")
+        armature.append(float(model.armature[iv]))
         for what in ("friction", "damping"):
             values = getattr(model, what, None)
             if values is not None and len(values) > iv and values[iv] != 0.0:
@@ -246,7 +257,7 @@ def from_pinocchio(model, end_effector: Optional[str] = None, name: Optional[str
         frame_kinds.append(kind)
     n = len(joint_names)
     nf = len(frame_names)
-    return _core.Robot.from_parts(
+    robot = _core.Robot.from_parts(
         name=name if name is not None else (model.name or "pinocchio_model"),
         joint_names=joint_names,
         joint_types=joint_types,
@@ -268,6 +279,9 @@ def from_pinocchio(model, end_effector: Optional[str] = None, name: Optional[str
         gravity=np.array(model.gravity.linear, dtype=float),
         warnings=warnings,
     )
+    if any(armature):
+        robot.armature = np.array(armature, dtype=float)
+    return robot
 
 
 # --- Robotics Toolbox ----------------------------------------------------------------------
