@@ -372,7 +372,8 @@ class Robot:
         (dof, 3) and ``inertias`` (dof, 3, 3) about the centre of mass in the joint frame, four
         limit arrays (+-inf: none); per frame ``frame_names``, ``frame_parents``,
         ``frame_placements`` (nframes, 4, 4) joint_from_frame, ``frame_kinds``; ``name``,
-        ``end_effector``, ``gravity``, ``mimics``, ``warnings``."""
+        ``end_effector``, ``gravity``, ``mimics``, ``warnings``; the actuator terms ``armature``
+        (dof,), ``viscous_friction`` (dof,), ``coulomb_friction`` (dof, 2)."""
     @staticmethod
     def from_parts(
         *,
@@ -397,6 +398,9 @@ class Robot:
         gravity: Optional[ArrayLike] = None,
         mimics: Sequence[tuple[str, str, float, float]] = ...,
         warnings: Sequence[str] = ...,
+        armature: Optional[ArrayLike] = None,
+        viscous_friction: Optional[ArrayLike] = None,
+        coulomb_friction: Optional[ArrayLike] = None,
     ) -> Robot:
         """A robot from plain values (``to_parts``' keys), every number kept exactly; joints
         parents first, placements rigid, inertias checked as for a URDF."""

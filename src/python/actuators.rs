@@ -37,7 +37,7 @@ impl PyRobot {
         })
     }
     #[setter]
-    fn set_armature(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    pub(crate) fn set_armature(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
         guard(|| {
             let x = convert::vector(value, "armature", self.model().dof())?;
             self.update_model(|m| m.set_armature(&x))
@@ -53,7 +53,7 @@ impl PyRobot {
         })
     }
     #[setter]
-    fn set_viscous_friction(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    pub(crate) fn set_viscous_friction(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
         guard(|| {
             let x = convert::vector(value, "viscous_friction", self.model().dof())?;
             self.update_model(|m| m.set_viscous_friction(&x))
@@ -71,7 +71,7 @@ impl PyRobot {
         })
     }
     #[setter]
-    fn set_coulomb_friction(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    pub(crate) fn set_coulomb_friction(&self, value: &Bound<'_, PyAny>) -> PyResult<()> {
         guard(|| {
             let n = self.model().dof();
             let (d, shape) = convert::to_f64_array(value, "coulomb_friction")?;

@@ -90,7 +90,8 @@ impl PyRobot {
     /// joint frame (welded links merged), limits (n,) each (+-inf when none). Frames:
     /// `frame_names`, `frame_parents` (-1: world), `frame_placements` (nframes, 4, 4)
     /// `joint_from_frame`, `frame_kinds` ("base", "link", "tool"). Also `name`, `end_effector`,
-    /// `gravity` (3,), `mimics` [(joint, mimicked, multiplier, offset)], `warnings`.
+    /// `gravity` (3,), `mimics` [(joint, mimicked, multiplier, offset)], `warnings`, and the
+    /// actuator terms `armature` (n,), `viscous_friction` (n,), `coulomb_friction` (n, 2).
     fn to_parts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             let m = self.model();
@@ -170,6 +171,13 @@ impl PyRobot {
                 .collect();
             d.set_item("mimics", mimics)?;
             d.set_item("warnings", &m.warnings)?;
+            d.set_item("armature", convert::array(py, &[n], m.armature.clone())?)?;
+            d.set_item(
+                "viscous_friction",
+                convert::array(py, &[n], m.viscous_friction.clone())?,
+            )?;
+            let coulomb = m.coulomb_friction.iter().flatten().copied().collect();
+            d.set_item("coulomb_friction", convert::array(py, &[n, 2], coulomb)?)?;
             Ok(d)
         })
     }
@@ -179,11 +187,14 @@ impl PyRobot {
     /// Joints must come parents first (`parents[i] < i`); axes are normalised; placements must
     /// be rigid transforms (to 1e-9); inertias are checked as for a URDF (finite, symmetric,
     /// non-negative mass; physically inconsistent ones are accepted with a note in `warnings`).
+    /// `armature`, `viscous_friction`, `coulomb_friction`: as the properties of that name
+    /// (default zero).
     #[staticmethod]
     #[pyo3(signature = (*, name, joint_names, joint_types, joint_axes, parents, joint_placements,
         masses, coms, inertias, lower_limits, upper_limits, velocity_limits, effort_limits,
         frame_names, frame_parents, frame_placements, frame_kinds, end_effector=None,
-        gravity=None, mimics=Vec::new(), warnings=Vec::new()))]
+        gravity=None, mimics=Vec::new(), warnings=Vec::new(), armature=None,
+        viscous_friction=None, coulomb_friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_parts(
         name: String,
@@ -207,6 +218,9 @@ impl PyRobot {
         gravity: Option<&Bound<'_, PyAny>>,
         mimics: Vec<(String, String, f64, f64)>,
         warnings: Vec<String>,
+        armature: Option<&Bound<'_, PyAny>>,
+        viscous_friction: Option<&Bound<'_, PyAny>>,
+        coulomb_friction: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         guard(|| {
             let n = joint_names.len();
@@ -329,7 +343,17 @@ impl PyRobot {
                 let g = convert::vector(g, "gravity", 3)?;
                 model.set_gravity(Vector3::new(g[0], g[1], g[2])).py()?;
             }
-            Ok(PyRobot::new(model))
+            let robot = PyRobot::new(model);
+            if let Some(x) = armature {
+                robot.set_armature(x)?;
+            }
+            if let Some(x) = viscous_friction {
+                robot.set_viscous_friction(x)?;
+            }
+            if let Some(x) = coulomb_friction {
+                robot.set_coulomb_friction(x)?;
+            }
+            Ok(robot)
         })
     }
 }
