@@ -477,7 +477,7 @@ class Robot:
         """c[i, j, k] = 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k) (0-based), analytic;
         (dof, dof, dof) or (N, dof, dof, dof)."""
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> Any:
-        """1/2 v^T D(q) v in J: a float, or (N,) when batched."""
+        """1/2 v^T M v in J with M = mass_matrix(q) (armature included): a float, or (N,) when batched."""
     def potential_energy(self, q: ArrayLike) -> Any:
         """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
     def inverse_dynamics_derivatives(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:

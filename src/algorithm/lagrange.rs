@@ -336,7 +336,8 @@ pub fn christoffel_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-/// Kinetic energy `T = 1/2 qdot^T D(q) qdot = sum_b 1/2 v_b . I_b v_b`, J (also in
+/// Kinetic energy `T = 1/2 qdot^T (D(q) + diag(armature)) qdot = sum_b 1/2 v_b . I_b v_b +
+/// sum_i 1/2 armature_i qdot_i^2`, J (also in
 /// `data.kinetic_energy`; fills `data.v`, joint frames). Checks `q`, `v`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
     model.check_q("q", q)?;
@@ -353,7 +354,9 @@ pub fn kinetic_energy_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[
         let v_parent = model.parents[i].map_or(Motion::zero(), |p| data.v[p]);
         let vi = data.parent_from_joint[i].act_inv_motion(&v_parent) + s * v[i];
         data.v[i] = vi;
-        t += model.inertias[i].kinetic_energy(&vi);
+        // the rotor's energy: the armature is on the diagonal of D (as Pinocchio's
+        // computeKineticEnergy), so that T + V is conserved without friction
+        t += model.inertias[i].kinetic_energy(&vi) + 0.5 * model.armature[i] * v[i] * v[i];
     }
     data.kinetic_energy = t;
     t

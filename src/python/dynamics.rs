@@ -529,7 +529,8 @@ impl PyRobot {
         })
     }
 
-    /// Kinetic energy `1/2 v^T D(q) v`, J: a float, or (N,) for batches.
+    /// Kinetic energy `1/2 v^T (D(q) + diag(armature)) v` (the rotors included, as
+    /// `mass_matrix`), J: a float, or (N,) for batches.
     fn kinetic_energy<'py>(
         &self,
         py: Python<'py>,

@@ -203,6 +203,7 @@ def test_actuators_friction_pickle_urdf(key):
     close(tau, expected, 1e-12)
     close(robot.forward_dynamics(q, v, tau), a, 1e-8)
     close(robot.mass_matrix(q), rigid.mass_matrix(q) + np.diag(robot.armature), 1e-14)
+    np.testing.assert_allclose(robot.kinetic_energy(q, v), 0.5 * v @ robot.mass_matrix(q) @ v, rtol=1e-12)
     back = pickle.loads(pickle.dumps(robot))
     assert np.array_equal(back.armature, robot.armature)
     assert np.array_equal(back.viscous_friction, robot.viscous_friction)
@@ -226,6 +227,16 @@ def test_actuators_friction_pickle_urdf(key):
         for bad in (np.zeros(n + 1), np.full(n, np.nan)):
             with pytest.raises(ValueError):
                 setattr(make(key), setter, bad)
+
+
+@pytest.mark.parametrize("key", ["builtin:puma560", "mdh_prismatic", "urdf:double_pendulum"])
+def test_energy_is_conserved_with_armature(key):
+    # no friction, no torque: T + V (rotors included) is constant along the motion
+    robot = make(key)
+    robot.armature = np.linspace(0.5, 1.0, robot.dof)
+    q, _, _ = state(robot)
+    run = dv.simulate(robot, q, np.zeros(robot.dof), 0.5)
+    assert np.ptp(run.energy) <= 1e-6 * max(1.0, np.abs(run.energy).max())
 
 
 def test_urdf_dynamics_tags_load_with_friction_true():
