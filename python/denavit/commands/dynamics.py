@@ -90,7 +90,8 @@ def dynamics_at(robot, q, qd, qdd, christoffel=False):
         "\nC(q, qdot) (Christoffel-consistent Coriolis matrix) =",
         fmt_matrix(c),
         "\ng(q) = dV/dq = " + fmt_vector(g),
-        "\ntau = D qddot + C qdot + g (RNEA) = " + fmt_vector(tau),
+        ("\ntau = D qddot + C qdot + g + F(qdot) (RNEA; D with the armature, F the friction) = "
+         if robot.has_actuators else "\ntau = D qddot + C qdot + g (RNEA) = ") + fmt_vector(tau),
         f"\nkinetic energy 1/2 qdot^T D qdot = {out['kinetic_energy']:.6g} J, "
         f"potential energy = {out['potential_energy']:.6g} J",
     ]
