@@ -339,3 +339,15 @@ def test_cli_report_and_view(robot, tmp_path, capsys):
 
 def test_builtin_names_covered():
     assert set(_BUILTIN) <= set(dv.BUILTIN_NAMES)
+
+
+@pytest.mark.xfail(strict=True, reason="generic_rank counts second-order growth of the first-order "
+                   "samples J~ + 1e-3 dJ~ as rank: a structurally rank-4 arm reads generic rank 5 here")
+def test_generic_rank_is_the_largest_rank_anywhere():
+    robot = make("mdh_prismatic")  # joints 2..5 are always dependent: rank 4 at every q
+    rng = np.random.default_rng(0)
+    ranks = [np.linalg.matrix_rank(robot.jacobian(rng.uniform(robot.lower_limits, robot.upper_limits)), tol=1e-9)
+             for _ in range(50)]
+    assert max(ranks) == 4
+    q = np.array([0.49306207, -0.55251189, 0.12347278, 0.0, 1.12777286])
+    assert robot.singularity(q).generic_rank == 4
