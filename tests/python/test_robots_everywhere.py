@@ -341,9 +341,9 @@ def test_builtin_names_covered():
     assert set(_BUILTIN) <= set(dv.BUILTIN_NAMES)
 
 
-@pytest.mark.xfail(strict=True, reason="generic_rank counts second-order growth of the first-order "
-                   "samples J~ + 1e-3 dJ~ as rank: a structurally rank-4 arm reads generic rank 5 here")
 def test_generic_rank_is_the_largest_rank_anywhere():
+    # The first-order samples J~ + 1e-3 dJ~ grow a second-order singular value (~1e-6) where a
+    # null vector turns with q; it read as rank 5 (and a false "mixed" singularity) here.
     robot = make("mdh_prismatic")  # joints 2..5 are always dependent: rank 4 at every q
     rng = np.random.default_rng(0)
     ranks = [np.linalg.matrix_rank(robot.jacobian(rng.uniform(robot.lower_limits, robot.upper_limits)), tol=1e-9)

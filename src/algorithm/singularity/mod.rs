@@ -26,7 +26,8 @@
 //!
 //! **Generic rank.** `generic_rank` is the rank of the selected rows at generic configurations:
 //! the largest rank of `J~` at `q` itself, at two first-order perturbations of `q` (steps of 1e-3
-//! rad in seeded random directions) and at three seeded random configurations within the joint
+//! rad in seeded random directions; singular values below 10 step^2 sigma_max there are
+//! second-order effects, not rank) and at three seeded random configurations within the joint
 //! limits. `is_singular` is `rank < generic_rank`, so a planar arm analysed with all three
 //! position rows is not singular merely because it cannot leave its plane. The left null space
 //! of `J~` at `q` (basis `N`) splits into the `lost_directions` (`generic_rank - rank` of them:

@@ -147,6 +147,10 @@ pub(crate) struct Generic {
 /// default rank tolerance (1e-8), small against the arm's curvature.
 const NEAR_STEP: f64 = 1e-3;
 
+/// Singular values of a near sample below `SECOND_ORDER * NEAR_STEP^2 * sigma_max(J~)` are
+/// second-order effects of the step (a turning null vector), not rank.
+const SECOND_ORDER: f64 = 10.0;
+
 /// Number of near and of random samples.
 const NEAR_SAMPLES: usize = 2;
 const RANDOM_SAMPLES: usize = 3;
@@ -183,6 +187,7 @@ pub(crate) fn generic(
     let mut derivatives = Vec::with_capacity(NEAR_SAMPLES);
     let mut djac = Matrix6xX::zeros(n);
     let mut d = vec![0.0; n];
+    let jt_max = linalg::singular_values(jt)?.first().copied().unwrap_or(0.0);
     for _ in 0..NEAR_SAMPLES {
         for x in d.iter_mut() {
             *x = 2.0 * rng.next() - 1.0;
@@ -206,6 +211,10 @@ pub(crate) fn generic(
         let m = jt + &dj * NEAR_STEP;
         derivatives.push(dj);
         let (_, t) = rank(&m, tol)?;
+        // Only growth of first order in the step is rank: where a null vector turns with q
+        // (J~(q) c(q) = 0 at every q), (J~ + delta dJ~) c = O(delta^2) is not zero, and that
+        // second-order singular value must not read as a rank the arm never has.
+        let t = t.max(SECOND_ORDER * NEAR_STEP * NEAR_STEP * jt_max);
         samples.push((m, t));
     }
     let mut other = Data::new(model);
