@@ -372,7 +372,8 @@ class Robot:
         (dof, 3) and ``inertias`` (dof, 3, 3) about the centre of mass in the joint frame, four
         limit arrays (+-inf: none); per frame ``frame_names``, ``frame_parents``,
         ``frame_placements`` (nframes, 4, 4) joint_from_frame, ``frame_kinds``; ``name``,
-        ``end_effector``, ``gravity``, ``mimics``, ``warnings``."""
+        ``end_effector``, ``gravity``, ``mimics``, ``warnings``; the actuator terms ``armature``
+        (dof,), ``viscous_friction`` (dof,), ``coulomb_friction`` (dof, 2)."""
     @staticmethod
     def from_parts(
         *,
@@ -397,6 +398,9 @@ class Robot:
         gravity: Optional[ArrayLike] = None,
         mimics: Sequence[tuple[str, str, float, float]] = ...,
         warnings: Sequence[str] = ...,
+        armature: Optional[ArrayLike] = None,
+        viscous_friction: Optional[ArrayLike] = None,
+        coulomb_friction: Optional[ArrayLike] = None,
     ) -> Robot:
         """A robot from plain values (``to_parts``' keys), every number kept exactly; joints
         parents first, placements rigid, inertias checked as for a URDF."""
@@ -473,7 +477,7 @@ class Robot:
         """c[i, j, k] = 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k) (0-based), analytic;
         (dof, dof, dof) or (N, dof, dof, dof)."""
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> Any:
-        """1/2 v^T D(q) v in J: a float, or (N,) when batched."""
+        """1/2 v^T M v in J with M = mass_matrix(q) (armature included): a float, or (N,) when batched."""
     def potential_energy(self, q: ArrayLike) -> Any:
         """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
     def inverse_dynamics_derivatives(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -486,10 +490,12 @@ class Robot:
         """(10 dof,) pi: per moving body (joint order) m, m c (3), and the rotational inertia
         about the joint frame's origin in its axes as xx, xy, yy, xz, yz, zz."""
     def regressor(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Joint-torque regressor Y with Y @ inertial_parameters() = inverse_dynamics(q, v, a);
+        """Joint-torque regressor Y with Y @ inertial_parameters() = inverse_dynamics(q, v, a)
+        minus the actuator terms (armature * a + friction; the rigid-body part);
         (dof, 10 dof) or (N, dof, 10 dof)."""
     def identify(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, tau: ArrayLike, *, rank_tolerance: float = 1e-8) -> Identification:
-        """Base inertial parameters from samples (rows of (N, dof) q, v, a, tau) by least
+        """Base inertial parameters from samples (rows of (N, dof) q, v, a, tau), the robot's own
+        actuator terms (armature, friction: known, not identified) subtracted from tau first, by least
         squares on the stacked regressor (QR with column pivoting; columns with |R_kk| <=
         rank_tolerance |R_00| are dependent)."""
     def center_of_mass(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
@@ -636,7 +642,7 @@ class Identification:
     def samples(self) -> int:
         """Number of samples used."""
     def predict(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
-        """Y_b(q, v, a) beta: (dof,) or (N, dof)."""
+        """Y_b(q, v, a) beta + the robot's actuator terms (armature a + friction): (dof,) or (N, dof)."""
 
 @final
 class IkSolutions:
