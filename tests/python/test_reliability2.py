@@ -429,3 +429,26 @@ def test_unknown_name_messages_are_bounded():
     with pytest.raises(dv.UnknownNameError) as info:
         r.fk(np.zeros(6), frame="x" * 200_000)
     assert "(200000 characters)" in str(info.value) and len(str(info.value)) < 300
+
+
+def test_ik_all_of_fk_at_a_stretched_elbow_is_never_unreachable():
+    """The issue's probe: ik_all(fk(q)) said "unreachable" at some fully stretched elbows. The
+    Puma's elbow is stretched at q3 = pi/2 + atan2(a3, d4) (the forearm from joint 3 to the wrist
+    centre, (a3, d4) in frame 3, in line with the upper arm; derived from the DH table, and
+    confirmed here by the singularity report); targets there and 1e-13 / 1e-10 away must be
+    solved, with the generating configuration among the solutions."""
+    puma = dv.models.puma560()
+    t = puma.dh_table()
+    q3 = np.pi / 2 + np.arctan2(t[2]["a"], t[3]["d"])
+    assert puma.singularity([0.1, 0.2, q3, 0.3, 0.4, 0.5]).kind == "elbow"
+    rng = np.random.default_rng(7)
+    for k in range(60):
+        q = rng.uniform(-1.5, 1.5, 6)
+        q[2] = q3 + [0.0, 1e-13, -1e-13, 1e-10, -1e-10][k % 5]
+        q[4] = rng.uniform(0.3, 1.2)  # away from the wrist singularity
+        sols = puma.ik_all(puma.fk(q))
+        assert sols.status in ("ok", "singular"), (q, sols.status)
+        for s in sols.solutions:
+            np.testing.assert_allclose(puma.fk(s), puma.fk(q), atol=1e-9)
+        d = np.abs(np.angle(np.exp(1j * (sols.solutions - q)))).max(axis=1)
+        assert d.min() < 1e-6, (q, d.min())
