@@ -519,7 +519,8 @@ class Robot:
                        method: str = "yoshikawa") -> Any:
         """Manipulability of the ``axes`` rows of the world Jacobian ("all", "position",
         "orientation" or row indices 0-5) by the Robotics Toolbox's ``method``: "yoshikawa"
-        sqrt(det(J J^T)), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min, "asada"
+        sqrt(det(J J^T)) (the product of the singular values; sqrt(det(J^T J)) when there are
+        fewer joints than rows, where the Toolbox gives 0), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min, "asada"
         lambda_min / lambda_max of (J^+T M J^+) on the rows (0 when rank J < 6). A float, or
         (N,) when batched."""
     def operational_space_inertia(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray:

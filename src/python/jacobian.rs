@@ -350,7 +350,8 @@ impl PyRobot {
 
     /// Manipulability of the `axes` rows ("all", "position", "orientation" or a list of rows)
     /// of the world Jacobian by `method` (the Robotics Toolbox's definitions): "yoshikawa"
-    /// sqrt(det(J J^T)), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min,
+    /// sqrt(det(J J^T)) (the product of the singular values; sqrt(det(J^T J)) when there are
+    /// fewer joints than rows, where the Toolbox gives 0), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min,
     /// "asada" lambda_min / lambda_max of (J^+T M J^+) on the rows; a float, or (N,) for q
     /// (N, dof).
     #[pyo3(signature = (q, frame=None, axes=None, method="yoshikawa"))]
