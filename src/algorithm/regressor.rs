@@ -18,8 +18,8 @@
 //! What does not live here: the dynamics (`rnea`), actuator and friction terms (`Y pi` is the
 //! rigid-body part; [`identify`] subtracts the model's actuator terms before the fit).
 
-use super::kinematics::forward_kinematics_unchecked;
 use super::actuator::{actuator_torque, add_actuator_torques};
+use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
