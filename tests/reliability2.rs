@@ -155,6 +155,12 @@ fn to_urdf_round_trips_hostile_names() {
         .unwrap_err()
         .to_string()
         .contains("U+0007"));
+    // nor a non-character (the urdf_export fuzz target found U+FFFF in a robot name)
+    assert!(chain(&["x-\u{FFFF}Y"], None)
+        .to_urdf()
+        .unwrap_err()
+        .to_string()
+        .contains("non-character U+FFFF"));
     assert!(chain(&["a"], Some((0.0, 0.0)))
         .to_urdf()
         .unwrap_err()

@@ -160,7 +160,7 @@ fn own_comment(s: &str) -> String {
 }
 
 /// Refuse a name XML 1.0 cannot represent at all (control characters other than tab, newline,
-/// carriage return; not even as character references), or that a URDF reader cannot accept
+/// carriage return, and the non-characters U+FFFE, U+FFFF; not even as character references), or that a URDF reader cannot accept
 /// (empty link or joint names).
 fn check_name(what: &str, s: &str, may_be_empty: bool) -> Result<()> {
     if s.is_empty() && !may_be_empty {
@@ -171,15 +171,19 @@ fn check_name(what: &str, s: &str, may_be_empty: bool) -> Result<()> {
                     .into(),
         });
     }
-    if let Some(c) = s
-        .chars()
-        .find(|&c| c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
-    {
+    if let Some(c) = s.chars().find(|&c| {
+        (c.is_control() && !matches!(c, '\t' | '\n' | '\r')) || matches!(c, '\u{FFFE}' | '\u{FFFF}')
+    }) {
         return Err(Error::InvalidParameter {
             what: what.into(),
             message: format!(
-                "'{}' contains the control character U+{:04X}, which XML cannot represent",
+                "'{}' contains the {} U+{:04X}, which XML cannot represent",
                 s.escape_debug(),
+                if c.is_control() {
+                    "control character"
+                } else {
+                    "non-character"
+                },
                 c as u32
             ),
         });
