@@ -197,9 +197,9 @@ pub fn check_headroom(what: &str, done: usize, total: usize) -> PyResult<()> {
 }
 
 /// Address space [`check_headroom`] wants left (256 MiB): a worker thread whose malloc arena is
-/// full asks glibc for a new heap, which reserves twice its 64 MiB maximum to align it, so less
-/// than 128 MiB left can abort a Rust allocation on a worker mid-block (seen with the singular
-/// reports' cause search under a 0.6 GB RLIMIT_AS).
+/// full asks glibc for a new heap, which reserves twice its 64 MiB maximum to align it. (The
+/// release wheel still aborts a small allocation in batched singular reports under a 0.6 GB
+/// RLIMIT_AS, which this margin did not cure: a known defect, xfail in test_reliability2.py.)
 const HEADROOM: usize = 256 << 20;
 
 fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
