@@ -6,8 +6,8 @@
 //! torques each drive needs for the same motion of the two links.
 
 use denavit::lagrangian::planar_elbow::{compare_drives, default_motion};
-use denavit::lagrangian::simulate::{dopri5, AdaptiveOptions, ComputedTorque, JointTrajectory};
 use denavit::lagrangian::{Drive, PlanarElbow};
+use denavit::simulation::{dopri5, AdaptiveOptions, ComputedTorque, JointTrajectory};
 
 fn main() -> denavit::Result<()> {
     let motion = JointTrajectory::quintic(&[0.0, 0.0], &[1.2, -0.8], 0.0, 1.0)?;

@@ -70,7 +70,7 @@ pub struct Data {
     pub world_ycrb: Vec<SpatialInertia>,
     /// (n) subtree sum of the Coriolis factor `B_b = 1/2 (v x* I - I v x + (I v) x-bar)`, world
     /// frame, in 12 numbers (Coriolis).
-    pub world_coriolis_b: Vec<crate::algorithm::lagrange::CoriolisFactor>,
+    pub world_coriolis_b: Vec<crate::spatial::CoriolisFactor>,
     /// (n x n) Christoffel-consistent Coriolis matrix C(q, qdot): `C_kj = sum_i c_ijk qdot_i`;
     /// sized as `mass_matrix`.
     pub coriolis: DMatrix<f64>,
@@ -147,6 +147,18 @@ pub const EAGER_SQUARE: usize = 1024;
 
 impl Data {
     /// A workspace sized for `model` (n x n buffers only up to [`EAGER_SQUARE`] joints).
+    ///
+    /// # Example
+    /// One `Data` per thread, reused across calls (no allocation in the algorithms):
+    /// ```
+    /// let model = denavit::models::ur5().unwrap();
+    /// let mut data = denavit::Data::new(&model);
+    /// for k in 0..3 {
+    ///     let q = [0.1 * k as f64; 6];
+    ///     let m = denavit::algorithm::crba(&model, &mut data, &q).unwrap();
+    ///     assert_eq!(m.shape(), (6, 6));
+    /// }
+    /// ```
     pub fn new(model: &Model) -> Self {
         let n = model.dof();
         let sq = if n <= EAGER_SQUARE { n } else { 0 };

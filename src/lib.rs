@@ -8,6 +8,8 @@ pub mod lagrangian;
 pub mod linalg;
 pub mod model;
 pub mod parallel;
+pub mod rng;
+pub mod simulation;
 pub mod spatial;
 
 #[cfg(feature = "python")]

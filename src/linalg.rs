@@ -1,19 +1,20 @@
 //! Dense linear algebra beyond nalgebra's small fixed-size routines: the full singular value
 //! decomposition `A = U diag(s) V^T` (U m x m, V n x n, s descending) used by the singularity
-//! analysis. The only module that talks to faer.
+//! analysis, and the small in-place Cholesky factorisation of the IK solver's normal equations
+//! ([`cholesky_in_place`], [`cholesky_solve`]). The only module that talks to faer.
 //!
 //! Small matrices (the usual 6 x 6 arm Jacobian) go to nalgebra (its fixed-size `Matrix6` SVD
 //! for 6 x 6); wide ones (m < n, a frame Jacobian of a tree) with `n >=`
 //! [`FAER_WIDE_CROSSOVER`] and the others with `max(m, n) >=` [`FAER_SVD_CROSSOVER`] go to faer,
-//! which is faster there (measured by `benches/jacobian.rs`, recorded in ARCHITECTURE.md). The
+//! which is faster there (measured by `benches/jacobian.rs`, recorded in docs/DECISIONS.md, "SVD crossover"). The
 //! wide threshold is low because nalgebra needs a second, n x n decomposition for the full `V`.
 
 use crate::error::{Error, Result};
-use nalgebra::{DMatrix, Matrix6};
+use nalgebra::{DMatrix, DVector, Matrix6};
 
 /// From this many rows or columns on, [`svd_full`] of a square or tall matrix (and
 /// [`singular_values`] of any) uses faer instead of nalgebra (the measured n x n crossover of
-/// `benches/jacobian.rs`; see ARCHITECTURE.md).
+/// `benches/jacobian.rs`; see docs/DECISIONS.md, "SVD crossover").
 pub const FAER_SVD_CROSSOVER: usize = 48;
 
 /// From this many columns on, [`svd_full`] of a wide matrix (m < n) uses faer (the measured
@@ -284,4 +285,62 @@ pub fn col_piv_qr(a: &DMatrix<f64>, b: &[f64]) -> Result<ColPivQr> {
             .map(|j| (0..m).map(|i| q[(i, j)] * b[i]).sum())
             .collect(),
     })
+}
+
+/// Cholesky of `a` (n x n, symmetric positive definite) in place, lower triangle. `false` when
+/// not positive definite (the upper triangle is left as it was). No allocation: for the small
+/// n x n normal equations of the IK solver, where faer would cost more than it saves.
+///
+/// # Example
+/// ```
+/// use denavit::linalg::{cholesky_in_place, cholesky_solve};
+/// use nalgebra::{DMatrix, DVector};
+/// let a = DMatrix::from_row_slice(2, 2, &[4.0, 2.0, 2.0, 3.0]);
+/// let mut l = a.clone();
+/// assert!(cholesky_in_place(&mut l));
+/// let mut x = DVector::from_vec(vec![2.0, 1.0]);
+/// cholesky_solve(&l, &mut x);
+/// assert!((&a * &x - DVector::from_vec(vec![2.0, 1.0])).norm() < 1e-12);
+/// ```
+pub fn cholesky_in_place(a: &mut DMatrix<f64>) -> bool {
+    let n = a.nrows();
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        let d = d.sqrt();
+        a[(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / d;
+        }
+    }
+    true
+}
+
+/// Solve `L L^T x = b` in place in `b`, `l` the factor [`cholesky_in_place`] left in its lower
+/// triangle.
+pub fn cholesky_solve(l: &DMatrix<f64>, b: &mut DVector<f64>) {
+    let n = l.nrows();
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= l[(k, i)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
 }

@@ -263,7 +263,9 @@ fn planar_2r_equal_links_at_base_is_a_family() {
     )
     .unwrap();
     assert_eq!(r.status, ClosedFormStatus::Singular);
-    assert!(r.free.as_deref().unwrap().contains("q1 is free"));
+    let free = r.free.unwrap();
+    assert_eq!(free.free_joint(), 0);
+    assert!(free.to_string().contains("q1 is free"), "{free}");
     assert!(fk(&model, &r.solutions[0]).trans.norm() < 1e-12);
 }
 
@@ -307,9 +309,21 @@ fn wrist_singularity_reports_the_family() {
         let t = fk(&model, &q);
         let r = solve(&model, &t);
         assert_eq!(r.status, ClosedFormStatus::Singular, "{}", model.name);
-        let free = r.free.clone().unwrap();
+        let free = r.free.unwrap();
         // alpha_4 = -alpha_5 for both arms: Rx(alpha_4) Rx(alpha_5) = I, so the sum is fixed.
-        assert!(free.contains("q4 + q6"), "{free}");
+        let denavit::algorithm::ik_closed::FreeCombination::Wrist { sum, value, .. } = free else {
+            panic!("{free:?}")
+        };
+        // the determined combination, as data: q4 + q6 of a returned solution (the
+        // representative's branch)
+        assert!(
+            sum && r
+                .solutions
+                .iter()
+                .any(|s| wrap_angle(value - s[3] - s[5]).abs() < 1e-9),
+            "{free:?}"
+        );
+        assert!(free.to_string().contains("q4 + q6"), "{free}");
         assert!(!r.solutions.is_empty());
         for s in &r.solutions {
             let (ep, eo) = pose_error(&fk(&model, s), &t);
@@ -342,7 +356,9 @@ fn ur5_wrist_singularity() {
     let t = fk(&model, &q);
     let r = solve(&model, &t);
     assert_eq!(r.status, ClosedFormStatus::Singular);
-    assert!(r.free.as_deref().unwrap().contains("q6 is free"));
+    let free = r.free.unwrap();
+    assert_eq!(free.free_joint(), 5);
+    assert!(free.to_string().contains("q6 is free"), "{free}");
     for s in &r.solutions {
         assert!(s.iter().all(|x| x.is_finite()));
         let (ep, eo) = pose_error(&fk(&model, s), &t);
@@ -867,5 +883,15 @@ fn log3_is_the_inverse_of_exp() {
             "{k}: {w} vs {}",
             axis * angle
         );
+    }
+}
+
+/// An angle wrapped to `(-pi, pi]`.
+fn wrap_angle(x: f64) -> f64 {
+    let y = x.rem_euclid(2.0 * std::f64::consts::PI);
+    if y > std::f64::consts::PI {
+        y - 2.0 * std::f64::consts::PI
+    } else {
+        y
     }
 }

@@ -164,11 +164,20 @@ fn unguarded(src: &str) -> Vec<String> {
 #[test]
 fn every_python_entry_point_runs_inside_guard() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/python");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("src/python")
-        .map(|e| e.expect("dir entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
-        .collect();
+    // every .rs file under src/python, subfolders included (src/python/lagrangian/)
+    let (mut files, mut dirs) = (Vec::new(), vec![dir.clone()]);
+    while let Some(d) = dirs.pop() {
+        for p in std::fs::read_dir(&d)
+            .expect("src/python")
+            .map(|e| e.expect("dir entry").path())
+        {
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                files.push(p);
+            }
+        }
+    }
     files.sort();
     let (mut checked, mut bad) = (0, Vec::new());
     for p in &files {

@@ -118,7 +118,17 @@ fn notes_arm_wrist_singularity_at_q5_zero() {
     assert!(format!("{r}").contains("wrist"));
     assert_eq!(r.notes.len(), 1);
     assert!(
-        r.notes[0].contains("joints 4 and 6 (q[3], q[5]) are aligned"),
+        matches!(
+            r.notes[0],
+            denavit::algorithm::singularity::SingularityNote::Wrist { joints: [3, 5], .. }
+        ),
+        "{:?}",
+        r.notes[0]
+    );
+    assert!(
+        r.notes[0]
+            .to_string()
+            .contains("joints 4 and 6 (q[3], q[5]) are aligned"),
         "{}",
         r.notes[0]
     );
@@ -132,7 +142,10 @@ fn notes_arm_elbow_singularity_when_stretched_or_folded() {
         let r = report(&m, &q, &Axes::All);
         assert!(r.is_singular && r.rank == 5, "{r}");
         assert_eq!(r.kind, SingularityKind::Elbow, "q3 = {q3}: {r}");
-        assert!(r.notes[0].starts_with("elbow: the arm is stretched or folded"));
+        assert!(r.notes[0]
+            .to_string()
+            .starts_with("elbow: the arm is stretched or folded"));
+        assert_eq!(r.notes[0].as_str(), "elbow");
         is_left_null(&r);
     }
 }

@@ -709,7 +709,7 @@ def _panic_next_guard(armed: bool = True) -> None:
     (so it raises DenavitError "internal error"); tests prove every entry point is guarded."""
 
 
-# --- Lagrangian systems, planar elbow drives, coupling, simulation (src/python/lagrangian.rs) ---
+# --- Lagrangian systems, planar elbow drives, coupling, simulation (src/python/lagrangian/) ---
 
 @final
 class PlanarElbow:

@@ -33,64 +33,10 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Matrix6xX, SymmetricEigen, Ve
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
-/// Which rows of the pose error the solver drives to zero.
-#[derive(Debug, Clone, PartialEq, Eq, Default)]
-pub enum IkAxes {
-    /// Position and orientation (6 rows). The default.
-    #[default]
-    All,
-    /// Position only (rows 0, 1, 2).
-    Position,
-    /// Orientation only (rows 3, 4, 5).
-    Orientation,
-    /// Any subset of the rows `0..6` of `[x, y, z, rx, ry, rz]` (world axes).
-    Rows(Vec<usize>),
-}
-
-impl IkAxes {
-    /// Parse `"all"`, `"position"` or `"orientation"` (also `"pose"`, `"xyz"`, `"rotation"`).
-    pub fn parse(s: &str) -> Result<Self> {
-        match s.to_ascii_lowercase().as_str() {
-            "all" | "pose" | "full" => Ok(Self::All),
-            "position" | "xyz" | "translation" => Ok(Self::Position),
-            "orientation" | "rotation" | "rpy" => Ok(Self::Orientation),
-            _ => Err(Error::InvalidParameter {
-                what: "axes".into(),
-                message: format!(
-                    "'{s}' is not 'all', 'position', 'orientation' or a list of rows 0..5"
-                ),
-            }),
-        }
-    }
-
-    /// A 6-element mask of the selected rows; an error for rows outside `0..6` or an empty list.
-    pub fn mask(&self) -> Result<[bool; 6]> {
-        Ok(match self {
-            Self::All => [true; 6],
-            Self::Position => [true, true, true, false, false, false],
-            Self::Orientation => [false, false, false, true, true, true],
-            Self::Rows(r) => {
-                let mut m = [false; 6];
-                for &i in r {
-                    if i >= 6 {
-                        return Err(Error::InvalidParameter {
-                            what: "axes".into(),
-                            message: format!("row {i} is not in 0..6"),
-                        });
-                    }
-                    m[i] = true;
-                }
-                if !m.iter().any(|x| *x) {
-                    return Err(Error::InvalidParameter {
-                        what: "axes".into(),
-                        message: "no rows selected".into(),
-                    });
-                }
-                m
-            }
-        })
-    }
-}
+pub use super::axes::TaskAxes as IkAxes;
+use crate::linalg::{cholesky_in_place, cholesky_solve};
+pub use crate::rng::SplitMix64;
+pub use crate::spatial::log3;
 
 /// Options of the numeric solver. Every field has a documented default ([`IkOptions::default`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -262,66 +208,6 @@ impl IkWorkspace {
     }
 }
 
-/// SplitMix64 (Steele, Lea and Flood 2014): a tiny, fast, well-mixed 64-bit generator, enough
-/// for random restarts and reproducible from its seed.
-#[derive(Debug, Clone)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// A generator from `seed`.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[0, 1)`.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-}
-
-/// `log(R)` as a rotation vector (axis times angle), accurate near 0 and near pi.
-pub fn log3(r: &Matrix3<f64>) -> Vector3<f64> {
-    let v = Vector3::new(
-        r[(2, 1)] - r[(1, 2)],
-        r[(0, 2)] - r[(2, 0)],
-        r[(1, 0)] - r[(0, 1)],
-    );
-    let s = 0.5 * v.norm();
-    let c = 0.5 * (r.trace() - 1.0);
-    let theta = s.atan2(c);
-    if theta < 1e-5 {
-        // theta / (2 sin theta) = 1/2 (1 + theta^2 / 6 + ...).
-        return v * (0.5 * (1.0 + theta * theta / 6.0));
-    }
-    if theta < PI - 1e-4 {
-        return v * (theta / (2.0 * s));
-    }
-    // Near pi the skew part vanishes: use the symmetric part, sym(R) = c I + (1 - c) a a^T,
-    // take the column of a a^T with the largest diagonal, and the sign of the skew part.
-    let b = ((r + r.transpose()) * 0.5 - Matrix3::identity() * c) / (1.0 - c);
-    let k = (0..3)
-        .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
-        .unwrap_or(0);
-    let mut a = Vector3::new(b[(0, k)], b[(1, k)], b[(2, k)]) / b[(k, k)].max(1e-300).sqrt();
-    let an = a.norm();
-    if an > 0.0 {
-        a /= an;
-    }
-    if a.dot(&v) < 0.0 {
-        a = -a;
-    }
-    a * theta
-}
-
 /// `e = [p* - p; log(R* R^T)]` (world axes) for `current = world_from_frame`.
 #[inline]
 fn pose_residual(target: &SE3, current: &SE3) -> Vector6<f64> {
@@ -372,6 +258,13 @@ pub fn reach_bound(model: &Model, frame: usize) -> (Vector3<f64>, f64) {
 
 /// Numeric IK of frame `frame` to `target` (`world_from_frame`), from `q0` (or a random start
 /// when `None`); writes the solution (or the best pose) into `q_out` (dof). Checks every input.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a frame index out of range,
+/// a target whose rotation block is not a rotation, or bad options;
+/// [`Error::SizeMismatch`](crate::Error::SizeMismatch) / [`Error::NonFinite`](crate::Error::NonFinite)
+/// for a bad `q0` or target; [`Error::Interrupted`](crate::Error::Interrupted) on Ctrl-C. Not
+/// finding a solution is not an error: see [`IkStatus`].
 ///
 /// # Example
 /// ```
@@ -454,50 +347,6 @@ fn check_inputs(
         model.check_q("q0", q)?;
     }
     options.check()
-}
-
-/// Cholesky of `a` (n x n, symmetric positive definite) in place, lower triangle. `false` when
-/// not positive definite.
-fn cholesky_in_place(a: &mut DMatrix<f64>) -> bool {
-    let n = a.nrows();
-    for j in 0..n {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return false;
-        }
-        let d = d.sqrt();
-        a[(j, j)] = d;
-        for i in j + 1..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
-            }
-            a[(i, j)] = s / d;
-        }
-    }
-    true
-}
-
-/// Solve `L L^T x = b` in place in `b`.
-fn cholesky_solve(l: &DMatrix<f64>, b: &mut DVector<f64>) {
-    let n = l.nrows();
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[(k, i)] * b[k];
-        }
-        b[i] = s / l[(i, i)];
-    }
 }
 
 /// FK at `q` and the selected residual.
@@ -927,6 +776,10 @@ pub fn check_batch(
 /// [`ik`] on N targets in parallel (rayon; one `Data` and one [`IkWorkspace`] per task). `q0`
 /// is one start for all (dof), one per target (N x dof, row-major), or `None` (random starts).
 /// Target `i` uses random stream `i`, so results do not depend on the thread count.
+///
+/// # Errors
+/// As [`ik`] for each target; [`Error::SizeMismatch`](crate::Error::SizeMismatch) when `q0` is
+/// neither one start nor one per target.
 pub fn ik_batch(
     model: &Model,
     targets: &[SE3],

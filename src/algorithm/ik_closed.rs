@@ -111,6 +111,60 @@ impl ClosedFormStatus {
     }
 }
 
+/// A one-parameter family of closed-form solutions: which joint is free and what stays
+/// determined (joint indices 0-based; the sentence of `Display` numbers joints from 1, as `q1`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum FreeCombination {
+    /// A planar 2R arm with equal links and the target at its base: `q2 = pi` (folded) and
+    /// every `q1` is a solution.
+    FoldedAtBase,
+    /// The wrist centre is on joint 1's axis: every `q1` has its own `q2..q6`.
+    ShoulderOnAxis,
+    /// Spherical wrist with `q5` at 0 or pi (joints 4 and 6 aligned): only `q4 + q6` (`sum`)
+    /// or `q4 - q6` is determined, equal to `value` (rad, mod 2 pi, on the representative's
+    /// branch); `q4` is free.
+    Wrist {
+        /// `q5` of the representative solution (0 or pi up to rounding).
+        q5: f64,
+        /// Whether `q4 + q6` (else `q4 - q6`) is the determined combination.
+        sum: bool,
+        /// The value of the determined combination (rad, wrapped to `(-pi, pi]`).
+        value: f64,
+    },
+    /// UR-family wrist singularity (`q5` at 0 or pi): joints 2, 3, 4 and 6 are parallel; `q6`
+    /// is free and `q2, q3, q4` follow it (the representative has `q6 = 0`).
+    ParallelWrist,
+}
+
+impl FreeCombination {
+    /// The free joint (0-based): `q1` (index 0) or, at a wrist singularity, `q4` or `q6`.
+    pub fn free_joint(&self) -> usize {
+        match self {
+            Self::FoldedAtBase | Self::ShoulderOnAxis => 0,
+            Self::Wrist { .. } => 3,
+            Self::ParallelWrist => 5,
+        }
+    }
+}
+
+impl std::fmt::Display for FreeCombination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::FoldedAtBase => f.write_str("q2 = pi (folded); q1 is free"),
+            Self::ShoulderOnAxis => f.write_str("q1 is free (every q1 has its own q2..q6)"),
+            Self::Wrist { q5, sum, value } => write!(
+                f,
+                "wrist singularity (q5 = {q5:.6}): only q4 {} q6 is determined (= {value:.9} mod 2 pi on the representative's branch); q4 is free",
+                if *sum { "+" } else { "-" },
+            ),
+            Self::ParallelWrist => f.write_str(
+                "wrist singularity (q5 = 0 or pi): joints 2, 3, 4 and 6 are parallel; q6 is free and q2, q3, q4 follow it (representative q6 = 0)",
+            ),
+        }
+    }
+}
+
 /// Every solution of a closed-form solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClosedFormResult {
@@ -121,9 +175,10 @@ pub struct ClosedFormResult {
     pub within_limits: Vec<bool>,
     /// Ok, singular or unreachable.
     pub status: ClosedFormStatus,
-    /// For a family of solutions: which joint combination is determined and which is free
-    /// (for example `"q4 + q6 = 0.5 (mod 2 pi); q4 is free"`); `None` otherwise.
-    pub free: Option<String>,
+    /// For a family of solutions: which joint is free and which combination is determined, as
+    /// data (its `Display` is the sentence, e.g. "wrist singularity (q5 = 0.000000): only q4 +
+    /// q6 is determined (= 0.5 mod 2 pi ...); q4 is free"); `None` otherwise.
+    pub free: Option<FreeCombination>,
     /// A sentence on the singularity or on why the target is unreachable; empty when `Ok`.
     pub detail: String,
     /// The solver that was used.
@@ -131,6 +186,16 @@ pub struct ClosedFormResult {
 }
 
 /// Which closed form applies to `model`, or an error saying why none does.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) saying why no closed form applies
+/// (no DH table, or one the solvers do not cover).
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::ik_closed::{closed_form_solver, ClosedFormSolver};
+/// assert_eq!(closed_form_solver(&denavit::models::puma560().unwrap()).unwrap(), ClosedFormSolver::SphericalWrist);
+/// ```
 pub fn closed_form_solver(model: &Model) -> Result<ClosedFormSolver> {
     let none = |why: String| {
         Error::InvalidParameter {
@@ -206,6 +271,12 @@ pub fn closed_form_solver(model: &Model) -> Result<ClosedFormSolver> {
 /// `frame` must be carried by the last joint (the tool, the last link frame, or any frame
 /// fixed to the last body). A position target is accepted by the PPP and planar 2R solvers.
 /// Uses `data` for the forward kinematics that checks each solution.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a frame index out of range,
+/// a frame not carried by the last joint, a target that is not a rigid transform or not finite,
+/// or a position target for an arm that needs a pose; the error of [`closed_form_solver`] for an
+/// arm without a closed form.
 ///
 /// # Example
 /// ```
@@ -284,7 +355,7 @@ struct Raw {
     /// Candidate `q` vectors.
     q: Vec<Vec<f64>>,
     singular: Vec<String>,
-    free: Option<String>,
+    free: Option<FreeCombination>,
     unreachable: Vec<String>,
 }
 
@@ -438,7 +509,7 @@ fn planar(model: &Model, target: &ClosedFormTarget, frame: usize) -> Result<Raw>
         Err(()) => {
             raw.singular
                 .push("the target is at the base with equal links: q1 is free".into());
-            raw.free = Some("q2 = pi (folded); q1 is free".into());
+            raw.free = Some(FreeCombination::FoldedAtBase);
             raw.q.push(vec![0.0, to_q(l2, PI - phi)]);
         }
         Ok((sols, boundary)) => {
@@ -508,7 +579,7 @@ fn spherical_wrist(dh: &DhTable, t06: &SE3) -> Raw {
         None => {
             raw.singular
                 .push("shoulder singularity: the wrist centre is on joint 1's axis".into());
-            raw.free = Some("q1 is free (every q1 has its own q2..q6)".into());
+            raw.free = Some(FreeCombination::ShoulderOnAxis);
             vec![l[0].theta]
         }
     };
@@ -561,12 +632,11 @@ fn spherical_wrist(dh: &DhTable, t06: &SE3) -> Raw {
                     wrap(q[3] - q[5])
                 };
                 if raw.free.is_none() {
-                    raw.free = Some(format!(
-                        "wrist singularity (q5 = {:.6}): only q4 {} q6 is determined (= {:.9} mod 2 pi on the representative's branch); q4 is free",
-                        q[4],
-                        if plus { "+" } else { "-" },
-                        combo
-                    ));
+                    raw.free = Some(FreeCombination::Wrist {
+                        q5: q[4],
+                        sum: plus,
+                        value: combo,
+                    });
                 }
                 raw.singular
                     .push("wrist singularity: joints 4 and 6 are aligned".into());
@@ -616,7 +686,7 @@ fn ur_family(dh: &DhTable, t06: &SE3) -> Raw {
         None => {
             raw.singular
                 .push("shoulder singularity: the wrist is on joint 1's axis".into());
-            raw.free = Some("q1 is free (every q1 has its own q2..q6)".into());
+            raw.free = Some(FreeCombination::ShoulderOnAxis);
             vec![l[0].theta]
         }
     };
@@ -630,9 +700,7 @@ fn ur_family(dh: &DhTable, t06: &SE3) -> Raw {
         let wrists: Vec<(f64, f64, bool)> = if sin5 < WRIST_TOL {
             let t5 = if c5 >= 0.0 { 0.0 } else { PI };
             if raw.free.is_none() {
-                raw.free = Some(
-                    "wrist singularity (q5 = 0 or pi): joints 2, 3, 4 and 6 are parallel; q6 is free and q2, q3, q4 follow it (representative q6 = 0)".into(),
-                );
+                raw.free = Some(FreeCombination::ParallelWrist);
             }
             raw.singular
                 .push("wrist singularity: joint 6 is parallel to joints 2, 3, 4".into());

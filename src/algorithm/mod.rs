@@ -6,7 +6,9 @@
 
 pub mod aba;
 pub mod actuator;
+pub mod axes;
 pub mod batch;
+pub mod coriolis;
 pub mod crba;
 pub mod derivatives;
 pub mod ik;
@@ -15,13 +17,20 @@ pub mod ik_explain;
 pub mod ik_geo;
 pub mod jacobian;
 pub mod kinematics;
-pub mod lagrange;
 pub mod regressor;
 pub mod rnea;
 pub mod singularity;
 pub mod wrench;
 
+/// The old name of [`coriolis`] (kept so that `denavit::algorithm::lagrange::...` paths work).
+pub use coriolis as lagrange;
+
 pub use aba::{aba, aba_with_external};
+pub use axes::TaskAxes;
+pub use coriolis::{
+    center_of_mass, christoffel, coriolis_matrix, kinetic_energy, mass_matrix_derivative,
+    potential_energy,
+};
 pub use crba::crba;
 pub use derivatives::{aba_derivatives, rnea_derivatives};
 pub use jacobian::{
@@ -29,10 +38,6 @@ pub use jacobian::{
     frame_jacobian_unchecked, EulerConvention, Reference,
 };
 pub use kinematics::{forward_kinematics, frame_placement, update_frames};
-pub use lagrange::{
-    center_of_mass, christoffel, coriolis_matrix, kinetic_energy, mass_matrix_derivative,
-    potential_energy,
-};
 pub use regressor::{identify, inertial_parameters, regressor, Identification};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_external};
 pub use singularity::{

@@ -92,14 +92,8 @@ impl CouplingOptions {
                 ),
             });
         }
-        let mut state = self.seed ^ 0x9E37_79B9_7F4A_7C15;
-        let mut next = || {
-            state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::rng::SplitMix64::new(self.seed ^ 0x9E37_79B9_7F4A_7C15);
+        let mut next = || rng.next_f64();
         let (a, b) = self.range;
         Ok((0..self.samples)
             .map(|_| (0..dof).map(|_| a + (b - a) * next()).collect())
@@ -303,6 +297,19 @@ pub fn analyze<S: LagrangianSystem + ?Sized>(
 impl PlanarElbow {
     /// The coupling analysis of this arm, with the decoupling condition and the balancing
     /// parameters filled in for the parallelogram.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad options; the system's
+    /// evaluation errors.
+    ///
+    /// # Example
+    /// The parallelogram drive decouples the equations when its condition holds; the direct drive
+    /// has Coriolis terms:
+    /// ```
+    /// use denavit::lagrangian::{CouplingOptions, Drive, PlanarElbow};
+    /// let c = PlanarElbow::default_arm(Drive::Direct).coupling(&CouplingOptions::default()).unwrap();
+    /// assert!(c.has_coriolis && !c.decoupled);
+    /// ```
     pub fn coupling(&self, opts: &CouplingOptions) -> Result<Coupling> {
         let mut c = analyze(self, opts)?;
         c.decoupling_condition = self.decoupling_condition();
@@ -395,6 +402,10 @@ impl fmt::Display for Coupling {
 /// fourth-order central differences of `phi` (step `1e-3` rad or m; error about `1e-12`
 /// relative, far below the default `tol`). Each coordinate is sampled within its joint limits
 /// where both are finite, else within `opts.range`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad options; the errors of
+/// the CRBA, Christoffel and RNEA at a sample.
 pub fn analyze_model(model: &Model, opts: &CouplingOptions) -> Result<Coupling> {
     let n = model.dof();
     let unit = CouplingOptions {

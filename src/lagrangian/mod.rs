@@ -13,10 +13,11 @@
 //! (to rounding), so `c_ijk` and `phi_k` need no finite differences.
 //!
 //! What lives here: the [`LagrangianSystem`] trait and its derived quantities; the planar elbow
-//! drive arrangements ([`planar_elbow`]); the coupling analysis ([`coupling`]); simulation,
-//! joint trajectories and a computed-torque controller ([`simulate`]). What does not: rigid-body
-//! trees (`Model`) and their recursive algorithms (`crate::algorithm`); a `Model` is simulated
-//! here through [`simulate::Plant`].
+//! drive arrangements ([`planar_elbow`]); the coupling analysis ([`coupling`]).
+//! What does not: rigid-body trees (`Model`) and their recursive algorithms (`crate::algorithm`;
+//! the Coriolis and Christoffel terms of a `Model` are in `crate::algorithm::coriolis`);
+//! simulation, joint trajectories and the computed-torque controller ([`crate::simulation`],
+//! also reachable as `lagrangian::simulate`).
 //!
 //! Index order everywhere: `christoffel.get(i, j, k) = c_ijk` (0-based), the notes' order, the
 //! same as `Robot.christoffel` (`c[i, j, k]`). `C(q, qd)` built from these is the
@@ -48,7 +49,10 @@
 
 pub mod coupling;
 pub mod planar_elbow;
-pub mod simulate;
+
+/// Simulation moved to the top-level [`crate::simulation`] (it drives rigid-body `Model`s too);
+/// `denavit::lagrangian::simulate::...` paths keep working.
+pub use crate::simulation as simulate;
 
 use crate::error::{check_vector, Error, Result};
 use nalgebra::{DMatrix, DVector};
@@ -143,6 +147,10 @@ pub trait LagrangianSystem {
     fn potential<D: DualScalar>(&self, q: &[D]) -> D;
 
     /// `D(q)` in `f64`, with `q` checked.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn try_mass_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>> {
         check_vector("q", q, self.dof())?;
         let d = self.mass_matrix(q);
@@ -152,6 +160,10 @@ pub trait LagrangianSystem {
 
     /// The partial derivatives `d D / d q_i` for `i = 0..n`, exact (one dual-number evaluation
     /// of `D` per coordinate).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn mass_matrix_derivatives(&self, q: &[f64]) -> Result<Vec<DMatrix<f64>>> {
         let n = self.dof();
         check_vector("q", q, n)?;
@@ -168,6 +180,10 @@ pub trait LagrangianSystem {
     }
 
     /// The Christoffel symbols `c_ijk(q)` (first kind, the notes' index order).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn christoffel(&self, q: &[f64]) -> Result<Christoffel> {
         Ok(Christoffel::from_mass_matrix_derivatives(
             &self.mass_matrix_derivatives(q)?,
@@ -176,12 +192,20 @@ pub trait LagrangianSystem {
 
     /// `C(q, qd)`: `C_kj = sum_i c_ijk(q) qd_i`, so that `C qd` holds the Coriolis and
     /// centrifugal torques and `Ddot - 2 C` is skew-symmetric.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>> {
         check_vector("qd", qd, self.dof())?;
         Ok(self.christoffel(q)?.coriolis_matrix(qd))
     }
 
     /// `g(q)`: `g_k = phi_k = d V / d q_k` (exact, one dual evaluation of `V` per coordinate).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn gravity_torques(&self, q: &[f64]) -> Result<DVector<f64>> {
         let n = self.dof();
         check_vector("q", q, n)?;
@@ -198,6 +222,10 @@ pub trait LagrangianSystem {
 
     /// The Hessian of the potential, `d phi_k / d q_j = d^2 V / d q_j d q_k` (`n x n`, exact with
     /// hyper-dual numbers): its off-diagonal entries say whether gravity couples the joints.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn potential_hessian(&self, q: &[f64]) -> Result<DMatrix<f64>> {
         let n = self.dof();
         check_vector("q", q, n)?;
@@ -226,6 +254,21 @@ pub trait LagrangianSystem {
     }
 
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + g(q)`.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
+    ///
+    /// # Example
+    /// The remote-drive elbow arm: inverse then forward dynamics give the acceleration back.
+    /// ```
+    /// use denavit::lagrangian::{Drive, LagrangianSystem, PlanarElbow};
+    /// let arm = PlanarElbow::default_arm(Drive::Remote);
+    /// let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, -0.4]);
+    /// let tau = arm.inverse_dynamics(&q, &qd, &qdd).unwrap();
+    /// let back = arm.forward_dynamics(&q, &qd, tau.as_slice()).unwrap();
+    /// assert!((back[0] - qdd[0]).abs() < 1e-12 && (back[1] - qdd[1]).abs() < 1e-12);
+    /// ```
     fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<DVector<f64>> {
         let n = self.dof();
         check_vector("qd", qd, n)?;
@@ -239,6 +282,11 @@ pub trait LagrangianSystem {
     }
 
     /// Forward dynamics `qdd = D(q)^-1 (tau - C(q, qd) qd - g(q))` (Cholesky solve).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there;
+    /// [`Error::NotPositiveDefinite`] when `D(q)` is not positive definite.
     fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Result<DVector<f64>> {
         let n = self.dof();
         check_vector("qd", qd, n)?;
@@ -255,6 +303,10 @@ pub trait LagrangianSystem {
     }
 
     /// Kinetic energy `K = 1/2 qd^T D(q) qd` (J).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
         check_vector("qd", qd, self.dof())?;
         let d = self.try_mass_matrix(q)?;
@@ -263,6 +315,10 @@ pub trait LagrangianSystem {
     }
 
     /// Potential energy `V(q)` (J), with `q` checked.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] / [`Error::NonFinite`] for inputs of the wrong length or with NaN or
+    /// infinite entries; [`Error::Numerical`] when the system evaluates to a non-finite value there.
     fn potential_energy(&self, q: &[f64]) -> Result<f64> {
         check_vector("q", q, self.dof())?;
         let v = self.potential(q);

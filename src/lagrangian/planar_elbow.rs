@@ -166,6 +166,23 @@ impl PlanarElbow {
     /// Build and check an arm: lengths of the parameter vectors match the drive, all finite,
     /// `m, inertia >= 0`, `l > 0`, and for the parallelogram `l[2] == l[0]` (to 1e-9 relative),
     /// which closing the loop requires.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`](crate::Error::SizeMismatch) when a parameter vector does not have
+    /// one entry per link of the drive, [`Error::InvalidParameter`](crate::Error::InvalidParameter)
+    /// for non-finite, negative (masses, inertias) or non-positive (lengths) values, or a
+    /// parallelogram whose `l[2]` differs from `l[0]`;
+    /// [`Error::NotPositiveDefinite`](crate::Error::NotPositiveDefinite) when `D(q)` is singular
+    /// (links without mass or inertia).
+    ///
+    /// # Example
+    /// ```
+    /// use denavit::lagrangian::{Drive, LagrangianSystem, PlanarElbow};
+    /// let arm = PlanarElbow::new(Drive::Direct, &[1.0, 1.0], &[1.0, 1.0], &[0.5, 0.5], &[0.1, 0.1], 9.81).unwrap();
+    /// let d = arm.try_mass_matrix(&[0.0, 0.0]).unwrap();
+    /// assert!((d[(0, 1)] - d[(1, 0)]).abs() < 1e-15);
+    /// assert!(PlanarElbow::new(Drive::Direct, &[1.0], &[1.0, 1.0], &[0.5, 0.5], &[0.1, 0.1], 9.81).is_err());
+    /// ```
     pub fn new(
         drive: Drive,
         m: &[f64],
@@ -455,8 +472,8 @@ pub struct DriveTorques {
 /// The default motion of [`compare_drives`] (and of `denavit drives`): a rest-to-rest quintic
 /// in 1 s of the absolute link angles, upper arm from -45 deg to +90 deg and forearm from
 /// -90 deg (hanging) to 0 deg (horizontal).
-pub fn default_motion() -> Result<super::simulate::JointTrajectory> {
-    super::simulate::JointTrajectory::quintic(&[-PI / 4.0, -PI / 2.0], &[PI / 2.0, 0.0], 0.0, 1.0)
+pub fn default_motion() -> Result<crate::simulation::JointTrajectory> {
+    crate::simulation::JointTrajectory::quintic(&[-PI / 4.0, -PI / 2.0], &[PI / 2.0, 0.0], 0.0, 1.0)
 }
 
 /// The torques each arm needs to move its two links along the same `motion` of their absolute
@@ -465,7 +482,7 @@ pub fn default_motion() -> Result<super::simulate::JointTrajectory> {
 /// motion's interval, with the peak and RMS torque of each motor.
 pub fn compare_drives(
     arms: &[PlanarElbow],
-    motion: &super::simulate::JointTrajectory,
+    motion: &crate::simulation::JointTrajectory,
     samples: usize,
 ) -> Result<Vec<DriveTorques>> {
     if motion.dof() != 2 {

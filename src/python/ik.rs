@@ -483,7 +483,7 @@ impl PyRobot {
             let k = r.solutions.len();
             let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
             let free = match &r.free {
-                Some(text) => Some(super::ik_geo::free_text(py, n, text)?),
+                Some(free) => Some(super::ik_geo::free_text(py, n, &free.to_string())?),
                 None => None,
             };
             Ok(PyIkSolutions {

@@ -118,7 +118,7 @@ impl PySingularityReport {
     /// Plain-words explanations of a wrist / elbow / shoulder kind.
     #[getter]
     fn notes(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.report.notes.clone()))
+        guard(|| Ok(self.report.note_strings()))
     }
     /// The selected task rows (0-2 linear, 3-5 angular).
     #[getter]
@@ -187,7 +187,7 @@ impl PySingularityReport {
             };
             d.set_item("lost_directions", cols(&r.lost_directions))?;
             d.set_item("lost_descriptions", r.lost_descriptions.clone())?;
-            d.set_item("notes", r.notes.clone())?;
+            d.set_item("notes", r.note_strings())?;
             d.set_item("self_motions", cols(&r.self_motions))?;
             d.set_item("generic_rank", r.generic_rank)?;
             d.set_item("characteristic_length", r.characteristic_length)?;

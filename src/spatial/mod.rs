@@ -9,13 +9,17 @@
 //! coordinates in frame `a`, so `world_from_link = world_from_parent * parent_from_link` reads
 //! left to right. What does not live here: anything that knows about joints or models.
 
+mod coriolis_factor;
 mod inertia;
 mod motion;
 mod se3;
+mod so3;
 
+pub use coriolis_factor::CoriolisFactor;
 pub use inertia::{Inertia, InertiaMatrix, SpatialInertia};
 pub use motion::{Force, Motion};
 pub use se3::SE3;
+pub use so3::log3;
 
 use nalgebra::{Matrix3, Vector3};
 

@@ -358,24 +358,41 @@ fn subset_rank(m: &DMatrix<f64>, cols: &[usize], tol: f64) -> Result<usize> {
         .count())
 }
 
-/// The causes of a singularity of `frame` (see the module docs): `jt` the unit-free Jacobian at
-/// the analysed configuration (forward kinematics in `data`), `tol` its rank tolerance,
-/// `samples` the unit-free Jacobians (with their tolerances) at generic configurations,
-/// `length` the characteristic length, `rows_linear` whether any linear row is selected, `rank`
-/// and `generic_rank` those of `jt`.
-#[allow(clippy::too_many_arguments)]
+/// What [`causes`] needs from the analysis at the singular configuration.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Analysed<'a> {
+    /// The unit-free Jacobian at the analysed configuration (forward kinematics in `data`).
+    pub jt: &'a DMatrix<f64>,
+    /// Its rank tolerance.
+    pub tol: f64,
+    /// The unit-free Jacobians (with their tolerances) at generic configurations.
+    pub samples: &'a [(DMatrix<f64>, f64)],
+    /// The characteristic length.
+    pub length: f64,
+    /// Whether any linear row is selected.
+    pub rows_linear: bool,
+    /// The rank of `jt`.
+    pub rank: usize,
+    /// The generic rank of the selected rows.
+    pub generic_rank: usize,
+}
+
+/// The causes of a singularity of `frame` (see the module docs), from the analysis `a`.
 pub(crate) fn causes(
     model: &Model,
     data: &Data,
     frame: usize,
-    jt: &DMatrix<f64>,
-    tol: f64,
-    samples: &[(DMatrix<f64>, f64)],
-    length: f64,
-    rows_linear: bool,
-    rank: usize,
-    generic_rank: usize,
+    a: &Analysed<'_>,
 ) -> Result<Vec<Cause>> {
+    let Analysed {
+        jt,
+        tol,
+        samples,
+        length,
+        rows_linear,
+        rank,
+        generic_rank,
+    } = *a;
     let support = match model.frames[frame].parent {
         Some(j) => model.support(j),
         None => return Ok(Vec::new()),

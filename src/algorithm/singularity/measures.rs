@@ -73,6 +73,7 @@ pub fn manipulability_measure(
     method: ManipulabilityMethod,
 ) -> Result<f64> {
     check_frame(model, frame)?;
+    axes.check_rows()?;
     model.check_q("q", q)?;
     manipulability_measure_unchecked(model, data, q, frame, &axes.rows(), method)
 }

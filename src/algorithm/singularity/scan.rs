@@ -118,6 +118,11 @@ impl Evaluator<'_> {
 /// Loci: along every grid line (the one line, or each row and each column of a 2-D grid) each
 /// local minimum of `sigma_min / sigma_max` is refined by golden-section search between its
 /// neighbours and kept when it falls to [`LOCUS_TOL`]; grid points already singular are kept too.
+///
+/// The same as [`manipulability_scan_with`] with the grid spelled out.
+///
+/// # Errors
+/// As [`manipulability_scan_with`].
 #[allow(clippy::too_many_arguments)]
 pub fn manipulability_scan(
     model: &Model,
@@ -130,7 +135,60 @@ pub fn manipulability_scan(
     grid: usize,
     progress: &mut dyn FnMut(usize, usize) -> Result<()>,
 ) -> Result<ScanResult> {
+    let grid = ScanGrid {
+        joints,
+        ranges,
+        points: grid,
+    };
+    manipulability_scan_with(model, data, q0, frame, axes, &grid, progress)
+}
+
+/// The grid of a [`manipulability_scan_with`]: one or two joints, their ranges and the number
+/// of points per joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanGrid<'a> {
+    /// One or two distinct joint indices.
+    pub joints: &'a [usize],
+    /// `(low, high)` per joint; `None` for [`default_range`].
+    pub ranges: Option<&'a [(f64, f64)]>,
+    /// Points per joint, 3..=4096.
+    pub points: usize,
+}
+
+/// [`manipulability_scan`] on a [`ScanGrid`].
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a frame index out of range, bad axes, joints, ranges or
+/// grid size, [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q0`, and the
+/// error `progress` returns.
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::singularity::{manipulability_scan_with, Axes, ScanGrid};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let tool = model.frame_or_ee(None).unwrap();
+/// let grid = ScanGrid { joints: &[1], ranges: Some(&[(-3.0, 3.0)]), points: 61 };
+/// let s = manipulability_scan_with(&model, &mut data, &[0.0, 0.0], tool, &Axes::Position, &grid, &mut |_, _| Ok(())).unwrap();
+/// // the elbow singularity q2 = 0 (arm stretched) is found on the line
+/// assert!(!s.loci.is_empty());
+/// ```
+pub fn manipulability_scan_with(
+    model: &Model,
+    data: &mut Data,
+    q0: &[f64],
+    frame: usize,
+    axes: &Axes,
+    grid: &ScanGrid<'_>,
+    progress: &mut dyn FnMut(usize, usize) -> Result<()>,
+) -> Result<ScanResult> {
+    let ScanGrid {
+        joints,
+        ranges,
+        points: grid,
+    } = *grid;
     check_frame(model, frame)?;
+    axes.check_rows()?;
     model.check_q("q", q0)?;
     if joints.is_empty()
         || joints.len() > 2

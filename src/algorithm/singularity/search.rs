@@ -102,6 +102,22 @@ fn clamp_to_limits(model: &Model, q: &mut [f64]) {
 /// (`u`, `v` its singular vectors, `dJ/dq_j` = `Jdot` at `qdot = e_j`), projected onto the limits,
 /// with backtracking so that `sigma_min` decreases. `converged` says whether the end point is
 /// singular by the report's tolerance; a local minimum that is not singular is returned as is.
+///
+/// # Errors
+/// As [`singularity`](super::singularity); [`Error::InvalidParameter`](crate::Error::InvalidParameter)
+/// for bad options.
+///
+/// # Example
+/// From a bent elbow, the search finds the stretched (or folded) arm, `q2 = 0` or `pi`:
+/// ```
+/// use denavit::algorithm::singularity::{find_singularity, Axes, SearchOptions};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let tool = model.frame_or_ee(None).unwrap();
+/// let r = find_singularity(&model, &mut data, &[0.3, 0.4], tool, &Axes::Rows(vec![0, 1]), &SearchOptions::default()).unwrap();
+/// assert!(r.converged);
+/// assert!(r.q[1].sin().abs() < 1e-6);
+/// ```
 pub fn find_singularity(
     model: &Model,
     data: &mut Data,
@@ -111,6 +127,7 @@ pub fn find_singularity(
     options: &SearchOptions,
 ) -> Result<SearchResult> {
     check_frame(model, frame)?;
+    axes.check_rows()?;
     model.check_q("q", q0)?;
     let n = model.dof();
     let rows = axes.rows();

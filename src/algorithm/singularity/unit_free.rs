@@ -19,6 +19,7 @@ use crate::data::Data;
 use crate::error::Result;
 use crate::linalg;
 use crate::model::{JointType, Model};
+use crate::rng::SplitMix64;
 use nalgebra::{DMatrix, Matrix6xX};
 
 use super::DEFAULT_RELATIVE_TOL;
@@ -155,21 +156,6 @@ const SECOND_ORDER: f64 = 10.0;
 const NEAR_SAMPLES: usize = 2;
 const RANDOM_SAMPLES: usize = 3;
 
-/// A small deterministic generator (SplitMix64) for the seeded samples: the same report for
-/// the same input, no dependency.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// The generic rank of the selected rows of `frame`, given the data's forward kinematics at the
 /// analysed configuration (left as it was: the random samples use their own `Data`).
 pub(crate) fn generic(
@@ -182,7 +168,7 @@ pub(crate) fn generic(
     tol: Option<f64>,
 ) -> Result<Generic> {
     let n = model.dof();
-    let mut rng = SplitMix(0x5EED_0D1F);
+    let mut rng = SplitMix64::new(0x5EED_0D1F);
     let mut samples = Vec::with_capacity(NEAR_SAMPLES + RANDOM_SAMPLES);
     let mut derivatives = Vec::with_capacity(NEAR_SAMPLES);
     let mut djac = Matrix6xX::zeros(n);
@@ -190,7 +176,7 @@ pub(crate) fn generic(
     let jt_max = linalg::singular_values(jt)?.first().copied().unwrap_or(0.0);
     for _ in 0..NEAR_SAMPLES {
         for x in d.iter_mut() {
-            *x = 2.0 * rng.next() - 1.0;
+            *x = 2.0 * rng.next_f64() - 1.0;
         }
         let norm = d
             .iter()
@@ -223,7 +209,7 @@ pub(crate) fn generic(
     for _ in 0..RANDOM_SAMPLES {
         for (j, x) in q.iter_mut().enumerate() {
             let (lo, hi) = sample_range(model, j, scaling.length);
-            *x = lo + (hi - lo) * rng.next();
+            *x = lo + (hi - lo) * rng.next_f64();
         }
         forward_kinematics_unchecked(model, &mut other, &q);
         frame_jacobian_unchecked(model, &other, frame, Reference::World, &mut full);

@@ -1,68 +1,9 @@
-//! Simulation of `D(q) qdd + C(q, qd) qd + g(q) = tau(t, q, qd)`: fixed-step classical
-//! Runge-Kutta ([`rk4`]) and adaptive Dormand-Prince 5(4) ([`dopri5`]) on the state
-//! `x = [q; qd]` (`2n`), joint-space polynomial trajectories ([`JointTrajectory`], cubic and
-//! quintic) and a computed-torque controller ([`ComputedTorque`]).
-//!
-//! Anything with forward and inverse dynamics is a [`Plant`]: every [`LagrangianSystem`] is one
-//! (blanket impl); a rigid-body `Model` becomes one through its own wrapper. Torques are a
-//! closure `FnMut(t, q, qd, tau_out) -> Result<()>` called at every stage of the integrator.
-//!
-//! What does not live here: the dynamics themselves (the systems, `crate::algorithm`).
-//!
-//! # Example
-//! A computed-torque controller tracking a quintic rest-to-rest motion of the remote-drive arm:
-//! ```
-//! use denavit::lagrangian::simulate::{rk4, ComputedTorque, JointTrajectory};
-//! use denavit::lagrangian::{Drive, PlanarElbow};
-//!
-//! let arm = PlanarElbow::default_arm(Drive::Remote);
-//! let motion = JointTrajectory::quintic(&[0.0, 0.0], &[1.0, -0.5], 0.0, 1.0).unwrap();
-//! let mut ctrl = ComputedTorque::new(arm.clone(), motion.clone(), &[100.0, 100.0], &[20.0, 20.0]).unwrap();
-//! let mut plant = arm;
-//! let out = rk4(&mut plant, &mut |t, q, qd, tau| ctrl.torque(t, q, qd, tau), &[0.0, 0.0], &[0.0, 0.0], 0.0, 1.0, 1e-3).unwrap();
-//! let q_end = out.q_at(out.len() - 1);
-//! assert!((q_end[0] - 1.0).abs() < 1e-6 && (q_end[1] + 0.5).abs() < 1e-6);
-//! ```
+//! Integrators on the state `x = [q; qd]` (`2n`): fixed-step classical Runge-Kutta ([`rk4`])
+//! and adaptive Dormand-Prince 5(4) ([`dopri5`]), and the simulated motion they record
+//! ([`Trajectory`]).
 
-use super::LagrangianSystem;
+use super::Plant;
 use crate::error::{check_finite, check_vector, Error, Result};
-
-/// A system that can be simulated and controlled: forward dynamics, inverse dynamics and the
-/// total mechanical energy. The names differ from [`LagrangianSystem`]'s so that both traits can
-/// be in scope without ambiguity.
-pub trait Plant {
-    /// Number of coordinates `n`.
-    fn coordinates(&self) -> usize;
-    /// Forward dynamics: `qdd` (written into `out`, length `n`) for torques `tau`.
-    fn accelerations(&mut self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> Result<()>;
-    /// Inverse dynamics: `tau` (written into `out`) for accelerations `qdd`.
-    fn torques(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()>;
-    /// Total mechanical energy `K + V` (J).
-    fn total_energy(&mut self, q: &[f64], qd: &[f64]) -> Result<f64>;
-}
-
-impl<S: LagrangianSystem> Plant for S {
-    fn coordinates(&self) -> usize {
-        self.dof()
-    }
-    fn accelerations(&mut self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> Result<()> {
-        out.copy_from_slice(self.forward_dynamics(q, qd, tau)?.as_slice());
-        Ok(())
-    }
-    fn torques(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()> {
-        out.copy_from_slice(self.inverse_dynamics(q, qd, qdd)?.as_slice());
-        Ok(())
-    }
-    fn total_energy(&mut self, q: &[f64], qd: &[f64]) -> Result<f64> {
-        Ok(self.kinetic_energy(q, qd)? + self.potential_energy(q)?)
-    }
-}
-
-/// Zero torque at every joint (free motion).
-pub fn no_torque(_t: f64, _q: &[f64], _qd: &[f64], tau: &mut [f64]) -> Result<()> {
-    tau.fill(0.0);
-    Ok(())
-}
 
 /// A simulated motion: samples `t[s]` with the state and the applied torque there, stored
 /// row-major (`q[s * n + i]`).
@@ -103,6 +44,19 @@ impl Trajectory {
     pub fn qd_at(&self, s: usize) -> &[f64] {
         &self.qd[s * self.dof..(s + 1) * self.dof]
     }
+}
+
+/// An initial-value problem: start at `(q0, qd0)` at time `t0`, integrate to `t1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialValue<'a> {
+    /// (n) initial coordinates.
+    pub q0: &'a [f64],
+    /// (n) initial velocities.
+    pub qd0: &'a [f64],
+    /// Start time (s).
+    pub t0: f64,
+    /// End time (s), `>= t0`.
+    pub t1: f64,
 }
 
 /// The right-hand side `xd = [qd; qdd(t, q, qd, tau(t, q, qd))]` with its buffers.
@@ -202,6 +156,11 @@ fn start<'a, P: Plant + ?Sized, T>(
 /// Integrate from `t0` to `t1` with the classical fourth-order Runge-Kutta method in
 /// `N = ceil((t1 - t0) / dt)` (after rounding away a ratio within 1e-9 of an integer) equal steps of `(t1 - t0) / N <= dt` (global error `O(dt^4)`),
 /// recording every step.
+///
+/// The same as [`integrate_rk4`] with the initial-value problem spelled out.
+///
+/// # Errors
+/// As [`integrate_rk4`].
 #[allow(clippy::too_many_arguments)]
 pub fn rk4<P, T>(
     plant: &mut P,
@@ -216,6 +175,47 @@ where
     P: Plant + ?Sized,
     T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
 {
+    integrate_rk4(plant, torque, &InitialValue { q0, qd0, t0, t1 }, dt)
+}
+
+/// [`rk4`] on an [`InitialValue`] problem: the classical fourth-order Runge-Kutta method in
+/// equal steps of at most `dt`, recording every step.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a step that is not positive and finite or too many steps;
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for bad initial values; the plant's and the
+/// torque closure's errors; [`Error::Numerical`] when the torque or the state stops being
+/// finite; [`Error::Interrupted`] on Ctrl-C.
+///
+/// # Example
+/// A unit pendulum (`D = 1`, `V = -9.81 cos q`) released at rest keeps its energy:
+/// ```
+/// use denavit::lagrangian::{DualScalar, LagrangianSystem};
+/// use denavit::simulation::{integrate_rk4, no_torque, InitialValue};
+/// use nalgebra::DMatrix;
+///
+/// struct Pendulum;
+/// impl LagrangianSystem for Pendulum {
+///     fn dof(&self) -> usize { 1 }
+///     fn mass_matrix<D: DualScalar>(&self, _q: &[D]) -> DMatrix<D> { DMatrix::from_element(1, 1, D::from(1.0)) }
+///     fn potential<D: DualScalar>(&self, q: &[D]) -> D { -q[0].cos() * 9.81 }
+/// }
+/// let problem = InitialValue { q0: &[0.5], qd0: &[0.0], t0: 0.0, t1: 2.0 };
+/// let out = integrate_rk4(&mut Pendulum, &mut no_torque, &problem, 1e-3).unwrap();
+/// let e = &out.energy;
+/// assert!((e[e.len() - 1] - e[0]).abs() < 1e-9);
+/// ```
+pub fn integrate_rk4<P, T>(
+    plant: &mut P,
+    torque: &mut T,
+    problem: &InitialValue<'_>,
+    dt: f64,
+) -> Result<Trajectory>
+where
+    P: Plant + ?Sized,
+    T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
+{
+    let InitialValue { q0, qd0, t0, t1 } = *problem;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(Error::InvalidParameter {
             what: "dt".into(),
@@ -358,6 +358,11 @@ const E: [f64; 7] = [
 /// extrapolation, FSAL), accepting a step when the RMS over the state of
 /// `err_i / (atol + rtol max(|x_i|, |x_new_i|))` is at most 1; the step grows or shrinks by
 /// `0.9 err^(-1/5)`, clamped to `[0.2, 5]`. Records every accepted step.
+///
+/// The same as [`integrate_dopri5`] with the initial-value problem spelled out.
+///
+/// # Errors
+/// As [`integrate_dopri5`].
 #[allow(clippy::too_many_arguments)]
 pub fn dopri5<P, T>(
     plant: &mut P,
@@ -372,6 +377,26 @@ where
     P: Plant + ?Sized,
     T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
 {
+    integrate_dopri5(plant, torque, &InitialValue { q0, qd0, t0, t1 }, opts)
+}
+
+/// [`dopri5`] on an [`InitialValue`] problem.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for bad tolerances or step bounds; [`Error::NotConverged`] when
+/// the step size collapses or the steps exceed `max_steps`; bad initial values, the plant's and
+/// the torque closure's errors, non-finite states and Ctrl-C as [`integrate_rk4`].
+pub fn integrate_dopri5<P, T>(
+    plant: &mut P,
+    torque: &mut T,
+    problem: &InitialValue<'_>,
+    opts: &AdaptiveOptions,
+) -> Result<Trajectory>
+where
+    P: Plant + ?Sized,
+    T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
+{
+    let InitialValue { q0, qd0, t0, t1 } = *problem;
     let positive = |v: f64| v.is_finite() && v > 0.0;
     if !(opts.rtol >= 0.0
         && opts.atol >= 0.0
@@ -487,236 +512,4 @@ where
     }
     out.evaluations = rhs.evaluations;
     Ok(out)
-}
-
-/// A joint-space polynomial trajectory from `t0` to `tf`, one polynomial per joint in
-/// `s = t - t0` (coefficients lowest degree first). Outside `[t0, tf]` it is evaluated at the
-/// nearest end (so a rest-to-rest motion holds still before and after).
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointTrajectory {
-    t0: f64,
-    tf: f64,
-    coeffs: Vec<[f64; 6]>,
-}
-
-impl JointTrajectory {
-    fn check(q0: &[f64], q1: &[f64], t0: f64, tf: f64) -> Result<()> {
-        check_vector("q_end", q1, q0.len())?;
-        check_finite("q_start", q0)?;
-        check_finite("t0, tf", &[t0, tf])?;
-        if tf <= t0 {
-            return Err(Error::InvalidParameter {
-                what: "tf".into(),
-                message: format!("end time {tf} must be after start time {t0}"),
-            });
-        }
-        Ok(())
-    }
-
-    /// The rest-to-rest cubic: `q(t0) = q0`, `q(tf) = q1`, zero velocity at both ends.
-    pub fn cubic(q0: &[f64], q1: &[f64], t0: f64, tf: f64) -> Result<Self> {
-        let z = vec![0.0; q0.len()];
-        Self::cubic_with_velocities(q0, q1, &z, &z, t0, tf)
-    }
-
-    /// The cubic with end velocities `v0`, `v1`: with `T = tf - t0`, `h = q1 - q0`,
-    /// `q = q0 + v0 s + (3h - (2 v0 + v1) T) s^2 / T^2 + (-2h + (v0 + v1) T) s^3 / T^3`.
-    pub fn cubic_with_velocities(
-        q0: &[f64],
-        q1: &[f64],
-        v0: &[f64],
-        v1: &[f64],
-        t0: f64,
-        tf: f64,
-    ) -> Result<Self> {
-        Self::check(q0, q1, t0, tf)?;
-        check_vector("v_start", v0, q0.len())?;
-        check_vector("v_end", v1, q0.len())?;
-        let t = tf - t0;
-        let coeffs = (0..q0.len())
-            .map(|i| {
-                let h = q1[i] - q0[i];
-                [
-                    q0[i],
-                    v0[i],
-                    (3.0 * h - (2.0 * v0[i] + v1[i]) * t) / (t * t),
-                    (-2.0 * h + (v0[i] + v1[i]) * t) / (t * t * t),
-                    0.0,
-                    0.0,
-                ]
-            })
-            .collect();
-        Ok(Self { t0, tf, coeffs })
-    }
-
-    /// The rest-to-rest quintic: zero velocity and acceleration at both ends
-    /// (`q = q0 + h (10 u^3 - 15 u^4 + 6 u^5)`, `u = s / T`).
-    pub fn quintic(q0: &[f64], q1: &[f64], t0: f64, tf: f64) -> Result<Self> {
-        let z = vec![0.0; q0.len()];
-        Self::quintic_with_boundary(q0, q1, &z, &z, &z, &z, t0, tf)
-    }
-
-    /// The quintic with end velocities `v0`, `v1` and accelerations `a0`, `a1` (the unique
-    /// degree-5 polynomial meeting the six conditions).
-    #[allow(clippy::too_many_arguments)]
-    pub fn quintic_with_boundary(
-        q0: &[f64],
-        q1: &[f64],
-        v0: &[f64],
-        v1: &[f64],
-        a0: &[f64],
-        a1: &[f64],
-        t0: f64,
-        tf: f64,
-    ) -> Result<Self> {
-        Self::check(q0, q1, t0, tf)?;
-        for (w, v) in [
-            ("v_start", v0),
-            ("v_end", v1),
-            ("a_start", a0),
-            ("a_end", a1),
-        ] {
-            check_vector(w, v, q0.len())?;
-        }
-        let t = tf - t0;
-        let coeffs = (0..q0.len())
-            .map(|i| {
-                let h = q1[i] - q0[i];
-                let (v0, v1, a0, a1) = (v0[i], v1[i], a0[i], a1[i]);
-                [
-                    q0[i],
-                    v0,
-                    0.5 * a0,
-                    (20.0 * h - (8.0 * v1 + 12.0 * v0) * t - (3.0 * a0 - a1) * t * t)
-                        / (2.0 * t.powi(3)),
-                    (-30.0 * h + (14.0 * v1 + 16.0 * v0) * t + (3.0 * a0 - 2.0 * a1) * t * t)
-                        / (2.0 * t.powi(4)),
-                    (12.0 * h - 6.0 * (v1 + v0) * t + (a1 - a0) * t * t) / (2.0 * t.powi(5)),
-                ]
-            })
-            .collect();
-        Ok(Self { t0, tf, coeffs })
-    }
-
-    /// Number of joints.
-    pub fn dof(&self) -> usize {
-        self.coeffs.len()
-    }
-    /// Start and end times.
-    pub fn interval(&self) -> (f64, f64) {
-        (self.t0, self.tf)
-    }
-    /// The polynomial coefficients of joint `i` in `s = t - t0`, lowest degree first.
-    pub fn coefficients(&self, i: usize) -> [f64; 6] {
-        self.coeffs[i]
-    }
-
-    /// Position, velocity and acceleration at time `t` (each of length `n`).
-    pub fn evaluate(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
-        let s = t.clamp(self.t0, self.tf) - self.t0;
-        for (i, c) in self.coeffs.iter().enumerate() {
-            q[i] = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
-            qd[i] = c[1] + s * (2.0 * c[2] + s * (3.0 * c[3] + s * (4.0 * c[4] + s * 5.0 * c[5])));
-            qdd[i] = 2.0 * c[2] + s * (6.0 * c[3] + s * (12.0 * c[4] + s * 20.0 * c[5]));
-        }
-    }
-}
-
-/// Computed-torque control (feedback linearization) about a [`JointTrajectory`]:
-/// `tau = ID(q, qd, qdd_d + Kd (qd_d - qd) + Kp (q_d - q))` with the controller's own model
-/// `M` (which may differ from the simulated plant). With an exact model the closed loop is
-/// `e'' + Kd e' + Kp e = 0` for `e = q_d - q`, joint by joint.
-#[derive(Debug, Clone)]
-pub struct ComputedTorque<M: Plant> {
-    /// The model the controller inverts.
-    pub model: M,
-    /// The desired motion.
-    pub trajectory: JointTrajectory,
-    /// Position gains (1/s^2), one per joint.
-    pub kp: Vec<f64>,
-    /// Velocity gains (1/s), one per joint.
-    pub kd: Vec<f64>,
-    buf: [Vec<f64>; 4],
-}
-
-impl<M: Plant> ComputedTorque<M> {
-    /// A controller; `kp` and `kd` have one gain per joint (finite, >= 0).
-    pub fn new(model: M, trajectory: JointTrajectory, kp: &[f64], kd: &[f64]) -> Result<Self> {
-        let n = model.coordinates();
-        check_vector("kp", kp, n)?;
-        check_vector("kd", kd, n)?;
-        if trajectory.dof() != n {
-            return Err(Error::SizeMismatch {
-                what: "trajectory joints".into(),
-                expected: n,
-                got: trajectory.dof(),
-            });
-        }
-        if kp.iter().chain(kd).any(|&k| k < 0.0) {
-            return Err(Error::InvalidParameter {
-                what: "kp, kd".into(),
-                message: "gains must be >= 0".into(),
-            });
-        }
-        let z = vec![0.0; n];
-        Ok(Self {
-            model,
-            trajectory,
-            kp: kp.to_vec(),
-            kd: kd.to_vec(),
-            buf: [z.clone(), z.clone(), z.clone(), z],
-        })
-    }
-
-    /// The torque at time `t` and state `(q, qd)`, written into `tau`.
-    pub fn torque(&mut self, t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<()> {
-        let [qr, vr, ar, a] = &mut self.buf;
-        self.trajectory.evaluate(t, qr, vr, ar);
-        for i in 0..a.len() {
-            a[i] = ar[i] + self.kd[i] * (vr[i] - qd[i]) + self.kp[i] * (qr[i] - q[i]);
-        }
-        self.model.torques(q, qd, a, tau)
-    }
-}
-
-/// A rigid-body [`Model`](crate::Model) as a [`Plant`]: forward dynamics by the articulated-body
-/// algorithm, inverse dynamics by the RNEA, energy `K + V` from `crate::algorithm`, with its own
-/// [`Data`](crate::Data) workspace.
-pub struct ModelPlant<'a> {
-    model: &'a crate::Model,
-    data: crate::Data,
-}
-
-impl<'a> ModelPlant<'a> {
-    /// A plant for `model` (allocates one workspace).
-    pub fn new(model: &'a crate::Model) -> Self {
-        Self {
-            model,
-            data: crate::Data::new(model),
-        }
-    }
-}
-
-impl Plant for ModelPlant<'_> {
-    fn coordinates(&self) -> usize {
-        self.model.dof()
-    }
-    fn accelerations(&mut self, q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64]) -> Result<()> {
-        out.copy_from_slice(
-            crate::algorithm::aba(self.model, &mut self.data, q, qd, tau)?.as_slice(),
-        );
-        Ok(())
-    }
-    fn torques(&mut self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<()> {
-        out.copy_from_slice(
-            crate::algorithm::rnea(self.model, &mut self.data, q, qd, qdd)?.as_slice(),
-        );
-        Ok(())
-    }
-    fn total_energy(&mut self, q: &[f64], qd: &[f64]) -> Result<f64> {
-        Ok(
-            crate::algorithm::kinetic_energy(self.model, &mut self.data, q, qd)?
-                + crate::algorithm::potential_energy(self.model, &mut self.data, q)?,
-        )
-    }
 }
