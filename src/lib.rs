@@ -1,4 +1,4 @@
-#![doc = include_str!("../README.md")]
+#![doc = include_str!("../README-rust.md")]
 #![deny(missing_docs)]
 
 pub mod algorithm;
@@ -25,3 +25,9 @@ pub use spatial::{Force, Inertia, Motion, SE3};
 pub mod models {
     pub use crate::model::library::*;
 }
+
+/// The Rust blocks of the Python-oriented `README.md` run as doctests too (the crate page is
+/// `README-rust.md`).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

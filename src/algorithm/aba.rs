@@ -26,6 +26,10 @@ use nalgebra::{DVector, Vector3};
 /// kinematics. Checks `q`, `v`, `tau`; returns [`Error::NotPositiveDefinite`] when `D(q)` is
 /// singular.
 ///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`, `v` or `tau`;
+/// [`Error::NotPositiveDefinite`] when `D(q)` is singular (an articulated inertia vanishes).
+///
 /// # Example
 /// ```
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
@@ -51,6 +55,9 @@ pub fn aba<'a>(
 
 /// [`aba`] with external wrenches `f_ext[i]` on joint `i`'s body, in joint `i`'s frame (as
 /// Pinocchio's `fext`); the inverse of [`super::rnea::rnea_with_external`].
+///
+/// # Errors
+/// As [`aba`]; [`Error::SizeMismatch`] when `f_ext` does not have one wrench per joint.
 pub fn aba_with_external<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -210,6 +217,11 @@ pub(crate) fn aba_passes(
 }
 
 /// Forward dynamics for `N` rows (rayon): `q`, `v`, `tau` are `N x dof`, `ddq` is `N x dof`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when an input is neither `N x dof` (row-major) nor one row (shared
+/// by all), or `ddq` is not `N x dof`; the error of a row that fails
+/// ([`Error::NotPositiveDefinite`] included).
 pub fn aba_batch(model: &Model, q: &[f64], v: &[f64], tau: &[f64], ddq: &mut [f64]) -> Result<()> {
     let n = model.dof();
     super::batch::for_each_row(

@@ -21,6 +21,11 @@ use nalgebra::DMatrix;
 /// `data.world_axis`, `data.world_ycrb` (composite inertias, world frame) and the kinematics.
 /// Checks `q`.
 ///
+/// # Errors
+/// [`SizeMismatch`](crate::Error::SizeMismatch) / [`NonFinite`](crate::Error::NonFinite) for a
+/// bad `q`; [`OutOfMemory`](crate::Error::OutOfMemory) when the n x n buffer cannot be
+/// allocated.
+///
 /// # Example
 /// ```
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
@@ -78,6 +83,10 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// Mass matrices for `N` configurations (rayon): `q` is `N x dof`, `out` is `N x dof x dof`
 /// (row-major per matrix).
+///
+/// # Errors
+/// [`SizeMismatch`](crate::Error::SizeMismatch) when `q` is not `N x dof` or `out` not
+/// `N x dof x dof`; the error of a row that fails.
 pub fn crba_batch(model: &Model, q: &[f64], out: &mut [f64]) -> Result<()> {
     let n = model.dof();
     super::batch::for_each_row(model, &[(q, n)], out, n * n, |m, d, ins, o| {

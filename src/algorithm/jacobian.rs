@@ -135,6 +135,11 @@ fn set_col(out: &mut Matrix6xX<f64>, j: usize, m: &Motion) {
 /// ancestors, the other joints keep their old values), then [`frame_jacobian_unchecked`].
 /// Checks `q`, `frame`, the size of `out`, and that no pose on the chain overflowed.
 ///
+/// # Errors
+/// [`Error::InvalidParameter`] for a frame index out of range, [`Error::SizeMismatch`] for an
+/// `out` that is not 6 x dof or a `q` of the wrong length, [`Error::NonFinite`] for a NaN or
+/// infinite `q`, [`Error::Numerical`] when a pose on the chain overflows.
+///
 /// # Example
 /// ```
 /// use denavit::algorithm::{frame_jacobian, Reference};
@@ -227,6 +232,22 @@ pub fn frame_jacobian_unchecked(
 ///
 /// Uses `d/dt S_j = V_j x S_j` for the world spatial columns, with `V_j` the spatial velocity of
 /// body `j` (world axes, about the origin); see [`frame_jacobian_dot_unchecked`].
+///
+/// # Errors
+/// As [`frame_jacobian`], and for `qdot` as for `q`.
+///
+/// # Example
+/// The planar 2R arm stretched along x, turning its first joint at 1 rad/s: the tip's velocity
+/// `[0, 2, 0]` turns, so `d/dt J[0, 0] = -2`.
+/// ```
+/// use denavit::algorithm::{frame_jacobian_dot, Reference};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let mut jd = nalgebra::Matrix6xX::zeros(model.dof());
+/// let tool = model.frame_or_ee(None).unwrap();
+/// frame_jacobian_dot(&model, &mut data, &[0.0, 0.0], &[1.0, 0.0], tool, Reference::World, &mut jd).unwrap();
+/// assert!((jd[(0, 0)] + 2.0).abs() < 1e-12);
+/// ```
 pub fn frame_jacobian_dot(
     model: &Model,
     data: &mut Data,
@@ -399,6 +420,21 @@ pub const REPRESENTATION_SINGULARITY_TOL: f64 = 1e-9;
 /// Errors with [`Error::Numerical`] at a representation singularity (`|det E| <`
 /// [`REPRESENTATION_SINGULARITY_TOL`]: pitch = +-pi/2 for rpy, b = 0 or pi for zyz), where the
 /// angle rates are undefined even though the robot itself may be far from singular.
+///
+/// # Errors
+/// As [`frame_jacobian`]; [`Error::Numerical`] at a representation singularity.
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::{analytic_jacobian, EulerConvention};
+/// let model = denavit::models::puma560().unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let mut ja = nalgebra::Matrix6xX::zeros(model.dof());
+/// let tool = model.frame_or_ee(None).unwrap();
+/// let q = [0.1, -0.4, 0.3, 0.2, 0.5, -0.1];
+/// let phi = analytic_jacobian(&model, &mut data, &q, tool, EulerConvention::Rpy, &mut ja).unwrap();
+/// assert!(phi.iter().all(|x| x.is_finite()) && ja.iter().all(|x| x.is_finite()));
+/// ```
 pub fn analytic_jacobian(
     model: &Model,
     data: &mut Data,

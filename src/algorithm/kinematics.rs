@@ -11,6 +11,10 @@ use crate::spatial::SE3;
 /// Forward kinematics of every joint: fills `data.parent_from_joint` and `data.world_from_joint`
 /// (n each). Checks `q` (dof, finite) and that no pose overflowed ([`crate::Error::Numerical`]).
 ///
+/// # Errors
+/// [`Error::SizeMismatch`](crate::Error::SizeMismatch) when `q` is not of length `dof`, [`Error::NonFinite`](crate::Error::NonFinite) for a NaN or infinite entry;
+/// [`Error::Numerical`](crate::Error::Numerical) when a pose overflows (finite but huge `q`).
+///
 /// # Example
 /// ```
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
@@ -111,6 +115,16 @@ fn is_identity(t: &SE3) -> bool {
 
 /// `world_from_frame` of frame `frame` from `data.world_from_joint` (after
 /// [`forward_kinematics`]), without touching the other frames.
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::{forward_kinematics, frame_placement};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// forward_kinematics(&model, &mut data, &[std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+/// let tip = frame_placement(&model, &data, model.frame_or_ee(None).unwrap());
+/// assert!(tip.trans.x.abs() < 1e-12 && (tip.trans.y - 2.0).abs() < 1e-12);
+/// ```
 #[inline]
 pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> SE3 {
     let f = &model.frames[frame];

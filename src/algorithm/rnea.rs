@@ -24,6 +24,10 @@ use nalgebra::DVector;
 /// `data.tau`. Also fills `data.v`, `data.a` (gravity included) and `data.f` (joint frames).
 /// Checks that `q`, `v`, `a` have `dof` finite entries.
 ///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q`, `v` or `a` is not of length `dof`, [`Error::NonFinite`] for a
+/// NaN or infinite entry.
+///
 /// # Example
 /// ```
 /// // Link 1 is a uniform 1 kg, 1 m rod and link 2 is massless; gravity acts along -y.
@@ -48,6 +52,10 @@ pub fn rnea<'a>(
 /// RNEA with external wrenches: `f_ext[i]` acts on joint `i`'s body, given in joint `i`'s frame
 /// (`[force; moment about the joint origin]`, as Pinocchio's `fext`). Returns `data.tau` (n):
 /// `D qddot + C qdot + g - sum_i J_i^T f_ext_i`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q`, `v` or `a` is not of length `dof`, [`Error::NonFinite`] for a
+/// NaN or infinite entry; [`Error::SizeMismatch`] when `f_ext` does not have one wrench per joint.
 pub fn rnea_with_external<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -65,6 +73,9 @@ pub fn rnea_with_external<'a>(
 /// Nonlinear effects `h(q, qdot) = C(q, qdot) qdot + g(q) + F(qdot)` (n; `F` the joint
 /// friction, zero unless the model has it) by the RNEA with `qddot = 0`;
 /// the result is `data.tau`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q` or `v`.
 pub fn nonlinear_effects<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -79,6 +90,18 @@ pub fn nonlinear_effects<'a>(
 
 /// Generalised gravity `g(q) = dV/dq` (n) by the RNEA with `qdot = qddot = 0`; the result is
 /// `data.tau`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`.
+///
+/// # Example
+/// ```
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let g = denavit::algorithm::gravity_torques(&model, &mut data, &[0.0, 0.0]).unwrap();
+/// let b = denavit::algorithm::rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+/// assert_eq!(g.as_slice(), b.as_slice()); // g(q) = rnea(q, 0, 0)
+/// ```
 pub fn gravity_torques<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -151,6 +174,10 @@ pub(crate) fn rnea_passes(
 
 /// Inverse dynamics for `N` rows at once (rayon, one `Data` per task): `q`, `v`, `a` are flat
 /// row-major `N x dof`, `tau` is `N x dof`. Returns the first failing row's error.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when an input is neither `N x dof` (row-major) nor one row (shared
+/// by all), or `tau` is not `N x dof`; the error of a row that fails.
 pub fn rnea_batch(model: &Model, q: &[f64], v: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
     let n = model.dof();
     super::batch::for_each_row(

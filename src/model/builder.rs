@@ -64,6 +64,10 @@ impl ModelBuilder {
 
     /// Add a joint; returns its index. `placement` is `parent_from_joint` at `q = 0`, `axis` is
     /// in the joint's frame (normalised here), `limits` are `(lower, upper)`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a parent index not yet added, an axis with no direction or
+    /// reversed / NaN / empty limits.
     pub fn add_joint(
         &mut self,
         name: &str,
@@ -169,6 +173,10 @@ impl ModelBuilder {
     }
 
     /// Add a named frame; `placement` is `joint_from_frame` (`world_from_frame` for `None`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a repeated frame name (the parent and placement are checked
+    /// by [`ModelBuilder::build`]).
     pub fn add_frame(
         &mut self,
         name: &str,
@@ -213,6 +221,11 @@ impl ModelBuilder {
     }
 
     /// Validate and return the model.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for repeated joint names, a non-finite joint or frame placement,
+    /// or an inertia that is not finite and symmetric with non-negative mass;
+    /// [`Error::UnknownFrame`] for an end-effector name that is no frame.
     pub fn build(self) -> Result<Model> {
         let mut m = self.model;
         let mut seen = std::collections::HashSet::with_capacity(m.joint_names.len());

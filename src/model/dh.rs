@@ -264,6 +264,22 @@ impl DhTable {
     /// NaN or non-positive velocity/effort limits, a non-finite base or tool; refused with
     /// [`Error::InvalidParameter`]: NaN or reversed position limits, negative mass, a non-PSD
     /// inertia.
+    ///
+    /// # Errors
+    /// As above: [`Error::DhTable`] or [`Error::InvalidParameter`], naming the link and the value.
+    ///
+    /// # Example
+    /// The planar 2R arm as a standard DH table:
+    /// ```
+    /// use denavit::{DhConvention, DhLink, DhTable};
+    /// let table = DhTable::new(DhConvention::Standard, vec![DhLink::revolute(1.0, 0.0, 0.0, 0.0), DhLink::revolute(1.0, 0.0, 0.0, 0.0)]);
+    /// let model = table.to_model("two_link").unwrap();
+    /// assert_eq!(model.dof(), 2);
+    /// let mut data = denavit::Data::new(&model);
+    /// denavit::algorithm::forward_kinematics(&model, &mut data, &[0.0, 0.0]).unwrap();
+    /// let tool = denavit::algorithm::frame_placement(&model, &data, model.frame_index("tool").unwrap());
+    /// assert!((tool.trans.x - 2.0).abs() < 1e-12);
+    /// ```
     pub fn to_model(&self, name: &str) -> Result<Model> {
         if self.links.is_empty() {
             return Err(Error::DhTable {
@@ -392,6 +408,28 @@ impl DhTable {
     }
 
     /// Parse a table from TOML text (see the module docs for the format).
+    ///
+    /// # Errors
+    /// [`Error::DhTable`] for TOML that does not parse, an unknown or missing key (`angle_unit` is
+    /// required), or a bad value.
+    ///
+    /// # Example
+    /// ```
+    /// use denavit::DhTable;
+    /// let text = r#"
+    /// angle_unit = "deg"
+    /// [[link]]
+    /// a = 0.5
+    /// alpha = 0.0
+    /// d = 0.0
+    /// theta = 0.0
+    /// joint = "revolute"
+    /// "#;
+    /// let (table, _meta) = DhTable::from_toml_str(text).unwrap();
+    /// let model = table.to_model("one_link").unwrap();
+    /// assert_eq!(model.dof(), 1);
+    /// assert!(DhTable::from_toml_str("[[link]]\na = 0.5").is_err()); // angle_unit missing
+    /// ```
     pub fn from_toml_str(s: &str) -> Result<(Self, FileMeta)> {
         let f: DhFile = toml::from_str(s).map_err(|e| Error::DhTable {
             message: format!("TOML: {e}"),
@@ -400,6 +438,9 @@ impl DhTable {
     }
 
     /// Parse a table from JSON text (see the module docs for the format).
+    ///
+    /// # Errors
+    /// As [`DhTable::from_toml_str`], for JSON.
     pub fn from_json_str(s: &str) -> Result<(Self, FileMeta)> {
         let f: DhFile = serde_json::from_str(s).map_err(|e| Error::DhTable {
             message: format!("JSON: {e}"),
@@ -408,6 +449,9 @@ impl DhTable {
     }
 
     /// Read a table file; `.json` is parsed as JSON, anything else as TOML.
+    ///
+    /// # Errors
+    /// [`Error::Io`] when the file cannot be read, then as [`DhTable::from_toml_str`].
     pub fn from_file(path: &std::path::Path) -> Result<(Self, FileMeta)> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.display().to_string(),

@@ -175,6 +175,17 @@ impl Model {
     }
 
     /// Index of the frame called `name`, or an error listing close matches.
+    ///
+    /// # Errors
+    /// [`Error::UnknownFrame`] with the closest names as suggestions.
+    ///
+    /// # Example
+    /// ```
+    /// let model = denavit::models::puma560().unwrap();
+    /// assert_eq!(model.frame_index("tool").unwrap(), model.frame_or_ee(None).unwrap());
+    /// let e = model.frame_index("tol").unwrap_err();
+    /// assert!(e.to_string().contains("tool")); // did you mean 'tool'?
+    /// ```
     pub fn frame_index(&self, name: &str) -> Result<usize> {
         self.frames
             .iter()
@@ -186,6 +197,9 @@ impl Model {
     }
 
     /// Index of the frame called `name`, or the end effector when `None`.
+    ///
+    /// # Errors
+    /// As [`Model::frame_index`].
     pub fn frame_or_ee(&self, name: Option<&str>) -> Result<usize> {
         match name {
             Some(n) => self.frame_index(n),
@@ -194,6 +208,9 @@ impl Model {
     }
 
     /// Index of the joint called `name`, or an error listing close matches.
+    ///
+    /// # Errors
+    /// [`Error::UnknownJoint`] with the closest names as suggestions.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
         self.joint_names
             .iter()
@@ -210,6 +227,18 @@ impl Model {
     }
 
     /// Set the gravity vector (world axes, m/s^2).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite component.
+    ///
+    /// # Example
+    /// ```
+    /// let mut model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+    /// model.set_gravity(nalgebra::Vector3::zeros()).unwrap(); // no gravity: g(q) = 0
+    /// let mut data = denavit::Data::new(&model);
+    /// let g = denavit::algorithm::gravity_torques(&model, &mut data, &[0.3, 0.2]).unwrap();
+    /// assert!(g.iter().all(|x| *x == 0.0));
+    /// ```
     pub fn set_gravity(&mut self, g: Vector3<f64>) -> Result<()> {
         crate::error::check_finite("gravity", g.as_slice())?;
         self.gravity = g;

@@ -65,6 +65,24 @@ pub struct UrdfOptions {
 }
 
 /// Parse URDF text into a model (default options).
+///
+/// # Errors
+/// [`Error::Urdf`] for text that is not a URDF robot (the element and attribute named where
+/// known), [`Error::UnsupportedJoint`] for joint types other than revolute, continuous,
+/// prismatic and fixed, [`Error::InvalidParameter`] for bad limits or inertias.
+///
+/// # Example
+/// ```
+/// let xml = r#"<robot name="r">
+///   <link name="base"/><link name="arm"><inertial><mass value="1"/><origin xyz="0.5 0 0"/>
+///     <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+///   <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+///     <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+/// </robot>"#;
+/// let model = denavit::model::urdf::from_str(xml).unwrap();
+/// assert_eq!(model.dof(), 1);
+/// assert!(denavit::model::urdf::from_str("<robot").is_err());
+/// ```
 pub fn from_str(xml: &str) -> Result<Model> {
     from_str_with(xml, UrdfOptions::default())
 }
@@ -79,6 +97,9 @@ pub fn from_str_with(xml: &str, options: UrdfOptions) -> Result<Model> {
 }
 
 /// Read a URDF file into a model (default options).
+///
+/// # Errors
+/// [`Error::Io`] when the path is not a readable regular file, then as [`from_str`].
 pub fn from_file(path: &std::path::Path) -> Result<Model> {
     from_file_with(path, UrdfOptions::default())
 }
