@@ -98,7 +98,7 @@ pub fn nonlinear_effects<'a>(
 /// ```
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
 /// let mut data = denavit::Data::new(&model);
-/// let g = denavit::algorithm::gravity_torques(&model, &mut data, &[0.0, 0.0]).unwrap();
+/// let g = denavit::algorithm::gravity_torques(&model, &mut data, &[0.0, 0.0]).unwrap().clone();
 /// let b = denavit::algorithm::rnea(&model, &mut data, &[0.0, 0.0], &[0.0, 0.0], &[0.0, 0.0]).unwrap();
 /// assert_eq!(g.as_slice(), b.as_slice()); // g(q) = rnea(q, 0, 0)
 /// ```

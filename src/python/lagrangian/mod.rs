@@ -38,7 +38,7 @@ fn map<'py>(
     let out_len: usize = item.iter().product();
     let batch = convert::batch_len(inputs)?;
     let (batched, n) = (batch.is_some(), batch.unwrap_or(1));
-    let mut out = convert::alloc(n.checked_mul(out_len).unwrap_or(usize::MAX), "output")?;
+    let mut out = convert::alloc(n.saturating_mul(out_len), "output")?;
     let stop = crate::parallel::Interrupt::new();
     guard(|| {
         for s in 0..n {

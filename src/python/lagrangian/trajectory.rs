@@ -115,7 +115,7 @@ impl PyJointTrajectory {
                 ));
             }
             let n = self.tr.dof();
-            let len = n.checked_mul(ts.len()).unwrap_or(usize::MAX);
+            let len = n.saturating_mul(ts.len());
             let (mut q, mut v, mut a) = (
                 convert::alloc(len, "q(t)")?,
                 convert::alloc(len, "qd(t)")?,
