@@ -260,10 +260,10 @@ pub fn reach_bound(model: &Model, frame: usize) -> (Vector3<f64>, f64) {
 /// when `None`); writes the solution (or the best pose) into `q_out` (dof). Checks every input.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a frame index out of range,
+/// [`Error::InvalidParameter`] for a frame index out of range,
 /// a target whose rotation block is not a rotation, or bad options;
-/// [`Error::SizeMismatch`](crate::Error::SizeMismatch) / [`Error::NonFinite`](crate::Error::NonFinite)
-/// for a bad `q0` or target; [`Error::Interrupted`](crate::Error::Interrupted) on Ctrl-C. Not
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`]
+/// for a bad `q0` or target; [`Error::Interrupted`] on Ctrl-C. Not
 /// finding a solution is not an error: see [`IkStatus`].
 ///
 /// # Example
@@ -778,7 +778,7 @@ pub fn check_batch(
 /// Target `i` uses random stream `i`, so results do not depend on the thread count.
 ///
 /// # Errors
-/// As [`ik`] for each target; [`Error::SizeMismatch`](crate::Error::SizeMismatch) when `q0` is
+/// As [`ik`] for each target; [`Error::SizeMismatch`] when `q0` is
 /// neither one start nor one per target.
 pub fn ik_batch(
     model: &Model,

@@ -188,7 +188,7 @@ pub struct ClosedFormResult {
 /// Which closed form applies to `model`, or an error saying why none does.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) saying why no closed form applies
+/// [`Error::InvalidParameter`] saying why no closed form applies
 /// (no DH table, or one the solvers do not cover).
 ///
 /// # Example
@@ -273,7 +273,7 @@ pub fn closed_form_solver(model: &Model) -> Result<ClosedFormSolver> {
 /// Uses `data` for the forward kinematics that checks each solution.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for a frame index out of range,
+/// [`Error::InvalidParameter`] for a frame index out of range,
 /// a frame not carried by the last joint, a target that is not a rigid transform or not finite,
 /// or a position target for an arm that needs a pose; the error of [`closed_form_solver`] for an
 /// arm without a closed form.

@@ -299,7 +299,7 @@ impl PlanarElbow {
     /// parameters filled in for the parallelogram.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad options; the system's
+    /// [`Error::InvalidParameter`] for bad options; the system's
     /// evaluation errors.
     ///
     /// # Example
@@ -404,7 +404,7 @@ impl fmt::Display for Coupling {
 /// where both are finite, else within `opts.range`.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`](crate::Error::InvalidParameter) for bad options; the errors of
+/// [`Error::InvalidParameter`] for bad options; the errors of
 /// the CRBA, Christoffel and RNEA at a sample.
 pub fn analyze_model(model: &Model, opts: &CouplingOptions) -> Result<Coupling> {
     let n = model.dof();

@@ -168,11 +168,11 @@ impl PlanarElbow {
     /// which closing the loop requires.
     ///
     /// # Errors
-    /// [`Error::SizeMismatch`](crate::Error::SizeMismatch) when a parameter vector does not have
-    /// one entry per link of the drive, [`Error::InvalidParameter`](crate::Error::InvalidParameter)
+    /// [`Error::SizeMismatch`] when a parameter vector does not have
+    /// one entry per link of the drive, [`Error::InvalidParameter`]
     /// for non-finite, negative (masses, inertias) or non-positive (lengths) values, or a
     /// parallelogram whose `l[2]` differs from `l[0]`;
-    /// [`Error::NotPositiveDefinite`](crate::Error::NotPositiveDefinite) when `D(q)` is singular
+    /// [`Error::NotPositiveDefinite`] when `D(q)` is singular
     /// (links without mass or inertia).
     ///
     /// # Example

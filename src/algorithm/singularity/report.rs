@@ -52,7 +52,8 @@ pub struct SphericalWrist {
     pub centre: Vector3<f64>,
 }
 
-/// The result of [`singularity`]. Sizes: `r` selected rows, `n = dof`, `k = min(r, n)`.
+/// The result of [`singularity`](super::singularity). Sizes: `r` selected rows, `n = dof`,
+/// `k = min(r, n)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SingularityReport {
     /// The analysed frame.
@@ -95,7 +96,8 @@ pub struct SingularityReport {
     /// (n x (n - rank)) orthonormal joint velocities that do not move the frame (including
     /// joints that do not carry it).
     pub self_motions: DMatrix<f64>,
-    /// The geometric causes at a singular configuration (empty otherwise), see [`causes`](mod@causes).
+    /// The geometric causes at a singular configuration (empty otherwise), see
+    /// [`causes`](mod@super::causes).
     pub causes: Vec<Cause>,
     /// The primary kind (the first of `kinds`, or `None`).
     pub kind: SingularityKind,

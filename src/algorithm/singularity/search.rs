@@ -104,7 +104,7 @@ fn clamp_to_limits(model: &Model, q: &mut [f64]) {
 /// singular by the report's tolerance; a local minimum that is not singular is returned as is.
 ///
 /// # Errors
-/// As [`singularity`](super::singularity); [`Error::InvalidParameter`](crate::Error::InvalidParameter)
+/// As [`singularity`]; [`Error::InvalidParameter`](crate::Error::InvalidParameter)
 /// for bad options.
 ///
 /// # Example
