@@ -83,4 +83,21 @@ def by_name(name: str) -> Robot:
     return Robot.builtin(name)
 
 
-__all__ = ["NAMES", "cartesian", "elbow_spherical_wrist", "puma560", "stanford", "ur5", "planar_2r", "planar_elbow", "by_name"]
+# one function per built-in robot, named as in the Rust table (denavit::models::BUILTINS)
+__all__ = ["NAMES", *NAMES, "planar_elbow", "by_name"]
+
+
+def _default(name: str):
+    def build() -> Robot:
+        return Robot.builtin(name)
+
+    build.__name__ = build.__qualname__ = name
+    build.__doc__ = f"The built-in robot {name!r} with default parameters (``Robot.builtin({name!r})``)."
+    return build
+
+
+# a robot added to the Rust table without a function above (one with parameters) still gets one
+for _name in NAMES:
+    if not callable(globals().get(_name)):
+        globals()[_name] = _default(_name)
+del _name

@@ -32,27 +32,71 @@ fn cylinder(m: f64, r: f64, l: f64, axis: usize) -> Matrix3<f64> {
     diag(d[0], d[1], d[2])
 }
 
-/// The names accepted by [`by_name`] (and by the CLI).
-pub const NAMES: [&str; 6] = [
-    "cartesian",
-    "elbow_spherical_wrist",
-    "puma560",
-    "stanford",
-    "ur5",
-    "planar_2r",
+/// One built-in robot: its name, the other names it answers to, and how to build it with
+/// default parameters.
+#[derive(Debug, Clone, Copy)]
+pub struct Builtin {
+    /// The canonical name (in [`NAMES`]).
+    pub name: &'static str,
+    /// Other accepted spellings (after lower-casing and `-` to `_`).
+    pub aliases: &'static [&'static str],
+    /// The model with default parameters.
+    pub build: fn() -> Result<Model>,
+}
+
+/// The built-in robots, listed once: [`NAMES`], [`by_name`], the Python `BUILTIN_NAMES`,
+/// `Robot.builtin` and `denavit.models` all derive from this table.
+pub const BUILTINS: [Builtin; 6] = [
+    Builtin {
+        name: "cartesian",
+        aliases: &["ppp"],
+        build: cartesian,
+    },
+    Builtin {
+        name: "elbow_spherical_wrist",
+        aliases: &["notes6"],
+        build: || elbow_spherical_wrist(0.4, 0.4, 0.35, 0.1),
+    },
+    Builtin {
+        name: "puma560",
+        aliases: &["puma"],
+        build: puma560,
+    },
+    Builtin {
+        name: "stanford",
+        aliases: &[],
+        build: stanford,
+    },
+    Builtin {
+        name: "ur5",
+        aliases: &[],
+        build: ur5,
+    },
+    Builtin {
+        name: "planar_2r",
+        aliases: &["planar2r", "2r"],
+        build: || planar_2r(1.0, 1.0, 1.0, 1.0),
+    },
 ];
 
-/// A built-in robot by name, with default parameters.
+/// The names accepted by [`by_name`] (and by the CLI), from [`BUILTINS`].
+pub const NAMES: [&str; BUILTINS.len()] = {
+    let mut out = [""; BUILTINS.len()];
+    let mut i = 0;
+    while i < BUILTINS.len() {
+        out[i] = BUILTINS[i].name;
+        i += 1;
+    }
+    out
+};
+
+/// A built-in robot by name or alias (case-insensitive, `-` as `_`), with default parameters.
 pub fn by_name(name: &str) -> Option<Result<Model>> {
-    Some(match name.to_ascii_lowercase().replace('-', "_").as_str() {
-        "cartesian" | "ppp" => cartesian(),
-        "elbow_spherical_wrist" | "notes6" => elbow_spherical_wrist(0.4, 0.4, 0.35, 0.1),
-        "puma560" | "puma" => puma560(),
-        "stanford" => stanford(),
-        "ur5" => ur5(),
-        "planar_2r" | "planar2r" | "2r" => planar_2r(1.0, 1.0, 1.0, 1.0),
-        _ => return None,
-    })
+    let key = name.to_ascii_lowercase().replace('-', "_");
+    BUILTINS
+        .iter()
+        .find(|b| b.name == key || b.aliases.contains(&key.as_str()))
+        .map(|b| (b.build)())
 }
 
 /// The course notes' Cartesian (PPP) arm, example 5: standard DH
@@ -328,4 +372,25 @@ pub fn planar_2r(l1: f64, l2: f64, m1: f64, m2: f64) -> Result<Model> {
     let mut model = DhTable::new(DhConvention::Standard, links).to_model("planar_2r")?;
     model.gravity = Vector3::new(0.0, -9.81, 0.0);
     Ok(model)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_builds_and_answers_to_its_names() {
+        for b in &BUILTINS {
+            let m = (b.build)().expect(b.name);
+            assert!(m.dof() > 0, "{}", b.name);
+            for alias in std::iter::once(&b.name).chain(b.aliases) {
+                let by = by_name(alias).expect(alias).expect(alias);
+                assert_eq!(by.dof(), m.dof(), "{alias}");
+                assert_eq!(by.name, m.name, "{alias}");
+            }
+            assert!(by_name(&b.name.to_ascii_uppercase().replace('_', "-")).is_some());
+        }
+        assert!(by_name("nonesuch").is_none());
+        assert_eq!(NAMES.len(), BUILTINS.len());
+    }
 }
