@@ -121,7 +121,13 @@ fn entry_points(src: &str) -> Vec<(String, usize, usize)> {
     let m = mask(src);
     let mut out = Vec::new();
     let mut k = 0;
-    while let Some(a) = find(&m, b"#[pymethods]", k) {
+    // `#[pyo3::pymethods]`: the blocks `robot_methods!` (src/python/declare.rs) generates, so the
+    // macro's own arms are checked here; the declarations they expand are counted below
+    while let Some(a) = [&b"#[pymethods]"[..], b"#[pyo3::pymethods]"]
+        .iter()
+        .filter_map(|pat| find(&m, pat, k))
+        .min()
+    {
         let open = find(
             &m,
             b"{",
@@ -146,6 +152,25 @@ fn entry_points(src: &str) -> Vec<(String, usize, usize)> {
         }
     }
     out
+}
+
+/// Methods declared in `robot_methods! { ... }` blocks (each `array fn`, `scalar fn` or
+/// `stub "...";` declaration): guarded by construction, since every arm of the macro wraps the
+/// body in `guard` (checked as entry points of src/python/declare.rs).
+fn declared(src: &str) -> usize {
+    let m = mask(src);
+    let mut n = 0;
+    let mut k = 0;
+    while let Some(a) = find(&m, b"robot_methods! {", k) {
+        let open = a + "robot_methods! ".len();
+        let end = close(&m, open);
+        let body = String::from_utf8_lossy(&m[open..end]).to_string();
+        n += body.matches("array fn ").count() + body.matches("scalar fn ").count();
+        // `stub "...";`: the string is blanked by `mask`, the keyword is not
+        n += body.split_whitespace().filter(|w| *w == "stub").count();
+        k = end;
+    }
+    n
 }
 
 fn unguarded(src: &str) -> Vec<String> {
@@ -173,7 +198,7 @@ fn every_python_entry_point_runs_inside_guard() {
     let (mut checked, mut bad) = (0, Vec::new());
     for p in &files {
         let src = std::fs::read_to_string(p).expect("readable source");
-        checked += entry_points(&src).len();
+        checked += entry_points(&src).len() + declared(&src);
         for name in unguarded(&src) {
             bad.push(format!("{}: fn {name}", p.display()));
         }
@@ -209,4 +234,30 @@ fn not_an_entry_point() {}
     let names: Vec<String> = entry_points(src).into_iter().map(|e| e.0).collect();
     assert_eq!(names, ["a", "b", "c"]);
     assert_eq!(unguarded(src), ["b", "c"]);
+}
+
+#[test]
+fn declarations_are_counted_and_the_macro_is_scanned() {
+    let src = r##"
+robot_methods! {
+    section "x";
+    /// doc: array fn in a comment does not count
+    array fn a(q) -> |n| [n];
+    kernel |m, d, ins, out| { Ok(()) }
+    /// doc
+    scalar fn b(q);
+    kernel |m, d, ins| 1.0;
+    /// doc
+    stub "(self) -> int";
+    fn c(&self) -> PyResult<usize> { Ok(1) }
+}
+"##;
+    assert_eq!(declared(src), 3);
+    let declare = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("src/python/declare.rs"),
+    )
+    .expect("declare.rs");
+    // the macro's three arms each generate a method; all three bodies are one `guard` call
+    assert_eq!(entry_points(&declare).len(), 3);
+    assert!(unguarded(&declare).is_empty());
 }

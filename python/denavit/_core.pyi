@@ -347,13 +347,16 @@ class Robot:
     def coupling(self, samples: int = 32, tol: float = 1e-9, seed: int = 0) -> Coupling:
         """Which terms of D qdd + C qd + g couple the joints (sampled within the joint limits,
         relative tolerance tol): has_coriolis, has_centrifugal, inertia_diagonal, ..."""
+    # BEGIN GENERATED robot: from src/python/robot.rs by `python tests/python/test_stubs.py --write`
     def fk(self, q: ArrayLike, frame: Optional[str] = None, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """World pose (4, 4) of ``frame`` (default: the end effector); (N, 4, 4) for (N, dof)."""
+        """World pose (4, 4) of `frame` (default: the end effector); q of shape (N, dof) gives (N, 4, 4)."""
     def fk_all(self, q: ArrayLike) -> dict[str, FloatArray]:
-        """World pose of every frame: name -> (4, 4), or (N, 4, 4) when batched."""
+        """World pose of every frame: dict frame name -> (4, 4), or (N, 4, 4) for q of shape (N, dof)."""
     def fk_frames(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """World poses of all frames as one array (nframes, 4, 4) in frame_names order, or
-        (N, nframes, 4, 4) when batched: fk_all without the dict (the fast path)."""
+        """World poses of all frames as one array (nframes, 4, 4) in `frame_names` order, or
+        (N, nframes, 4, 4) for q of shape (N, dof): `fk_all` without the dict (the fast path,
+        like reading Pinocchio's `data.oMf` after `framesForwardKinematics`)."""
+    # END GENERATED robot
     @property
     def frame_parents(self) -> list[int]:
         """The joint carrying each frame (index into joint_names), -1 for world-fixed frames."""
@@ -365,45 +368,28 @@ class Robot:
     def symbolic(self, numeric: bool = False, symbols: Iterable[str] = ..., frame: Optional[str] = None) -> Any:
         """Symbolic A_i, T_0^i and J(q) in the notes' shorthand (a ``denavit.symbolic.SymbolicRobot``;
         needs sympy). Defined in Python (``denavit/__init__.py``), attached to this class."""
+    # BEGIN GENERATED interop: from src/python/interop.rs by `python tests/python/test_stubs.py --write`
     def to_parts(self) -> dict[str, Any]:
-        """The model as plain values (the keyword arguments of ``from_parts``): per joint
-        ``joint_names``, ``joint_types``, ``joint_axes`` (dof, 3), ``parents`` (-1: world),
-        ``joint_placements`` (dof, 4, 4) parent_from_joint at q = 0, ``masses`` (dof,), ``coms``
-        (dof, 3) and ``inertias`` (dof, 3, 3) about the centre of mass in the joint frame, four
-        limit arrays (+-inf: none); per frame ``frame_names``, ``frame_parents``,
-        ``frame_placements`` (nframes, 4, 4) joint_from_frame, ``frame_kinds``; ``name``,
-        ``end_effector``, ``gravity``, ``mimics``, ``warnings``; the actuator terms ``armature``
-        (dof,), ``viscous_friction`` (dof,), ``coulomb_friction`` (dof, 2)."""
+        """The model as plain values: a dict whose keys are `from_parts`' arguments.
+
+        Joints (n, in `q` order): `joint_names`, `joint_types`, `joint_axes` (n, 3) in the joint
+        frame, `parents` (-1: world), `joint_placements` (n, 4, 4) `parent_from_joint` at q = 0,
+        `masses` (n,), `coms` (n, 3) and `inertias` (n, 3, 3) about the centre of mass, both in the
+        joint frame (welded links merged), limits (n,) each (+-inf when none). Frames:
+        `frame_names`, `frame_parents` (-1: world), `frame_placements` (nframes, 4, 4)
+        `joint_from_frame`, `frame_kinds` ("base", "link", "tool"). Also `name`, `end_effector`,
+        `gravity` (3,), `mimics` [(joint, mimicked, multiplier, offset)], `warnings`, and the
+        actuator terms `armature` (n,), `viscous_friction` (n,), `coulomb_friction` (n, 2)."""
     @staticmethod
-    def from_parts(
-        *,
-        name: str,
-        joint_names: Sequence[str],
-        joint_types: Sequence[str],
-        joint_axes: ArrayLike,
-        parents: Sequence[int],
-        joint_placements: ArrayLike,
-        masses: ArrayLike,
-        coms: ArrayLike,
-        inertias: ArrayLike,
-        lower_limits: ArrayLike,
-        upper_limits: ArrayLike,
-        velocity_limits: ArrayLike,
-        effort_limits: ArrayLike,
-        frame_names: Sequence[str],
-        frame_parents: Sequence[int],
-        frame_placements: ArrayLike,
-        frame_kinds: Sequence[str],
-        end_effector: Optional[str] = None,
-        gravity: Optional[ArrayLike] = None,
-        mimics: Sequence[tuple[str, str, float, float]] = ...,
-        warnings: Sequence[str] = ...,
-        armature: Optional[ArrayLike] = None,
-        viscous_friction: Optional[ArrayLike] = None,
-        coulomb_friction: Optional[ArrayLike] = None,
-    ) -> Robot:
-        """A robot from plain values (``to_parts``' keys), every number kept exactly; joints
-        parents first, placements rigid, inertias checked as for a URDF."""
+    def from_parts(*, name: str, joint_names: Sequence[str], joint_types: Sequence[str], joint_axes: ArrayLike, parents: Sequence[int], joint_placements: ArrayLike, masses: ArrayLike, coms: ArrayLike, inertias: ArrayLike, lower_limits: ArrayLike, upper_limits: ArrayLike, velocity_limits: ArrayLike, effort_limits: ArrayLike, frame_names: Sequence[str], frame_parents: Sequence[int], frame_placements: ArrayLike, frame_kinds: Sequence[str], end_effector: Optional[str] = None, gravity: Optional[ArrayLike] = None, mimics: Sequence[tuple[str, str, float, float]] = ..., warnings: Sequence[str] = ..., armature: Optional[ArrayLike] = None, viscous_friction: Optional[ArrayLike] = None, coulomb_friction: Optional[ArrayLike] = None) -> Robot:
+        """A robot from plain values (the keys of `to_parts`); every number is kept exactly.
+
+        Joints must come parents first (`parents[i] < i`); axes are normalised; placements must
+        be rigid transforms (to 1e-9); inertias are checked as for a URDF (finite, symmetric,
+        non-negative mass; physically inconsistent ones are accepted with a note in `warnings`).
+        `armature`, `viscous_friction`, `coulomb_friction`: as the properties of that name
+        (default zero)."""
+    # END GENERATED interop
     def to_pinocchio(self) -> Any:
         """The robot as a ``pinocchio.Model`` (same joints in the same order, placements,
         inertias, limits, gravity, every frame; needs ``pin``). Defined in
@@ -424,62 +410,61 @@ class Robot:
     def from_bytes(data: bytes) -> Robot:
         """A robot from ``to_bytes()`` output; corrupt or foreign bytes raise InvalidParameterError."""
     def __reduce__(self) -> tuple[Any, tuple[bytes]]: ...
+    # BEGIN GENERATED export: from src/python/export.rs by `python tests/python/test_stubs.py --write`
     def to_urdf(self, path: Union[str, PathLike[str], None] = None) -> str:
-        """The robot as URDF text (also written to ``path`` when given). Moving links' frames are
-        their joint frames and carry the inertias; other frames are massless links on fixed
-        joints. Reading it back gives the same kinematics and dynamics to ~1e-15."""
+        """The robot as URDF text; also written to `path` when given.
+
+        Moving links' frames are their joint frames and carry the inertias; every other frame
+        (DH link frames, tool, welded URDF links) is a massless link on a fixed joint. Reading
+        the text back (`Robot.from_urdf_string`, Pinocchio, MuJoCo) gives the same kinematics and
+        dynamics to ~1e-15. Gravity and the DH table are recorded in comments only."""
+    # END GENERATED export
     # --- dynamics (D(q) qddot + C(q, qdot) qdot + g(q) = tau); (N, dof) batches broadcast ---
-    def inverse_dynamics(
-        self,
-        q: ArrayLike,
-        v: ArrayLike,
-        a: ArrayLike,
-        f_ext: Optional[ArrayLike] = None,
-        *,
-        wrenches: Optional[dict[str, ArrayLike]] = None,
-        wrench_reference: str = "world",
-        out: Optional[FloatArray] = None,
-    ) -> FloatArray:
-        """Recursive Newton-Euler: tau = D a + C v + g + armature a + F(v) - sum_i J_i^T f_ext_i
-        - sum_k J_k^T w_k, (dof,) or (N, dof); F(v) = viscous v + Coulomb(sign v).
-        ``f_ext``: one wrench [force; moment] per joint body in that joint's frame (moment about
-        the joint origin, as Pinocchio's fext), shape (dof, 6) or (N, dof, 6).
-        ``wrenches``: {frame name: w}, w = [force; moment about the frame origin] (6,) or (N, 6)
-        that the environment applies on the robot, in world axes (``wrench_reference="world"``),
-        the frame's axes ("local") or world axes about the world origin ("spatial"); J_k is
-        the frame Jacobian in that reference. ``f_ext`` and ``wrenches`` add."""
+    # BEGIN GENERATED dynamics: from src/python/dynamics.rs by `python tests/python/test_stubs.py --write`
+    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, f_ext: Optional[ArrayLike] = None, *, wrenches: Optional[dict[str, ArrayLike]] = None, wrench_reference: str = "world", out: Optional[FloatArray] = None) -> FloatArray:
+        """Inverse dynamics by the recursive Newton-Euler algorithm:
+        `tau = D(q) a + C(q, v) v + g(q) + tau_act(v, a) - sum_i J_i^T f_ext_i - sum_k J_k^T w_k`,
+        shape (dof,) or (N, dof). `tau_act = armature a + viscous v + Coulomb(sign v)` (zero
+        unless the robot has actuators). `f_ext` (optional) is one wrench `[force; moment]` per
+        joint body, in that joint's frame (moment about the joint origin, as Pinocchio's
+        `fext`), shape (dof, 6) or (N, dof, 6). `wrenches` (optional) is `{frame name: w}`, `w`
+        = `[force; moment about the frame's origin]` (6,) or (N, 6) that the environment applies
+        on the robot, in world axes (`wrench_reference="world"`), the frame's own axes
+        (`"local"`) or world axes about the world origin (`"spatial"`), `J_k` the frame Jacobian
+        in the same reference. Both may be given; they add."""
     def mass_matrix(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Mass matrix D(q) + diag(armature) by the composite rigid-body algorithm, (dof, dof)
-        or (N, dof, dof)."""
-    def forward_dynamics(
-        self,
-        q: ArrayLike,
-        v: ArrayLike,
-        tau: ArrayLike,
-        f_ext: Optional[ArrayLike] = None,
-        *,
-        wrenches: Optional[dict[str, ArrayLike]] = None,
-        wrench_reference: str = "world",
-        out: Optional[FloatArray] = None,
-    ) -> FloatArray:
-        """Articulated-body algorithm, the exact inverse of inverse_dynamics:
-        qddot = (D + diag(armature))^-1 (tau - C v - g - F(v) + sum_i J_i^T f_ext_i
-        + sum_k J_k^T w_k). Raises NotPositiveDefiniteError when D(q) is singular (massless
-        chain)."""
+        """Joint-space mass matrix `D(q) + diag(armature)` by the composite rigid-body algorithm,
+        (dof, dof) or (N, dof, dof); symmetric, both triangles filled."""
+    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, f_ext: Optional[ArrayLike] = None, *, wrenches: Optional[dict[str, ArrayLike]] = None, wrench_reference: str = "world", out: Optional[FloatArray] = None) -> FloatArray:
+        """Forward dynamics by the articulated-body algorithm:
+        `qddot = (D + diag(armature))^-1 (tau - C v - g - F(v) + sum_i J_i^T f_ext_i +
+        sum_k J_k^T w_k)`, (dof,) or (N, dof): the exact inverse of `inverse_dynamics`. Raises
+        NotPositiveDefiniteError when D(q) is singular (a massless chain). `f_ext`, `wrenches`,
+        `wrench_reference` as in `inverse_dynamics`."""
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """C(q, v) v + g(q) + F(v) (friction included), (dof,) or (N, dof)."""
+        """Nonlinear effects `C(q, v) v + g(q) + F(v)` (friction included: RNEA with zero
+        acceleration), (dof,) or (N, dof)."""
     def gravity_torques(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """g(q) = dV/dq, (dof,) or (N, dof)."""
+        """Generalised gravity `g(q) = dV/dq` (the torques that hold the robot still), (dof,) or
+        (N, dof)."""
     def coriolis_matrix(self, q: ArrayLike, v: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Christoffel-consistent C(q, v): C[k, j] = sum_i c[i, j, k] v[i], Ddot - 2C skew;
-        (dof, dof) or (N, dof, dof)."""
+        """The Christoffel-consistent Coriolis matrix `C(q, v)`, `C[k, j] = sum_i c[i, j, k] v[i]`,
+        so that `Ddot - 2 C` is skew-symmetric; (dof, dof) or (N, dof, dof)."""
     def christoffel(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """c[i, j, k] = 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k) (0-based), analytic;
-        (dof, dof, dof) or (N, dof, dof, dof)."""
+        """Christoffel symbols of the first kind, `c[i, j, k] = c_ijk =
+        1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k)` (0-based, the notes' index order),
+        from the analytic derivative of the CRBA (no differencing); (dof, dof, dof) or
+        (N, dof, dof, dof)."""
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> Any:
-        """1/2 v^T M v in J with M = mass_matrix(q) (armature included): a float, or (N,) when batched."""
+        """Kinetic energy `1/2 v^T (D(q) + diag(armature)) v` (the rotors included, as
+        `mass_matrix`), J: a float, or (N,) for batches."""
     def potential_energy(self, q: ArrayLike) -> Any:
-        """V(q) = -sum_i m_i g . c_i in J (zero with every centre of mass at z = 0): a float, or (N,)."""
+        """Potential energy `V(q) = -sum_i m_i g . c_i` (world centres of mass; zero at z = 0 for
+        the default gravity), J: a float, or (N,) for batches."""
+    def center_of_mass(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
+        """Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
+        to the world are not included. Raises NumericalError for a robot without mass."""
+    # END GENERATED dynamics
     def inverse_dynamics_derivatives(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Analytic (dtau_dq, dtau_dv, dtau_da) of inverse dynamics (gravity included, as
         Pinocchio's computeRNEADerivatives); each (dof, dof) or (N, dof, dof); dtau_da = D(q)."""
@@ -498,92 +483,76 @@ class Robot:
         actuator terms (armature, friction: known, not identified) subtracted from tau first, by least
         squares on the stacked regressor (QR with column pivoting; columns with |R_kk| <=
         rank_tolerance |R_00| are dependent)."""
-    def center_of_mass(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
-        """World centre of mass of the moving links, (3,) or (N, 3). NumericalError without mass."""
 
     # --- velocity kinematics and singularities ([v; w] = J(q) qdot) ---
+    # BEGIN GENERATED jacobian: from src/python/jacobian.rs by `python tests/python/test_stubs.py --write`
     def jacobian(self, q: ArrayLike, frame: Optional[str] = None, reference: str = "world", *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Geometric Jacobian (6, dof) of ``frame`` (default: the end effector), rows [linear;
-        angular], columns of joints that do not carry the frame zero; (N, 6, dof) for (N, dof).
-        ``reference``: "world" (velocity of the frame origin and angular velocity, world axes;
-        the notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same twist in the frame's
-        axes, Pinocchio LOCAL) or "spatial" (linear part = velocity of the body point at the world
-        origin, world axes, Pinocchio WORLD)."""
+        """Geometric Jacobian (6, dof) of `frame` (default: the end effector), rows [linear; angular],
+        in `reference`: "world" (frame-origin velocity and angular velocity in world axes; the
+        notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same in the frame's axes,
+        Pinocchio LOCAL) or "spatial" (velocity of the point at the world origin, Pinocchio
+        WORLD). q of shape (N, dof) gives (N, 6, dof)."""
     def jacobian_dot(self, q: ArrayLike, qdot: ArrayLike, frame: Optional[str] = None, reference: str = "world", *, out: Optional[FloatArray] = None) -> FloatArray:
-        """dJ/dt at (q, qdot), (6, dof) or (N, 6, dof), in the references of ``jacobian``."""
+        """Time derivative of the Jacobian, dJ/dt (6, dof), at (q, qdot), same references as
+        `jacobian`; batched over (N, dof)."""
     def analytic_jacobian(self, q: ArrayLike, frame: Optional[str] = None, representation: str = "rpy", *, out: Optional[FloatArray] = None) -> FloatArray:
-        """Analytic Jacobian (6, dof): rows d/dt of the frame origin (world) and of the angles
-        ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz": R = Rz(a) Ry(b) Rz(c)). Raises
-        NumericalError at a representation singularity (pitch = +-pi/2; b = 0 or pi)."""
-    def manipulability(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
-                       method: str = "yoshikawa") -> Any:
-        """Manipulability of the ``axes`` rows of the world Jacobian ("all", "position",
-        "orientation" or row indices 0-5) by the Robotics Toolbox's ``method``: "yoshikawa"
+        """Analytic Jacobian (6, dof): rows d/dt of the frame origin (world) and of the orientation
+        angles of `representation` ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz":
+        R = Rz(a) Ry(b) Rz(c)). Raises NumericalError at a representation singularity (pitch =
+        +-pi/2 for rpy, b = 0 or pi for zyz). Batched over (N, dof)."""
+    def manipulability(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, method: str = "yoshikawa") -> Any:
+        """Manipulability of the `axes` rows ("all", "position", "orientation" or a list of rows)
+        of the world Jacobian by `method` (the Robotics Toolbox's definitions): "yoshikawa"
         sqrt(det(J J^T)) (the product of the singular values; sqrt(det(J^T J)) when there are
-        fewer joints than rows, where the Toolbox gives 0), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min, "asada"
-        lambda_min / lambda_max of (J^+T M J^+) on the rows (0 when rank J < 6). A float, or
-        (N,) when batched."""
+        fewer joints than rows, where the Toolbox gives 0), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min,
+        "asada" lambda_min / lambda_max of (J^+T M J^+) on the rows; a float, or (N,) for q
+        (N, dof)."""
+    def singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, tol: Optional[float] = None) -> Any:
+        """Singularity report at a configuration q (dof,): singular values (descending), rank
+        with the tolerance used (default 1e-8 * sigma_max), is_singular, manipulability,
+        condition number, lost directions, self-motions and the kind. `axes` selects task rows:
+        "all", "position", "orientation" or a list of row indices (0-2 linear, 3-5 angular).
+        For q (N, dof): a list of N reports, computed in parallel with the GIL released."""
+    def find_singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, tol: Optional[float] = None, max_iterations: int = 200, max_step: float = 0.3) -> dict[str, Any]:
+        """Singularity search from q: a nearby configuration within the joint limits minimising
+        the smallest singular value of the `axes` rows. Returns a dict with `q`, `sigma_min`,
+        `iterations`, `converged` (singular by the report's tolerance) and `report`."""
+    def manipulability_scan(self, q: ArrayLike, joints: Sequence[Union[int, str]], grid: int = 50, ranges: Optional[Sequence[tuple[float, float]]] = None, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, progress: Optional[Any] = None) -> dict[str, Any]:
+        """Manipulability scan over a grid of one or two joints (names or indices), the others
+        fixed at q. `ranges` [(lo, hi), ...] defaults to the joint limits ([-pi, pi] or [-1, 1] m
+        where unlimited). `progress(done, total)` is called after each grid row (GIL held; the
+        scan itself runs without it); an exception it raises stops the scan and propagates, as
+        does Ctrl-C. Returns a dict:
+        `joints` (names), `values` (list of (grid,) arrays), `manipulability` and
+        `inverse_condition` ((grid,) or (grid, grid), first joint along axis 0), `loci`
+        ((L, njoints) singular configurations found on the grid lines)."""
+    # END GENERATED jacobian
+    # BEGIN GENERATED singularity: from src/python/singularity.rs by `python tests/python/test_stubs.py --write`
     def operational_space_inertia(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray:
-        """(J M^-1 J^T)^-1, (6, 6) world axes at the frame origin (pseudo-inverse, eigenvalues
-        below 1e-10 of the largest dropped, at singularities); (N, 6, 6) when batched."""
-    def singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
-                    tol: Optional[float] = None) -> Any:
-        """Singularity report (a ``SingularityReport``) at one q (dof,); for q (N, dof) a list of
-        N reports (computed in parallel, GIL released; [] for N = 0). ``tol``: absolute rank
-        tolerance (default ``DEFAULT_RELATIVE_TOL * sigma_max`` = 1e-8 sigma_max). ``axes`` as in
-        ``manipulability`` (use [0, 1] or "position" for a planar arm)."""
-    def find_singularity(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None,
-                         tol: Optional[float] = None, max_iterations: int = 200, max_step: float = 0.3) -> dict[str, Any]:
-        """From q, a nearby singular configuration within the joint limits (Newton steps that drive
-        the smallest singular value to zero). Returns {"q", "sigma_min", "iterations",
-        "converged", "report"}; converged is False at a non-singular local minimum."""
-    def manipulability_scan(self, q: ArrayLike, joints: Sequence[Union[int, str]], grid: int = 50,
-                            ranges: Optional[Sequence[tuple[float, float]]] = None, frame: Optional[str] = None,
-                            axes: Union[str, Sequence[int], None] = None, progress: Optional[Any] = None) -> dict[str, Any]:
-        """Manipulability over a grid of one or two joints (0-based indices or names), the others at
-        q. Returns {"joints", "values" (list of (grid,)), "manipulability" and "inverse_condition"
-        ((grid,) or (grid, grid), first joint on axis 0), "loci" ((L, len(joints)) singular
-        configurations found on the grid lines)}. ``progress(done, total)`` after each grid row,
-        on the calling thread (the scan itself releases the GIL); an exception it raises stops
-        the scan and propagates, as does Ctrl-C."""
+        """Operational-space inertia (J M^-1 J^T)^-1, (6, 6) world axes at the frame origin, rows
+        [linear; angular]; the pseudo-inverse (eigenvalues below 1e-10 of the largest dropped)
+        at singularities. q of shape (N, dof) gives (N, 6, 6)."""
+    # END GENERATED singularity
 
     # --- inverse kinematics ---
-    def ik(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None,
-           axes: Union[str, Sequence[int], None] = None, progress: Optional[Callable[[int, int], Any]] = None,
-           *, max_iterations: int = 100, restarts: int = 50,
-           seed: int = 0, position_tolerance: float = 1e-10, orientation_tolerance: float = 1e-10,
-           tol: Optional[float] = None, respect_limits: bool = True, initial_damping: float = 1e-3,
-           unreachable_residual: float = 1e-6) -> IkResult:
-        """Numeric IK: Levenberg-Marquardt on e = [p* - p; log(R* R^T)] (world axes) with Nielsen's
-        adaptive damping, joint limits held by an active-set projection, and seeded random restarts
-        inside the limits. ``target``: a (4, 4) pose, an object with a 4x4 ``.A`` (spatialmath
-        SE3), a (3,) position with ``axes="position"``; a stack (N, 4, 4) / (N, 3) is solved in
-        parallel with the GIL released and gives arrays. ``q0``: (dof,) or (N, dof); None starts
-        at random. ``axes``: "all", "position", "orientation" or rows 0-5 of [x, y, z, rx, ry, rz].
-        None means "all". ``tol`` sets both tolerances. Status "unreachable" when the target is beyond the reach
-        bound or every attempt ends at a least-squares minimum with residual > unreachable_residual
-        (q is then the best least-squares pose); "singular" when the best pose is within that
-        residual at a singular Jacobian; never success unless converged. ``progress(done,
-        total)``: for a stack, called on the calling thread after each chunk of targets (10 to
-        100 calls for N >= 10; counts increasing, the last one N; once (0, 0) for N = 0); an
-        exception it raises stops the solve and propagates, as does Ctrl-C. Results do not
-        depend on it."""
-    def ik_all(
-        self,
-        target: Any,
-        frame: Optional[str] = None,
-        locked: Optional[dict[Union[str, int], float]] = None,
-        q_rest: Optional[ArrayLike] = None,
-    ) -> IkSolutions:
-        """Every closed-form IK solution of ``frame`` (default: the end effector). A six-joint
-        chain (root to ``frame``, after ``locked={name or index: value}`` fixes joints of longer
-        chains) is solved from its geometry, the joint axes as lines in space, whatever the model
-        was loaded from (standard or modified DH, URDF): a spherical wrist at either end
-        ("spherical_wrist", revolute or prismatic third joint) or three parallel axes
-        ("three_parallel", the UR family). Joints off the chain take ``q_rest`` (default zeros).
-        PPP and planar 2R models keep their DH closed forms ("cartesian", "planar_2r"; a (3,)
-        position target is accepted there). InvalidParameterError when no closed form applies,
-        naming the geometry, or naming the joints to lock."""
+    # BEGIN GENERATED ik: from src/python/ik.rs by `python tests/python/test_stubs.py --write`
+    def ik(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, progress: Optional[Callable[[int, int], Any]] = None, *, max_iterations: int = 100, restarts: int = 50, seed: int = 0, position_tolerance: float = 1e-10, orientation_tolerance: float = 1e-10, tol: Optional[float] = None, respect_limits: bool = True, initial_damping: float = 1e-3, unreachable_residual: float = 1e-6) -> IkResult:
+        """Numeric inverse kinematics (Levenberg-Marquardt with adaptive damping, joint limits and
+        seeded random restarts). `target`: a (4, 4) pose, an object with a 4x4 `.A`
+        (spatialmath SE3), a (3,) position with `axes="position"`, or a stack (N, 4, 4) / (N, 3)
+        solved in parallel with the GIL released. `q0`: (dof,) or (N, dof) starts; None starts at
+        random. `progress(done, total)`: for a stack, called on the calling thread (GIL held)
+        after each chunk of targets (10 to 100 reports for N >= 10), counts increasing to N; an
+        exception it raises stops the solve and propagates (as does Ctrl-C). Options (keywords):
+        max_iterations=100,
+        restarts=50, seed=0, position_tolerance=1e-10, orientation_tolerance=1e-10 (or tol=...),
+        respect_limits=True, initial_damping=1e-3, unreachable_residual=1e-6."""
+    def ik_all(self, target: Any, frame: Optional[str] = None, locked: Optional[dict[Union[str, int], float]] = None, q_rest: Optional[ArrayLike] = None) -> IkSolutions:
+        """Every closed-form IK solution of `frame` (default: the end effector) for `target`: a (4, 4)
+        pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. Six-joint
+        chains are solved from their geometry (`ik_geo`); `locked={name or index: value}` fixes
+        chain joints until six remain, `q_rest` gives the joints off the chain."""
+    # END GENERATED ik
 
 
 @final
@@ -704,6 +673,9 @@ def model_ur5() -> Robot: ...
 def model_planar_2r(l1: float, l2: float, m1: float, m2: float) -> Robot: ...
 def _robot_from_bytes(data: bytes) -> Robot:
     """Unpickle a Robot (the callable Robot.__reduce__ names)."""
+def __stub_entries__() -> list[tuple[str, str, str, str, str, str]]:
+    """The generated entries of this stub, one (class, section, decorators, name, signature,
+    doc) per method declared with ``robot_methods!`` (tests/python/test_stubs.py checks them)."""
 def _panic_next_guard(armed: bool = True) -> None:
     """Test hook: the next call into the compiled core on this thread panics inside its guard
     (so it raises DenavitError "internal error"); tests prove every entry point is guarded."""

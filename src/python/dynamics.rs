@@ -3,13 +3,20 @@
 //! broadcast against batched ones) and runs the Rust algorithms through `map_rows`.
 
 use super::convert::{self, Rows};
-use super::errors::{guard, DimensionError, NonFiniteError};
+use super::declare::robot_methods;
+use super::errors::{guard, DimensionError, IntoPyResult, NonFiniteError};
 use super::robot::{PyRobot, MAX_INPUTS};
 use crate::algorithm::{aba, crba, lagrange, rnea, wrench, Reference};
 use crate::{Data, Force, Model};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
+
+/// A single call's scalar result, checked as `map_rows` checks arrays.
+fn check_scalar(x: f64) -> PyResult<()> {
+    super::robot::check_no_nan(&[x], 1, false)
+}
 
 /// `f_ext` as rows of `dof * 6`: shape `(dof, 6)` (one wrench per joint body, joint frame,
 /// `[force; moment]`) or `(N, dof, 6)`.
@@ -244,7 +251,28 @@ impl PyRobot {
     where
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
-        let model = self.model();
+        self.map_joint_rows_in(py, &self.model(), named, extra, item, out, f)
+    }
+
+    /// The one row mapper of joint-space operations, with the model in hand: converts and
+    /// checks the named inputs (each `(dof,)` or `(N, dof)`), appends `extra`, and runs
+    /// [`Self::map_rows_in`] (single call on a pooled workspace, or a parallel batch with
+    /// broadcasting, rows named in errors, the GIL released, Ctrl-C, fallible output, the
+    /// NaN check); an empty `item` gives a Python float for a single call.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn map_joint_rows_in<'a, 'py, F>(
+        &self,
+        py: Python<'py>,
+        model: &Arc<Model>,
+        named: &[(&'a Bound<'py, PyAny>, &str)],
+        extra: impl IntoIterator<Item = Rows<'a>>,
+        item: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
+    {
         let n = model.dof();
         // a fixed array, not a Vec: no allocation for the inputs of a single call
         let mut rows: [Rows<'a>; MAX_INPUTS] = Default::default();
@@ -253,7 +281,7 @@ impl PyRobot {
             if k == MAX_INPUTS {
                 return Err(DimensionError::new_err("internal: too many inputs"));
             }
-            rows[k] = convert::rows(obj, what, n)?;
+            rows[k] = super::robot::joint_rows(obj, what, n)?;
             k += 1;
         }
         for e in extra {
@@ -265,12 +293,19 @@ impl PyRobot {
         }
         let rows = &rows[..k];
         let batched = rows.iter().any(|r| r.batched);
-        let r = self.map_rows_in(py, model, rows, item, out, f)?;
-        if batched || !item.is_empty() {
-            Ok(r)
-        } else {
-            r.call_method0("item")
+        if !batched && item.is_empty() {
+            // one number: a Python float straight away, no 0-d array
+            let mut x = [0.0];
+            let mut ins: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+            for (slot, r) in ins.iter_mut().zip(rows) {
+                *slot = r.row(0);
+            }
+            let ins = &ins[..k];
+            self.with_data(model, |d| f(model, d, ins, &mut x)).py()?;
+            check_scalar(x[0])?;
+            return Ok(pyo3::types::PyFloat::new(py, x[0]).into_any());
         }
+        self.map_rows_in(py, model.clone(), rows, item, out, f)
     }
 
     /// Inverse or forward dynamics with optional `f_ext` and frame `wrenches` (see
@@ -298,7 +333,10 @@ impl PyRobot {
                 })
             })?,
         };
-        let fe = self.wrenches(f_ext)?;
+        let fe = f_ext
+            .filter(|f| !f.is_none())
+            .map(|f| wrench_rows(f, n))
+            .transpose()?;
         let has_f_ext = fe.is_some();
         let (frames, frame_rows) = match frame_wrench_rows(&model, wrenches)? {
             Some((f, r)) => (f, Some(r)),
@@ -313,20 +351,13 @@ impl PyRobot {
             }
             Ok(())
         };
-        self.map_joint_rows_extra(py, inputs, extra, &[n], out, f)
-    }
-
-    /// `f_ext` as wrench rows when given (not None).
-    fn wrenches<'a>(&self, f_ext: Option<&'a Bound<'_, PyAny>>) -> PyResult<Option<Rows<'a>>> {
-        f_ext
-            .filter(|f| !f.is_none())
-            .map(|f| wrench_rows(f, self.model().dof()))
-            .transpose()
+        self.map_joint_rows_in(py, &model, inputs, extra, &[n], out, f)
     }
 }
 
-#[pymethods]
-impl PyRobot {
+robot_methods! {
+    section "dynamics";
+
     /// Inverse dynamics by the recursive Newton-Euler algorithm:
     /// `tau = D(q) a + C(q, v) v + g(q) + tau_act(v, a) - sum_i J_i^T f_ext_i - sum_k J_k^T w_k`,
     /// shape (dof,) or (N, dof). `tau_act = armature a + viscous v + Coulomb(sign v)` (zero
@@ -337,6 +368,7 @@ impl PyRobot {
     /// on the robot, in world axes (`wrench_reference="world"`), the frame's own axes
     /// (`"local"`) or world axes about the world origin (`"spatial"`), `J_k` the frame Jacobian
     /// in the same reference. Both may be given; they add.
+    stub "(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, f_ext: Optional[ArrayLike] = None, *, wrenches: Optional[dict[str, ArrayLike]] = None, wrench_reference: str = \"world\", out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, v, a, f_ext=None, *, wrenches=None, wrench_reference="world", out=None))]
     #[allow(clippy::too_many_arguments)]
     fn inverse_dynamics<'py>(
@@ -350,45 +382,18 @@ impl PyRobot {
         wrench_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let inputs = [(q, "q"), (v, "v"), (a, "a")];
-            self.dynamics(
-                py,
-                &inputs,
-                f_ext,
-                wrenches,
-                wrench_reference,
-                out,
-                wrench::Recursion::Inverse,
-            )
-        })
+        let inputs = [(q, "q"), (v, "v"), (a, "a")];
+        self.dynamics(py, &inputs, f_ext, wrenches, wrench_reference, out, wrench::Recursion::Inverse)
     }
 
-    /// Joint-space mass matrix D(q) by the composite rigid-body algorithm, (dof, dof) or
-    /// (N, dof, dof); symmetric, both triangles filled.
-    #[pyo3(signature = (q, *, out=None))]
-    fn mass_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let n = self.model().dof();
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[n, n],
-                out,
-                |m: &Model, d, ins, out| {
-                    d.ensure_square()?;
-                    crba::crba_unchecked(m, d, ins[0]);
-                    convert::write_row_major(&d.mass_matrix, out);
-                    Ok(())
-                },
-            )
-        })
+    /// Joint-space mass matrix `D(q) + diag(armature)` by the composite rigid-body algorithm,
+    /// (dof, dof) or (N, dof, dof); symmetric, both triangles filled.
+    array fn mass_matrix(q) -> |n| [n, n];
+    kernel |m, d, ins, out| {
+        d.ensure_square()?;
+        crba::crba_unchecked(m, d, ins[0]);
+        convert::write_row_major(&d.mass_matrix, out);
+        Ok(())
     }
 
     /// Forward dynamics by the articulated-body algorithm:
@@ -396,6 +401,7 @@ impl PyRobot {
     /// sum_k J_k^T w_k)`, (dof,) or (N, dof): the exact inverse of `inverse_dynamics`. Raises
     /// NotPositiveDefiniteError when D(q) is singular (a massless chain). `f_ext`, `wrenches`,
     /// `wrench_reference` as in `inverse_dynamics`.
+    stub "(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, f_ext: Optional[ArrayLike] = None, *, wrenches: Optional[dict[str, ArrayLike]] = None, wrench_reference: str = \"world\", out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, v, tau, f_ext=None, *, wrenches=None, wrench_reference="world", out=None))]
     #[allow(clippy::too_many_arguments)]
     fn forward_dynamics<'py>(
@@ -409,195 +415,65 @@ impl PyRobot {
         wrench_reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let inputs = [(q, "q"), (v, "v"), (tau, "tau")];
-            self.dynamics(
-                py,
-                &inputs,
-                f_ext,
-                wrenches,
-                wrench_reference,
-                out,
-                wrench::Recursion::Forward,
-            )
-        })
+        let inputs = [(q, "q"), (v, "v"), (tau, "tau")];
+        self.dynamics(py, &inputs, f_ext, wrenches, wrench_reference, out, wrench::Recursion::Forward)
     }
 
-    /// Nonlinear effects `C(q, v) v + g(q)` (RNEA with zero acceleration), (dof,) or (N, dof).
-    #[pyo3(signature = (q, v, *, out=None))]
-    fn nonlinear_effects<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let n = self.model().dof();
-            self.map_joint_rows(
-                py,
-                &[(q, "q"), (v, "v")],
-                None,
-                &[n],
-                out,
-                |m: &Model, d, ins, out| {
-                    rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
-                    out.copy_from_slice(d.tau.as_slice());
-                    Ok(())
-                },
-            )
-        })
+    /// Nonlinear effects `C(q, v) v + g(q) + F(v)` (friction included: RNEA with zero
+    /// acceleration), (dof,) or (N, dof).
+    array fn nonlinear_effects(q, v) -> |n| [n];
+    kernel |m, d, ins, out| {
+        rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
+        out.copy_from_slice(d.tau.as_slice());
+        Ok(())
     }
 
     /// Generalised gravity `g(q) = dV/dq` (the torques that hold the robot still), (dof,) or
     /// (N, dof).
-    #[pyo3(signature = (q, *, out=None))]
-    fn gravity_torques<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let n = self.model().dof();
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[n],
-                out,
-                |m: &Model, d, ins, out| {
-                    rnea::rnea_unchecked(m, d, ins[0], None, None, None);
-                    out.copy_from_slice(d.tau.as_slice());
-                    Ok(())
-                },
-            )
-        })
+    array fn gravity_torques(q) -> |n| [n];
+    kernel |m, d, ins, out| {
+        rnea::rnea_unchecked(m, d, ins[0], None, None, None);
+        out.copy_from_slice(d.tau.as_slice());
+        Ok(())
     }
 
     /// The Christoffel-consistent Coriolis matrix `C(q, v)`, `C[k, j] = sum_i c[i, j, k] v[i]`,
     /// so that `Ddot - 2 C` is skew-symmetric; (dof, dof) or (N, dof, dof).
-    #[pyo3(signature = (q, v, *, out=None))]
-    fn coriolis_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let n = self.model().dof();
-            self.map_joint_rows(
-                py,
-                &[(q, "q"), (v, "v")],
-                None,
-                &[n, n],
-                out,
-                |m: &Model, d, ins, out| {
-                    d.ensure_square()?;
-                    lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
-                    convert::write_row_major(&d.coriolis, out);
-                    Ok(())
-                },
-            )
-        })
+    array fn coriolis_matrix(q, v) -> |n| [n, n];
+    kernel |m, d, ins, out| {
+        d.ensure_square()?;
+        lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
+        convert::write_row_major(&d.coriolis, out);
+        Ok(())
     }
 
     /// Christoffel symbols of the first kind, `c[i, j, k] = c_ijk =
     /// 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k)` (0-based, the notes' index order),
     /// from the analytic derivative of the CRBA (no differencing); (dof, dof, dof) or
     /// (N, dof, dof, dof).
-    #[pyo3(signature = (q, *, out=None))]
-    fn christoffel<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let n = self.model().dof();
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[n, n, n],
-                out,
-                |m: &Model, d, ins, out| {
-                    lagrange::christoffel(m, d, ins[0])?;
-                    out.copy_from_slice(&d.christoffel);
-                    Ok(())
-                },
-            )
-        })
+    array fn christoffel(q) -> |n| [n, n, n];
+    kernel |m, d, ins, out| {
+        lagrange::christoffel(m, d, ins[0])?;
+        out.copy_from_slice(&d.christoffel);
+        Ok(())
     }
 
     /// Kinetic energy `1/2 v^T (D(q) + diag(armature)) v` (the rotors included, as
     /// `mass_matrix`), J: a float, or (N,) for batches.
-    fn kinetic_energy<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            self.map_joint_rows(
-                py,
-                &[(q, "q"), (v, "v")],
-                None,
-                &[],
-                None,
-                |m: &Model, d, ins, out| {
-                    out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
-                    Ok(())
-                },
-            )
-        })
-    }
+    scalar fn kinetic_energy(q, v);
+    kernel |m, d, ins| lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
 
     /// Potential energy `V(q) = -sum_i m_i g . c_i` (world centres of mass; zero at z = 0 for
     /// the default gravity), J: a float, or (N,) for batches.
-    fn potential_energy<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[],
-                None,
-                |m: &Model, d, ins, out| {
-                    out[0] = lagrange::potential_energy(m, d, ins[0])?;
-                    Ok(())
-                },
-            )
-        })
-    }
+    scalar fn potential_energy(q);
+    kernel |m, d, ins| lagrange::potential_energy(m, d, ins[0])?;
 
     /// Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
     /// to the world are not included. Raises NumericalError for a robot without mass.
-    #[pyo3(signature = (q, *, out=None))]
-    fn center_of_mass<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[3],
-                out,
-                |m: &Model, d, ins, out| {
-                    let c = lagrange::center_of_mass(m, d, ins[0])?;
-                    out.copy_from_slice(c.as_slice());
-                    Ok(())
-                },
-            )
-        })
+    array fn center_of_mass(q) -> |_n| [3];
+    kernel |m, d, ins, out| {
+        let c = lagrange::center_of_mass(m, d, ins[0])?;
+        out.copy_from_slice(c.as_slice());
+        Ok(())
     }
 }

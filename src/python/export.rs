@@ -2,34 +2,35 @@
 //! structure for drawing (`frame_parents`, `joint_poses`).
 
 use super::convert;
+use super::declare::robot_methods;
 use super::errors::{guard, IntoPyResult};
 use super::robot::PyRobot;
 use crate::algorithm::kinematics;
 use pyo3::prelude::*;
 
-#[pymethods]
-impl PyRobot {
+robot_methods! {
+    section "export";
+
     /// The robot as URDF text; also written to `path` when given.
     ///
     /// Moving links' frames are their joint frames and carry the inertias; every other frame
     /// (DH link frames, tool, welded URDF links) is a massless link on a fixed joint. Reading
     /// the text back (`Robot.from_urdf_string`, Pinocchio, MuJoCo) gives the same kinematics and
     /// dynamics to ~1e-15. Gravity and the DH table are recorded in comments only.
+    stub "(self, path: Union[str, PathLike[str], None] = None) -> str";
     #[pyo3(signature = (path=None))]
     fn to_urdf(&self, path: Option<std::path::PathBuf>) -> PyResult<String> {
-        guard(|| {
-            let model = self.model();
-            let xml = model.to_urdf().py()?;
-            if let Some(p) = path {
-                write_atomically(&p, xml.as_bytes())
-                    .map_err(|e| crate::Error::Io {
-                        path: p.display().to_string(),
-                        message: e.to_string(),
-                    })
-                    .py()?;
-            }
-            Ok(xml)
-        })
+        let model = self.model();
+        let xml = model.to_urdf().py()?;
+        if let Some(p) = path {
+            write_atomically(&p, xml.as_bytes())
+                .map_err(|e| crate::Error::Io {
+                    path: p.display().to_string(),
+                    message: e.to_string(),
+                })
+                .py()?;
+        }
+        Ok(xml)
     }
 }
 

@@ -1,7 +1,9 @@
 //! `Robot.ik` (numeric, single or batched with the GIL released) and `Robot.ik_all` (closed
 //! forms), with their result classes `IkResult` and `IkSolutions`.
 
+use super::args::Int;
 use super::convert;
+use super::declare::robot_methods;
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use super::ik_geo::PyIkFree;
 use super::robot::PyRobot;
@@ -151,9 +153,11 @@ fn parse_options(
         for (k, v) in kw.iter() {
             let key: String = k.extract()?;
             match key.as_str() {
-                "max_iterations" => o.max_iterations = v.extract()?,
-                "restarts" => o.restarts = v.extract()?,
-                "seed" => o.seed = v.extract()?,
+                "max_iterations" => {
+                    o.max_iterations = v.extract::<Int>()?.to_usize("max_iterations")?
+                }
+                "restarts" => o.restarts = v.extract::<Int>()?.to_usize("restarts")?,
+                "seed" => o.seed = v.extract::<Int>()?.to_u64("seed")?,
                 "position_tolerance" => o.position_tolerance = v.extract()?,
                 "orientation_tolerance" => o.orientation_tolerance = v.extract()?,
                 "tol" => {
@@ -322,8 +326,9 @@ fn position_only(axes: &IkAxes) -> bool {
     }
 }
 
-#[pymethods]
-impl PyRobot {
+robot_methods! {
+    section "ik";
+
     /// Numeric inverse kinematics (Levenberg-Marquardt with adaptive damping, joint limits and
     /// seeded random restarts). `target`: a (4, 4) pose, an object with a 4x4 `.A`
     /// (spatialmath SE3), a (3,) position with `axes="position"`, or a stack (N, 4, 4) / (N, 3)
@@ -334,6 +339,7 @@ impl PyRobot {
     /// max_iterations=100,
     /// restarts=50, seed=0, position_tolerance=1e-10, orientation_tolerance=1e-10 (or tol=...),
     /// respect_limits=True, initial_damping=1e-3, unreachable_residual=1e-6.
+    stub "(self, target: Any, q0: Optional[ArrayLike] = None, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, progress: Optional[Callable[[int, int], Any]] = None, *, max_iterations: int = 100, restarts: int = 50, seed: int = 0, position_tolerance: float = 1e-10, orientation_tolerance: float = 1e-10, tol: Optional[float] = None, respect_limits: bool = True, initial_damping: float = 1e-3, unreachable_residual: float = 1e-6) -> IkResult";
     #[pyo3(signature = (target, q0=None, frame=None, axes=None, progress=None, **options))]
     #[allow(clippy::too_many_arguments)]
     fn ik<'py>(
@@ -346,90 +352,88 @@ impl PyRobot {
         progress: Option<&Bound<'py, PyAny>>,
         options: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<PyIkResult> {
-        guard(|| {
-            let model = self.model();
-            let all = PyString::new(py, "all").into_any();
-            let opt = parse_options(axes.unwrap_or(&all), options)?;
-            let (targets, batched, _) = parse_targets(target, position_only(&opt.axes))?;
-            let f = model.frame_or_ee(frame).py()?;
-            let n = model.dof();
-            let starts = match q0 {
-                Some(q) if !q.is_none() => {
-                    let r = convert::rows(q, "q0", n)?;
-                    if r.batched && (!batched || r.rows != targets.len()) {
-                        return Err(DimensionError::new_err(format!(
-                            "q0: {} rows for {} targets",
-                            r.rows,
-                            targets.len()
-                        )));
-                    }
-                    Some(r.data.into_owned())
+        let model = self.model();
+        let all = PyString::new(py, "all").into_any();
+        let opt = parse_options(axes.unwrap_or(&all), options)?;
+        let (targets, batched, _) = parse_targets(target, position_only(&opt.axes))?;
+        let f = model.frame_or_ee(frame).py()?;
+        let n = model.dof();
+        let starts = match q0 {
+            Some(q) if !q.is_none() => {
+                let r = convert::rows(q, "q0", n)?;
+                if r.batched && (!batched || r.rows != targets.len()) {
+                    return Err(DimensionError::new_err(format!(
+                        "q0: {} rows for {} targets",
+                        r.rows,
+                        targets.len()
+                    )));
                 }
-                _ => None,
-            };
-            let progress = progress.filter(|p| !p.is_none());
-            if let Some(p) = progress {
-                if !p.is_callable() {
-                    return Err(InvalidParameterError::new_err(
-                        "progress must be a callable progress(done, total) or None",
-                    ));
-                }
+                Some(r.data.into_owned())
             }
-            let m: &crate::Model = &model;
-            if !batched {
-                let mut r = [self
-                    .with_data(m, |d| {
-                        crate::algorithm::ik::ik(m, d, &targets[0], starts.as_deref(), f, &opt)
-                    })
-                    .py()?];
-                let detail = py
-                    .detach(|| explain_batch(m, &targets, f, &opt, &mut r))
-                    .py()?
-                    .remove(0);
-                let [r] = r;
-                let rep = &r.report;
-                return Ok(PyIkResult {
-                    q: convert::array(py, &[n], r.q.clone())?.unbind(),
-                    success: PyBool::new(py, rep.success())
-                        .to_owned()
-                        .into_any()
-                        .unbind(),
-                    status: PyString::new(py, rep.status.as_str()).into_any().unbind(),
-                    iterations: rep.iterations.into_pyobject(py)?.into_any().unbind(),
-                    attempts: rep.attempts.into_pyobject(py)?.into_any().unbind(),
-                    position_error: PyFloat::new(py, rep.position_error).into_any().unbind(),
-                    orientation_error: PyFloat::new(py, rep.orientation_error).into_any().unbind(),
-                    detail: PyString::new(py, &detail).into_any().unbind(),
-                    batched: false,
-                });
+            _ => None,
+        };
+        let progress = progress.filter(|p| !p.is_none());
+        if let Some(p) = progress {
+            if !p.is_callable() {
+                return Err(InvalidParameterError::new_err(
+                    "progress must be a callable progress(done, total) or None",
+                ));
             }
-            let mut results = solve_batch(py, m, &targets, starts.as_deref(), f, &opt, progress)?;
-            let details = py
-                .detach(|| explain_batch(m, &targets, f, &opt, &mut results))
-                .py()?;
-            let k = results.len();
-            let q: Vec<f64> = results.iter().flat_map(|r| r.q.iter().copied()).collect();
-            let column = |x: &dyn Fn(&IkReport) -> f64| {
-                let v: Vec<f64> = results.iter().map(|r| x(&r.report)).collect();
-                v.into_pyarray(py).into_any().unbind()
-            };
-            let count = |x: &dyn Fn(&IkReport) -> usize| {
-                let v: Vec<i64> = results.iter().map(|r| x(&r.report) as i64).collect();
-                v.into_pyarray(py).into_any().unbind()
-            };
-            let success: Vec<bool> = results.iter().map(|r| r.report.success()).collect();
-            let statuses = PyList::new(py, results.iter().map(|r| r.report.status.as_str()))?;
-            Ok(PyIkResult {
-                q: convert::array(py, &[k, n], q)?.unbind(),
-                success: PyArray1::from_vec(py, success).into_any().unbind(),
-                status: statuses.into_any().unbind(),
-                iterations: count(&|r| r.iterations),
-                attempts: count(&|r| r.attempts),
-                position_error: column(&|r| r.position_error),
-                orientation_error: column(&|r| r.orientation_error),
-                detail: PyList::new(py, details)?.into_any().unbind(),
-                batched: true,
-            })
+        }
+        let m: &crate::Model = &model;
+        if !batched {
+            let mut r = [self
+                .with_data(m, |d| {
+                    crate::algorithm::ik::ik(m, d, &targets[0], starts.as_deref(), f, &opt)
+                })
+                .py()?];
+            let detail = py
+                .detach(|| explain_batch(m, &targets, f, &opt, &mut r))
+                .py()?
+                .remove(0);
+            let [r] = r;
+            let rep = &r.report;
+            return Ok(PyIkResult {
+                q: convert::array(py, &[n], r.q.clone())?.unbind(),
+                success: PyBool::new(py, rep.success())
+                    .to_owned()
+                    .into_any()
+                    .unbind(),
+                status: PyString::new(py, rep.status.as_str()).into_any().unbind(),
+                iterations: rep.iterations.into_pyobject(py)?.into_any().unbind(),
+                attempts: rep.attempts.into_pyobject(py)?.into_any().unbind(),
+                position_error: PyFloat::new(py, rep.position_error).into_any().unbind(),
+                orientation_error: PyFloat::new(py, rep.orientation_error).into_any().unbind(),
+                detail: PyString::new(py, &detail).into_any().unbind(),
+                batched: false,
+            });
+        }
+        let mut results = solve_batch(py, m, &targets, starts.as_deref(), f, &opt, progress)?;
+        let details = py
+            .detach(|| explain_batch(m, &targets, f, &opt, &mut results))
+            .py()?;
+        let k = results.len();
+        let q: Vec<f64> = results.iter().flat_map(|r| r.q.iter().copied()).collect();
+        let column = |x: &dyn Fn(&IkReport) -> f64| {
+            let v: Vec<f64> = results.iter().map(|r| x(&r.report)).collect();
+            v.into_pyarray(py).into_any().unbind()
+        };
+        let count = |x: &dyn Fn(&IkReport) -> usize| {
+            let v: Vec<i64> = results.iter().map(|r| x(&r.report) as i64).collect();
+            v.into_pyarray(py).into_any().unbind()
+        };
+        let success: Vec<bool> = results.iter().map(|r| r.report.success()).collect();
+        let statuses = PyList::new(py, results.iter().map(|r| r.report.status.as_str()))?;
+        Ok(PyIkResult {
+            q: convert::array(py, &[k, n], q)?.unbind(),
+            success: PyArray1::from_vec(py, success).into_any().unbind(),
+            status: statuses.into_any().unbind(),
+            iterations: count(&|r| r.iterations),
+            attempts: count(&|r| r.attempts),
+            position_error: column(&|r| r.position_error),
+            orientation_error: column(&|r| r.orientation_error),
+            detail: PyList::new(py, details)?.into_any().unbind(),
+            batched: true,
         })
     }
 
@@ -437,6 +441,7 @@ impl PyRobot {
     /// pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. Six-joint
     /// chains are solved from their geometry (`ik_geo`); `locked={name or index: value}` fixes
     /// chain joints until six remain, `q_rest` gives the joints off the chain.
+    stub "(self, target: Any, frame: Optional[str] = None, locked: Optional[dict[Union[str, int], float]] = None, q_rest: Optional[ArrayLike] = None) -> IkSolutions";
     #[pyo3(signature = (target, frame=None, locked=None, q_rest=None))]
     fn ik_all<'py>(
         &self,
@@ -446,56 +451,54 @@ impl PyRobot {
         locked: Option<&Bound<'py, PyDict>>,
         q_rest: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<PyIkSolutions> {
-        guard(|| {
-            let model = self.model();
-            let (t, batched, is_position) = parse_targets(target, true)?;
-            if batched {
-                return Err(DimensionError::new_err(
-                    "ik_all takes one target; loop over a stack",
-                ));
-            }
-            let f = model.frame_or_ee(frame).py()?;
-            let dh_form = model.dof() <= 3
-                && matches!(
-                    closed_form_solver(&model),
-                    Ok(ClosedFormSolver::Cartesian | ClosedFormSolver::Planar2R)
-                );
-            if !dh_form && !is_position {
-                let opts = super::ik_geo::options(&model, locked, q_rest)?;
-                return self.with_data(&model, |d| {
-                    super::ik_geo::solve(py, &model, d, &t[0], f, &opts)
-                });
-            }
-            if locked.is_some() || q_rest.is_some() {
-                return Err(InvalidParameterError::new_err(
-                    "locked= and q_rest= apply to six-joint chains solved from their geometry",
-                ));
-            }
-            let goal = if is_position {
-                ClosedFormTarget::Position(t[0].trans)
-            } else {
-                ClosedFormTarget::Pose(t[0])
-            };
-            let r = self
-                .with_data(&model, |d| ik_closed_form(&model, d, &goal, f))
-                .py()?;
-            let n = model.dof();
-            let k = r.solutions.len();
-            let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
-            let free = match &r.free {
-                Some(text) => Some(super::ik_geo::free_text(py, n, text)?),
-                None => None,
-            };
-            Ok(PyIkSolutions {
-                solutions: convert::array(py, &[k, n], flat)?.unbind(),
-                within_limits: PyArray1::from_vec(py, r.within_limits.clone())
-                    .into_any()
-                    .unbind(),
-                status: r.status.as_str().to_string(),
-                free,
-                detail: r.detail.clone(),
-                solver: r.solver.as_str().to_string(),
-            })
+        let model = self.model();
+        let (t, batched, is_position) = parse_targets(target, true)?;
+        if batched {
+            return Err(DimensionError::new_err(
+                "ik_all takes one target; loop over a stack",
+            ));
+        }
+        let f = model.frame_or_ee(frame).py()?;
+        let dh_form = model.dof() <= 3
+            && matches!(
+                closed_form_solver(&model),
+                Ok(ClosedFormSolver::Cartesian | ClosedFormSolver::Planar2R)
+            );
+        if !dh_form && !is_position {
+            let opts = super::ik_geo::options(&model, locked, q_rest)?;
+            return self.with_data(&model, |d| {
+                super::ik_geo::solve(py, &model, d, &t[0], f, &opts)
+            });
+        }
+        if locked.is_some() || q_rest.is_some() {
+            return Err(InvalidParameterError::new_err(
+                "locked= and q_rest= apply to six-joint chains solved from their geometry",
+            ));
+        }
+        let goal = if is_position {
+            ClosedFormTarget::Position(t[0].trans)
+        } else {
+            ClosedFormTarget::Pose(t[0])
+        };
+        let r = self
+            .with_data(&model, |d| ik_closed_form(&model, d, &goal, f))
+            .py()?;
+        let n = model.dof();
+        let k = r.solutions.len();
+        let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
+        let free = match &r.free {
+            Some(text) => Some(super::ik_geo::free_text(py, n, text)?),
+            None => None,
+        };
+        Ok(PyIkSolutions {
+            solutions: convert::array(py, &[k, n], flat)?.unbind(),
+            within_limits: PyArray1::from_vec(py, r.within_limits.clone())
+                .into_any()
+                .unbind(),
+            status: r.status.as_str().to_string(),
+            free,
+            detail: r.detail.clone(),
+            solver: r.solver.as_str().to_string(),
         })
     }
 }

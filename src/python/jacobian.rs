@@ -2,7 +2,9 @@
 //! (N, dof)), `singularity` (a `SingularityReport`), `find_singularity` and
 //! `manipulability_scan`.
 
+use super::args::Int;
 use super::convert;
+use super::declare::robot_methods;
 use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
 use crate::algorithm::jacobian::{
@@ -51,8 +53,31 @@ fn with_jac<R>(d: &mut Data, f: impl FnOnce(&mut Data, &mut Matrix6xX<f64>) -> R
 #[pyclass(name = "SingularityReport", module = "denavit._core", frozen)]
 pub struct PySingularityReport {
     pub(super) report: SingularityReport,
-    frame_name: String,
     pub(super) joint_names: Vec<String>,
+    /// Numerical rank (singular values above `tol`).
+    #[pyo3(get)]
+    rank: usize,
+    /// The absolute rank tolerance used.
+    #[pyo3(get)]
+    tol: f64,
+    /// Whether the rank is below min(rows, dof).
+    #[pyo3(get)]
+    is_singular: bool,
+    /// Yoshikawa manipulability (product of the singular values).
+    #[pyo3(get)]
+    manipulability: f64,
+    /// sigma_max / sigma_min (inf at an exact singularity).
+    #[pyo3(get)]
+    condition_number: f64,
+    /// The analysed frame's name.
+    #[pyo3(get)]
+    frame: String,
+    /// The rank of the selected rows at generic configurations.
+    #[pyo3(get)]
+    generic_rank: usize,
+    /// The length L (m) the linear rows were divided by for the verdict (1 with a given tol).
+    #[pyo3(get)]
+    characteristic_length: f64,
 }
 
 #[pymethods]
@@ -64,31 +89,6 @@ impl PySingularityReport {
             let s = &self.report.singular_values;
             convert::array(py, &[s.len()], s.clone())
         })
-    }
-    /// Numerical rank (singular values above `tol`).
-    #[getter]
-    fn rank(&self) -> PyResult<usize> {
-        guard(|| Ok(self.report.rank))
-    }
-    /// The absolute rank tolerance used.
-    #[getter]
-    fn tol(&self) -> PyResult<f64> {
-        guard(|| Ok(self.report.tol))
-    }
-    /// Whether the rank is below min(rows, dof).
-    #[getter]
-    fn is_singular(&self) -> PyResult<bool> {
-        guard(|| Ok(self.report.is_singular))
-    }
-    /// Yoshikawa manipulability (product of the singular values).
-    #[getter]
-    fn manipulability(&self) -> PyResult<f64> {
-        guard(|| Ok(self.report.manipulability))
-    }
-    /// sigma_max / sigma_min (inf at an exact singularity).
-    #[getter]
-    fn condition_number(&self) -> PyResult<f64> {
-        guard(|| Ok(self.report.condition_number))
     }
     /// Unit task directions the frame cannot move in, shape (rows, k).
     #[getter]
@@ -130,11 +130,6 @@ impl PySingularityReport {
     fn jacobian<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::dmatrix(py, &self.report.jacobian))
     }
-    /// The analysed frame's name.
-    #[getter]
-    fn frame(&self) -> PyResult<String> {
-        guard(|| Ok(self.frame_name.clone()))
-    }
     /// The spherical wrist used for the wrist/elbow/shoulder decoupling: dict with `arm`,
     /// `wrist` (joint names) and `centre` (3,), or None.
     #[getter]
@@ -163,7 +158,7 @@ impl PySingularityReport {
         guard(|| {
             let r = &self.report;
             let d = PyDict::new(py);
-            d.set_item("frame", &self.frame_name)?;
+            d.set_item("frame", &self.frame)?;
             d.set_item("rows", r.rows.clone())?;
             d.set_item("singular_values", r.singular_values.clone())?;
             d.set_item("rank", r.rank)?;
@@ -212,7 +207,7 @@ impl PySingularityReport {
         guard(|| {
             Ok(format!(
                 "singularity report of frame '{}'\n{}",
-                self.frame_name, self.report
+                self.frame, self.report
             )
             .trim_end()
             .to_string())
@@ -222,7 +217,7 @@ impl PySingularityReport {
         guard(|| {
             Ok(format!(
                 "SingularityReport(frame='{}', rank={}, is_singular={}, kind='{}')",
-                self.frame_name,
+                self.frame,
                 self.report.rank,
                 if self.report.is_singular {
                     "True"
@@ -238,20 +233,29 @@ impl PySingularityReport {
 impl PySingularityReport {
     fn new(model: &Model, report: SingularityReport) -> Self {
         Self {
-            frame_name: model.frames[report.frame].name.clone(),
+            frame: model.frames[report.frame].name.clone(),
             joint_names: model.joint_names.clone(),
+            rank: report.rank,
+            tol: report.tol,
+            is_singular: report.is_singular,
+            manipulability: report.manipulability,
+            condition_number: report.condition_number,
+            generic_rank: report.generic_rank,
+            characteristic_length: report.characteristic_length,
             report,
         }
     }
 }
 
-#[pymethods]
-impl PyRobot {
+robot_methods! {
+    section "jacobian";
+
     /// Geometric Jacobian (6, dof) of `frame` (default: the end effector), rows [linear; angular],
     /// in `reference`: "world" (frame-origin velocity and angular velocity in world axes; the
     /// notes' J, Pinocchio LOCAL_WORLD_ALIGNED), "local" (the same in the frame's axes,
     /// Pinocchio LOCAL) or "spatial" (velocity of the point at the world origin, Pinocchio
     /// WORLD). q of shape (N, dof) gives (N, 6, dof).
+    stub "(self, q: ArrayLike, frame: Optional[str] = None, reference: str = \"world\", *, out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, frame=None, reference="world", *, out=None))]
     fn jacobian<'py>(
         &self,
@@ -261,31 +265,31 @@ impl PyRobot {
         reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let n = model.dof();
-            let f = model.frame_or_ee(frame).py()?;
-            let r = Reference::parse(reference).py()?;
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[6, n],
-                out,
-                move |m, d, ins, out| {
-                    with_jac(d, |d, j| {
-                        // kinematics along the frame's support only
-                        frame_jacobian_at_unchecked(m, d, ins[0], f, r, j);
-                        convert::write_row_major(j, out);
-                    });
-                    Ok(())
-                },
-            )
-        })
+        let model = self.model();
+        let n = model.dof();
+        let f = model.frame_or_ee(frame).py()?;
+        let r = Reference::parse(reference).py()?;
+        self.map_joint_rows_in(
+            py,
+            &model,
+            &[(q, "q")],
+            None,
+            &[6, n],
+            out,
+            move |m, d, ins, out| {
+                with_jac(d, |d, j| {
+                    // kinematics along the frame's support only
+                    frame_jacobian_at_unchecked(m, d, ins[0], f, r, j);
+                    convert::write_row_major(j, out);
+                });
+                Ok(())
+            },
+        )
     }
 
     /// Time derivative of the Jacobian, dJ/dt (6, dof), at (q, qdot), same references as
     /// `jacobian`; batched over (N, dof).
+    stub "(self, q: ArrayLike, qdot: ArrayLike, frame: Optional[str] = None, reference: str = \"world\", *, out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, qdot, frame=None, reference="world", *, out=None))]
     fn jacobian_dot<'py>(
         &self,
@@ -296,20 +300,18 @@ impl PyRobot {
         reference: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let n = model.dof();
-            let f = model.frame_or_ee(frame).py()?;
-            let r = Reference::parse(reference).py()?;
-            let ins = [(q, "q"), (qdot, "qdot")];
-            self.map_joint_rows(py, &ins, None, &[6, n], out, move |m, d, ins, out| {
-                forward_kinematics_unchecked(m, d, ins[0]);
-                let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
-                frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
-                convert::write_row_major(&j, out);
-                d.jacobian_dot = j;
-                Ok(())
-            })
+        let model = self.model();
+        let n = model.dof();
+        let f = model.frame_or_ee(frame).py()?;
+        let r = Reference::parse(reference).py()?;
+        let ins = [(q, "q"), (qdot, "qdot")];
+        self.map_joint_rows_in(py, &model, &ins, None, &[6, n], out, move |m, d, ins, out| {
+            forward_kinematics_unchecked(m, d, ins[0]);
+            let mut j = std::mem::replace(&mut d.jacobian_dot, Matrix6xX::zeros(0));
+            frame_jacobian_dot_unchecked(m, d, ins[1], f, r, &mut j);
+            convert::write_row_major(&j, out);
+            d.jacobian_dot = j;
+            Ok(())
         })
     }
 
@@ -317,6 +319,7 @@ impl PyRobot {
     /// angles of `representation` ("rpy": R = Rz(y) Ry(p) Rx(r), angles [r, p, y]; "zyz":
     /// R = Rz(a) Ry(b) Rz(c)). Raises NumericalError at a representation singularity (pitch =
     /// +-pi/2 for rpy, b = 0 or pi for zyz). Batched over (N, dof).
+    stub "(self, q: ArrayLike, frame: Optional[str] = None, representation: str = \"rpy\", *, out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, frame=None, representation="rpy", *, out=None))]
     fn analytic_jacobian<'py>(
         &self,
@@ -326,26 +329,25 @@ impl PyRobot {
         representation: &str,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let n = model.dof();
-            let f = model.frame_or_ee(frame).py()?;
-            let c = EulerConvention::parse(representation).py()?;
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[6, n],
-                out,
-                move |m, d, ins, out| {
-                    with_jac(d, |d, j| {
-                        analytic_jacobian(m, d, ins[0], f, c, j)?;
-                        convert::write_row_major(j, out);
-                        Ok(())
-                    })
-                },
-            )
-        })
+        let model = self.model();
+        let n = model.dof();
+        let f = model.frame_or_ee(frame).py()?;
+        let c = EulerConvention::parse(representation).py()?;
+        self.map_joint_rows_in(
+            py,
+            &model,
+            &[(q, "q")],
+            None,
+            &[6, n],
+            out,
+            move |m, d, ins, out| {
+                with_jac(d, |d, j| {
+                    analytic_jacobian(m, d, ins[0], f, c, j)?;
+                    convert::write_row_major(j, out);
+                    Ok(())
+                })
+            },
+        )
     }
 
     /// Manipulability of the `axes` rows ("all", "position", "orientation" or a list of rows)
@@ -354,6 +356,7 @@ impl PyRobot {
     /// fewer joints than rows, where the Toolbox gives 0), "invcondition" sigma_min / sigma_max, "minsingular" sigma_min,
     /// "asada" lambda_min / lambda_max of (J^+T M J^+) on the rows; a float, or (N,) for q
     /// (N, dof).
+    stub "(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, method: str = \"yoshikawa\") -> Any";
     #[pyo3(signature = (q, frame=None, axes=None, method="yoshikawa"))]
     fn manipulability<'py>(
         &self,
@@ -363,14 +366,12 @@ impl PyRobot {
         axes: Option<&Bound<'py, PyAny>>,
         method: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let f = self.model().frame_or_ee(frame).py()?;
-            let rows = parse_axes(axes)?.rows();
-            let method = sing::ManipulabilityMethod::parse(method).py()?;
-            self.map_joint_rows(py, &[(q, "q")], None, &[], None, move |m, d, ins, out| {
-                out[0] = sing::manipulability_measure_unchecked(m, d, ins[0], f, &rows, method)?;
-                Ok(())
-            })
+        let f = self.model().frame_or_ee(frame).py()?;
+        let rows = parse_axes(axes)?.rows();
+        let method = sing::ManipulabilityMethod::parse(method).py()?;
+        self.map_joint_rows(py, &[(q, "q")], None, &[], None, move |m, d, ins, out| {
+            out[0] = sing::manipulability_measure_unchecked(m, d, ins[0], f, &rows, method)?;
+            Ok(())
         })
     }
 
@@ -379,6 +380,7 @@ impl PyRobot {
     /// condition number, lost directions, self-motions and the kind. `axes` selects task rows:
     /// "all", "position", "orientation" or a list of row indices (0-2 linear, 3-5 angular).
     /// For q (N, dof): a list of N reports, computed in parallel with the GIL released.
+    stub "(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, tol: Optional[float] = None) -> Any";
     #[pyo3(signature = (q, frame=None, axes=None, tol=None))]
     fn singularity<'py>(
         &self,
@@ -388,52 +390,54 @@ impl PyRobot {
         axes: Option<&Bound<'py, PyAny>>,
         tol: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let q = convert::rows(q, "q", model.dof())?;
-            let f = model.frame_or_ee(frame).py()?;
-            let axes = parse_axes(axes)?;
-            if !q.batched {
-                let r = self
-                    .with_data(&model, |d| {
-                        sing::singularity(&model, d, q.row(0), f, &axes, tol)
-                    })
-                    .py()?;
-                return Ok(Bound::new(py, PySingularityReport::new(&model, r))?.into_any());
+        let model = self.model();
+        let q = convert::rows(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let axes = parse_axes(axes)?;
+        if !q.batched {
+            let r = self
+                .with_data(&model, |d| {
+                    sing::singularity(&model, d, q.row(0), f, &axes, tol)
+                })
+                .py()?;
+            return Ok(Bound::new(py, PySingularityReport::new(&model, r))?.into_any());
+        }
+        let m: &Model = &model;
+        // In blocks: the Rust reports of one block at a time (bounded memory; the Python
+        // list raises MemoryError itself), and Ctrl-C is seen between blocks.
+        const BLOCK: usize = 1024;
+        let list = PyList::empty(py);
+        for a in (0..q.rows).step_by(BLOCK) {
+            let b = (a + BLOCK).min(q.rows);
+            convert::check_headroom("singularity", a, q.rows)?;
+            let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
+                crate::parallel::install(|| {
+                    (a..b)
+                        .into_par_iter()
+                        .map_init(
+                            || Data::new(m),
+                            |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
+                        )
+                        .collect()
+                })
+            });
+            for (i, r) in (a..b).zip(reports) {
+                let r = r.map_err(|e| e.in_row(i)).py()?;
+                list.append(PySingularityReport::new(m, r))?;
             }
-            let m: &Model = &model;
-            // In blocks: the Rust reports of one block at a time (bounded memory; the Python
-            // list raises MemoryError itself), and Ctrl-C is seen between blocks.
-            const BLOCK: usize = 1024;
-            let list = PyList::empty(py);
-            for a in (0..q.rows).step_by(BLOCK) {
-                let b = (a + BLOCK).min(q.rows);
-                convert::check_headroom("singularity", a, q.rows)?;
-                let reports: Vec<crate::Result<SingularityReport>> = py.detach(|| {
-                    crate::parallel::install(|| {
-                        (a..b)
-                            .into_par_iter()
-                            .map_init(
-                                || Data::new(m),
-                                |d, i| sing::singularity(m, d, q.row(i), f, &axes, tol),
-                            )
-                            .collect()
-                    })
-                });
-                for (i, r) in (a..b).zip(reports) {
-                    let r = r.map_err(|e| e.in_row(i)).py()?;
-                    list.append(PySingularityReport::new(m, r))?;
-                }
-                py.check_signals()?;
-            }
-            Ok(list.into_any())
-        })
+            py.check_signals()?;
+        }
+        Ok(list.into_any())
     }
 
     /// Singularity search from q: a nearby configuration within the joint limits minimising
     /// the smallest singular value of the `axes` rows. Returns a dict with `q`, `sigma_min`,
     /// `iterations`, `converged` (singular by the report's tolerance) and `report`.
-    #[pyo3(signature = (q, frame=None, axes=None, tol=None, max_iterations=200, max_step=0.3))]
+    stub "(self, q: ArrayLike, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, tol: Optional[float] = None, max_iterations: int = 200, max_step: float = 0.3) -> dict[str, Any]";
+    #[pyo3(
+        signature = (q, frame=None, axes=None, tol=None, max_iterations=Int::Small(200), max_step=0.3),
+        text_signature = "($self, q, frame=None, axes=None, tol=None, max_iterations=200, max_step=0.3)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn find_singularity<'py>(
         &self,
@@ -442,39 +446,38 @@ impl PyRobot {
         frame: Option<&str>,
         axes: Option<&Bound<'py, PyAny>>,
         tol: Option<f64>,
-        max_iterations: usize,
+        max_iterations: Int,
         max_step: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        guard(|| {
-            let model = self.model();
-            let q = convert::vector(q, "q", model.dof())?;
-            let f = model.frame_or_ee(frame).py()?;
-            let axes = parse_axes(axes)?;
-            if !(max_step.is_finite() && max_step > 0.0) {
-                return Err(crate::Error::InvalidParameter {
-                    what: "max_step".into(),
-                    message: format!("{max_step} must be finite and > 0"),
-                })
-                .py();
-            }
-            let opts = SearchOptions {
-                max_iterations,
-                max_step,
-                tol,
-            };
-            let res = self
-                .with_data(&model, |d| {
-                    sing::find_singularity(&model, d, &q, f, &axes, &opts)
-                })
-                .py()?;
-            let d = PyDict::new(py);
-            d.set_item("q", convert::array(py, &[res.q.len()], res.q.clone())?)?;
-            d.set_item("sigma_min", res.sigma_min)?;
-            d.set_item("iterations", res.iterations)?;
-            d.set_item("converged", res.converged)?;
-            d.set_item("report", PySingularityReport::new(&model, res.report))?;
-            Ok(d)
-        })
+        let max_iterations = max_iterations.to_usize("max_iterations")?;
+        let model = self.model();
+        let q = convert::vector(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let axes = parse_axes(axes)?;
+        if !(max_step.is_finite() && max_step > 0.0) {
+            return Err(crate::Error::InvalidParameter {
+                what: "max_step".into(),
+                message: format!("{max_step} must be finite and > 0"),
+            })
+            .py();
+        }
+        let opts = SearchOptions {
+            max_iterations,
+            max_step,
+            tol,
+        };
+        let res = self
+            .with_data(&model, |d| {
+                sing::find_singularity(&model, d, &q, f, &axes, &opts)
+            })
+            .py()?;
+        let d = PyDict::new(py);
+        d.set_item("q", convert::array(py, &[res.q.len()], res.q.clone())?)?;
+        d.set_item("sigma_min", res.sigma_min)?;
+        d.set_item("iterations", res.iterations)?;
+        d.set_item("converged", res.converged)?;
+        d.set_item("report", PySingularityReport::new(&model, res.report))?;
+        Ok(d)
     }
 
     /// Manipulability scan over a grid of one or two joints (names or indices), the others
@@ -485,104 +488,107 @@ impl PyRobot {
     /// `joints` (names), `values` (list of (grid,) arrays), `manipulability` and
     /// `inverse_condition` ((grid,) or (grid, grid), first joint along axis 0), `loci`
     /// ((L, njoints) singular configurations found on the grid lines).
-    #[pyo3(signature = (q, joints, grid=50, ranges=None, frame=None, axes=None, progress=None))]
+    stub "(self, q: ArrayLike, joints: Sequence[Union[int, str]], grid: int = 50, ranges: Optional[Sequence[tuple[float, float]]] = None, frame: Optional[str] = None, axes: Union[str, Sequence[int], None] = None, progress: Optional[Any] = None) -> dict[str, Any]";
+    #[pyo3(
+        signature = (q, joints, grid=Int::Small(50), ranges=None, frame=None, axes=None, progress=None),
+        text_signature = "($self, q, joints, grid=50, ranges=None, frame=None, axes=None, progress=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn manipulability_scan<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         joints: &Bound<'py, PyAny>,
-        grid: usize,
+        grid: Int,
         ranges: Option<Vec<(f64, f64)>>,
         frame: Option<&str>,
         axes: Option<&Bound<'py, PyAny>>,
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        guard(|| {
-            let model = self.model();
-            let q = convert::vector(q, "q", model.dof())?;
-            let f = model.frame_or_ee(frame).py()?;
-            let axes = parse_axes(axes)?;
-            let mut js = Vec::new();
-            for item in joints.try_iter()? {
-                let item = item?;
-                if let Ok(i) = item.extract::<usize>() {
-                    js.push(i);
-                } else {
-                    let name: String = item.extract()?;
-                    js.push(model.joint_index(&name).py()?);
-                }
-            }
-            // The scan runs with the GIL released; the callback (and the Ctrl-C check) take it
-            // back once per grid row, and an exception stops the scan.
-            let progress = progress.filter(|p| !p.is_none()).map(Bound::unbind);
-            let mut cb_err: Option<PyErr> = None;
-            let res = py.detach(|| {
-                let mut cb = |a: usize, n: usize| {
-                    Python::attach(|py| {
-                        let called = match &progress {
-                            Some(p) => p.bind(py).call1((a, n)).map(drop),
-                            None => Ok(()),
-                        };
-                        called.and_then(|_| py.check_signals()).map_err(|e| {
-                            cb_err = Some(e);
-                            crate::Error::InvalidParameter {
-                                what: "progress".into(),
-                                message: "the callback raised".into(),
-                            }
-                        })
-                    })
-                };
-                self.with_data(&model, |d| {
-                    sing::manipulability_scan(
-                        &model,
-                        d,
-                        &q,
-                        f,
-                        &axes,
-                        &js,
-                        ranges.as_deref(),
-                        grid,
-                        &mut cb,
-                    )
-                })
-            });
-            if let Some(e) = cb_err {
-                return Err(e);
-            }
-            let res = res.py()?;
-            let shape: Vec<usize> = if js.len() == 2 {
-                vec![grid, grid]
+        let grid = grid.to_usize("grid")?;
+        let model = self.model();
+        let q = convert::vector(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        let axes = parse_axes(axes)?;
+        let mut js = Vec::new();
+        for item in joints.try_iter()? {
+            let item = item?;
+            if let Ok(i) = item.extract::<Int>() {
+                js.push(i.to_usize("joints")?);
             } else {
-                vec![grid]
-            };
-            let d = PyDict::new(py);
-            let names: Vec<String> = js.iter().map(|&j| model.joint_names[j].clone()).collect();
-            d.set_item("joints", names)?;
-            let vals = PyList::empty(py);
-            for v in &res.values {
-                vals.append(convert::array(py, &[v.len()], v.clone())?)?;
+                let name: String = item.extract()?;
+                js.push(model.joint_index(&name).py()?);
             }
-            d.set_item("values", vals)?;
-            d.set_item(
-                "manipulability",
-                convert::array(py, &shape, res.manipulability)?,
-            )?;
-            d.set_item(
-                "inverse_condition",
-                convert::array(py, &shape, res.inverse_condition)?,
-            )?;
-            let nl = res.loci.len();
-            d.set_item(
-                "loci",
-                convert::array(
-                    py,
-                    &[nl, js.len()],
-                    res.loci.into_iter().flatten().collect(),
-                )?,
-            )?;
-            Ok(d)
-        })
+        }
+        // The scan runs with the GIL released; the callback (and the Ctrl-C check) take it
+        // back once per grid row, and an exception stops the scan.
+        let progress = progress.filter(|p| !p.is_none()).map(Bound::unbind);
+        let mut cb_err: Option<PyErr> = None;
+        let res = py.detach(|| {
+            let mut cb = |a: usize, n: usize| {
+                Python::attach(|py| {
+                    let called = match &progress {
+                        Some(p) => p.bind(py).call1((a, n)).map(drop),
+                        None => Ok(()),
+                    };
+                    called.and_then(|_| py.check_signals()).map_err(|e| {
+                        cb_err = Some(e);
+                        crate::Error::InvalidParameter {
+                            what: "progress".into(),
+                            message: "the callback raised".into(),
+                        }
+                    })
+                })
+            };
+            self.with_data(&model, |d| {
+                sing::manipulability_scan(
+                    &model,
+                    d,
+                    &q,
+                    f,
+                    &axes,
+                    &js,
+                    ranges.as_deref(),
+                    grid,
+                    &mut cb,
+                )
+            })
+        });
+        if let Some(e) = cb_err {
+            return Err(e);
+        }
+        let res = res.py()?;
+        let shape: Vec<usize> = if js.len() == 2 {
+            vec![grid, grid]
+        } else {
+            vec![grid]
+        };
+        let d = PyDict::new(py);
+        let names: Vec<String> = js.iter().map(|&j| model.joint_names[j].clone()).collect();
+        d.set_item("joints", names)?;
+        let vals = PyList::empty(py);
+        for v in &res.values {
+            vals.append(convert::array(py, &[v.len()], v.clone())?)?;
+        }
+        d.set_item("values", vals)?;
+        d.set_item(
+            "manipulability",
+            convert::array(py, &shape, res.manipulability)?,
+        )?;
+        d.set_item(
+            "inverse_condition",
+            convert::array(py, &shape, res.inverse_condition)?,
+        )?;
+        let nl = res.loci.len();
+        d.set_item(
+            "loci",
+            convert::array(
+                py,
+                &[nl, js.len()],
+                res.loci.into_iter().flatten().collect(),
+            )?,
+        )?;
+        Ok(d)
     }
 }
 

@@ -2,12 +2,16 @@
 //!
 //! One file per area: `errors` maps [`crate::Error`] to the exception tree (the only place that
 //! does), `convert` turns array-likes into checked `f64` buffers and back, `robot` is the
-//! `Robot` class with its model-level methods; each algorithm family adds its own
-//! `#[pymethods] impl PyRobot` block in its own file (pyo3's `multiple-pymethods`).
+//! `Robot` class with its model-level methods; each algorithm family adds its own `Robot`
+//! methods in its own file (pyo3's `multiple-pymethods`), declared once with
+//! `declare::robot_methods!` (which also gives each its `_core.pyi` entry and its `guard`).
+//! `args` holds argument types with their own range checks (`args::Int`).
 //! Every entry point returns `PyResult`; nothing here may panic (see `guard`).
 
 mod actuators;
+mod args;
 mod convert;
+mod declare;
 mod derivatives;
 mod dynamics;
 mod errors;
@@ -24,6 +28,39 @@ mod singularity;
 use errors::guard;
 use pyo3::prelude::*;
 
+/// The generated entries of `_core.pyi`, one `(class, section, decorators, name, signature,
+/// doc)` per declared method (see `declare`); `tests/python/test_stubs.py` checks the stub
+/// against them and rewrites its generated sections with `--write`.
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn __stub_entries__() -> PyResult<
+    Vec<(
+        &'static str,
+        &'static str,
+        &'static str,
+        &'static str,
+        &'static str,
+        &'static str,
+    )>,
+> {
+    guard(|| {
+        let all = [
+            dynamics::STUBS,
+            jacobian::STUBS,
+            singularity::STUBS,
+            ik::STUBS,
+            export::STUBS,
+            interop::STUBS,
+            robot::STUBS,
+        ];
+        Ok(all
+            .iter()
+            .flat_map(|s| s.iter())
+            .map(|e| (e.class, e.section, e.decorators, e.name, e.signature, e.doc))
+            .collect())
+    })
+}
+
 /// The compiled core of the `denavit` package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -37,6 +74,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         ik_geo::register(m)?;
         pickle::register(m)?;
         derivatives::register(m)?;
+        m.add_function(wrap_pyfunction!(__stub_entries__, m)?)?;
         Ok(())
     })
 }

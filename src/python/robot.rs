@@ -2,6 +2,7 @@
 //! shared machinery (`map_rows`) every algorithm binding uses for single and batched calls.
 
 use super::convert::{self, Rows};
+use super::declare::robot_methods;
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use crate::algorithm::{batch, kinematics};
 use crate::model::dh::{DhConvention, DhLink, DhTable};
@@ -134,8 +135,9 @@ impl PyRobot {
                 *slot = r.borrow().row(0);
             }
             let rows = &rows[..inputs.len()];
+            // every caller is an entry point already inside `guard`: no second one here
             return convert::fill_into(py, item, out_arg, rows, |out| {
-                guard(|| self.with_data(&model, |d| f(&model, d, rows, out)).py())?;
+                self.with_data(&model, |d| f(&model, d, rows, out)).py()?;
                 check_no_nan(out, out_len, false)
             });
         };
@@ -172,6 +174,42 @@ impl PyRobot {
     }
 }
 
+/// A joint-space input, `(n,)` or `(N, n)`, as [`convert::rows`] gives it; the common single
+/// call (an aligned, C-contiguous, finite float64 array of shape `(n,)`) is read in place
+/// without the general conversion (no shape vector, no copy: the single-call fast path).
+pub(super) fn joint_rows<'a>(
+    obj: &'a Bound<'_, PyAny>,
+    what: &str,
+    n: usize,
+) -> PyResult<Rows<'a>> {
+    if let Ok(a) = obj.cast::<numpy::PyArrayDyn<f64>>() {
+        use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+        if a.shape() == [n]
+            && a.is_c_contiguous()
+            && (a.data() as usize) % std::mem::align_of::<f64>() == 0
+        {
+            let s: &'a [f64] = if n == 0 {
+                &[]
+            } else {
+                // SAFETY: C-contiguous and aligned (checked), `n` elements of f64 (the dtype
+                // matched exactly), alive as long as `obj`; concurrent writers as in
+                // `convert::in_place`.
+                unsafe { std::slice::from_raw_parts(a.data() as *const f64, n) }
+            };
+            if s.iter().fold(true, |acc, x| acc & x.is_finite()) {
+                return Ok(Rows {
+                    data: std::borrow::Cow::Borrowed(s),
+                    rows: 1,
+                    cols: n,
+                    batched: false,
+                });
+            }
+        }
+    }
+    // everything else, and the error messages, from the general conversion
+    convert::rows(obj, what, n)
+}
+
 /// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
 pub(super) const MAX_INPUTS: usize = 8;
 
@@ -179,7 +217,7 @@ pub(super) const MAX_INPUTS: usize = 8;
 /// finite input whose result overflows or is undefined is a `NumericalError`, as the README
 /// promises; outputs that may be infinite on purpose, such as a condition number at an exact
 /// singularity, are not returned through `map_rows`).
-fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
+pub(super) fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
     // a branch-free reduction first (vectorised), the position only when there is one
     if out.iter().fold(true, |a, x| a & x.is_finite()) {
         return Ok(());
@@ -761,8 +799,13 @@ impl PyRobot {
             convert::mat4(py, &b.to_homogeneous())
         })
     }
+}
+
+robot_methods! {
+    section "robot";
 
     /// World pose (4, 4) of `frame` (default: the end effector); q of shape (N, dof) gives (N, 4, 4).
+    stub "(self, q: ArrayLike, frame: Optional[str] = None, *, out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, frame=None, *, out=None))]
     fn fk<'py>(
         &self,
@@ -771,53 +814,51 @@ impl PyRobot {
         frame: Option<&str>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let q = convert::rows(q, "q", model.dof())?;
-            let f = model.frame_or_ee(frame).py()?;
-            self.map_rows_in(py, model, &[&q], &[4, 4], out, move |m, d, ins, out| {
-                // kinematics along the frame's support only (its joint and the ancestors)
-                if let Some(j) = m.frames[f].parent {
-                    kinematics::forward_kinematics_support_unchecked(m, d, ins[0], j);
-                }
-                se3_rows(&kinematics::frame_placement(m, d, f), out);
-                check_pose_finite(out)
-            })
+        let model = self.model();
+        let q = joint_rows(q, "q", model.dof())?;
+        let f = model.frame_or_ee(frame).py()?;
+        self.map_rows_in(py, model, &[&q], &[4, 4], out, move |m, d, ins, out| {
+            // kinematics along the frame's support only (its joint and the ancestors)
+            if let Some(j) = m.frames[f].parent {
+                kinematics::forward_kinematics_support_unchecked(m, d, ins[0], j);
+            }
+            se3_rows(&kinematics::frame_placement(m, d, f), out);
+            check_pose_finite(out)
         })
     }
 
     /// World pose of every frame: dict frame name -> (4, 4), or (N, 4, 4) for q of shape (N, dof).
+    stub "(self, q: ArrayLike) -> dict[str, FloatArray]";
     fn fk_all<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
-        guard(|| {
-            let model = self.model();
-            let q = convert::rows(q, "q", model.dof())?;
-            let dict = PyDict::new(py);
-            if !q.batched {
-                // one small array per frame, written straight from the workspace
-                return self.with_data(&model, |d| {
-                    kinematics::forward_kinematics_unchecked(&model, d, q.row(0));
-                    kinematics::update_frames(&model, d);
-                    for (f, t) in model.frames.iter().zip(&d.world_from_frame) {
-                        let a = convert::fill_array(py, &[4, 4], |out| {
-                            se3_rows(t, out);
-                            check_pose_finite(out).py()
-                        })?;
-                        dict.set_item(&f.name, a)?;
-                    }
-                    Ok(dict)
-                });
-            }
-            let all = self.frames_array(py, model.clone(), &q, None)?;
-            for (k, f) in model.frames.iter().enumerate() {
-                dict.set_item(&f.name, all.get_item((pyo3::types::PySlice::full(py), k))?)?;
-            }
-            Ok(dict)
-        })
+        let model = self.model();
+        let q = joint_rows(q, "q", model.dof())?;
+        let dict = PyDict::new(py);
+        if !q.batched {
+            // one small array per frame, written straight from the workspace
+            return self.with_data(&model, |d| {
+                kinematics::forward_kinematics_unchecked(&model, d, q.row(0));
+                kinematics::update_frames(&model, d);
+                for (f, t) in model.frames.iter().zip(&d.world_from_frame) {
+                    let a = convert::fill_array(py, &[4, 4], |out| {
+                        se3_rows(t, out);
+                        check_pose_finite(out).py()
+                    })?;
+                    dict.set_item(&f.name, a)?;
+                }
+                Ok(dict)
+            });
+        }
+        let all = self.frames_array(py, model.clone(), &q, None)?;
+        for (k, f) in model.frames.iter().enumerate() {
+            dict.set_item(&f.name, all.get_item((pyo3::types::PySlice::full(py), k))?)?;
+        }
+        Ok(dict)
     }
 
     /// World poses of all frames as one array (nframes, 4, 4) in `frame_names` order, or
     /// (N, nframes, 4, 4) for q of shape (N, dof): `fk_all` without the dict (the fast path,
     /// like reading Pinocchio's `data.oMf` after `framesForwardKinematics`).
+    stub "(self, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray";
     #[pyo3(signature = (q, *, out=None))]
     fn fk_frames<'py>(
         &self,
@@ -825,13 +866,14 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let q = convert::rows(q, "q", model.dof())?;
-            self.frames_array(py, model, &q, out)
-        })
+        let model = self.model();
+        let q = joint_rows(q, "q", model.dof())?;
+        self.frames_array(py, model, &q, out)
     }
+}
 
+#[pymethods]
+impl PyRobot {
     fn __repr__(&self) -> PyResult<String> {
         guard(|| {
             Ok({

@@ -3,6 +3,7 @@
 //! class itself, `manipulability` and the search live in `jacobian.rs`.
 
 use super::convert;
+use super::declare::robot_methods;
 use super::errors::{guard, IntoPyResult};
 use super::jacobian::PySingularityReport;
 use super::robot::PyRobot;
@@ -78,16 +79,6 @@ impl PySingularityCause {
 
 #[pymethods]
 impl PySingularityReport {
-    /// The rank of the selected rows at generic configurations.
-    #[getter]
-    fn generic_rank(&self) -> PyResult<usize> {
-        guard(|| Ok(self.report.generic_rank))
-    }
-    /// The length L (m) the linear rows were divided by for the verdict (1 with a given tol).
-    #[getter]
-    fn characteristic_length(&self) -> PyResult<f64> {
-        guard(|| Ok(self.report.characteristic_length))
-    }
     /// Singular values of the unit-free Jacobian, descending (those the rank counts).
     #[getter]
     fn unit_free_singular_values<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -123,11 +114,13 @@ impl PySingularityReport {
     }
 }
 
-#[pymethods]
-impl PyRobot {
+robot_methods! {
+    section "singularity";
+
     /// Operational-space inertia (J M^-1 J^T)^-1, (6, 6) world axes at the frame origin, rows
     /// [linear; angular]; the pseudo-inverse (eigenvalues below 1e-10 of the largest dropped)
     /// at singularities. q of shape (N, dof) gives (N, 6, 6).
+    stub "(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray";
     #[pyo3(signature = (q, frame=None))]
     fn operational_space_inertia<'py>(
         &self,
@@ -135,21 +128,19 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let f = self.model().frame_or_ee(frame).py()?;
-            self.map_joint_rows(
-                py,
-                &[(q, "q")],
-                None,
-                &[6, 6],
-                None,
-                move |m, d, ins, out| {
-                    let l = sing::operational_space_inertia_unchecked(m, d, ins[0], f)?;
-                    convert::write_row_major(&l, out);
-                    Ok(())
-                },
-            )
-        })
+        let f = self.model().frame_or_ee(frame).py()?;
+        self.map_joint_rows(
+            py,
+            &[(q, "q")],
+            None,
+            &[6, 6],
+            None,
+            move |m, d, ins, out| {
+                let l = sing::operational_space_inertia_unchecked(m, d, ins[0], f)?;
+                convert::write_row_major(&l, out);
+                Ok(())
+            },
+        )
     }
 }
 

@@ -27,7 +27,9 @@ from denavit import _core
 #: Fields pyo3 reads itself (``#[pyo3(get)]``): no code of ours runs, nothing to guard.
 GENERATED_GETTERS = {("IkSolutions", "solver"), ("IkSolutions", "free"), ("IkSolutions", "detail"),
                      ("IkSolutions", "status")} | {("IkFree", f) for f in ("kind", "joints", "direction", "combination",
-                                                                              "value", "text")}
+                                                                              "value", "text")} | {
+    ("SingularityReport", f) for f in ("rank", "tol", "is_singular", "manipulability", "condition_number", "frame",
+                                       "generic_rank", "characteristic_length")}
 
 
 def _robot():
@@ -192,5 +194,95 @@ def test_garbage_arguments_never_panic(objs, cid, cls, name, kind, tmp_path, mon
                 _call(objs, cls, name, kind, args)
         except BaseException as e:  # noqa: B036 - the point is to see what escapes
             assert not _is_panic(e), f"{cid}({args}) raised {type(e).__module__}.{type(e).__name__}: {e}"
+            if isinstance(e, OverflowError):  # only where issue 19's integer fix has not reached
+                assert any((cls, name, p) in INT_KNOWN_OVERFLOW for p in args), f"{cid}({args}) raised OverflowError: {e}"
             assert isinstance(e, (ValueError, TypeError, KeyError, OSError, MemoryError, OverflowError)), (
                 f"{cid}({args}) raised {type(e).__name__}: {e}")
+
+
+# --- integers out of range (issue 19) -------------------------------------------------------------
+# Every integer parameter (found by its int default) given -1 and 10**30, and the integer options
+# and integer lists found by name: an out-of-range integer is a DenavitError (a ValueError) that
+# names the parameter, never pyo3's OverflowError.
+
+def _int_parameters():
+    out = []
+    for cname, obj in sorted(vars(_core).items()):
+        if isinstance(obj, type) and issubclass(obj, BaseException):
+            continue
+        items = sorted(vars(obj).items()) if isinstance(obj, type) else [(cname, obj)]
+        for name, attr in items:
+            if not callable(attr) and not isinstance(attr, (staticmethod, classmethod)):
+                continue
+            try:
+                sig = inspect.signature(getattr(obj, name) if isinstance(obj, type) else attr)
+            except (TypeError, ValueError):
+                continue
+            for p in sig.parameters.values():
+                if type(p.default) is int:
+                    out.append((cname if isinstance(obj, type) else None, name, p.name))
+    return out
+
+
+#: Integer parameters in files other engineers own this round (src/python/lagrangian.rs, the
+#: Python-level DHLink.from_toolbox): still pyo3's OverflowError there; strict, so the day they
+#: take `args::Int` this list must shrink.
+INT_KNOWN_OVERFLOW = {("PlanarElbow", "coupling", "samples"), ("PlanarElbow", "coupling", "seed"),
+                      ("Robot", "coupling", "samples"), ("Robot", "coupling", "seed"),
+                      (None, "compare_drives", "samples"), (None, "coupling_points", "samples"),
+                      (None, "coupling_points", "seed"), (None, "coupling_points", "dof"),
+                      (None, "simulate", "max_steps")}
+
+INT_PARAMETERS = _int_parameters()
+
+
+def _int_case(objs, cls, name, param, value):
+    if cls == "Robot" and name == "ik":
+        robot = objs["Robot"]
+        return lambda: robot.ik(robot.fk(np.full(robot.dof, 0.3)), **{param: value})
+    return lambda: _call(objs, cls, name, "method", {param: value})
+
+
+def _assert_out_of_range(call, param, value):
+    try:
+        call()
+    except BaseException as e:  # noqa: B036 - the point is to see what escapes
+        assert not isinstance(e, OverflowError), f"{param}={value}: OverflowError: {e}"
+        assert isinstance(e, dv.DenavitError), f"{param}={value}: {type(e).__name__}: {e}"
+        assert param.split("[")[0] in str(e), f"{param}={value}: the message does not name it: {e}"
+        # DHLink.from_toolbox (python/denavit/interop.py) lists the accepted values instead
+        assert "range" in str(e) or "0 is revolute, 1 prismatic" in str(e), f"{param}={value}: no range given: {e}"
+    else:
+        assert value == -1, f"{param}={value} was accepted"
+
+
+@pytest.mark.parametrize(
+    "cls,name,param",
+    [pytest.param(*c, marks=pytest.mark.xfail(strict=True, reason="owned elsewhere; OverflowError"))
+     if c in INT_KNOWN_OVERFLOW else c for c in INT_PARAMETERS]
+    + [("Robot", "ik", p) for p in ("restarts", "seed", "max_iterations")],
+    ids=[f"{c[0]}.{c[1]}.{c[2]}" for c in INT_PARAMETERS] + [f"Robot.ik.{p}" for p in ("restarts", "seed", "max_iterations")])
+@pytest.mark.parametrize("value", [-1, 10**30])
+def test_integers_out_of_range_are_value_errors(objs, cls, name, param, value, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _assert_out_of_range(_int_case(objs, cls, name, param, value), param, value)
+
+
+def test_integer_parameters_are_found():
+    found = {(c, n, p) for c, n, p in INT_PARAMETERS}
+    assert {("Robot", "find_singularity", "max_iterations"), ("Robot", "manipulability_scan", "grid")} <= found
+
+
+@pytest.mark.parametrize("value", [-1, 10**30, -(10**30)])
+def test_integer_lists_out_of_range_are_value_errors(objs, value):
+    robot = objs["Robot"]
+    q = np.full(robot.dof, 0.3)
+    with pytest.raises(dv.DenavitError, match="joints.*range"):
+        robot.manipulability_scan(q, [value], grid=3)
+    parts = robot.to_parts()
+    parts["parents"] = [value] + list(parts["parents"][1:])
+    if value == -1:
+        dv.Robot.from_parts(**parts)  # -1: the world, valid
+    else:
+        with pytest.raises(dv.DenavitError, match=r"parents\[0\].*range"):
+            dv.Robot.from_parts(**parts)

@@ -41,3 +41,94 @@ def test_typical_user_code_type_checks(tmp_path):
     r = subprocess.run([sys.executable, "-m", "mypy", "--ignore-missing-imports", "--follow-imports=silent", str(src)],
                        capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+# --- the generated sections of _core.pyi --------------------------------------------------------
+# Methods declared with `robot_methods!` (src/python/declare.rs) carry their stub signature and
+# docstring; `_core.__stub_entries__()` lists them and the stub holds them between markers.
+# `python tests/python/test_stubs.py --write` rewrites those sections from the compiled module.
+
+STUB = os.path.join(ROOT, "python", "denavit", "_core.pyi")
+
+
+def _begin(section: str) -> str:
+    return f"    # BEGIN GENERATED {section}: from src/python/{section}.rs by `python tests/python/test_stubs.py --write`\n"
+
+
+def _end(section: str) -> str:
+    return f"    # END GENERATED {section}\n"
+
+
+def render_sections() -> dict[str, str]:
+    """The text of each generated section (markers included), from the compiled module."""
+    from denavit import _core
+
+    sections: dict[str, list[str]] = {}
+    for cls, section, decorators, name, signature, doc in _core.__stub_entries__():
+        assert cls == "Robot", cls
+        text = "".join(f"    {d}\n" for d in decorators.splitlines())
+        lines = [l[1:] if l.startswith(" ") else l for l in doc.splitlines()]
+        while lines and not lines[-1].strip():
+            lines.pop()
+        if lines:
+            body = "\n".join(("        " + l) if l.strip() else "" for l in lines)
+            text += f"    def {name}{signature}:\n        \"\"\"{body[8:]}\"\"\"\n"
+        else:
+            text += f"    def {name}{signature}: ...\n"
+        sections.setdefault(section, []).append(text)
+    return {s: _begin(s) + "".join(parts) + _end(s) for s, parts in sections.items()}
+
+
+def _split(stub: str, section: str) -> tuple[int, int]:
+    a = stub.index(_begin(section))
+    b = stub.index(_end(section), a) + len(_end(section))
+    return a, b
+
+
+def test_generated_sections_are_current():
+    """Every declared method is in the committed stub, exactly as the module describes it."""
+    stub = open(STUB).read()
+    for section, text in render_sections().items():
+        assert _begin(section) in stub, f"_core.pyi lacks the generated section {section!r}: run `python tests/python/test_stubs.py --write`"
+        a, b = _split(stub, section)
+        assert stub[a:b] == text, f"_core.pyi section {section!r} is stale: run `python tests/python/test_stubs.py --write`"
+
+
+def test_generated_methods_are_declared_once():
+    """A declared method appears in the stub only in its generated section (no stale copy)."""
+    import re
+
+    from denavit import _core
+
+    stub = open(STUB).read()
+    robot = stub[stub.index("class Robot"):]
+    robot = robot[: re.search(r"\n(@final\n)?class ", robot).start()] if re.search(r"\n(@final\n)?class ", robot) else robot
+    for _, _, _, name, _, _ in _core.__stub_entries__():
+        assert len(re.findall(rf"\n    def {name}\(", robot)) == 1, name
+
+
+def test_builtin_robots_come_from_one_table():
+    """denavit.models has one function per entry of the Rust table, each giving that robot."""
+    import denavit as dv
+    from denavit import models
+
+    assert list(models.NAMES) == list(dv.BUILTIN_NAMES)
+    for name in models.NAMES:
+        assert name in models.__all__
+        a, b = getattr(models, name)(), dv.Robot.builtin(name)
+        assert (a.name, a.dof, a.joint_names) == (b.name, b.dof, b.joint_names), name
+
+
+def write_sections() -> None:
+    stub = open(STUB).read()
+    for section, text in render_sections().items():
+        a, b = _split(stub, section)
+        stub = stub[:a] + text + stub[b:]
+    open(STUB, "w").write(stub)
+
+
+if __name__ == "__main__":
+    if sys.argv[1:] == ["--write"]:
+        write_sections()
+    else:
+        print(__doc__)

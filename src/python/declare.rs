@@ -1,0 +1,191 @@
+//! Bindings declared once: the [`robot_methods!`] macro turns one declaration per operation into
+//! the Python method (argument conversion, the `guard` call, `out=`, single call or batch of
+//! rows, the docstring) and the operation's entry in `python/denavit/_core.pyi`
+//! ([`StubEntry`], listed by `_core.__stub_entries__()` and checked against the committed stub by
+//! `tests/python/test_stubs.py`, which also rewrites the generated sections with `--write`).
+//!
+//! Two forms of declaration:
+//!
+//! - a joint-space operation, the common case: its inputs (each `(dof,)` or `(N, dof)`), the
+//!   shape of one row's result in terms of the robot's `dof`, and the kernel that writes one
+//!   row; `array` operations take `out=` and return arrays, `scalar` ones return a float (or
+//!   `(N,)` for batches):
+//!
+//!   ```ignore
+//!   /// Joint-space mass matrix D(q), (dof, dof) or (N, dof, dof).
+//!   array fn mass_matrix(q) -> |n| [n, n];
+//!   kernel |m, d, ins, out| {
+//!       crba::crba_unchecked(m, d, ins[0]);
+//!       convert::write_row_major(&d.mass_matrix, out);
+//!       Ok(())
+//!   }
+//!   ```
+//!
+//!   ```ignore
+//!   /// Potential energy V(q), J: a float, or (N,) for batches.
+//!   scalar fn potential_energy(q);
+//!   kernel |m, d, ins| lagrange::potential_energy(m, d, ins[0])?;
+//!   ```
+//!
+//! - any other method: the Python signature for the stub (after any `@staticmethod`-style
+//!   decorators of the stub), then the method as pyo3 wants it (attributes, parameters); the
+//!   macro wraps its body in `guard`:
+//!
+//!   ```ignore
+//!   /// Docstring.
+//!   stub "(self, q: ArrayLike, frame: Optional[str] = None) -> FloatArray";
+//!   #[pyo3(signature = (q, frame=None))]
+//!   fn name<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>)
+//!       -> PyResult<Bound<'py, PyAny>> { ... }
+//!   ```
+//!
+//! Each declaration becomes its own `#[pymethods]` block (pyo3's `multiple-pymethods`), so a
+//! file's declarations can sit in one `robot_methods!` call with hand-written helpers around it.
+//! The module using the macro imports `guard`, `PyRobot`, `Model`, `Data` and pyo3's prelude.
+
+/// One method's entry in the generated part of `_core.pyi`.
+pub struct StubEntry {
+    /// The Python class (`"Robot"`).
+    pub class: &'static str,
+    /// The generated section of the stub it belongs to (one per binding file).
+    pub section: &'static str,
+    pub name: &'static str,
+    /// Decorator lines (`"@staticmethod\n"`), or empty.
+    pub decorators: &'static str,
+    /// Everything after the name up to the colon: `"(self, q: ArrayLike) -> FloatArray"`.
+    pub signature: &'static str,
+    /// The docstring: the Rust doc comment's lines, each with its leading space.
+    pub doc: &'static str,
+}
+
+/// Declare `Robot` methods once (see the module documentation). Produces one `#[pymethods]`
+/// block per declaration and `const STUBS: &[StubEntry]` for the file's section of the stub.
+macro_rules! robot_methods {
+    (section $section:literal; $($rest:tt)*) => {
+        robot_methods!(@munch $section [] $($rest)*);
+    };
+
+    (@munch $section:literal [$($entries:expr,)*]) => {
+        /// This file's entries of the generated `.pyi` (see `python::declare`).
+        pub(super) const STUBS: &[$crate::python::declare::StubEntry] = &[$($entries,)*];
+    };
+
+    // a joint-space operation returning an array, with `out=`
+    (@munch $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        array fn $name:ident($($arg:ident),+) -> |$dof:ident| $shape:expr;
+        kernel |$m:ident, $d:ident, $ins:ident, $o:ident| $body:block
+        $($rest:tt)*
+    ) => {
+        #[pyo3::pymethods]
+        impl PyRobot {
+            $(#[doc = $doc])*
+            #[pyo3(signature = ($($arg,)+ *, out=None))]
+            fn $name<'py>(
+                &self,
+                py: Python<'py>,
+                $($arg: &Bound<'py, PyAny>,)+
+                out: Option<&Bound<'py, PyAny>>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                guard(|| {
+                    let model = self.model();
+                    let $dof = model.dof();
+                    let item: &[usize] = &$shape;
+                    self.map_joint_rows_in(
+                        py,
+                        &model,
+                        &[$(($arg, stringify!($arg)),)+],
+                        None,
+                        item,
+                        out,
+                        |$m: &$crate::Model, $d: &mut $crate::Data, $ins: &[&[f64]], $o: &mut [f64]| -> $crate::Result<()> { $body },
+                    )
+                })
+            }
+        }
+        robot_methods!(@munch $section [$($entries,)* $crate::python::declare::StubEntry {
+            class: "Robot",
+            section: $section,
+            decorators: "",
+            name: stringify!($name),
+            signature: concat!(
+                "(self", $(", ", stringify!($arg), ": ArrayLike",)+
+                ", *, out: Optional[FloatArray] = None) -> FloatArray"
+            ),
+            doc: concat!($($doc, "\n",)*),
+        },] $($rest)*);
+    };
+
+    // a joint-space operation with one number per row: a float, or (N,) for batches
+    (@munch $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        scalar fn $name:ident($($arg:ident),+);
+        kernel |$m:ident, $d:ident, $ins:ident| $body:expr;
+        $($rest:tt)*
+    ) => {
+        #[pyo3::pymethods]
+        impl PyRobot {
+            $(#[doc = $doc])*
+            #[pyo3(signature = ($($arg),+))]
+            fn $name<'py>(
+                &self,
+                py: Python<'py>,
+                $($arg: &Bound<'py, PyAny>,)+
+            ) -> PyResult<Bound<'py, PyAny>> {
+                guard(|| {
+                    let model = self.model();
+                    self.map_joint_rows_in(
+                        py,
+                        &model,
+                        &[$(($arg, stringify!($arg)),)+],
+                        None,
+                        &[],
+                        None,
+                        |$m: &$crate::Model, $d: &mut $crate::Data, $ins: &[&[f64]], out: &mut [f64]| -> $crate::Result<()> {
+                            out[0] = $body;
+                            Ok(())
+                        },
+                    )
+                })
+            }
+        }
+        robot_methods!(@munch $section [$($entries,)* $crate::python::declare::StubEntry {
+            class: "Robot",
+            section: $section,
+            decorators: "",
+            name: stringify!($name),
+            signature: concat!(
+                "(self", $(", ", stringify!($arg), ": ArrayLike",)+ ") -> Any"
+            ),
+            doc: concat!($($doc, "\n",)*),
+        },] $($rest)*);
+    };
+
+    // any other method: the stub signature given, the body wrapped in `guard`
+    (@munch $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        $(@ $dec:ident)* stub $sig:literal;
+        $(#[$attr:meta])*
+        fn $name:ident $(<$($lt:lifetime),+>)? ($($params:tt)*) -> $ret:ty $body:block
+        $($rest:tt)*
+    ) => {
+        #[pyo3::pymethods]
+        impl PyRobot {
+            $(#[doc = $doc])*
+            $(#[$attr])*
+            fn $name $(<$($lt),+>)? ($($params)*) -> $ret {
+                guard(|| $body)
+            }
+        }
+        robot_methods!(@munch $section [$($entries,)* $crate::python::declare::StubEntry {
+            class: "Robot",
+            section: $section,
+            decorators: concat!($("@", stringify!($dec), "\n",)*),
+            name: stringify!($name),
+            signature: $sig,
+            doc: concat!($($doc, "\n",)*),
+        },] $($rest)*);
+    };
+}
+
+pub(super) use robot_methods;
