@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Side-by-side benchmark: denavit against Pinocchio (the `pin` wheel), same models, same inputs.
 
-Run from the repository root, in a venv with `pin`, `example-robot-data`, `cmeel-eigen`,
-`cmeel-urdfdom-headers` and a release build of denavit (`maturin develop --release`):
+Run from the repository root, in a venv with `pin`, `example-robot-data` and a release build of
+denavit (`maturin develop --release`). The C++ side needs Eigen's headers, which the pin wheel
+does not ship: found in $EIGEN_INCLUDE, the wheel's prefix or /usr/include/eigen3, else the
+`cmeel-eigen` wheel is installed once under target/compare/cmeel-eigen (`pip install --no-deps
+--target`, no environment touched; set EIGEN_INCLUDE to skip it):
 
     python benches/compare.py                 # everything, markdown table on stdout
     python benches/compare.py --robots ur5 --skip-python --skip-batch
@@ -69,6 +72,12 @@ ROBOT_TITLES = {
 }
 NATIVE_GOAL = 0.8
 PYTHON_GOAL = 0.6
+#: Operations whose Python goal differs from PYTHON_GOAL (issue #15: the derivatives, 0.8x per call).
+PYTHON_OP_GOALS = {"rnea_derivatives": 0.8, "aba_derivatives": 0.8}
+
+
+def py_goal(op: str) -> float:
+    return PYTHON_OP_GOALS.get(op, PYTHON_GOAL)
 BATCH_GOAL = 0.8  # denavit batch time <= 0.8 x Pinocchio's rneaInParallel (beat it by 20%)
 #: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
 NATIVE_NOTES = {
@@ -99,6 +108,31 @@ def pin_cmd(cmd: list[str]) -> list[str]:
     return cmd
 
 
+#: The Eigen release Pinocchio's wheels are built against (eigenpy's build requirement).
+EIGEN_WHEEL = "cmeel-eigen==3.4.1"
+
+
+def eigen_include(p: Path) -> Path:
+    """A directory holding `Eigen/Core`: $EIGEN_INCLUDE, the pin wheel's own prefix, or the
+    `cmeel-eigen` wheel installed once under target/compare/cmeel-eigen (`pip install --no-deps
+    --target`, touching no environment). The pin wheel ships no Eigen headers, and
+    `benches/pinocchio_cpp` needs them."""
+    env = os.environ.get("EIGEN_INCLUDE")
+    local = OUT / "cmeel-eigen" / "cmeel.prefix" / "include" / "eigen3"
+    for d in [Path(env)] if env else [p / "include" / "eigen3", local, Path("/usr/include/eigen3")]:
+        if (d / "Eigen" / "Core").exists():
+            return d
+    if env:
+        raise SystemExit(f"EIGEN_INCLUDE={env} holds no Eigen/Core")
+    print(f"installing {EIGEN_WHEEL} under {local.parents[2].relative_to(ROOT)} (Eigen headers for the C++ bench)",
+          file=sys.stderr)
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target",
+                    str(local.parents[2]), EIGEN_WHEEL], check=True)
+    if not (local / "Eigen" / "Core").exists():
+        raise SystemExit(f"{EIGEN_WHEEL} did not provide {local / 'Eigen' / 'Core'}")
+    return local
+
+
 def build_cpp() -> Path:
     """Compile the Pinocchio C++ bench (skipped when source and command are unchanged)."""
     src = ROOT / "benches" / "pinocchio_cpp" / "bench.cpp"
@@ -106,6 +140,7 @@ def build_cpp() -> Path:
     stamp = OUT / "pin_bench.stamp"
     OUT.mkdir(parents=True, exist_ok=True)
     p = cmeel_prefix()
+    eigen = eigen_include(p)
     defs = [
         "PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION",
         "BOOST_MPL_LIMIT_LIST_SIZE=30",
@@ -116,7 +151,7 @@ def build_cpp() -> Path:
     cmd = [
         os.environ.get("CXX", "g++"), "-std=c++17", "-O3", "-DNDEBUG",
         *[f"-D{d}" for d in defs],
-        f"-I{p / 'include'}", f"-I{p / 'include' / 'eigen3'}",
+        f"-I{p / 'include'}", f"-I{eigen}",
         str(src), "-o", str(exe),
         f"-L{p / 'lib'}", "-lpinocchio_default", "-lboost_serialization", f"-Wl,-rpath,{p / 'lib'}",
     ]
@@ -129,10 +164,11 @@ def build_cpp() -> Path:
     return exe
 
 
-def native_exe() -> Path:
-    """Build `benches/native.rs` (bench profile) and return its executable."""
+def native_exe(profile: str | None = None) -> Path:
+    """Build `benches/native.rs` (bench profile, or `profile`) and return its executable."""
     r = subprocess.run(
-        ["cargo", "bench", "--bench", "native", "--no-run", "--message-format=json"],
+        ["cargo", "bench", "--bench", "native", "--no-run", "--message-format=json",
+         *(["--profile", profile] if profile else [])],
         cwd=ROOT, check=True, capture_output=True, text=True,
     )
     for line in r.stdout.splitlines():
@@ -142,8 +178,9 @@ def native_exe() -> Path:
     raise SystemExit("cannot find the native bench executable")
 
 
-def last_native_exe() -> Path:
-    exes = [p for p in (ROOT / "target" / "release" / "deps").glob("native-*") if p.suffix == "" and os.access(p, os.X_OK)]
+def last_native_exe(profile: str | None = None) -> Path:
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    exes = [p for p in (target / (profile or "release") / "deps").glob("native-*") if p.suffix == "" and os.access(p, os.X_OK)]
     if not exes:
         raise SystemExit("no native bench built yet: run without --no-build")
     return max(exes, key=lambda p: p.stat().st_mtime)
@@ -426,7 +463,8 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
     lines = [
         f"Measured {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC on {machine()}; "
         "native rows pinned to one core. Ratio = denavit time / Pinocchio time (lower is better; "
-        f"goals: native <= {NATIVE_GOAL}, Python <= {PYTHON_GOAL}).",
+        f"goals: native <= {NATIVE_GOAL}, Python <= {PYTHON_GOAL}, derivatives from Python <= "
+        f"{PYTHON_OP_GOALS['rnea_derivatives']}).",
         "",
         "| robot | operation | native ratio (vs Pinocchio C++) | goal met | Python ratio (vs Pinocchio Python) | with `out=` | goal met |",
         "|---|---|---:|:-:|---:|---:|:-:|",
@@ -441,7 +479,7 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             pr = py.get(robot, {}).get(op, {})
             rp, _ = fmt(ratio(pr.get("denavit"), pr.get("pinocchio")), PYTHON_GOAL)
             ro, _ = fmt(ratio(pr.get("denavit_out"), pr.get("pinocchio")), PYTHON_GOAL)
-            _, gp = fmt(ratio(best_python(pr), pr.get("pinocchio")), PYTHON_GOAL)
+            _, gp = fmt(ratio(best_python(pr), pr.get("pinocchio")), py_goal(op))
             lines.append(f"| {title} | {OP_TITLES[op]} | {rn} | {gn} | {rp} | {ro} | {gp} |")
     misses = []
     for robot in native:
@@ -452,15 +490,16 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
             pr = py.get(robot, {}).get(op, {})
             best = best_python(pr)
             r_py = ratio(best, pr.get("pinocchio"))
-            if r_py is not None and r_py > PYTHON_GOAL and n_ns and p_ns:
+            goal = py_goal(op)
+            if r_py is not None and r_py > goal and n_ns and p_ns:
                 # what a call costs beyond the computation itself, for both libraries
                 d_over, p_over = best - n_ns, pr["pinocchio"] - p_ns
-                need = PYTHON_GOAL * pr["pinocchio"] - d_over
+                need = goal * pr["pinocchio"] - d_over
                 misses.append(
                     f"- {title}, {OP_TITLES[op]} from Python: denavit's binding costs {d_over:.0f} ns per call "
                     f"beyond the native {n_ns:.0f} ns (Pinocchio's {p_over:.0f} ns beyond {p_ns:.0f}); "
-                    + (f"0.6x would need the native call under {need:.0f} ns"
-                       if need > 0 else "0.6x is below denavit's binding cost alone")
+                    + (f"{goal}x would need the native call under {need:.0f} ns"
+                       if need > 0 else f"{goal}x is below denavit's binding cost alone")
                     + (" (and Pinocchio's call returns nothing: its poses stay in data.oMf, while "
                        "fk_frames returns a new (nframes, 4, 4) array or fills `out=`)" if op == "fk_all" else "")
                     + "."
@@ -530,6 +569,8 @@ def main() -> None:
     ap.add_argument("--batch-n", type=int, default=100_000)
     ap.add_argument("--batch-robots", default="ur5,panda9")
     ap.add_argument("--no-build", action="store_true", help="use the last built native bench as it is")
+    ap.add_argument("--cargo-profile", help="build the native bench with this cargo profile (e.g. `quick`, "
+                    "thin LTO, for iterating) instead of `bench` (fat LTO, as shipped)")
     ap.add_argument("--skip-python", action="store_true")
     ap.add_argument("--skip-batch", action="store_true")
     ap.add_argument("--readme", action="store_true", help="rewrite the table between the markers in README.md")
@@ -542,7 +583,7 @@ def main() -> None:
     robots = a.robots.split(",")
     env = dict(os.environ, DENAVIT_ROBOTS=str(robots_dir()))
     cpp = build_cpp()
-    nat = last_native_exe() if a.no_build else native_exe()
+    nat = last_native_exe(a.cargo_profile) if a.no_build else native_exe(a.cargo_profile)
     # the first native run also dumps the models and configurations for the C++ side
     native_runs = [run_json(pin_cmd([str(nat), "--dump", str(OUT), "--robots", a.robots]), env)]
     present = [r for r in robots if r in native_runs[0]]
