@@ -6,7 +6,7 @@
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, InertiaMatrix, Motion, SpatialInertia, SE3};
-use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3, Vector6};
 
 /// Workspace and results for one model. See the module docs.
 #[derive(Debug, Clone)]
@@ -125,8 +125,9 @@ pub struct DerivativeData {
     /// (n) body inertia, then the subtree's composite inertia, world frame about the origin.
     pub world_ycrb: Vec<SpatialInertia>,
     /// (n) `B_i = V_i x* I_i - I_i V_i x + (. x* I_i V_i)` (the velocity part of the force's
-    /// derivative), then its subtree sum, world frame, a 6x6 on `[linear; angular]`.
-    pub world_b: Vec<Matrix6<f64>>,
+    /// derivative), then its subtree sum, world frame, in 12 numbers
+    /// ([`crate::algorithm::derivatives::VelocityFactor`]).
+    pub world_b: Vec<crate::algorithm::derivatives::VelocityFactor>,
     /// (n) `dV/dq_i = V_parent x S_i` (the joint's velocity column), world frame.
     pub dv_dq: Vec<Motion>,
     /// (n) `dA/dq_i = A_parent x S_i + V_parent x (V_parent x S_i)`, world frame.
@@ -221,7 +222,7 @@ impl Data {
         d.world_axis = try_vec(n, Motion::zero()).ok_or_else(fail)?;
         d.world_f = try_vec(n, Force::zero()).ok_or_else(fail)?;
         d.world_ycrb = try_vec(n, SpatialInertia::zero()).ok_or_else(fail)?;
-        d.world_b = try_vec(n, Matrix6::zeros()).ok_or_else(fail)?;
+        d.world_b = try_vec(n, Default::default()).ok_or_else(fail)?;
         d.dv_dq = try_vec(n, Motion::zero()).ok_or_else(fail)?;
         d.da_dq = try_vec(n, Motion::zero()).ok_or_else(fail)?;
         d.da_dv = try_vec(n, Motion::zero()).ok_or_else(fail)?;

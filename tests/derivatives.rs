@@ -409,3 +409,148 @@ fn identification_from_noiseless_data_predicts_fresh_states() {
         }
     }
 }
+
+/// The 12-number velocity factor acts as `B m = V x* (I m) - I (V x m) + m x* (I V)`, and its
+/// transpose as the 6x6's, on random bodies and motions.
+#[test]
+fn velocity_factor_is_the_force_derivative_along_the_velocity() {
+    use denavit::spatial::{Motion, SpatialInertia};
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..20 {
+        let x = SE3::new(
+            rand_rotation(&mut rng),
+            Vector3::from_vec(rvec(&mut rng, 3, 1.5)),
+        );
+        let i: SpatialInertia = x.act_spatial_inertia(&rand_inertia(&mut rng).about_origin());
+        let mot = |rng: &mut ChaCha8Rng| {
+            Motion::new(
+                Vector3::from_vec(rvec(rng, 3, 2.0)),
+                Vector3::from_vec(rvec(rng, 3, 2.0)),
+            )
+        };
+        let (v, m) = (mot(&mut rng), mot(&mut rng));
+        let h = i.mul_motion(&v);
+        let b = derivatives::VelocityFactor::of_body(&i, &v, &h);
+        let want =
+            v.cross_force(&i.mul_motion(&m)) - i.mul_motion(&v.cross(&m)) + m.cross_force(&h);
+        let got = b.mul_motion(&m);
+        assert!(
+            (got.to_vector() - want.to_vector()).amax() < 1e-12 * (1.0 + want.to_vector().amax())
+        );
+        let dense = b.to_matrix();
+        assert!(
+            (dense * m.to_vector() - want.to_vector()).amax()
+                < 1e-12 * (1.0 + want.to_vector().amax())
+        );
+        let t = dense.transpose() * m.to_vector();
+        assert_eq!(t.fixed_rows::<3>(0).amax(), 0.0);
+        assert!(
+            (b.tr_mul_motion_angular(&m) - t.fixed_rows::<3>(3)).amax() < 1e-12 * (1.0 + t.amax())
+        );
+    }
+}
+
+/// The row-major `_into` kernels (the Python bindings' path) give exactly the matrices of the
+/// `Data` ones, on chains, trees and robots with actuators.
+#[test]
+fn into_kernels_equal_the_data_ones() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    for m in test_models() {
+        let n = m.dof();
+        let (q, v, a) = config(&m, &mut rng);
+        let mut d = Data::new(&m);
+        let mut e = Data::new(&m);
+        e.ensure_derivatives(n).unwrap();
+        let mut want = vec![0.0; 3 * n * n];
+        let mut got = vec![0.0; 3 * n * n];
+        derivatives::rnea_derivatives(&m, &mut d, &q, &v, &a).unwrap();
+        let dd = &d.derivatives;
+        derivatives::write_row_major3(n, [&dd.dtau_dq, &dd.dtau_dv, &dd.dtau_da], &mut want);
+        {
+            let (g0, rest) = got.split_at_mut(n * n);
+            let (g1, g2) = rest.split_at_mut(n * n);
+            derivatives::rnea_derivatives_into(&m, &mut e, &q, &v, &a, [g0, g1, g2]);
+        }
+        assert_eq!(got, want, "{} inverse", m.name);
+        assert_eq!(e.tau, d.tau, "{} torques", m.name);
+        derivatives::aba_derivatives(&m, &mut d, &q, &v, &a).unwrap();
+        let dd = &d.derivatives;
+        derivatives::write_row_major3(n, [&dd.ddq_dq, &dd.ddq_dv, &dd.ddq_dtau], &mut want);
+        got.fill(f64::NAN); // every entry is written
+        {
+            let (g0, rest) = got.split_at_mut(n * n);
+            let (g1, g2) = rest.split_at_mut(n * n);
+            derivatives::aba_derivatives_into(&m, &mut e, &q, &v, &a, [g0, g1, g2]).unwrap();
+        }
+        assert_eq!(got, want, "{} forward", m.name);
+        // D^-1 is exactly symmetric and inverts dtau_da = D + diag(armature)
+        let inv = DMatrix::from_row_slice(n, n, &got[2 * n * n..]);
+        assert_eq!(inv, inv.transpose());
+        let eye = &inv * &d.derivatives.dtau_da;
+        assert!((eye - DMatrix::identity(n, n)).amax() < 1e-9, "{}", m.name);
+    }
+}
+
+/// `for_each_row3` (batched bindings): each output row equals the single call, a shared input
+/// row is broadcast, a failing row is named.
+#[test]
+fn three_output_batches_equal_single_calls() {
+    let m = random_tree(5, 6);
+    let n = m.dof();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let rows = 70; // more than one rayon chunk
+    let (q, v) = (rvec(&mut rng, rows * n, 2.0), rvec(&mut rng, rows * n, 1.0));
+    let a = rvec(&mut rng, n, 1.0); // shared by every row
+    let mut outs = vec![vec![0.0; rows * n * n]; 3];
+    {
+        let [o0, o1, o2] = &mut outs[..] else {
+            unreachable!()
+        };
+        derivatives::for_each_row3(
+            &m,
+            &[(&q, n), (&v, n), (&a, n)],
+            [o0, o1, o2],
+            n * n,
+            |m, d, i, o| {
+                d.ensure_derivatives(m.dof())?;
+                derivatives::aba_derivatives_into(m, d, i[0], i[1], i[2], o)
+            },
+        )
+        .unwrap();
+    }
+    let mut d = Data::new(&m);
+    let mut want = vec![0.0; 3 * n * n];
+    for r in 0..rows {
+        let s = r * n..(r + 1) * n;
+        derivatives::aba_derivatives(&m, &mut d, &q[s.clone()], &v[s], &a).unwrap();
+        let dd = &d.derivatives;
+        derivatives::write_row_major3(n, [&dd.ddq_dq, &dd.ddq_dv, &dd.ddq_dtau], &mut want);
+        for k in 0..3 {
+            assert_eq!(
+                &outs[k][r * n * n..(r + 1) * n * n],
+                &want[k * n * n..(k + 1) * n * n]
+            );
+        }
+    }
+    let [o0, o1, o2] = &mut outs[..] else {
+        unreachable!()
+    };
+    let e = derivatives::for_each_row3(
+        &m,
+        &[(&q, n), (&v, n), (&a, n)],
+        [o0, o1, o2],
+        n * n,
+        |_, _, i, _| {
+            if i[0] == &q[40 * n..41 * n] {
+                Err(denavit::Error::Numerical {
+                    what: "test".into(),
+                    message: "row 40 fails".into(),
+                })
+            } else {
+                Ok(())
+            }
+        },
+    );
+    let e = format!("{:?}", e.unwrap_err());
+    assert!(e.contains("row 40: test"), "{e}");
+}

@@ -23,9 +23,12 @@
 //!   Bcrb_j dV/dq_j)`, `dtau_i/dqdot_j = S_i . (Ycrb_j dA/dqdot_j + Bcrb_j S_j)`;
 //! - zero between joints on different branches.
 //!
-//! Forward dynamics: `d qddot = -D^-1 d tau` at `qddot = ABA(q, qdot, tau)`, and
+//! Forward dynamics: `d qddot = -D^-1 d tau` at `qddot = FD(q, qdot, tau)`, and
 //! `d qddot / d tau = D^-1`, by Featherstone's sparse `D = L^T L` factorisation (no fill-in on a
-//! tree).
+//! tree). `qddot` itself comes from the same passes, not from a separate ABA: a first backward
+//! pass at zero joint accelerations gives `D` and the bias torques, `qddot = D^-1 (tau - bias)`,
+//! and since world-frame accelerations are linear in `qddot` (`A_i += sum S_k qddot_k` over the
+//! ancestors), the second backward pass only adds that part's forces (see `fd_passes`).
 //!
 //! Actuator terms (armature, viscous and Coulomb friction, [`super::actuator`]) add
 //! `diag(armature)` to `dtau_da`, `diag(viscous)` to `dtau_dv` and nothing (away from
@@ -39,7 +42,7 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::spatial::{skew, Force, Motion, SpatialInertia};
-use nalgebra::{DMatrix, Matrix6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
 
 /// Analytic derivatives of the RNEA inverse dynamics at `(q, qdot, qddot)`: fills
 /// `data.derivatives.dtau_dq`, `dtau_dv` and `dtau_da = D(q) + diag(armature)` (each n x n, row
@@ -71,45 +74,84 @@ pub fn rnea_derivatives(
     Ok(())
 }
 
-/// The world-frame `B = V x* I - I V x + (. x* h)` of a body with inertia `I` (about the world
-/// origin), velocity `V` and momentum `h = I V`, as a 6x6 on `[linear; angular]`:
-/// with `K = I [V x]`, `B = H - K - K^T` (`I` is symmetric, `[V x*] = -[V x]^T`) and `H` the
-/// matrix of `w -> w x* h`, `[[0, -[h_lin]], [-[h_lin], -[h_ang]]]`.
-#[inline]
-fn velocity_factor(i: &SpatialInertia, v: &Motion, h: &Force) -> Matrix6<f64> {
-    let (wx, vx) = (skew(&v.angular), skew(&v.linear));
-    let hx = skew(&i.h);
-    // I = [[m 1, -[h]], [[h], I_o]], [V x] = [[ [w], [v] ], [0, [w]]]
-    let k11 = wx * i.mass;
-    let k12 = vx * i.mass - hx * wx;
-    let k21 = hx * wx;
-    let k22 = hx * vx + i.rot * wx;
-    let (hl, ha) = (-skew(&h.linear), -skew(&h.angular));
-    let mut b = Matrix6::zeros();
-    b.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(-(k11 + k11.transpose())));
-    b.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(hl - k12 - k21.transpose()));
-    b.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&(hl - k21 - k12.transpose()));
-    b.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&(ha - k22 - k22.transpose()));
-    b
+/// The velocity factor `B = V x* I - I [V x] + (. x* h)` of a body with inertia `I` (about the
+/// world origin), velocity `V = [v; w]` and momentum `h = I V = [f; n]` (or the sum of those
+/// of a subtree), `d F = I dA + B dV` for the body force `F = I A + V x* I V`, in 12 numbers
+/// instead of a 6x6. Expanding the three products on `[linear; angular]` with
+/// `I = [[m 1, -[c]], [[c], I_o]]` (`c` the first moment) gives
+/// `B = [[0, -2 [f]], [0, W]]`, `W = -[n] + A + A^T - v c^T - c v^T + 2 (c . v) 1`,
+/// `A = [w] I_o`: the `m [w]` and `m [v]` terms cancel, and the upper-right block of
+/// `-(I [V x]) - (I [V x])^T` is `-[m v - c x w] = -[f]`. Sums over bodies are sums of `f` and
+/// `W`. (It is twice the Coriolis factor of [`super::lagrange`], kept here with the factor
+/// folded in.)
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VelocityFactor {
+    /// Linear momentum `f` (summed over the subtree), world axes.
+    pub f: Vector3<f64>,
+    /// The lower-right block `W` (summed).
+    pub w: Matrix3<f64>,
 }
 
-#[inline(always)]
-fn mat_motion(b: &Matrix6<f64>, m: &Motion) -> Force {
-    Force::from_vector(&(b * m.to_vector()))
+impl VelocityFactor {
+    /// The factor of one body with world inertia `i`, velocity `v` and momentum `h = i v`.
+    #[inline(always)]
+    pub fn of_body(i: &SpatialInertia, v: &Motion, h: &Force) -> Self {
+        let (lv, w, c, io) = (&v.linear, &v.angular, &i.h, &i.rot);
+        // A = [w] I_o column by column: w x (I_o e_k)
+        let a0 = w.cross(&Vector3::new(io[(0, 0)], io[(1, 0)], io[(2, 0)]));
+        let a1 = w.cross(&Vector3::new(io[(0, 1)], io[(1, 1)], io[(2, 1)]));
+        let a2 = w.cross(&Vector3::new(io[(0, 2)], io[(1, 2)], io[(2, 2)]));
+        let d = 2.0 * c.dot(lv);
+        let n = &h.angular;
+        // symmetric part S = A + A^T - v c^T - c v^T + d 1, then W = S - [n]
+        let s00 = 2.0 * (a0.x - lv.x * c.x) + d;
+        let s11 = 2.0 * (a1.y - lv.y * c.y) + d;
+        let s22 = 2.0 * (a2.z - lv.z * c.z) + d;
+        let s01 = a1.x + a0.y - lv.x * c.y - c.x * lv.y;
+        let s02 = a2.x + a0.z - lv.x * c.z - c.x * lv.z;
+        let s12 = a2.y + a1.z - lv.y * c.z - c.y * lv.z;
+        Self {
+            f: h.linear,
+            #[rustfmt::skip]
+            w: Matrix3::new(
+                s00, s01 + n.z, s02 - n.y,
+                s01 - n.z, s11, s12 + n.x,
+                s02 + n.y, s12 - n.x, s22,
+            ),
+        }
+    }
+
+    /// `B m = [-2 f x m_w; W m_w]`.
+    #[inline(always)]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            linear: -2.0 * self.f.cross(&m.angular),
+            angular: self.w * m.angular,
+        }
+    }
+
+    /// The angular part of `B^T m = [0; 2 f x m_v + W^T m_w]` (its linear part is zero).
+    #[inline(always)]
+    pub fn tr_mul_motion_angular(&self, m: &Motion) -> Vector3<f64> {
+        2.0 * self.f.cross(&m.linear) + self.w.tr_mul(&m.angular)
+    }
+
+    /// The 6x6 matrix on `[linear; angular]`.
+    pub fn to_matrix(&self) -> Matrix6<f64> {
+        let mut b = Matrix6::zeros();
+        b.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(skew(&self.f) * -2.0));
+        b.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.w);
+        b
+    }
 }
 
-#[inline(always)]
-fn mat_t_motion(b: &Matrix6<f64>, m: &Motion) -> Force {
-    Force::from_vector(&(b.tr_mul(&m.to_vector())))
-}
-
-#[inline(always)]
-fn pair(f: &Force, m: &Motion) -> f64 {
-    m.dot(f)
+impl std::ops::AddAssign for VelocityFactor {
+    #[inline(always)]
+    fn add_assign(&mut self, o: VelocityFactor) {
+        self.f += o.f;
+        self.w += o.w;
+    }
 }
 
 /// [`rnea_derivatives`] without the input checks; the buffers must have been sized by
@@ -119,70 +161,81 @@ pub fn rnea_derivatives_unchecked(model: &Model, data: &mut Data, q: &[f64], v: 
     derivative_passes(model, data, v, a);
 }
 
-/// The two passes of [`rnea_derivatives_unchecked`] on the kinematics already in `data`.
+/// Whether every joint's parent is the joint before it (a serial chain): then every entry of
+/// the derivative matrices is written and none needs zeroing first.
+#[inline]
+fn is_chain(parents: &[Option<usize>]) -> bool {
+    parents
+        .iter()
+        .enumerate()
+        .all(|(i, p)| *p == i.checked_sub(1))
+}
+
+/// The two passes of [`rnea_derivatives_unchecked`] on the kinematics already in `data`, into
+/// `data.derivatives.dtau_dq`, `dtau_dv`, `dtau_da`.
 fn derivative_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64]) {
-    let n = model.dof();
     let d = &mut data.derivatives;
-    let a_base = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
-    // Forward pass: world velocities, accelerations, body forces, the per-joint columns.
-    for i in 0..n {
-        let x = &data.world_from_joint[i];
-        let s = model.joint_types[i].subspace_in(x, &model.joint_axes[i]);
-        let (v_p, a_p) = match model.parents[i] {
-            Some(p) => (d.world_v[p], d.world_a[p]),
-            None => (Motion::zero(), a_base),
-        };
-        let vi = v_p + s * v[i];
-        let dv = v_p.cross(&s);
-        let ai = a_p + s * a[i] + dv * v[i];
-        let inertia = x.act_spatial_inertia(&model.inertias[i].about_origin());
-        let h = inertia.mul_motion(&vi);
-        d.world_f[i] = inertia.mul_motion(&ai) + vi.cross_force(&h);
-        d.world_b[i] = velocity_factor(&inertia, &vi, &h);
-        d.world_ycrb[i] = inertia;
-        d.world_axis[i] = s;
-        d.world_v[i] = vi;
-        d.world_a[i] = ai;
-        d.dv_dq[i] = dv;
-        d.da_dq[i] = a_p.cross(&s) + v_p.cross(&dv);
-        d.da_dv[i] = (vi + v_p).cross(&s);
-    }
-    let (dq, dv, da) = (
-        d.dtau_dq.as_mut_slice(),
-        d.dtau_dv.as_mut_slice(),
-        d.dtau_da.as_mut_slice(),
+    let mut dq = std::mem::replace(&mut d.dtau_dq, DMatrix::zeros(0, 0));
+    let mut dv = std::mem::replace(&mut d.dtau_dv, DMatrix::zeros(0, 0));
+    let mut da = std::mem::replace(&mut d.dtau_da, DMatrix::zeros(0, 0));
+    passes::<false>(
+        model,
+        data,
+        v,
+        a,
+        [dq.as_mut_slice(), dv.as_mut_slice(), da.as_mut_slice()],
+        1.0,
     );
-    dq.fill(0.0);
-    dv.fill(0.0);
-    da.fill(0.0);
-    // Backward pass: composites of each subtree, then its rows and columns. Column-major:
-    // entry (r, c) is at c * n + r.
+    let d = &mut data.derivatives;
+    (d.dtau_dq, d.dtau_dv, d.dtau_da) = (dq, dv, da);
+}
+
+/// The index of entry `(r, c)` of an n x n matrix, row-major or column-major.
+#[inline(always)]
+fn at<const ROW_MAJOR: bool>(n: usize, r: usize, c: usize) -> usize {
+    if ROW_MAJOR {
+        r * n + c
+    } else {
+        c * n + r
+    }
+}
+
+/// The forward and backward passes on the kinematics already in `data`: `out = [dtau_dq,
+/// dtau_dv, dtau_da]` (n x n each, in the layout `ROW_MAJOR` says), the first two times `sign`
+/// (-1 gives the right-hand sides of the forward-dynamics derivatives), actuator terms
+/// included; the torques into `data.tau`. The temporaries are `data.derivatives`'.
+fn passes<const ROW_MAJOR: bool>(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    a: &[f64],
+    out: [&mut [f64]; 3],
+    sign: f64,
+) {
+    let n = model.dof();
+    forward_pass(model, data, v, Some(a));
+    let [dq, dv, da] = out;
+    if !is_chain(&model.parents) {
+        // entries between joints on different branches stay zero
+        dq.fill(0.0);
+        dv.fill(0.0);
+        da.fill(0.0);
+    }
+    let d = &mut data.derivatives;
+    // Backward pass: composites of each subtree, then its row and column.
     for j in (0..n).rev() {
-        let s_j = d.world_axis[j];
         let (ycrb, bcrb, fc) = (d.world_ycrb[j], d.world_b[j], d.world_f[j]);
-        data.tau[j] = pair(&fc, &s_j);
-        let y = ycrb.mul_motion(&s_j);
-        let b = mat_t_motion(&bcrb, &s_j);
-        // row j, columns k = j and its ancestors
-        let mut k = Some(j);
+        data.tau[j] = d.world_axis[j].dot(&fc);
+        let y = entries::<ROW_MAJOR>(model, d, j, &fc, [&mut *dq, &mut *dv], sign);
+        // dtau_da: D_jk = S_k . Ycrb_j S_j, both triangles
+        let s_j = d.world_axis[j];
+        da[j * n + j] = s_j.dot(&y) * sign;
+        let mut k = model.parents[j];
         while let Some(kk) = k {
-            dq[kk * n + j] = pair(&y, &d.da_dq[kk]) + pair(&b, &d.dv_dq[kk]);
-            dv[kk * n + j] = pair(&y, &d.da_dv[kk]) + pair(&b, &d.world_axis[kk]);
-            let m = pair(&y, &d.world_axis[kk]);
-            da[kk * n + j] = m;
-            da[j * n + kk] = m;
+            let m = d.world_axis[kk].dot(&y) * sign;
+            da[at::<ROW_MAJOR>(n, j, kk)] = m;
+            da[at::<ROW_MAJOR>(n, kk, j)] = m;
             k = model.parents[kk];
-        }
-        // column j, rows i = the strict ancestors of j
-        let p_q =
-            s_j.cross_force(&fc) + ycrb.mul_motion(&d.da_dq[j]) + mat_motion(&bcrb, &d.dv_dq[j]);
-        let p_v = ycrb.mul_motion(&d.da_dv[j]) + mat_motion(&bcrb, &s_j);
-        let mut i = model.parents[j];
-        while let Some(ii) = i {
-            let s_i = &d.world_axis[ii];
-            dq[j * n + ii] = pair(&p_q, s_i);
-            dv[j * n + ii] = pair(&p_v, s_i);
-            i = model.parents[ii];
         }
         if let Some(p) = model.parents[j] {
             d.world_ycrb[p] += ycrb;
@@ -192,14 +245,176 @@ fn derivative_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64]) {
     }
     // Actuator terms: dtau_da += diag(armature), dtau_dv += diag(viscous); Coulomb friction has
     // no derivative away from qdot = 0. The torques get the actuator torques too.
-    super::actuator::add_actuator_derivatives(model, &mut d.dtau_dv, &mut d.dtau_da);
+    for i in 0..n {
+        dv[i * n + i] += sign * model.viscous_friction[i];
+        da[i * n + i] += model.armature[i];
+    }
     super::actuator::add_actuator_torques(model, Some(v), Some(a), data.tau.as_mut_slice());
+}
+
+/// The forward pass on the kinematics in `data`: world axes, velocities, accelerations (at
+/// `a`, or zero joint accelerations), body forces, velocity factors and the per-joint columns
+/// into `data.derivatives`; each body's own inertia also into `data.world_ycrb` (the
+/// derivatives' copy becomes the subtree composite in the backward pass).
+#[inline(always)]
+fn forward_pass(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>) {
+    let n = model.dof();
+    let d = &mut data.derivatives;
+    let a_base = Motion::new(-model.gravity, Vector3::zeros());
+    for i in 0..n {
+        let x = &data.world_from_joint[i];
+        let s = model.joint_types[i].subspace_in(x, &model.joint_axes[i]);
+        let (v_p, a_p) = match model.parents[i] {
+            Some(p) => (d.world_v[p], d.world_a[p]),
+            None => (Motion::zero(), a_base),
+        };
+        let vi = v_p + s * v[i];
+        let dv = v_p.cross(&s);
+        let mut ai = a_p + dv * v[i];
+        if let Some(a) = a {
+            ai += s * a[i];
+        }
+        let inertia = x.act_spatial_inertia(&model.inertias[i].about_origin());
+        let h = inertia.mul_motion(&vi);
+        d.world_f[i] = inertia.mul_motion(&ai) + vi.cross_force(&h);
+        d.world_b[i] = VelocityFactor::of_body(&inertia, &vi, &h);
+        d.world_ycrb[i] = inertia;
+        data.world_ycrb[i] = inertia;
+        d.world_axis[i] = s;
+        d.world_v[i] = vi;
+        d.world_a[i] = ai;
+        d.dv_dq[i] = dv;
+        d.da_dq[i] = a_p.cross(&s) + v_p.cross(&dv);
+        d.da_dv[i] = (vi + v_p).cross(&s);
+    }
+}
+
+/// Row `j` of `dtau_dq`, `dtau_dv` at `j` and its ancestors, and column `j` at its strict
+/// ancestors (times `sign`), from the composites of `j`'s subtree in `d` (`fc` its net force);
+/// returns `sign Ycrb_j S_j` (the mass-matrix column's force).
+#[inline(always)]
+fn entries<const ROW_MAJOR: bool>(
+    model: &Model,
+    d: &crate::data::DerivativeData,
+    j: usize,
+    fc: &Force,
+    out: [&mut [f64]; 2],
+    sign: f64,
+) -> Force {
+    let n = model.dof();
+    let [dq, dv] = out;
+    let s_j = d.world_axis[j];
+    let (ycrb, bcrb) = (&d.world_ycrb[j], &d.world_b[j]);
+    // y = Ycrb S_j; B^T S_j has no linear part
+    let y = ycrb.mul_motion(&s_j) * sign;
+    let b = bcrb.tr_mul_motion_angular(&s_j) * sign;
+    let p_q =
+        (s_j.cross_force(fc) + ycrb.mul_motion(&d.da_dq[j]) + bcrb.mul_motion(&d.dv_dq[j])) * sign;
+    let p_v = (ycrb.mul_motion(&d.da_dv[j]) + bcrb.mul_motion(&s_j)) * sign;
+    // the diagonal
+    let jj = j * n + j;
+    dq[jj] = d.da_dq[j].dot(&y) + b.dot(&d.dv_dq[j].angular);
+    dv[jj] = d.da_dv[j].dot(&y) + b.dot(&s_j.angular);
+    // row j at the strict ancestors k (columns), and column j at them (rows)
+    let mut k = model.parents[j];
+    while let Some(kk) = k {
+        let s_k = &d.world_axis[kk];
+        let (rj, ck) = (at::<ROW_MAJOR>(n, j, kk), at::<ROW_MAJOR>(n, kk, j));
+        dq[rj] = d.da_dq[kk].dot(&y) + b.dot(&d.dv_dq[kk].angular);
+        dv[rj] = d.da_dv[kk].dot(&y) + b.dot(&s_k.angular);
+        dq[ck] = s_k.dot(&p_q);
+        dv[ck] = s_k.dot(&p_v);
+        k = model.parents[kk];
+    }
+    y
+}
+
+/// The forward-dynamics derivatives' passes on the kinematics in `data`, without the ABA:
+/// a forward pass at zero joint accelerations and a first backward pass give the composites,
+/// `D(q) + diag(armature)` (into `da`, both triangles) and the bias torques `b = RNEA(q, v, 0)`,
+/// so that `qddot = (D + diag(armature))^-1 (tau - b - friction(v))` by the `L^T L` factor
+/// (into `data.derivatives.cholesky`, `qddot` into `data.ddq`). Then the accelerations' part
+/// that is linear in `qddot` is added (world frame: `A_i += sum_k S_k qddot_k` over `i`'s
+/// ancestors, so `F_i += I_i that`, `dA/dq_i += (that of the parent) x S_i`), and a second
+/// backward pass writes `-dtau_dq`, `-dtau_dv` at `qddot` row-major into `out` (the
+/// right-hand sides of the solves). [`Error::NotPositiveDefinite`] when `D` is singular.
+fn fd_passes(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    tau: &[f64],
+    out: [&mut [f64]; 2],
+    da: &mut DMatrix<f64>,
+) -> Result<()> {
+    let n = model.dof();
+    forward_pass(model, data, v, None);
+    let chain = is_chain(&model.parents);
+    let [dq, dv] = out;
+    if !chain {
+        dq.fill(0.0);
+        dv.fill(0.0);
+        da.fill(0.0);
+    }
+    let dm = da.as_mut_slice();
+    let d = &mut data.derivatives;
+    // first backward pass: composites, D and the bias torques (into data.ddq for the solve)
+    for j in (0..n).rev() {
+        let (ycrb, bcrb, fc) = (d.world_ycrb[j], d.world_b[j], d.world_f[j]);
+        let s_j = d.world_axis[j];
+        data.ddq[j] = tau[j] - s_j.dot(&fc) - super::actuator::friction_torque(model, j, v[j]);
+        let y = ycrb.mul_motion(&s_j);
+        dm[j * n + j] = s_j.dot(&y) + model.armature[j];
+        let mut k = model.parents[j];
+        while let Some(kk) = k {
+            let m = d.world_axis[kk].dot(&y);
+            dm[j * n + kk] = m;
+            dm[kk * n + j] = m;
+            k = model.parents[kk];
+        }
+        if let Some(p) = model.parents[j] {
+            d.world_ycrb[p] += ycrb;
+            d.world_b[p] += bcrb;
+            d.world_f[p] += fc;
+        }
+    }
+    let parents = &model.parents;
+    ltl_in_place(parents, da, &mut d.cholesky)?;
+    ltl_solve_rows(parents, d.cholesky.as_slice(), data.ddq.as_mut_slice(), n);
+    let ddq = data.ddq.as_slice();
+    // the part of the accelerations linear in qddot (tmp_motion), its body forces (tmp_force)
+    for i in 0..n {
+        let s = d.world_axis[i];
+        let sa_p = match parents[i] {
+            Some(p) => data.tmp_motion[p],
+            None => Motion::zero(),
+        };
+        d.da_dq[i] += sa_p.cross(&s);
+        let sa = sa_p + s * ddq[i];
+        data.tmp_motion[i] = sa;
+        data.tmp_force[i] = data.world_ycrb[i].mul_motion(&sa);
+    }
+    // second backward pass: the subtree's net force at qddot is the first pass's plus the
+    // composite of those forces; the composites of inertia and B are already complete
+    for j in (0..n).rev() {
+        let g = data.tmp_force[j];
+        let fc = d.world_f[j] + g;
+        entries::<true>(model, d, j, &fc, [&mut *dq, &mut *dv], -1.0);
+        if let Some(p) = parents[j] {
+            data.tmp_force[p] += g;
+        }
+    }
+    for i in 0..n {
+        dv[i * n + i] -= model.viscous_friction[i];
+    }
+    Ok(())
 }
 
 /// Analytic derivatives of the ABA forward dynamics at `(q, qdot, tau)`: fills
 /// `data.derivatives.ddq_dq = -D^-1 dtau/dq`, `ddq_dv = -D^-1 dtau/dqdot` (both taken at
-/// `qddot = ABA(q, qdot, tau)`, which is left in `data.ddq`) and `ddq_dtau = D^-1` (n x n each;
-/// the inverse-dynamics derivatives stay in `dtau_dq`, `dtau_dv`, `dtau_da`). Checks the inputs;
+/// `qddot = FD(q, qdot, tau)`, which is left in `data.ddq`) and `ddq_dtau = D^-1` (n x n each;
+/// `dtau_da = D(q) + diag(armature)` stays in `data.derivatives`; `dtau_dq` and `dtau_dv` are
+/// not filled: they go, negated, straight into the solves, see [`aba_derivatives_into`]; ask
+/// [`rnea_derivatives`] for them). Checks the inputs;
 /// [`Error::NotPositiveDefinite`] when `D(q)` is singular. No allocation after the first call.
 pub fn aba_derivatives(
     model: &Model,
@@ -224,53 +439,59 @@ pub fn aba_derivatives_unchecked(
     v: &[f64],
     tau: &[f64],
 ) -> Result<()> {
-    super::aba::aba_unchecked(model, data, q, v, tau, None)?;
-    let mut ddq = std::mem::take(&mut data.derivatives.ddq);
-    ddq.copy_from_slice(data.ddq.as_slice());
-    // the ABA has just run the kinematics at q
-    derivative_passes(model, data, v, &ddq);
-    data.derivatives.ddq = ddq;
-    let crate::data::DerivativeData {
-        dtau_dq,
-        dtau_dv,
-        dtau_da,
-        ddq_dq,
-        ddq_dv,
-        ddq_dtau,
-        cholesky,
-        ..
-    } = &mut data.derivatives;
-    let parents = &model.parents;
-    ltl_in_place(parents, dtau_da, cholesky)?;
-    let n = model.dof();
-    // D^-1 and -D^-1 dtau/dq, -D^-1 dtau/dqdot, column by column through D = L^T L
-    // The right-hand sides are stored row-major (the transposes, in nalgebra's column-major
-    // buffers) so that the solves' row operations run over contiguous memory, and transposed
-    // back after. The identity is its own transpose.
-    ddq_dtau.fill(0.0);
-    ddq_dtau.fill_diagonal(1.0);
-    for (src, dst) in [(&*dtau_dq, &mut *ddq_dq), (&*dtau_dv, &mut *ddq_dv)] {
-        let (s, d) = (src.as_slice(), dst.as_mut_slice());
-        for r in 0..n {
-            for c in 0..n {
-                d[r * n + c] = -s[c * n + r];
-            }
-        }
-    }
-    let l = cholesky.as_slice();
-    for x in [&mut *ddq_dtau, &mut *ddq_dq, &mut *ddq_dv] {
-        ltl_solve_rows(parents, l, x.as_mut_slice(), n);
-    }
+    let dd = &mut data.derivatives;
+    let mut ddq_dq = std::mem::replace(&mut dd.ddq_dq, DMatrix::zeros(0, 0));
+    let mut ddq_dv = std::mem::replace(&mut dd.ddq_dv, DMatrix::zeros(0, 0));
+    let mut ddq_dtau = std::mem::replace(&mut dd.ddq_dtau, DMatrix::zeros(0, 0));
+    let r = aba_derivatives_into(
+        model,
+        data,
+        q,
+        v,
+        tau,
+        [
+            ddq_dq.as_mut_slice(),
+            ddq_dv.as_mut_slice(),
+            ddq_dtau.as_mut_slice(),
+        ],
+    );
+    // the solves leave them row-major: to nalgebra's column-major (D^-1 is symmetric)
     ddq_dq.transpose_mut();
     ddq_dv.transpose_mut();
-    // D^-1 is symmetric; make it exactly so
-    for c in 0..n {
-        for r in c + 1..n {
-            let m = 0.5 * (ddq_dtau[(r, c)] + ddq_dtau[(c, r)]);
-            ddq_dtau[(r, c)] = m;
-            ddq_dtau[(c, r)] = m;
-        }
-    }
+    let dd = &mut data.derivatives;
+    (dd.ddq_dq, dd.ddq_dv, dd.ddq_dtau) = (ddq_dq, ddq_dv, ddq_dtau);
+    r
+}
+
+/// [`aba_derivatives_unchecked`] into `out = [ddq_dq, ddq_dv, ddq_dtau]`, three row-major n x n
+/// buffers (the layout of numpy's arrays), with no transposition: the inverse-dynamics
+/// derivatives are written, negated and row-major, straight into the first two as the
+/// right-hand sides of `D X = -dtau`, which are then solved in place. Leaves `qddot` in
+/// `data.ddq` and `dtau_da = D(q) + diag(armature)` in `data.derivatives`, but not `dtau_dq`,
+/// `dtau_dv` (those are [`rnea_derivatives`]'). The buffers of `data` must have been sized by
+/// [`Data::ensure_derivatives`]; each of `out` holds n^2 numbers.
+pub fn aba_derivatives_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    out: [&mut [f64]; 3],
+) -> Result<()> {
+    forward_kinematics_unchecked(model, data, q);
+    let mut da = std::mem::replace(&mut data.derivatives.dtau_da, DMatrix::zeros(0, 0));
+    let [x_q, x_v, x_tau] = out;
+    let r = fd_passes(model, data, v, tau, [&mut *x_q, &mut *x_v], &mut da);
+    data.derivatives.dtau_da = da;
+    r?;
+    let dd = &mut data.derivatives;
+    dd.ddq.copy_from_slice(data.ddq.as_slice());
+    let parents = &model.parents;
+    let n = model.dof();
+    let l = dd.cholesky.as_slice();
+    ltl_solve_rows(parents, l, x_q, n);
+    ltl_solve_rows(parents, l, x_v, n);
+    ltl_inverse(parents, l, x_tau, n);
     Ok(())
 }
 
@@ -352,6 +573,56 @@ fn ltl_solve_rows(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize)
     }
 }
 
+/// `D^-1` into the row-major n x n `x` with `L` from [`ltl_in_place`]: the solve of
+/// [`ltl_solve_rows`] with the identity on the right, using its sparsity: row `k` of
+/// `Y = L^-T` is zero left of column `k` (the nonzeros of column `c` are `c`'s ancestors, all
+/// `<= c`), so the first sweep touches columns `k..n` of row `k` only; the second computes the
+/// upper triangle the same way (row `k`'s columns `k..n` need only its ancestors' columns
+/// `k..n`), and the lower triangle is its mirror (`D^-1` is symmetric): about a third of the
+/// work of the general solve on a chain.
+fn ltl_inverse(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize) {
+    x.fill(0.0);
+    for k in 0..n {
+        x[k * n + k] = 1.0;
+    }
+    // row jj (an ancestor, jj < k) and row k, columns from..n
+    fn rows(x: &mut [f64], n: usize, jj: usize, k: usize, from: usize) -> (&mut [f64], &mut [f64]) {
+        let (head, tail) = x.split_at_mut(k * n);
+        (&mut head[jj * n + from..(jj + 1) * n], &mut tail[from..n])
+    }
+    for k in (0..n).rev() {
+        let inv = 1.0 / l[k * n + k];
+        x[k * n + k..(k + 1) * n].iter_mut().for_each(|v| *v *= inv);
+        let mut j = parents[k];
+        while let Some(jj) = j {
+            let lkj = l[jj * n + k];
+            let (rj, rk) = rows(x, n, jj, k, k);
+            for (a, b) in rj.iter_mut().zip(rk.iter()) {
+                *a -= lkj * b;
+            }
+            j = parents[jj];
+        }
+    }
+    for k in 0..n {
+        let mut j = parents[k];
+        while let Some(jj) = j {
+            let lkj = l[jj * n + k];
+            let (rj, rk) = rows(x, n, jj, k, k);
+            for (b, a) in rk.iter_mut().zip(rj.iter()) {
+                *b -= lkj * a;
+            }
+            j = parents[jj];
+        }
+        let inv = 1.0 / l[k * n + k];
+        x[k * n + k..(k + 1) * n].iter_mut().for_each(|v| *v *= inv);
+    }
+    for r in 1..n {
+        for c in 0..r {
+            x[r * n + c] = x[c * n + r];
+        }
+    }
+}
+
 /// Inverse-dynamics derivatives for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one
 /// shared row), `out` is `N x 3 x dof x dof`: per row `dtau_dq`, `dtau_dv`, `dtau_da`, each
 /// row-major.
@@ -369,9 +640,9 @@ pub fn rnea_derivatives_batch(
         out,
         3 * n * n,
         |m, d, ins, o| {
-            rnea_derivatives(m, d, ins[0], ins[1], ins[2])?;
-            let dd = &d.derivatives;
-            write_row_major3(n, [&dd.dtau_dq, &dd.dtau_dv, &dd.dtau_da], o);
+            super::rnea::check_qva(m, ins[0], ins[1], ins[2])?;
+            d.ensure_derivatives(n)?;
+            rnea_derivatives_into(m, d, ins[0], ins[1], ins[2], split3(o, n * n));
             Ok(())
         },
     )
@@ -393,12 +664,130 @@ pub fn aba_derivatives_batch(
         out,
         3 * n * n,
         |m, d, ins, o| {
-            aba_derivatives(m, d, ins[0], ins[1], ins[2])?;
-            let dd = &d.derivatives;
-            write_row_major3(n, [&dd.ddq_dq, &dd.ddq_dv, &dd.ddq_dtau], o);
-            Ok(())
+            for (x, what) in ins.iter().zip(["q", "v", "tau"]) {
+                m.check_q(what, x)?;
+            }
+            d.ensure_derivatives(n)?;
+            aba_derivatives_into(m, d, ins[0], ins[1], ins[2], split3(o, n * n))
         },
     )
+}
+
+/// Rows per rayon task of [`for_each_row3`].
+const CHUNK3: usize = 64;
+
+/// A batch with three outputs per row: `f(model, data, row_inputs, [o0, o1, o2])` for every
+/// row, `outs[k]` being `N x item` (each row's `o_k` its `item` numbers), so that each output
+/// is a contiguous `(N, ...)` array of its own (no `(N, 3, ...)` block to split). Inputs as
+/// [`super::batch::for_each_row`]'s: `N x len_k` or one row every row shares; rayon's pool,
+/// one [`Data`] per work split, Ctrl-C checked every row, the first error in row order
+/// (tagged with its row).
+pub fn for_each_row3<F>(
+    model: &Model,
+    inputs: &[(&[f64], usize)],
+    outs: [&mut [f64]; 3],
+    item: usize,
+    f: F,
+) -> Result<()>
+where
+    F: Fn(&Model, &mut Data, &[&[f64]], [&mut [f64]; 3]) -> Result<()> + Sync,
+{
+    use rayon::prelude::*;
+    let [o0, o1, o2] = outs;
+    if item == 0 {
+        return Ok(());
+    }
+    let n_rows = o0.len() / item;
+    for (k, o) in [&*o1, &*o2].iter().enumerate() {
+        if o.len() != o0.len() {
+            return Err(Error::SizeMismatch {
+                what: format!("batch output {}", k + 1),
+                expected: o0.len(),
+                got: o.len(),
+            });
+        }
+    }
+    let mut broadcast = [false; 8];
+    if inputs.len() > broadcast.len() {
+        return Err(Error::InvalidParameter {
+            what: "batch inputs".into(),
+            message: format!("at most {} inputs, got {}", broadcast.len(), inputs.len()),
+        });
+    }
+    for (k, (buf, len)) in inputs.iter().enumerate() {
+        let shared = buf.len() == *len && n_rows != 1;
+        if buf.len() != n_rows * len && !shared {
+            return Err(Error::SizeMismatch {
+                what: format!("batch input {k}"),
+                expected: n_rows * len,
+                got: buf.len(),
+            });
+        }
+        broadcast[k] = shared;
+    }
+    if n_rows == 0 {
+        return Ok(());
+    }
+    let stop = crate::parallel::Interrupt::new();
+    let chunk = CHUNK3 * item;
+    let results: Vec<Result<()>> = stop.watch(|| {
+        crate::parallel::install(|| {
+            o0.par_chunks_mut(chunk)
+                .zip(o1.par_chunks_mut(chunk))
+                .zip(o2.par_chunks_mut(chunk))
+                .enumerate()
+                .map_init(
+                    || Data::new(model),
+                    |data, (c, ((a, b), e))| -> Result<()> {
+                        let mut row_in: [&[f64]; 8] = [&[]; 8];
+                        for r in 0..a.len() / item {
+                            stop.check()?;
+                            let row = c * CHUNK3 + r;
+                            for (k, (buf, len)) in inputs.iter().enumerate() {
+                                let at = if broadcast[k] { 0 } else { row * len };
+                                row_in[k] = &buf[at..at + len];
+                            }
+                            let span = r * item..(r + 1) * item;
+                            f(
+                                model,
+                                data,
+                                &row_in[..inputs.len()],
+                                [&mut a[span.clone()], &mut b[span.clone()], &mut e[span]],
+                            )
+                            .map_err(|e| e.in_row(row))?;
+                        }
+                        Ok(())
+                    },
+                )
+                .collect()
+        })
+    });
+    stop.check()?;
+    results.into_iter().collect::<Result<Vec<()>>>()?;
+    Ok(())
+}
+
+/// [`rnea_derivatives_unchecked`] into `out = [dtau_dq, dtau_dv, dtau_da]`, three row-major
+/// n x n buffers (numpy's layout), written in place by the backward pass with no intermediate
+/// matrix or transposition; the torques into `data.tau`. The temporaries of `data` must have
+/// been sized by [`Data::ensure_derivatives`]; each of `out` holds n^2 numbers.
+pub fn rnea_derivatives_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    out: [&mut [f64]; 3],
+) {
+    forward_kinematics_unchecked(model, data, q);
+    passes::<true>(model, data, v, a, out, 1.0);
+}
+
+/// `out` (3 `len` numbers) as its three consecutive parts.
+fn split3(out: &mut [f64], len: usize) -> [&mut [f64]; 3] {
+    let (a, rest) = out.split_at_mut(len);
+    let (b, c) = rest.split_at_mut(len);
+    [a, b, c]
 }
 
 /// Three n x n matrices, one after the other, each row-major, into `out` (3 n^2).
