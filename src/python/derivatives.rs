@@ -10,20 +10,134 @@ use crate::algorithm::{derivatives, regressor};
 use crate::{Data, Model};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
-use pyo3::types::{PySlice, PyTuple};
+use pyo3::types::PyTuple;
 
-/// The three `(dof, dof)` (or `(N, dof, dof)`) matrices of a `(3, dof, dof)` (or
-/// `(N, 3, dof, dof)`) result, as a tuple of views.
-fn split3<'py>(py: Python<'py>, r: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
-    let batched = r.getattr("ndim")?.extract::<usize>()? == 4;
-    let part = |k: usize| -> PyResult<Bound<'py, PyAny>> {
-        if batched {
-            r.get_item((PySlice::full(py), k))
-        } else {
-            r.get_item(k)
+/// A derivative kernel: one row's `(q, v, a|tau)` into three row-major n x n outputs.
+type Kernel3 = fn(&Model, &mut Data, &[f64], &[f64], &[f64], [&mut [f64]; 3]) -> crate::Result<()>;
+
+fn rnea_kernel(
+    m: &Model,
+    d: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    out: [&mut [f64]; 3],
+) -> crate::Result<()> {
+    d.ensure_derivatives(m.dof())?;
+    derivatives::rnea_derivatives_into(m, d, q, v, a, out);
+    Ok(())
+}
+
+fn aba_kernel(
+    m: &Model,
+    d: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    out: [&mut [f64]; 3],
+) -> crate::Result<()> {
+    d.ensure_derivatives(m.dof())?;
+    derivatives::aba_derivatives_into(m, d, q, v, tau, out)
+}
+
+/// `NumericalError` when a result is not finite (as `map_rows` checks every output).
+fn check_finite(outs: [&[f64]; 3], item: usize, batched: bool) -> PyResult<()> {
+    if outs
+        .iter()
+        .all(|o| o.iter().fold(true, |acc, x| acc & x.is_finite()))
+    {
+        return Ok(());
+    }
+    let names = ["first", "second", "third"];
+    for (o, name) in outs.iter().zip(names) {
+        if let Some(k) = o.iter().position(|x| !x.is_finite()) {
+            let at = if batched {
+                format!("row {}, element {}", k / item.max(1), k % item.max(1))
+            } else {
+                format!("element {k}")
+            };
+            let what = if o[k].is_nan() {
+                "is NaN"
+            } else {
+                "overflowed"
+            };
+            return Err(super::errors::to_py(crate::Error::Numerical {
+                what: format!("{name} derivative matrix"),
+                message: format!(
+                    "{at} {what} (the input is outside what this computation can handle)"
+                ),
+            }));
         }
-    };
-    PyTuple::new(py, [part(0)?, part(1)?, part(2)?])
+    }
+    Ok(())
+}
+
+impl PyRobot {
+    /// The shared body of the two derivative methods: inputs checked once (`(dof,)` or
+    /// `(N, dof)` each), three output arrays allocated directly (`(dof, dof)` or
+    /// `(N, dof, dof)`, C-contiguous, each its own) and written in place by `kernel`, a single
+    /// call on the robot's pooled workspace, a batch on rayon's pool with the GIL released.
+    fn derivatives3<'py>(
+        &self,
+        py: Python<'py>,
+        named: [(&Bound<'py, PyAny>, &str); 3],
+        kernel: Kernel3,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let model = self.model();
+        let n = model.dof();
+        let rows = [
+            convert::rows(named[0].0, named[0].1, n)?,
+            convert::rows(named[1].0, named[1].1, n)?,
+            convert::rows(named[2].0, named[2].1, n)?,
+        ];
+        let batch = convert::batch_len(&rows)?;
+        let item = n * n;
+        let shape: &[usize] = match batch {
+            None => &[n, n],
+            Some(b) => &[b, n, n],
+        };
+        let m: &Model = &model;
+        let (mut a1, mut a2) = (None, None);
+        let a0 = convert::fill_array(py, shape, |o0| {
+            a1 = Some(convert::fill_array(py, shape, |o1| {
+                a2 = Some(convert::fill_array(py, shape, |o2| {
+                    match batch {
+                        None => {
+                            let (q, v, x) = (rows[0].row(0), rows[1].row(0), rows[2].row(0));
+                            guard(|| {
+                                self.with_data(m, |d| kernel(m, d, q, v, x, [o0, o1, o2]))
+                                    .py()
+                            })?;
+                        }
+                        Some(_) => {
+                            let ins: [(&[f64], usize); 3] = std::array::from_fn(|k| {
+                                let r = &rows[k];
+                                (if r.batched { &*r.data } else { r.row(0) }, n)
+                            });
+                            let outs = [&mut *o0, &mut *o1, &mut *o2];
+                            py.detach(|| {
+                                guard(|| {
+                                    derivatives::for_each_row3(m, &ins, outs, item, |m, d, i, o| {
+                                        kernel(m, d, i[0], i[1], i[2], o)
+                                    })
+                                    .py()
+                                })
+                            })?;
+                        }
+                    }
+                    check_finite([o0, o1, o2], item, batch.is_some())
+                })?);
+                Ok(())
+            })?);
+            Ok(())
+        })?;
+        match (a1, a2) {
+            (Some(a1), Some(a2)) => PyTuple::new(py, [a0, a1, a2]),
+            _ => Err(DimensionError::new_err(
+                "internal: derivative outputs missing",
+            )),
+        }
+    }
 }
 
 #[pymethods]
@@ -38,24 +152,7 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         a: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        guard(|| {
-            let n = self.model().dof();
-            let r = self.map_joint_rows(
-                py,
-                &[(q, "q"), (v, "v"), (a, "a")],
-                None,
-                &[3, n, n],
-                None,
-                |m: &Model, d: &mut Data, ins, out| {
-                    d.ensure_derivatives(m.dof())?;
-                    derivatives::rnea_derivatives_unchecked(m, d, ins[0], ins[1], ins[2]);
-                    let dd = &d.derivatives;
-                    derivatives::write_row_major3(n, [&dd.dtau_dq, &dd.dtau_dv, &dd.dtau_da], out);
-                    Ok(())
-                },
-            )?;
-            split3(py, &r)
-        })
+        guard(|| self.derivatives3(py, [(q, "q"), (v, "v"), (a, "a")], rnea_kernel))
     }
 
     /// Analytic derivatives of forward dynamics `qddot = ABA(q, v, tau)`:
@@ -68,24 +165,7 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        guard(|| {
-            let n = self.model().dof();
-            let r = self.map_joint_rows(
-                py,
-                &[(q, "q"), (v, "v"), (tau, "tau")],
-                None,
-                &[3, n, n],
-                None,
-                |m: &Model, d: &mut Data, ins, out| {
-                    d.ensure_derivatives(m.dof())?;
-                    derivatives::aba_derivatives_unchecked(m, d, ins[0], ins[1], ins[2])?;
-                    let dd = &d.derivatives;
-                    derivatives::write_row_major3(n, [&dd.ddq_dq, &dd.ddq_dv, &dd.ddq_dtau], out);
-                    Ok(())
-                },
-            )?;
-            split3(py, &r)
-        })
+        guard(|| self.derivatives3(py, [(q, "q"), (v, "v"), (tau, "tau")], aba_kernel))
     }
 
     /// The inertial parameters pi (10 per moving body, joint order): m, m c (3), and the

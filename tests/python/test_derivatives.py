@@ -68,6 +68,29 @@ def test_derivatives_are_batched():
     assert robot.regressor(Q, V, A).shape == (4, 6, 60)
 
 
+def test_derivative_outputs_are_separate_arrays_and_inputs_are_checked():
+    robot = dv.Robot.builtin("puma560")
+    rng = np.random.default_rng(1)
+    Q, V, A = (rng.uniform(-2, 2, (3, 6)) for _ in range(3))
+    for f in (robot.inverse_dynamics_derivatives, robot.forward_dynamics_derivatives):
+        for args, shape in (((Q[0], V[0], A[0]), (6, 6)), ((Q, V, A), (3, 6, 6))):
+            out = f(*args)
+            assert isinstance(out, tuple) and len(out) == 3
+            for x in out:
+                # each its own C-contiguous, writeable array (not a view into a shared block)
+                assert x.shape == shape and x.flags["C_CONTIGUOUS"] and x.flags["OWNDATA"]
+                assert x.flags["WRITEABLE"]
+            assert not np.shares_memory(out[0], out[1]) and not np.shares_memory(out[1], out[2])
+        # lists are read too, and give the same numbers
+        np.testing.assert_array_equal(f(list(Q[0]), list(V[0]), list(A[0]))[1], f(Q[0], V[0], A[0])[1])
+        with pytest.raises(dv.DimensionError, match=r"\(6,\) or \(N, 6\)"):
+            f(Q[0][:5], V[0], A[0])
+        with pytest.raises(dv.DimensionError, match="disagree on N"):
+            f(Q, V[:2], A)
+        with pytest.raises(ValueError):
+            f(Q[0], V[0] * np.nan, A[0])
+
+
 def central(f, x, h=1e-5):
     cols = []
     for k in range(len(x)):
