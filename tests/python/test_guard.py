@@ -224,14 +224,9 @@ def _int_parameters():
     return out
 
 
-#: Integer parameters in files other engineers own this round (src/python/lagrangian.rs, the
-#: Python-level DHLink.from_toolbox): still pyo3's OverflowError there; strict, so the day they
-#: take `args::Int` this list must shrink.
-INT_KNOWN_OVERFLOW = {("PlanarElbow", "coupling", "samples"), ("PlanarElbow", "coupling", "seed"),
-                      ("Robot", "coupling", "samples"), ("Robot", "coupling", "seed"),
-                      (None, "compare_drives", "samples"), (None, "coupling_points", "samples"),
-                      (None, "coupling_points", "seed"), (None, "coupling_points", "dof"),
-                      (None, "simulate", "max_steps")}
+#: Integer parameters that still raise pyo3's OverflowError (none: every binding takes
+#: `args::Int`); strict xfail, so an entry added here must really fail.
+INT_KNOWN_OVERFLOW: set = set()
 
 INT_PARAMETERS = _int_parameters()
 

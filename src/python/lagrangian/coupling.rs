@@ -1,5 +1,6 @@
 //! The `Coupling` class (the result of a coupling analysis) and `Robot.coupling`.
 
+use super::super::args::Int;
 use super::super::convert;
 use super::super::errors::{guard, IntoPyResult};
 use super::super::robot::PyRobot;
@@ -176,15 +177,20 @@ impl PyRobot {
     /// dD/dq), ``phi`` (RNEA) and ``dphi/dq`` (4th-order differences, ~1e-12) sampled at
     /// ``samples`` seeded configurations within the joint limits (``[-pi, pi]`` where a joint is
     /// unlimited), relative tolerance ``tol``.
-    #[pyo3(signature = (samples=32, tol=1e-9, seed=0))]
+    #[pyo3(
+        signature = (samples=Int::Small(32), tol=1e-9, seed=Int::Small(0)),
+        text_signature = "($self, samples=32, tol=1e-9, seed=0)"
+    )]
     fn coupling(
         &self,
         py: Python<'_>,
-        samples: usize,
+        samples: Int,
         tol: f64,
-        seed: u64,
+        seed: Int,
     ) -> PyResult<PyCoupling> {
         guard(|| {
+            let samples = samples.to_usize("samples")?;
+            let seed = seed.to_u64("seed")?;
             let model = self.model();
             let opts = CouplingOptions {
                 samples,

@@ -1,6 +1,7 @@
 //! The module functions: `coupling_points`, `coupling_from_samples`, `simulate` (with the
 //! Python-implemented plant it integrates) and the drive comparison.
 
+use super::super::args::Int;
 use super::super::convert;
 use super::super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use super::super::robot::PyRobot;
@@ -17,16 +18,22 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 
 /// The sampled configurations of the coupling analysis, shape (samples, dof).
 #[pyfunction]
-#[pyo3(signature = (dof, samples=32, seed=0, low=-std::f64::consts::PI, high=std::f64::consts::PI))]
+#[pyo3(
+    signature = (dof, samples=Int::Small(32), seed=Int::Small(0), low=-std::f64::consts::PI, high=std::f64::consts::PI),
+    text_signature = "(dof, samples=32, seed=0, low=-3.141592653589793, high=3.141592653589793)"
+)]
 fn coupling_points<'py>(
     py: Python<'py>,
-    dof: usize,
-    samples: usize,
-    seed: u64,
+    dof: Int,
+    samples: Int,
+    seed: Int,
     low: f64,
     high: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
+        let dof = dof.to_usize("dof")?;
+        let samples = samples.to_usize("samples")?;
+        let seed = seed.to_u64("seed")?;
         let opts = CouplingOptions {
             samples,
             seed,
@@ -222,7 +229,7 @@ fn integrate<P: Plant + ?Sized>(
 /// zero). ``method="rk4"`` takes fixed steps of at most ``dt``; ``"dopri5"`` (Dormand-Prince
 /// 5(4)) adapts its step to ``rtol``, ``atol`` (steps at most ``h_max``).
 #[pyfunction]
-#[pyo3(signature = (system, q0, v0, t1, torque=None, method="dopri5", dt=1e-3, t0=0.0, rtol=1e-9, atol=1e-12, h_max=None, max_steps=1_000_000))]
+#[pyo3(signature = (system, q0, v0, t1, torque=None, method="dopri5", dt=1e-3, t0=0.0, rtol=1e-9, atol=1e-12, h_max=None, max_steps=Int::Small(1_000_000)), text_signature = "(system, q0, v0, t1, torque=None, method='dopri5', dt=1e-3, t0=0.0, rtol=1e-9, atol=1e-12, h_max=None, max_steps=1000000)")]
 #[allow(clippy::too_many_arguments)]
 fn simulate(
     py: Python<'_>,
@@ -237,9 +244,10 @@ fn simulate(
     rtol: f64,
     atol: f64,
     h_max: Option<f64>,
-    max_steps: usize,
+    max_steps: Int,
 ) -> PyResult<PySimulationResult> {
     guard(|| {
+        let max_steps = max_steps.to_usize("max_steps")?;
         let method: &'static str = match method {
             "rk4" => "rk4",
             "dopri5" | "rk45" | "adaptive" => "dopri5",
@@ -314,14 +322,18 @@ fn simulate(
 /// ``drive``, ``t`` (S,), ``q`` (S, 2), ``tau`` (S, 2), ``peak`` (2,), ``rms`` (2,), ``interaction_peak`` (2,) (the part of each motor's torque
 /// caused by the other joint's motion).
 #[pyfunction]
-#[pyo3(signature = (arms=None, motion=None, samples=501))]
+#[pyo3(
+    signature = (arms=None, motion=None, samples=Int::Small(501)),
+    text_signature = "(arms=None, motion=None, samples=501)"
+)]
 fn compare_drives<'py>(
     py: Python<'py>,
     arms: Option<Vec<Bound<'py, PyPlanarElbow>>>,
     motion: Option<Bound<'py, PyJointTrajectory>>,
-    samples: usize,
+    samples: Int,
 ) -> PyResult<Bound<'py, PyList>> {
     guard(|| {
+        let samples = samples.to_usize("samples")?;
         let arms: Vec<PlanarElbow> = match arms {
             Some(a) => a.iter().map(|x| x.get().arm.clone()).collect(),
             None => Drive::ALL

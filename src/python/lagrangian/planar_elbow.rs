@@ -1,5 +1,6 @@
 //! The `PlanarElbow` class: the planar elbow arm in one drive arrangement.
 
+use super::super::args::Int;
 use super::super::convert;
 use super::super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::{map, params, PyCoupling};
@@ -256,9 +257,14 @@ impl PyPlanarElbow {
         })
     }
     /// The coupling analysis (sampled, relative tolerance ``tol``).
-    #[pyo3(signature = (samples=32, tol=1e-9, seed=0))]
-    fn coupling(&self, samples: usize, tol: f64, seed: u64) -> PyResult<PyCoupling> {
+    #[pyo3(
+        signature = (samples=Int::Small(32), tol=1e-9, seed=Int::Small(0)),
+        text_signature = "($self, samples=32, tol=1e-9, seed=0)"
+    )]
+    fn coupling(&self, samples: Int, tol: f64, seed: Int) -> PyResult<PyCoupling> {
         guard(|| {
+            let samples = samples.to_usize("samples")?;
+            let seed = seed.to_u64("seed")?;
             let opts = CouplingOptions {
                 samples,
                 tol,
