@@ -188,3 +188,126 @@ fn empty_joint_ranges_are_refused() {
         assert!(e.to_string().contains("holds no value"), "{e}");
     }
 }
+
+/// A two-link arm whose numbers come from DTD entities, in content-free attribute values.
+const DTD_ARM: &str = r#"<?xml version="1.0"?>
+<!-- an arm whose dimensions are entities -->
+<!DOCTYPE robot [
+  <!-- lengths, m -->
+  <!ENTITY l "0.5">
+  <!ENTITY half "0.25">
+  <!ENTITY up "0 0 &l;">
+  <!ENTITY name "arm &amp; &#34;co&#34;">
+  <!ELEMENT robot ANY>
+  <!ATTLIST joint type CDATA #REQUIRED>
+]>
+<robot name="&name;">
+  <link name="base"/>
+  <link name="upper"><inertial><origin xyz="0 0 &half;"/><mass value="1"/>
+    <inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <origin xyz="&up;"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"#;
+
+#[test]
+fn a_urdf_with_an_internal_dtd_subset_loads_with_its_entities_expanded() {
+    let m = denavit::model::urdf::from_str(DTD_ARM).unwrap();
+    assert_eq!(m.name, "arm & \"co\"");
+    assert_eq!(m.dof(), 1);
+    // the same robot written out without the DTD
+    let plain = DTD_ARM
+        .split_once("]>")
+        .unwrap()
+        .1
+        .replace("&name;", "arm &amp; &#34;co&#34;")
+        .replace("&half;", "0.25")
+        .replace("&up;", "0 0 0.5");
+    let want = denavit::model::urdf::from_str(&plain).unwrap();
+    assert_eq!(m.joint_placements, want.joint_placements);
+    assert_eq!(m.joint_placements[0].trans, Vector3::new(0.0, 0.0, 0.5));
+    assert_eq!(m.dof(), want.dof());
+    // line numbers in messages still count the DTD's lines
+    let bad = DTD_ARM.replace(r#"<mass value="1"/>"#, r#"<mass value="&l;x"/>"#);
+    let msg = denavit::model::urdf::from_str(&bad)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("mass value=\"0.5x\"") && msg.contains("(line 14)"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn dtd_constructs_that_cannot_be_supported_are_refused_by_name() {
+    let robot = r#"<robot name="r"><link name="&x;"/></robot>"#;
+    for (subset, needle) in [
+        (
+            r#"<!ENTITY x SYSTEM "file:///etc/passwd">"#,
+            "external entities are never read",
+        ),
+        (
+            r#"<!ENTITY x PUBLIC "-//x" "http://example.com/x">"#,
+            "external entities are never read",
+        ),
+        (r#"<!ENTITY % p "a"> <!ENTITY x "b">"#, "parameter entities"),
+        (r#"<!ENTITY x "b"> %p;"#, "parameter entity references"),
+        (r#"<!ENTITY x "&x;">"#, "refers to itself"),
+        (r#"<!ENTITY x "&y;"> <!ENTITY y "&x;">"#, "refers to itself"),
+        (r#"<!ENTITY y "b">"#, "the entity '&x;' is not declared"),
+        (r#"<!ENTITY x "a<b">"#, "cannot contain"),
+        (
+            r#"<!ENTITY x "b"> <!ATTLIST link name CDATA "a">"#,
+            "attribute defaults",
+        ),
+        (r#"<!ENTITY x "b"> junk"#, "unexpected text"),
+    ] {
+        let xml = format!("<!DOCTYPE robot [ {subset} ]>{robot}");
+        let e = denavit::model::urdf::from_str(&xml).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, Error::Urdf { .. }), "{subset}: {msg}");
+        assert!(
+            msg.contains("<!DOCTYPE>") && msg.contains(needle),
+            "{subset}: {msg}"
+        );
+    }
+    // an external subset is not read; an entity only it could declare is named as such
+    let xml = format!(r#"<!DOCTYPE robot SYSTEM "robot.dtd">{robot}"#);
+    let msg = denavit::model::urdf::from_str(&xml)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("'robot.dtd' is never read"), "{msg}");
+    let ok = r#"<!DOCTYPE robot SYSTEM "robot.dtd"><robot name="r"><link name="a"/></robot>"#;
+    assert_eq!(denavit::model::urdf::from_str(ok).unwrap().name, "r");
+}
+
+#[test]
+fn entity_bombs_are_refused_before_they_are_built() {
+    // billion laughs: 10^9 copies of "lol" (3 GB) from 1 KB; and a variant that expands to
+    // nothing but references (10^9 of them, no bytes)
+    for (leaf, needle) in [("lol", "entity bomb"), ("", "entity bomb")] {
+        let mut subset = format!(r#"<!ENTITY lol0 "{leaf}">"#);
+        for i in 1..10 {
+            let refs = format!("&lol{};", i - 1).repeat(10);
+            subset += &format!(r#"<!ENTITY lol{i} "{refs}">"#);
+        }
+        for place in [
+            r#"<robot name="&lol9;"><link name="a"/></robot>"#,
+            r#"<robot name="r"><link name="a">&lol9;</link></robot>"#,
+        ] {
+            let xml = format!("<!DOCTYPE robot [{subset}]>{place}");
+            let msg = denavit::model::urdf::from_str(&xml)
+                .unwrap_err()
+                .to_string();
+            assert!(msg.contains(needle), "{msg}");
+        }
+    }
+    // a modest amplification is fine: 100 x "0.5" from one entity
+    let xml = format!(
+        r#"<!DOCTYPE robot [<!ENTITY a "0.5 "><!ENTITY b "{}">]><robot name="&b;"><link name="a"><!-- &c; --></link></robot>"#,
+        "&a;".repeat(100)
+    );
+    assert_eq!(
+        denavit::model::urdf::from_str(&xml).unwrap().name,
+        "0.5 ".repeat(100)
+    );
+}

@@ -16,6 +16,10 @@
 //! whose merged inertia (its link plus the links welded to it) is not positive semi-definite is
 //! always refused, since its kinetic energy could be negative.
 //!
+//! A document type declaration's internal subset is read: its general entities
+//! (`<!ENTITY l "0.5">`) are expanded, bounded, and external entities, parameter entities and
+//! attribute defaults are refused by name (never fetched).
+//!
 //! Also refused: elements nested deeper than [`MAX_DEPTH`] (checked before parsing, as the XML
 //! parsers recurse and would overflow the stack), numbers beyond [`MAX_MAGNITUDE`] in origins,
 //! masses and inertias (surely a typing or unit error; they overflow in the algorithms), NaN or
@@ -71,10 +75,12 @@ pub fn from_str(xml: &str) -> Result<Model> {
 
 /// Parse URDF text into a model.
 pub fn from_str_with(xml: &str, options: UrdfOptions) -> Result<Model> {
-    check_nesting(xml)?;
+    // urdf-rs's parsers refuse an internal DTD subset: its entities are expanded (bounded) first.
+    let xml = super::urdf_scan::expand_entities(xml)?;
+    check_nesting(&xml)?;
     // urdf-rs names no element for a bad number; the scan finds it first.
-    super::urdf_scan::check(xml)?;
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| urdf_err("document", e.to_string()))?;
+    super::urdf_scan::check(&xml)?;
+    let robot = urdf_rs::read_from_string(&xml).map_err(|e| urdf_err("document", e.to_string()))?;
     convert(&robot, options)
 }
 

@@ -7,10 +7,15 @@
 //! same reading urdf-rs uses (`str::parse::<f64>` of the trimmed text, vectors split on
 //! whitespace): `link 'forearm': <inertial><mass value="np.float64(3.7)">: not a number
 //! (line 12)`. Elements the format does not define (`<gazebo>`, `<transmission>`, ...) are not
-//! looked into. What does not live here: the XML well-formedness check and the conversion
-//! (urdf-rs and `urdf.rs`).
+//! looked into.
+//!
+//! Also here: [`expand_entities`], which reads a document type declaration's internal subset
+//! (`<!DOCTYPE robot [ <!ENTITY l "0.5"> ]>`, which neither XML parser urdf-rs uses accepts)
+//! and expands its general entities, bounded. What does not live here: the XML
+//! well-formedness check and the conversion (urdf-rs and `urdf.rs`).
 
 use crate::error::{Error, Result};
+use std::borrow::Cow;
 
 /// The numeric attributes of a URDF element (by its name and its parent's name) and how many
 /// numbers each holds; `None` for elements with none.
@@ -284,6 +289,453 @@ pub(crate) fn check(xml: &str) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Bytes that entity references may add to a document at least (1 MiB) ...
+const ENTITY_BUDGET_FLOOR: usize = 1 << 20;
+/// ... and per byte of the document: an expansion beyond `max(floor, 8 x document)` is an
+/// entity bomb ("billion laughs": ten entities each referring ten times to the previous one
+/// turn 1 KB into 3 GB), refused before it is built.
+const ENTITY_AMPLIFICATION: usize = 8;
+/// Deepest chain of entities referring to entities.
+const ENTITY_DEPTH: usize = 64;
+
+fn dtd_err(message: impl Into<String>) -> Error {
+    Error::Urdf {
+        element: "document".into(),
+        message: format!("<!DOCTYPE>: {}", message.into()),
+    }
+}
+
+/// The document with its document type declaration blanked out (its newlines kept, so lines
+/// keep their numbers) and the general entities its internal subset declares expanded in
+/// element content and attribute values; borrowed unchanged when it has no `<!DOCTYPE`.
+///
+/// Supported: `<!ENTITY name "value">` (values may refer to other entities; the first
+/// declaration of a name binds, as in XML), comments, processing instructions, and `<!ELEMENT>`,
+/// `<!NOTATION>` and `<!ATTLIST>` without default values, which change nothing here. An external
+/// subset (`SYSTEM "robot.dtd"`) is never read. Refused with an error naming the construct:
+/// external entities (`SYSTEM`/`PUBLIC`, never fetched), parameter entities (`%`), attribute
+/// defaults, references to undeclared or recursive entities, and expansions beyond
+/// `max(1 MiB, 8 x the document)` bytes (entity bombs), which are refused while expanding, so
+/// time and memory stay proportional to that bound. Character references and the five
+/// predefined entities are left for the parser.
+pub(crate) fn expand_entities(xml: &str) -> Result<Cow<'_, str>> {
+    let Some(start) = doctype_start(xml) else {
+        return Ok(Cow::Borrowed(xml));
+    };
+    let dtd = parse_doctype(xml, start)?;
+    let budget = xml
+        .len()
+        .saturating_mul(ENTITY_AMPLIFICATION)
+        .max(ENTITY_BUDGET_FLOOR);
+    let mut out = String::new();
+    reserve(&mut out, xml.len())?;
+    out.push_str(&xml[..start]);
+    out.extend(xml[start..dtd.end].chars().filter(|c| *c == '\n'));
+    Expander {
+        dtd: &dtd,
+        out,
+        budget,
+    }
+    .run(&xml[dtd.end..])
+    .map(Cow::Owned)
+}
+
+fn reserve(out: &mut String, more: usize) -> Result<()> {
+    out.try_reserve(more).map_err(|_| Error::OutOfMemory {
+        what: "URDF entity expansion".into(),
+        bytes: out.len().saturating_add(more),
+    })
+}
+
+/// Where `<!DOCTYPE` starts, if the prolog (BOM, XML declaration, comments, processing
+/// instructions, white space) is followed by one.
+fn doctype_start(xml: &str) -> Option<usize> {
+    let mut i = if xml.starts_with('\u{feff}') { 3 } else { 0 };
+    loop {
+        let rest = &xml[i..];
+        let trimmed = rest.trim_start_matches([' ', '\t', '\r', '\n']);
+        i += rest.len() - trimmed.len();
+        if trimmed.starts_with("<!DOCTYPE") {
+            return Some(i);
+        }
+        let close = if trimmed.starts_with("<?") {
+            "?>"
+        } else if trimmed.starts_with("<!--") {
+            "-->"
+        } else {
+            return None;
+        };
+        i += trimmed.find(close)? + close.len();
+    }
+}
+
+/// What a document type declaration says: its general entities and external subset.
+struct Doctype<'a> {
+    /// (name, replacement text), in declaration order; the first of a name binds.
+    entities: Vec<(&'a str, &'a str)>,
+    /// The external subset's system identifier (never read), for messages.
+    external: Option<&'a str>,
+    /// Byte just past the declaration's `>`.
+    end: usize,
+}
+
+impl Doctype<'_> {
+    fn entity(&self, name: &str) -> Option<usize> {
+        self.entities.iter().position(|(n, _)| *n == name)
+    }
+}
+
+/// A cursor over the declaration's text.
+struct Cursor<'a> {
+    s: &'a str,
+    i: usize,
+}
+
+impl<'a> Cursor<'a> {
+    fn rest(&self) -> &'a str {
+        &self.s[self.i..]
+    }
+    /// Skip white space; whether there was any.
+    fn space(&mut self) -> bool {
+        let r = self.rest();
+        let t = r.trim_start_matches([' ', '\t', '\r', '\n']);
+        self.i += r.len() - t.len();
+        t.len() < r.len()
+    }
+    fn eat(&mut self, p: &str) -> bool {
+        let ok = self.rest().starts_with(p);
+        if ok {
+            self.i += p.len();
+        }
+        ok
+    }
+    fn name(&mut self) -> &'a str {
+        let r = self.rest();
+        let n = r
+            .find(|c: char| c.is_whitespace() || matches!(c, '[' | ']' | '>' | '"' | '\'' | '%'))
+            .unwrap_or(r.len());
+        self.i += n;
+        &r[..n]
+    }
+    fn quoted(&mut self, what: &str) -> Result<&'a str> {
+        let r = self.rest();
+        let q = match r.chars().next() {
+            Some(q @ ('"' | '\'')) => q,
+            _ => return Err(dtd_err(format!("{what}: expected a quoted value"))),
+        };
+        let end = r[1..]
+            .find(q)
+            .ok_or_else(|| dtd_err(format!("{what}: the quoted value is not closed")))?;
+        self.i += end + 2;
+        Ok(&r[1..=end])
+    }
+    /// Skip to just past this declaration's `>` (outside quotes); whether it held a quoted
+    /// literal.
+    fn skip_declaration(&mut self, what: &str) -> Result<bool> {
+        let mut literal = false;
+        loop {
+            match self.rest().chars().next() {
+                None => return Err(dtd_err(format!("{what} is not closed with '>'"))),
+                Some('>') => {
+                    self.i += 1;
+                    return Ok(literal);
+                }
+                Some('"' | '\'') => {
+                    self.quoted(what)?;
+                    literal = true;
+                }
+                Some(c) => self.i += c.len_utf8(),
+            }
+        }
+    }
+    fn line(&self) -> usize {
+        self.s[..self.i].matches('\n').count() + 1
+    }
+}
+
+fn parse_doctype(xml: &str, start: usize) -> Result<Doctype<'_>> {
+    let mut c = Cursor {
+        s: xml,
+        i: start + "<!DOCTYPE".len(),
+    };
+    if !c.space() || c.name().is_empty() {
+        return Err(dtd_err("expected the root element's name after <!DOCTYPE"));
+    }
+    c.space();
+    let mut external = None;
+    if c.eat("SYSTEM") {
+        c.space();
+        external = Some(c.quoted("the external subset's SYSTEM identifier")?);
+    } else if c.eat("PUBLIC") {
+        c.space();
+        c.quoted("the external subset's PUBLIC identifier")?;
+        c.space();
+        external = Some(c.quoted("the external subset's SYSTEM identifier")?);
+    }
+    c.space();
+    let mut entities = Vec::new();
+    if c.eat("[") {
+        loop {
+            c.space();
+            if c.eat("]") {
+                break;
+            }
+            let at = c.line();
+            if c.eat("<!--") {
+                let end = c
+                    .rest()
+                    .find("-->")
+                    .ok_or_else(|| dtd_err("a comment is not closed"))?;
+                c.i += end + 3;
+            } else if c.eat("<?") {
+                let end = c
+                    .rest()
+                    .find("?>")
+                    .ok_or_else(|| dtd_err("a processing instruction is not closed"))?;
+                c.i += end + 2;
+            } else if c.rest().starts_with('%') {
+                return Err(dtd_err(format!(
+                    "parameter entity references ('{}...') are not supported (line {at})",
+                    c.rest().chars().take(16).collect::<String>()
+                )));
+            } else if c.eat("<!ENTITY") {
+                c.space();
+                if c.rest().starts_with('%') {
+                    return Err(dtd_err(format!(
+                        "parameter entities (<!ENTITY % ...>) are not supported (line {at})"
+                    )));
+                }
+                let name = c.name();
+                if name.is_empty() {
+                    return Err(dtd_err(format!("<!ENTITY> without a name (line {at})")));
+                }
+                c.space();
+                if c.rest().starts_with("SYSTEM") || c.rest().starts_with("PUBLIC") {
+                    return Err(dtd_err(format!(
+                        "entity '{name}' is external (SYSTEM/PUBLIC): external entities are never read (line {at})"
+                    )));
+                }
+                let value = c.quoted(&format!("entity '{name}'"))?;
+                if value.contains('%') {
+                    return Err(dtd_err(format!(
+                        "entity '{name}': parameter entity references (%) are not supported (line {at})"
+                    )));
+                }
+                c.space();
+                if !c.eat(">") {
+                    return Err(dtd_err(format!(
+                        "entity '{name}': expected '>' after its value (line {at})"
+                    )));
+                }
+                if !entities.iter().any(|(n, _)| *n == name) {
+                    entities.push((name, value));
+                }
+            } else if c.eat("<!ATTLIST") {
+                if c.skip_declaration("<!ATTLIST>")? {
+                    return Err(dtd_err(format!(
+                        "attribute defaults (<!ATTLIST ... \"value\">) are not supported: write the attribute on the element (line {at})"
+                    )));
+                }
+            } else if c.eat("<!ELEMENT") || c.eat("<!NOTATION") {
+                c.skip_declaration("a declaration")?;
+            } else {
+                return Err(dtd_err(format!(
+                    "unexpected text in the internal subset: '{}' (line {at})",
+                    c.rest().chars().take(16).collect::<String>()
+                )));
+            }
+        }
+        c.space();
+    }
+    if !c.eat(">") {
+        return Err(dtd_err(format!(
+            "expected '>' to close the declaration (line {})",
+            c.line()
+        )));
+    }
+    Ok(Doctype {
+        entities,
+        external,
+        end: c.i,
+    })
+}
+
+/// Where the expansion is in the markup.
+#[derive(Clone, Copy, PartialEq)]
+enum Place {
+    Content,
+    /// Inside a tag, outside attribute values.
+    Tag,
+    /// Inside an attribute value delimited by this quote, opened in the text at this depth of
+    /// the frame stack (text from entities referenced inside it is data, quotes included).
+    Value(u8, usize),
+    /// Inside a comment, CDATA section or processing instruction, until this text.
+    Skip(&'static str),
+}
+
+struct Expander<'d, 'a> {
+    dtd: &'d Doctype<'a>,
+    out: String,
+    /// What entity references may still add (bytes, plus one per reference).
+    budget: usize,
+}
+
+impl Expander<'_, '_> {
+    fn emit(&mut self, s: &str, from_entity: bool) -> Result<()> {
+        if from_entity {
+            self.spend(s.len())?;
+        }
+        reserve(&mut self.out, s.len())?;
+        self.out.push_str(s);
+        Ok(())
+    }
+
+    fn spend(&mut self, n: usize) -> Result<()> {
+        self.budget = self.budget.checked_sub(n).ok_or_else(|| {
+            dtd_err(format!(
+                "entity expansion exceeds its bound (max(1 MiB, {ENTITY_AMPLIFICATION} x the document)): refused as an entity bomb (\"billion laughs\")"
+            ))
+        })?;
+        Ok(())
+    }
+
+    /// One pass over the document; entity replacement texts are read through a stack of
+    /// frames (text, position, entity index), never by recursion.
+    fn run(mut self, body: &str) -> Result<String> {
+        let mut stack: Vec<(&str, usize, Option<usize>)> = vec![(body, 0, None)];
+        let mut place = Place::Content;
+        loop {
+            let depth = stack.len();
+            let Some(&mut (text, ref mut pos, entity)) = stack.last_mut() else {
+                break;
+            };
+            let rest = &text[*pos..];
+            if rest.is_empty() {
+                stack.pop();
+                continue;
+            }
+            let from_entity = entity.is_some();
+            let b = rest.as_bytes();
+            // the run up to the next byte that matters here, copied as is
+            let stop = match place {
+                Place::Skip(end) => {
+                    let (n, next) = match rest.find(end) {
+                        Some(k) => (k + end.len(), Place::Content),
+                        None => (rest.len(), place),
+                    };
+                    *pos += n;
+                    place = next;
+                    self.emit(&rest[..n], from_entity)?;
+                    continue;
+                }
+                Place::Content => b.iter().position(|c| matches!(c, b'<' | b'&')),
+                Place::Tag => b.iter().position(|c| matches!(c, b'"' | b'\'' | b'>')),
+                Place::Value(..) => b
+                    .iter()
+                    .position(|c| matches!(c, b'"' | b'\'' | b'&' | b'<')),
+            };
+            let k = stop.unwrap_or(b.len());
+            *pos += k;
+            self.emit(&rest[..k], from_entity)?;
+            if k == b.len() {
+                continue;
+            }
+            let rest = &rest[k..];
+            match (place, b[k]) {
+                (Place::Content, b'<') => {
+                    let (open, next) = if rest.starts_with("<!--") {
+                        ("<!--", Place::Skip("-->"))
+                    } else if rest.starts_with("<![CDATA[") {
+                        ("<![CDATA[", Place::Skip("]]>"))
+                    } else if rest.starts_with("<?") {
+                        ("<?", Place::Skip("?>"))
+                    } else {
+                        ("<", Place::Tag)
+                    };
+                    *pos += open.len();
+                    place = next;
+                    self.emit(open, from_entity)?;
+                }
+                (Place::Tag, q @ (b'"' | b'\'')) => {
+                    *pos += 1;
+                    place = Place::Value(q, depth);
+                    self.emit(&rest[..1], from_entity)?;
+                }
+                (Place::Tag, _) => {
+                    *pos += 1;
+                    place = Place::Content;
+                    self.emit(">", from_entity)?;
+                }
+                (Place::Value(q, opened), c @ (b'"' | b'\'')) => {
+                    *pos += 1;
+                    if depth > opened {
+                        // a quote from an entity is data, not the value's end
+                        self.emit(if c == b'"' { "&quot;" } else { "&apos;" }, true)?;
+                    } else {
+                        if c == q {
+                            place = Place::Tag;
+                        }
+                        self.emit(&rest[..1], from_entity)?;
+                    }
+                }
+                (Place::Value(_, opened), b'<') => {
+                    if let (true, Some(e)) = (depth > opened, entity) {
+                        return Err(dtd_err(format!(
+                            "entity '{}' holds '<', which an attribute value cannot contain",
+                            self.dtd.entities[e].0
+                        )));
+                    }
+                    *pos += 1;
+                    self.emit("<", from_entity)?;
+                }
+                (_, _) => {
+                    // '&' in content or an attribute value: a reference
+                    let name = rest[1..]
+                        .find(';')
+                        .filter(|&e| e <= 256)
+                        .map(|e| &rest[1..=e]);
+                    let known = |n: &str| {
+                        n.starts_with('#') || matches!(n, "lt" | "gt" | "amp" | "quot" | "apos")
+                    };
+                    match name {
+                        Some(n) if !known(n) => {
+                            let Some(e) = self.dtd.entity(n) else {
+                                let external = self.dtd.external.map_or(String::new(), |x| {
+                                    format!(" (the external DTD '{x}' is never read)")
+                                });
+                                return Err(dtd_err(format!(
+                                    "the entity '&{n};' is not declared{external}"
+                                )));
+                            };
+                            if stack.iter().any(|f| f.2 == Some(e)) {
+                                return Err(dtd_err(format!(
+                                    "entity '{n}' refers to itself (a recursive entity)"
+                                )));
+                            }
+                            if stack.len() > ENTITY_DEPTH {
+                                return Err(dtd_err(format!(
+                                    "entities refer to entities more than {ENTITY_DEPTH} deep"
+                                )));
+                            }
+                            self.spend(1)?;
+                            if let Some(top) = stack.last_mut() {
+                                top.1 += n.len() + 2;
+                            }
+                            stack.push((self.dtd.entities[e].1, 0, Some(e)));
+                        }
+                        // character references, predefined entities and a bare '&': the parser's
+                        _ => {
+                            *pos += 1;
+                            self.emit("&", from_entity)?;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(self.out)
+    }
 }
 
 #[cfg(test)]
