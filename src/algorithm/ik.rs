@@ -559,6 +559,8 @@ enum End {
     Converged,
     Stationary,
     Stalled,
+    /// Ctrl-C (the caller reports [`Error::Interrupted`], not this attempt's pose).
+    Interrupted,
 }
 
 /// One LM attempt from `ws.x`; leaves the final iterate in `ws.x`. Returns how it ended, the
@@ -574,6 +576,7 @@ fn attempt(
     mask: &[bool; 6],
     max_iter: usize,
     stall_check: bool,
+    stop: &crate::parallel::Interrupt,
 ) -> (End, usize, f64) {
     let n = model.dof();
     let mut e = evaluate(model, data, &ws.x, frame, target, mask);
@@ -595,6 +598,11 @@ fn attempt(
     let mut nu = 2.0;
     let mut f_check = f;
     for it in 1..=max_iter {
+        // one attempt may run for seconds (a huge max_iterations, a long chain): Ctrl-C is
+        // seen every iteration (an atomic load; the host's hook at most every 20 ms)
+        if stop.poll().is_err() {
+            return (End::Interrupted, it - 1, f);
+        }
         if projected_gradient(ws, &ws.x) <= 1e-14 * (1.0 + e.norm()) {
             return (End::Stationary, it - 1, f);
         }
@@ -755,6 +763,7 @@ pub fn ik_unchecked(
     let mut best_f = f64::INFINITY;
     let mut best_end = End::Stalled;
     let mut converged = false;
+    let mut interrupted = false;
     let stop = crate::parallel::Interrupt::new();
     for a in 0..=restarts {
         if a > 0 {
@@ -775,8 +784,13 @@ pub fn ik_unchecked(
             mask,
             options.max_iterations,
             true,
+            &stop,
         );
         iterations += its;
+        if end == End::Interrupted {
+            interrupted = true;
+            break;
+        }
         if f < best_f || end == End::Converged {
             best_f = f;
             best_end = end;
@@ -789,7 +803,7 @@ pub fn ik_unchecked(
     }
     // Polish the best pose down to its least-squares minimum so that the reported pose and the
     // verdict are the minimum's, not wherever an attempt stalled.
-    if !converged && best_end == End::Stalled {
+    if !converged && !interrupted && best_end == End::Stalled {
         ws.x.copy_from_slice(&ws.best);
         let (end, its, f) = attempt(
             model,
@@ -799,8 +813,9 @@ pub fn ik_unchecked(
             frame,
             options,
             mask,
-            10 * options.max_iterations,
+            options.max_iterations.saturating_mul(10),
             false,
+            &stop,
         );
         iterations += its;
         if f <= best_f {

@@ -109,13 +109,7 @@ pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, V
             .map_err(|e| DTypeError::new_err(format!("{what}: cannot be read ({e})")))?;
         let view = ro.as_array();
         let shape = view.shape().to_vec();
-        // A broadcast view can be far larger than its memory: size the copy before making it.
-        let mut data = alloc(view.len(), what)?;
-        match view.as_slice() {
-            Some(s) => data.copy_from_slice(s),
-            None => data.iter_mut().zip(view.iter()).for_each(|(d, s)| *d = *s),
-        }
-        return Ok((data, shape));
+        return Ok((copy_view(view, what)?, shape));
     }
     let py = obj.py();
     let np = py.import("numpy")?;
@@ -140,19 +134,71 @@ pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, V
     }
     let size: usize = arr.getattr("size")?.extract()?;
     check_size(size, what)?;
+    let shape: Vec<usize> = arr.getattr("shape")?.extract()?;
     // Not `ascontiguousarray`: it turns a 0-d array into shape (1,), hiding a scalar passed for q.
     let kwargs = pyo3::types::PyDict::new(py);
     kwargs.set_item("dtype", "float64")?;
     kwargs.set_item("order", "C")?;
-    let arr = np.call_method("asarray", (arr,), Some(&kwargs))?;
-    let a = arr.cast::<PyArrayDyn<f64>>()?;
-    let ro = a
-        .try_readonly()
-        .map_err(|e| DTypeError::new_err(format!("{what}: cannot be read ({e})")))?;
-    let view = ro.as_array();
-    let mut data = alloc(view.len(), what)?;
-    data.iter_mut().zip(view.iter()).for_each(|(d, s)| *d = *s);
-    Ok((data, view.shape().to_vec()))
+    let mut data = empty(size, what)?;
+    // numpy converts a block at a time, so Ctrl-C is seen between blocks of a huge input
+    let rows = shape.first().copied().unwrap_or(1).max(1);
+    let per_block = (COPY_BLOCK / (size / rows).max(1)).max(1);
+    let stop = crate::parallel::Interrupt::new();
+    for a in (0..rows).step_by(per_block) {
+        let part = if shape.is_empty() || per_block >= rows {
+            arr.clone()
+        } else {
+            let b = (a + per_block).min(rows);
+            arr.get_item(pyo3::types::PySlice::new(py, a as isize, b as isize, 1))?
+        };
+        let part = np.call_method("asarray", (part,), Some(&kwargs))?;
+        let part = part.cast::<PyArrayDyn<f64>>()?;
+        let ro = part
+            .try_readonly()
+            .map_err(|e| DTypeError::new_err(format!("{what}: cannot be read ({e})")))?;
+        let view = ro.as_array();
+        match view.as_slice() {
+            Some(s) => data.extend_from_slice(s),
+            None => data.extend(view.iter()),
+        }
+        interrupted(&stop)?;
+    }
+    Ok((data, shape))
+}
+
+/// Elements copied between two looks for Ctrl-C (8 MiB: a few milliseconds of a strided copy).
+const COPY_BLOCK: usize = 1 << 20;
+
+/// Ctrl-C (or another signal whose handler raised) seen by [`crate::parallel::Interrupt::poll`]:
+/// the handler's exception.
+fn interrupted(stop: &crate::parallel::Interrupt) -> PyResult<()> {
+    stop.poll().map_err(super::errors::to_py)
+}
+
+/// A row-major copy of a float64 array of any layout (a broadcast or strided view can be far
+/// larger than its memory: the copy is sized fallibly before it is made), looking for Ctrl-C
+/// every [`COPY_BLOCK`] elements.
+fn copy_view(view: numpy::ndarray::ArrayViewD<'_, f64>, what: &str) -> PyResult<Vec<f64>> {
+    let mut data = empty(view.len(), what)?;
+    if let Some(s) = view.as_slice() {
+        data.extend_from_slice(s);
+        return Ok(data);
+    }
+    let stop = crate::parallel::Interrupt::new();
+    let Some(last) = view.ndim().checked_sub(1) else {
+        data.extend(view.iter());
+        return Ok(data);
+    };
+    let mut since = 0usize;
+    for lane in view.lanes(numpy::ndarray::Axis(last)) {
+        data.extend(lane.iter());
+        since += lane.len().max(1);
+        if since >= COPY_BLOCK {
+            since = 0;
+            interrupted(&stop)?;
+        }
+    }
+    Ok(data)
 }
 
 /// Most elements one input or output buffer may have (2^31 doubles, 16 GiB). Bigger requests
@@ -171,6 +217,14 @@ fn check_size(n: usize, what: &str) -> PyResult<()> {
 
 /// A zeroed buffer of `n` doubles, or `MemoryError` (never an abort) when it cannot be had.
 pub fn alloc(n: usize, what: &str) -> PyResult<Vec<f64>> {
+    let mut v = empty(n, what)?;
+    v.resize(n, 0.0);
+    Ok(v)
+}
+
+/// An empty buffer with room for exactly `n` doubles (filled by pushes that never reallocate),
+/// or `MemoryError`.
+fn empty(n: usize, what: &str) -> PyResult<Vec<f64>> {
     check_size(n, what)?;
     let mut v: Vec<f64> = Vec::new();
     v.try_reserve_exact(n).map_err(|_| {
@@ -179,7 +233,6 @@ pub fn alloc(n: usize, what: &str) -> PyResult<Vec<f64>> {
             n.saturating_mul(8)
         ))
     })?;
-    v.resize(n, 0.0);
     Ok(v)
 }
 

@@ -462,3 +462,111 @@ def test_ik_all_of_fk_at_a_stretched_elbow_is_never_unreachable():
             np.testing.assert_allclose(puma.fk(s), puma.fk(q), atol=1e-9)
         d = np.abs(np.angle(np.exp(1j * (sols.solutions - q)))).max(axis=1)
         assert d.min() < 1e-6, (q, d.min())
+
+
+# ---------------------------------------------------------------------------------------------
+# Round three: DTD internal subsets, Ctrl-C inside one IK attempt and inside an input copy
+# ---------------------------------------------------------------------------------------------
+DTD_ARM = """<?xml version="1.0"?>
+<!DOCTYPE robot [
+  <!ENTITY l "0.5">
+  <!ENTITY up "0 0 &l;">
+  <!ENTITY inertia '<inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/>'>
+]>
+<robot name="arm &amp; co">
+  <link name="base"/>
+  <link name="upper"><inertial><origin xyz="0 0 &l;"/><mass value="2"/>&inertia;</inertial></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+    <origin xyz="&up;"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"""
+
+
+def test_a_urdf_with_an_internal_dtd_subset_loads():
+    r = dv.Robot.from_urdf_string(DTD_ARM)
+    plain = (DTD_ARM.split("]>", 1)[1].replace("&up;", "0 0 0.5").replace("&l;", "0.5")
+             .replace("&inertia;", '<inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/>'))
+    want = dv.Robot.from_urdf_string(plain)
+    assert r.name == want.name == "arm & co"
+    q = np.array([0.4])
+    np.testing.assert_array_equal(r.fk(q), want.fk(q))
+    np.testing.assert_array_equal(r.mass_matrix(q), want.mass_matrix(q))
+    # the shoulder is 0.5 m up, the centre of mass 0.5 m further: M = I_yy + m r^2
+    assert r.fk(np.zeros(1))[2, 3] == 0.5
+    np.testing.assert_allclose(r.mass_matrix(q), [[0.1 + 2 * 0.5**2]], rtol=1e-14)
+
+
+@pytest.mark.parametrize("subset, needle", [
+    ('<!ENTITY x SYSTEM "file:///etc/passwd">', "external entities are never read"),
+    ('<!ENTITY % p "a">', "parameter entities"),
+    ('<!ENTITY x "&x;">', "refers to itself"),
+    ('<!ATTLIST link name CDATA "a">', "attribute defaults"),
+    ("", "the entity '&x;' is not declared"),
+])
+def test_dtd_constructs_that_cannot_be_supported_are_named(subset, needle):
+    with pytest.raises(dv.UrdfError, match="<!DOCTYPE>") as info:
+        dv.Robot.from_urdf_string(f'<!DOCTYPE robot [{subset}]><robot name="r"><link name="&x;"/></robot>')
+    assert needle in str(info.value)
+
+
+@pytest.mark.skipif(not LINUX, reason="RLIMIT_AS is Linux-specific")
+def test_billion_laughs_is_refused_quickly_without_memory_blow_up():
+    code = """
+    import time
+    s = '<!ENTITY lol0 "lol">' + ''.join('<!ENTITY lol%d "%s">' % (i, ('&lol%d;' % (i - 1)) * 10) for i in range(1, 10))
+    t0 = time.perf_counter()
+    try:
+        dv.Robot.from_urdf_string('<!DOCTYPE robot [' + s + ']><robot name="&lol9;"><link name="a">&lol9;</link></robot>')
+    finally:
+        print('took', time.perf_counter() - t0)
+    """
+    p = run_limited(code, limit_gb=1.0, timeout=60)
+    assert p.returncode == 0, p.stderr[-2000:]
+    lines = p.stdout.strip().splitlines()
+    assert lines[-1].startswith("UrdfError:") and "entity bomb" in lines[-1], lines
+    assert float(lines[-2].split()[1]) < 2.0, lines  # 3 GB if expanded; refused at 1 MiB
+
+
+def _sigint_after(code: str, delay: float) -> tuple[float, str]:
+    """Run `code` (which prints 'ready' right before its long call) in a fresh interpreter, send
+    SIGINT `delay` s after 'ready'; return how long the process took to stop, and its stderr."""
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ, RAYON_NUM_THREADS="2"))
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(delay)
+    t0 = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    return time.perf_counter() - t0, err
+
+
+@pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
+def test_sigint_stops_one_long_ik_attempt():
+    # one attempt (no restarts) of a 150-joint chain towards a target ten times beyond its
+    # reach: about 18,000 iterations, 25 s uninterrupted, all inside one attempt and its polish
+    code = textwrap.dedent("""
+        import numpy as np, denavit as dv
+        r = dv.Robot.from_dh([dv.DHLink(a=0.05, alpha=0.7, d=0.02, joint="revolute") for _ in range(150)])
+        T = r.fk(np.linspace(-1, 1, 150)); T[:3, 3] *= 10
+        print('ready', flush=True)
+        r.ik(T, restarts=0, max_iterations=10**9, tol=1e-300, q0=np.zeros(150))
+        print('returned', flush=True)
+    """)
+    took, err = _sigint_after(code, 1.0)
+    assert "KeyboardInterrupt" in err, err[-2000:]
+    assert took < 2.0, took
+
+
+@pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
+def test_sigint_stops_the_copy_of_a_huge_strided_input():
+    # a broadcast (10^8, 6) view: its row-major copy is 4.8 GB, seconds of work
+    code = textwrap.dedent("""
+        import numpy as np, denavit as dv
+        r = dv.models.puma560()
+        q = np.broadcast_to(np.zeros(6), (10**8, 6))
+        print('ready', flush=True)
+        r.potential_energy(q)
+        print('returned', flush=True)
+    """)
+    took, err = _sigint_after(code, 0.3)
+    assert "KeyboardInterrupt" in err, err[-2000:]
+    assert took < 1.0, took
