@@ -375,6 +375,8 @@ fn doctype_start(xml: &str) -> Option<usize> {
 struct Doctype<'a> {
     /// (name, replacement text), in declaration order; the first of a name binds.
     entities: Vec<(&'a str, &'a str)>,
+    /// Index in `entities` by name.
+    by_name: std::collections::HashMap<&'a str, usize>,
     /// The external subset's system identifier (never read), for messages.
     external: Option<&'a str>,
     /// Byte just past the declaration's `>`.
@@ -383,7 +385,7 @@ struct Doctype<'a> {
 
 impl Doctype<'_> {
     fn entity(&self, name: &str) -> Option<usize> {
-        self.entities.iter().position(|(n, _)| *n == name)
+        self.by_name.get(name).copied()
     }
 }
 
@@ -476,6 +478,7 @@ fn parse_doctype(xml: &str, start: usize) -> Result<Doctype<'_>> {
     }
     c.space();
     let mut entities = Vec::new();
+    let mut by_name = std::collections::HashMap::new();
     if c.eat("[") {
         loop {
             c.space();
@@ -529,9 +532,10 @@ fn parse_doctype(xml: &str, start: usize) -> Result<Doctype<'_>> {
                         "entity '{name}': expected '>' after its value (line {at})"
                     )));
                 }
-                if !entities.iter().any(|(n, _)| *n == name) {
+                by_name.entry(name).or_insert_with(|| {
                     entities.push((name, value));
-                }
+                    entities.len() - 1
+                });
             } else if c.eat("<!ATTLIST") {
                 if c.skip_declaration("<!ATTLIST>")? {
                     return Err(dtd_err(format!(
@@ -557,6 +561,7 @@ fn parse_doctype(xml: &str, start: usize) -> Result<Doctype<'_>> {
     }
     Ok(Doctype {
         entities,
+        by_name,
         external,
         end: c.i,
     })
@@ -693,8 +698,10 @@ impl Expander<'_, '_> {
                 (_, _) => {
                     // '&' in content or an attribute value: a reference
                     let name = rest[1..]
-                        .find(';')
-                        .filter(|&e| e <= 256)
+                        .find(|c: char| {
+                            c.is_whitespace() || matches!(c, ';' | '&' | '<' | '>' | '"' | '\'')
+                        })
+                        .filter(|&e| rest[1 + e..].starts_with(';'))
                         .map(|e| &rest[1..=e]);
                     let known = |n: &str| {
                         n.starts_with('#') || matches!(n, "lt" | "gt" | "amp" | "quot" | "apos")
