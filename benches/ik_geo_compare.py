@@ -1,8 +1,9 @@
 """Closed-form IK per target from Python, side by side in one run: denavit's Robot.ik_all (the
 UR5 URDF from example-robot-data, geometry detected from the model) against the `ik-geo` PyPI
 package (Elias and Wen's IK-Geo, Rust core) given the same UR5's axes by hand (its
-`three_parallel_two_intersecting` family) and its hard-coded `ur5()`. Also times denavit on a
-general 6R (which ik_all refuses: no closed form) and ik-geo's general-6R 2-D search on it.
+`three_parallel_two_intersecting` family) and its hard-coded `ur5()`. Also times denavit's
+general-6R solver (solver "general_6r": every solution from a 24 x 24 eigenproblem) on
+tests/data/dh/general_6r.toml and ik-geo's general-6R 2-D search on the same arm.
 
 Not a test: run `python benches/ik_geo_compare.py` with `pip install ik-geo` in the venv.
 Reports ratios (denavit / ik-geo); the goal is <= 1.0 on the UR5 URDF."""
@@ -77,20 +78,24 @@ def main():
     print(f"ik-geo Robot.ur5() (hard-coded)                 {t_hard * 1e6:8.2f} us/target")
     print(f"ratio denavit / ik-geo (h, p): {t_dv / t_geo:.2f}x;  / ik-geo ur5(): {t_dv / t_hard:.2f}x")
 
-    # a general 6R: denavit has no closed form (ik_all refuses); ik-geo's 2-D search
+    # a general 6R: denavit's eigenvalue solver; ik-geo's 2-D search
     here = os.path.dirname(os.path.abspath(__file__))
     g = denavit.Robot.from_dh_file(os.path.join(here, "..", "tests", "data", "dh", "general_6r.toml"))
-    gh, gp, grot = axes_and_points(g, g.frame_names[-1])
+    gf = g.frame_names[-1]
+    gh, gp, grot = axes_and_points(g, gf)
     gen = ik_geo.Robot.gen_six_dof(gh.tolist(), gp.tolist())
-    gt = [g.fk(q, frame=g.frame_names[-1]) for q in qs[:5]]
-    t_gen = best_of(lambda t: gen.get_ik(np.ascontiguousarray((t[:3, :3] @ grot.T).T), t[:3, 3]), gt, repeat=1)
-    try:
-        g.ik_all(gt[0])
-        print("denavit ik_all solved the general 6R")
-    except denavit.InvalidParameterError as e:
-        print(f"denavit ik_all on the general 6R: refused ({str(e)[:80]}...)")
-    print(f"ik-geo gen_six_dof (2-D search) on it           {t_gen * 1e3:8.2f} ms/target")
-
+    gt = [g.fk(q, frame=gf) for q in qs[:100]]
+    counts = [len(g.ik_all(t, frame=gf)) for t in gt]
+    assert g.ik_all(gt[0], frame=gf).solver == "general_6r"
+    t_dvg = best_of(lambda t: g.ik_all(t, frame=gf), gt, repeat=5)
+    t_gen = best_of(lambda t: gen.get_ik(np.ascontiguousarray((t[:3, :3] @ grot.T).T), t[:3, 3]), gt[:3], repeat=1)
+    n_gen = [sum(1 for _, ls in gen.get_ik(np.ascontiguousarray((t[:3, :3] @ grot.T).T), t[:3, 3]) if not ls)
+             for t in gt[:3]]
+    print(f"denavit ik_all general_6r (eigenproblem)        {t_dvg * 1e6:8.2f} us/target "
+          f"(solutions per target: min {min(counts)}, max {max(counts)}, mean {np.mean(counts):.1f})")
+    print(f"ik-geo gen_six_dof (2-D search) on it           {t_gen * 1e6:8.2f} us/target "
+          f"(exact solutions on 3 targets: {n_gen}; denavit: {counts[:3]})")
+    print(f"ratio denavit / ik-geo on the general 6R: {t_dvg / t_gen:.4f}x")
 
 if __name__ == "__main__":
     main()

@@ -366,3 +366,111 @@ fn same_set_from_dh_and_from_urdf() {
         }
     }
 }
+
+fn random_general_6r(rng: &mut ChaCha8Rng) -> Vec<(f64, f64, f64, f64)> {
+    (0..6)
+        .map(|_| {
+            (
+                rng.random_range(0.1..0.5),
+                rng.random_range(0.3..2.8) * if rng.random_bool(0.5) { 1.0 } else { -1.0 },
+                rng.random_range(-0.3..0.3),
+                rng.random_range(-1.0..1.0),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn general_6r_random_dh() {
+    let mut rng = ChaCha8Rng::seed_from_u64(600);
+    let mut all = Vec::new();
+    for k in 0..6 {
+        let rows = random_general_6r(&mut rng);
+        let m = std_dh(&rows, "general");
+        let c = check_arm(&m, "general_6r", 4, 300, 600 + k);
+        assert!(
+            c.iter().all(|n| *n % 2 == 0 && *n <= 16 && *n >= 2),
+            "{c:?}"
+        );
+        all.extend(c);
+    }
+    eprintln!("general 6R counts {all:?}");
+}
+
+#[test]
+fn general_6r_same_set_from_urdf() {
+    let mut rng = ChaCha8Rng::seed_from_u64(610);
+    for _ in 0..3 {
+        let m = std_dh(&random_general_6r(&mut rng), "general");
+        let u = denavit::model::urdf::from_str(&m.to_urdf().unwrap()).unwrap();
+        let (mut d1, mut d2) = (Data::new(&m), Data::new(&u));
+        for _ in 0..3 {
+            let q0 = random_q(&m, &mut rng);
+            let t = fk(&m, &q0, m.end_effector);
+            let tu = fk(&u, &q0, u.end_effector);
+            let a = ik_all(&m, &mut d1, &t, m.end_effector, &IkAllOptions::default()).unwrap();
+            let b = ik_all(&u, &mut d2, &tu, u.end_effector, &IkAllOptions::default()).unwrap();
+            assert_eq!((a.solver, b.solver), ("general_6r", "general_6r"));
+            assert_eq!(a.solutions.len(), b.solutions.len());
+            for s in &a.solutions {
+                assert!(b.solutions.iter().any(|x| dist(&m, x, s) < 1e-8));
+            }
+        }
+    }
+}
+
+#[test]
+fn general_6r_pairs_meeting_or_parallel_without_a_family() {
+    // one pair of successive axes meeting (a2 = 0: axes 2, 3) or parallel (alpha1 = 0: axes 1,
+    // 2), nothing else special: no family applies, the elimination does
+    let mut rng = ChaCha8Rng::seed_from_u64(620);
+    for k in 0..4 {
+        let mut rows = random_general_6r(&mut rng);
+        match k % 2 {
+            0 => rows[1].0 = 0.0,
+            _ => rows[0].1 = 0.0,
+        }
+        let m = std_dh(&rows, "pair");
+        let c = check_arm(&m, "general_6r", 3, 250, 620 + k);
+        assert!(c.iter().all(|n| *n % 2 == 0 && *n <= 16), "{c:?}");
+        eprintln!("pair case {k}: counts {c:?}");
+    }
+}
+
+#[test]
+fn general_6r_on_special_arms_cross_check() {
+    use denavit::algorithm::ik_geo::families::Family;
+    use denavit::algorithm::ik_geo::geometry::Chain;
+    use denavit::algorithm::ik_geo::{general, ik_all_on};
+    let kr5 = std_dh(
+        &[
+            (0.18, -FRAC_PI_2, 0.4, 0.0),
+            (0.6, PI, 0.0, 0.0),
+            (0.12, FRAC_PI_2, 0.0, 0.0),
+            (0.0, FRAC_PI_2, -0.62, 0.0),
+            (0.0, -FRAC_PI_2, 0.0, 0.0),
+            (0.0, PI, -0.115, 0.0),
+        ],
+        "kr5",
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(630);
+    for m in [models::puma560().unwrap(), models::ur5().unwrap(), kr5] {
+        let mut data = Data::new(&m);
+        let chain = Chain::extract(&m, &mut data, m.end_effector, &[], None).unwrap();
+        let ok = general::applicable(&chain);
+        eprintln!("{}: general 6R applicable {ok}", m.name);
+        if !ok {
+            continue;
+        }
+        for _ in 0..3 {
+            let q0 = random_q(&m, &mut rng);
+            let t = fk(&m, &q0, m.end_effector);
+            let a = ik_all(&m, &mut data, &t, m.end_effector, &IkAllOptions::default()).unwrap();
+            let g = ik_all_on(&m, &chain, Family::General6R, &t).unwrap();
+            assert_eq!(a.solutions.len(), g.solutions.len(), "{}", m.name);
+            for s in &a.solutions {
+                assert!(g.solutions.iter().any(|x| dist(&m, x, s) < 1e-8));
+            }
+        }
+    }
+}

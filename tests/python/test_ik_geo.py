@@ -182,3 +182,53 @@ def test_cli_ik_all_on_urdf(capsys):
     assert main(["ik", path, "--target", "0.4", "0.2", "0.3", "3.1", "0.2", "0.1", "--all", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["solver"] == "three_parallel" and out["status"] == "ok" and len(out["solutions"]) == 8
+
+
+GENERAL = os.path.join(os.path.dirname(__file__), "..", "data", "dh", "general_6r.toml")
+
+
+def general_rows(seed):
+    rng = np.random.default_rng(seed)
+    return [(rng.uniform(0.1, 0.5), rng.choice([-1, 1]) * rng.uniform(0.3, 2.8), rng.uniform(-0.3, 0.3),
+             rng.uniform(-1, 1)) for _ in range(6)]
+
+
+def std_and_modified(rows):
+    """The same arm as standard DH and as modified DH (a_{i-1}, alpha_{i-1} moved one row down,
+    the last link's Tx(a6) Rx(alpha6) as the tool)."""
+    std = denavit.Robot.from_dh([denavit.DHLink(a=a, alpha=al, d=d, theta=th, limits=(-2 * np.pi, 2 * np.pi))
+                                 for a, al, d, th in rows])
+    prev = [(0.0, 0.0)] + [(a, al) for a, al, _, _ in rows[:5]]
+    mod_links = [denavit.DHLink(a=pa, alpha=pal, d=d, theta=th, limits=(-2 * np.pi, 2 * np.pi))
+                 for (pa, pal), (_, _, d, th) in zip(prev, rows)]
+    a6, al6 = rows[5][0], rows[5][1]
+    tool = np.eye(4)
+    tool[:3, :3] = [[1, 0, 0], [0, np.cos(al6), -np.sin(al6)], [0, np.sin(al6), np.cos(al6)]]
+    tool[0, 3] = a6
+    mod = denavit.Robot.from_dh(mod_links, convention="modified", tool=tool)
+    return std, mod
+
+
+def test_general_6r_every_solution_dh_file_and_urdf():
+    robot = denavit.Robot.from_dh_file(GENERAL)
+    counts = check(robot, targets=4, starts=300, seed=5, solver="general_6r")
+    assert all(c % 2 == 0 and 2 <= c <= 16 for c in counts), counts
+    u = denavit.Robot.from_urdf_string(robot.to_urdf())
+    counts_u = check(u, targets=2, starts=200, seed=6, solver="general_6r")
+    assert all(c % 2 == 0 for c in counts_u)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_general_6r_random_arms_standard_modified_urdf_same_set(seed):
+    std, mod = std_and_modified(general_rows(seed))
+    u = denavit.Robot.from_urdf_string(std.to_urdf())
+    rev = np.ones(6, bool)
+    q = np.random.default_rng(seed).uniform(-np.pi, np.pi, 6)
+    assert np.allclose(std.fk(q), mod.fk(q), atol=1e-12)
+    check(std, targets=2, starts=250, seed=seed, solver="general_6r")
+    t = std.fk(q)
+    a, b, c = std.ik_all(t), mod.ik_all(t), u.ik_all(u.fk(q))
+    assert a.solver == b.solver == c.solver == "general_6r"
+    assert len(a) == len(b) == len(c) and len(a) % 2 == 0
+    for s in a.solutions:
+        assert np.min(wrapped(b.solutions, s, rev)) < 1e-8 and np.min(wrapped(c.solutions, s, rev)) < 1e-8

@@ -35,14 +35,19 @@ pub enum Family {
     ThreeParallel,
     /// Axes 3, 4, 5 are parallel (solved on the reversed chain).
     ThreeParallelBase,
+    /// Six revolute joints in no family: the general 6R elimination ([`super::general`]).
+    General6R,
+    /// The same on the reversed chain (where the elimination degenerates on the chain itself).
+    General6RBase,
 }
 
 impl Family {
-    /// The name reported as `solver`: `"spherical_wrist"` or `"three_parallel"`.
+    /// The name reported as `solver`: `"spherical_wrist"`, `"three_parallel"` or `"general_6r"`.
     pub fn as_str(&self) -> &'static str {
         match self {
             Family::SphericalWrist(_) | Family::SphericalWristBase => "spherical_wrist",
             Family::ThreeParallel | Family::ThreeParallelBase => "three_parallel",
+            Family::General6R | Family::General6RBase => "general_6r",
         }
     }
 }
@@ -115,6 +120,12 @@ pub fn classify(c: &Chain) -> Option<Family> {
         if c.parallel(2, 3) && c.parallel(3, 4) && !c.parallel(5, 4) && !c.parallel(1, 4) {
             return Some(Family::ThreeParallelBase);
         }
+        if super::general::applicable(c) {
+            return Some(Family::General6R);
+        }
+        if super::general::applicable(&c.reversed()) {
+            return Some(Family::General6RBase);
+        }
     }
     None
 }
@@ -128,7 +139,10 @@ pub fn solve(c: &Chain, fam: Family, target: &SE3) -> Raw {
     match fam {
         Family::SphericalWrist(w) => spherical_wrist(c, target, &w, &mut raw),
         Family::ThreeParallel => three_parallel(c, target, &mut raw),
-        Family::SphericalWristBase | Family::ThreeParallelBase => {
+        Family::General6R => {
+            super::general::solve(c, target, &mut raw);
+        }
+        Family::SphericalWristBase | Family::ThreeParallelBase | Family::General6RBase => {
             let r = c.reversed();
             let t = target.inverse();
             let mut sub = Raw {
@@ -140,6 +154,9 @@ pub fn solve(c: &Chain, fam: Family, target: &SE3) -> Raw {
                     if let Some(w) = r.common_point(3, 4, 5) {
                         spherical_wrist(&r, &t, &w, &mut sub)
                     }
+                }
+                Family::General6RBase => {
+                    super::general::solve(&r, &t, &mut sub);
                 }
                 _ => three_parallel(&r, &t, &mut sub),
             }
@@ -341,7 +358,7 @@ fn push_sp2(
 }
 
 /// A unit vector perpendicular to `k`.
-fn perpendicular(k: &Vector3<f64>) -> Vector3<f64> {
+pub(super) fn perpendicular(k: &Vector3<f64>) -> Vector3<f64> {
     let e = if k.x.abs() < 0.6 {
         Vector3::x()
     } else if k.y.abs() < 0.6 {

@@ -10,6 +10,9 @@
 //!   double-root flags, and a real quartic solver.
 //! - [`families`]: the solvers (spherical wrist at either end with any of the closed-form
 //!   shoulder geometries, prismatic third joint included; three parallel axes, the UR family).
+//! - [`general`]: every other six-revolute chain (the general 6R, and pairs of meeting or
+//!   parallel axes in no family) by the Raghavan-Roth / Manocha-Canny elimination to a 24 x 24
+//!   eigenproblem, at most 16 solutions.
 //!
 //! [`ik_all`] then polishes every candidate by Newton steps on the chain to `1e-12` (relative),
 //! removes duplicates, shifts revolute angles by `2 pi` into the limits where that helps and
@@ -21,6 +24,7 @@
 //! numeric IK ([`super::ik`]).
 
 pub mod families;
+pub mod general;
 pub mod geometry;
 pub mod subproblems;
 
@@ -72,7 +76,7 @@ pub struct IkAllResult {
     pub within_limits: Vec<bool>,
     /// Ok, singular or unreachable.
     pub status: ClosedFormStatus,
-    /// The family solved: `"spherical_wrist"` or `"three_parallel"`.
+    /// The family solved: `"spherical_wrist"`, `"three_parallel"` or `"general_6r"`.
     pub solver: &'static str,
     /// The free family at a singular target that has one.
     pub free: Option<FreeFamily>,
@@ -92,7 +96,7 @@ pub fn ik_all_family(
     let fam = classify(&chain).ok_or_else(|| Error::InvalidParameter {
         what: format!("robot '{}' for closed-form IK", model.name),
         message: format!(
-            "no closed form for this geometry: {}; the closed forms cover a spherical wrist at either end (with axes 2 || 3, 1 meeting 2, 2 meeting 3 or 1 || 2 before it, or joint 3 prismatic after 1 meeting 2) and three parallel axes (2, 3, 4 or 3, 4, 5); use the numeric ik",
+            "no closed form for this geometry: {}; the closed forms cover a spherical wrist at either end (with axes 2 || 3, 1 meeting 2, 2 meeting 3 or 1 || 2 before it, or joint 3 prismatic after 1 meeting 2), three parallel axes (2, 3, 4 or 3, 4, 5) and six revolute joints whose general-6R elimination does not degenerate; use the numeric ik",
             describe(&chain)
         ),
     })?;
