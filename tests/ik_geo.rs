@@ -395,6 +395,24 @@ fn general_6r_random_dh() {
         all.extend(c);
     }
     eprintln!("general 6R counts {all:?}");
+    // far outside the workspace: unreachable, with a reason
+    let m = std_dh(&random_general_6r(&mut rng), "general");
+    let mut data = Data::new(&m);
+    let mut far = SE3::identity();
+    far.trans = Vector3::new(5.0, 0.0, 1.0);
+    let r = ik_all(
+        &m,
+        &mut data,
+        &far,
+        m.end_effector,
+        &IkAllOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        (r.solver, r.status),
+        ("general_6r", ClosedFormStatus::Unreachable)
+    );
+    assert!(r.solutions.is_empty() && !r.detail.is_empty());
 }
 
 #[test]
@@ -473,4 +491,34 @@ fn general_6r_on_special_arms_cross_check() {
             }
         }
     }
+}
+
+#[test]
+fn fast_sin_cos_matches_the_standard_library() {
+    use denavit::algorithm::ik_geo::subproblems::sin_cos;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut worst = 0.0_f64;
+    for i in 0..200_000 {
+        let x: f64 = match i % 3 {
+            0 => rng.random_range(-7.0..7.0),
+            1 => rng.random_range(-1e3..1e3),
+            _ => rng.random_range(-1e-3..1e-3),
+        };
+        let (s, c) = sin_cos(x);
+        let (s0, c0) = x.sin_cos();
+        worst = worst.max((s - s0).abs()).max((c - c0).abs());
+    }
+    for x in [0.0, PI, -PI, FRAC_PI_2, 2.0 * PI, 1e6, f64::NAN] {
+        let (s, c) = sin_cos(x);
+        let (s0, c0) = x.sin_cos();
+        assert!(
+            (s - s0).abs() <= 4e-16 || (s.is_nan() && s0.is_nan()),
+            "{x}"
+        );
+        assert!(
+            (c - c0).abs() <= 4e-16 || (c.is_nan() && c0.is_nan()),
+            "{x}"
+        );
+    }
+    assert!(worst < 4e-16, "{worst:e}");
 }

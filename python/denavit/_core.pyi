@@ -580,7 +580,9 @@ class Robot:
         chains) is solved from its geometry, the joint axes as lines in space, whatever the model
         was loaded from (standard or modified DH, URDF): a spherical wrist at either end
         ("spherical_wrist", revolute or prismatic third joint) or three parallel axes
-        ("three_parallel", the UR family). Joints off the chain take ``q_rest`` (default zeros).
+        ("three_parallel", the UR family); any other six-revolute chain by the general-6R
+        elimination ("general_6r", every real solution, at most 16). Joints off the chain take
+        ``q_rest`` (default zeros).
         PPP and planar 2R models keep their DH closed forms ("cartesian", "planar_2r"; a (3,)
         position target is accepted there). InvalidParameterError when no closed form applies,
         naming the geometry, or naming the joints to lock."""
@@ -667,7 +669,7 @@ class IkSolutions:
         """The singularity, or why the target is unreachable; "" when ok."""
     @property
     def solver(self) -> str:
-        """"spherical_wrist", "three_parallel", "cartesian" or "planar_2r"."""
+        """"spherical_wrist", "three_parallel", "general_6r", "cartesian" or "planar_2r"."""
     def __len__(self) -> int: ...
 
 @final

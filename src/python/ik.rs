@@ -89,7 +89,8 @@ pub struct PyIkSolutions {
     /// A sentence on the singularity or the reason the target is unreachable ("" when ok).
     #[pyo3(get)]
     pub(super) detail: String,
-    /// The solver used: "spherical_wrist", "three_parallel", "cartesian" or "planar_2r".
+    /// The solver used: "spherical_wrist", "three_parallel", "general_6r", "cartesian" or
+    /// "planar_2r".
     #[pyo3(get)]
     pub(super) solver: String,
 }
@@ -435,8 +436,10 @@ impl PyRobot {
 
     /// Every closed-form IK solution of `frame` (default: the end effector) for `target`: a (4, 4)
     /// pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. Six-joint
-    /// chains are solved from their geometry (`ik_geo`); `locked={name or index: value}` fixes
-    /// chain joints until six remain, `q_rest` gives the joints off the chain.
+    /// chains are solved from their geometry (`ik_geo`: a family's subproblems, or the general-6R
+    /// eigenproblem for any other six revolute joints, solver "general_6r", at most 16
+    /// solutions); `locked={name or index: value}` fixes chain joints until six remain, `q_rest`
+    /// gives the joints off the chain.
     #[pyo3(signature = (target, frame=None, locked=None, q_rest=None))]
     fn ik_all<'py>(
         &self,

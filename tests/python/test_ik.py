@@ -197,4 +197,4 @@ def test_report_has_an_ik_section(capsys):
     assert "closed form 'spherical_wrist'" in capsys.readouterr().out
     general = os.path.join(os.path.dirname(__file__), "..", "data", "dh", "general_6r.toml")
     assert main(["report", general]) == 0
-    assert "numeric IK of FK(q)" in capsys.readouterr().out
+    assert "closed form 'general_6r'" in capsys.readouterr().out

@@ -232,3 +232,20 @@ def test_general_6r_random_arms_standard_modified_urdf_same_set(seed):
     assert len(a) == len(b) == len(c) and len(a) % 2 == 0
     for s in a.solutions:
         assert np.min(wrapped(b.solutions, s, rev)) < 1e-8 and np.min(wrapped(c.solutions, s, rev)) < 1e-8
+
+
+def test_other_geometries_refused_naming_them(tmp_path, capsys):
+    # the general 6R with joint 2 prismatic: no family, not six revolute joints
+    text = open(GENERAL).read().split("[[link]]")
+    text[2] = '\njoint = "prismatic"\nlimits = [-0.5, 0.5]' + text[2]
+    path = tmp_path / "rprrrr.toml"
+    path.write_text("[[link]]".join(text))
+    robot = denavit.Robot.from_dh_file(str(path))
+    assert robot.joint_types[1] == "prismatic"
+    with pytest.raises(denavit.InvalidParameterError, match="RPRRRR"):
+        robot.ik_all(robot.fk(np.full(6, 0.2)))
+    # the report falls back to the numeric round trip
+    from denavit.cli import main
+
+    assert main(["report", str(path)]) == 0
+    assert "numeric IK of FK(q)" in capsys.readouterr().out

@@ -16,10 +16,50 @@ pub const TANGENT_TOL: f64 = 1e-9;
 /// geometry idealised from rounded URDF numbers may miss a reachable target by this much).
 pub const LS_KEEP: f64 = 1e-5;
 
+/// `(sin x, cos x)` in one evaluation: Cody-Waite reduction by `pi / 2` and fdlibm's minimax
+/// kernels on `[-pi / 4, pi / 4]` (within a few ulp of `f64::sin_cos`, about twice as fast since
+/// the reduction and the branch are shared; the verification FK of every candidate spends its
+/// time here). `|x| > 1e5` and non-finite `x` go to the standard library.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 1e5 || !x.is_finite() {
+        return x.sin_cos();
+    }
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    let y = (x - k * PIO2_1) - k * PIO2_1T;
+    let z = y * y;
+    let sn = y + y
+        * z
+        * (-1.666_666_666_666_663_243_48e-1
+            + z * (8.333_333_333_322_489_461_24e-3
+                + z * (-1.984_126_982_985_794_931_34e-4
+                    + z * (2.755_731_370_707_006_767_89e-6
+                        + z * (-2.505_076_025_340_686_341_95e-8
+                            + z * 1.589_690_995_211_550_102_21e-10)))));
+    let r = z
+        * (4.166_666_666_666_660_190_37e-2
+            + z * (-1.388_888_888_887_410_957_49e-3
+                + z * (2.480_158_728_947_672_941_78e-5
+                    + z * (-2.755_731_435_139_066_330_35e-7
+                        + z * (2.087_572_321_298_174_827_90e-9
+                            + z * -1.135_964_755_778_819_482_65e-11)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let cs = w + (((1.0 - w) - hz) + z * r);
+    match (k as i64).rem_euclid(4) {
+        0 => (sn, cs),
+        1 => (cs, -sn),
+        2 => (-sn, -cs),
+        _ => (-cs, sn),
+    }
+}
+
 /// `rot(k, theta)`: the rotation by `theta` about the unit axis `k` (Rodrigues).
 #[inline]
 pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
-    let (s, c) = theta.sin_cos();
+    let (s, c) = sin_cos(theta);
     let t = 1.0 - c;
     let (x, y, z) = (k.x, k.y, k.z);
     Matrix3::new(
