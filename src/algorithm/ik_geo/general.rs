@@ -276,28 +276,48 @@ pub fn solve(c: &Chain, target: &SE3, raw: &mut Raw) -> bool {
             }
         }
     }
-    // the better conditioned end of the pencil leads: x3, or y = 1 / x3
-    let cond = |m: &M12| {
-        let sv = m.singular_values();
-        let mx = sv.max();
-        if mx > 0.0 {
-            sv.min() / mx
+    // the better conditioned end of the pencil leads: x3, or y = 1 / x3 (1-norm condition
+    // estimates from the inverses)
+    let norm1 = |m: &M12| {
+        (0..12)
+            .map(|j| m.column(j).iter().map(|x| x.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let rcond = |m: &M12| match m.try_inverse() {
+        Some(inv) => {
+            let d = norm1(m) * norm1(&inv);
+            (
+                if d.is_finite() && d > 0.0 {
+                    1.0 / d
+                } else {
+                    0.0
+                },
+                Some(inv),
+            )
+        }
+        None => (0.0, None),
+    };
+    let (c2, i2) = rcond(&md[2]);
+    let (reciprocal, cbest, inv) = if c2 >= 1e-6 {
+        (false, c2, i2)
+    } else {
+        let (c0, i0) = rcond(&md[0]);
+        if c0 > c2 {
+            (true, c0, i0)
         } else {
-            0.0
+            (false, c2, i2)
         }
     };
-    let (c2, c0) = (cond(&md[2]), cond(&md[0]));
-    let reciprocal = c0 > c2;
-    if c2.max(c0) < 1e-13 {
+    if cbest < 1e-13 {
         return false;
     }
-    let (lead, mid, low) = if reciprocal {
-        (md[0], md[1], md[2])
-    } else {
-        (md[2], md[1], md[0])
-    };
-    let Some(inv) = lead.try_inverse() else {
+    let Some(inv) = inv else {
         return false;
+    };
+    let (mid, low) = if reciprocal {
+        (md[1], md[2])
+    } else {
+        (md[1], md[0])
     };
     let mut comp = M24::zeros();
     for i in 0..12 {
@@ -336,18 +356,37 @@ pub fn solve(c: &Chain, target: &SE3, raw: &mut Raw) -> bool {
             let y = 1.0 / x3;
             md[2] + md[1] * y + md[0] * (y * y)
         };
-        let svd = m.svd(false, true);
-        let Some(vt) = svd.v_t else { continue };
-        let imin = svd
-            .singular_values
-            .iter()
-            .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |a, (i, s)| if *s < a.1 { (i, *s) } else { a },
-            )
-            .0;
-        let v = |i: usize, j: usize| vt[(imin, 3 * i + j)];
+        // the null vector by two steps of inverse iteration (M is singular at the root up to
+        // rounding), the SVD where the LU breaks down
+        let mut vec = SVector::<f64, 12>::from_fn(|i, _| 1.0 + 0.1 * i as f64);
+        let lu = m.lu();
+        let mut ok = true;
+        for _ in 0..2 {
+            match lu.solve(&vec) {
+                Some(x) if x.iter().all(|v| v.is_finite()) && x.norm() > 0.0 => {
+                    vec = x / x.norm();
+                }
+                _ => {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        if !ok {
+            let svd = m.svd(false, true);
+            let Some(vt) = svd.v_t else { continue };
+            let imin = svd
+                .singular_values
+                .iter()
+                .enumerate()
+                .fold(
+                    (0, f64::INFINITY),
+                    |a, (i, s)| if *s < a.1 { (i, *s) } else { a },
+                )
+                .0;
+            vec = vt.row(imin).transpose();
+        }
+        let v = |i: usize, j: usize| vec[3 * i + j];
         let mut best4 = (0, 0, -1.0);
         for i in 0..3 {
             for j in 0..3 {
