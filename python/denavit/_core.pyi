@@ -636,7 +636,7 @@ class IkSolutions:
         """The singularity, or why the target is unreachable; "" when ok."""
     @property
     def solver(self) -> str:
-        """"spherical_wrist", "three_parallel", "cartesian" or "planar_2r"."""
+        """"spherical_wrist", "three_parallel", "general_6r", "cartesian" or "planar_2r"."""
     def __len__(self) -> int: ...
 
 @final
