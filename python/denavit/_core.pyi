@@ -550,8 +550,16 @@ class Robot:
     def ik_all(self, target: Any, frame: Optional[str] = None, locked: Optional[dict[Union[str, int], float]] = None, q_rest: Optional[ArrayLike] = None) -> IkSolutions:
         """Every closed-form IK solution of `frame` (default: the end effector) for `target`: a (4, 4)
         pose (or an object with `.A`), or a (3,) position for PPP and planar 2R arms. Six-joint
-        chains are solved from their geometry (`ik_geo`); `locked={name or index: value}` fixes
-        chain joints until six remain, `q_rest` gives the joints off the chain."""
+        chains are solved from their geometry, the joint axes as lines in space, whatever the model
+        was loaded from (standard or modified DH, URDF): a spherical wrist at either end
+        (solver "spherical_wrist", revolute or prismatic third joint), three parallel axes
+        ("three_parallel", the UR family), or any other six revolute joints by the general-6R
+        eigenproblem ("general_6r", every real solution, at most 16). `locked={name or index:
+        value}` fixes chain joints until six remain; joints off the chain take `q_rest` (default
+        zeros). PPP and planar 2R models keep their DH closed forms ("cartesian", "planar_2r").
+        Returns `IkSolutions` (`solutions` (k, dof), `within_limits`, `status` "ok" / "singular"
+        / "unreachable", `solver`, `free`). InvalidParameterError when no closed form applies,
+        naming the geometry, or naming the joints to lock."""
     # END GENERATED ik
 
 
