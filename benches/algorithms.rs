@@ -39,7 +39,7 @@ fn families(c: &mut Criterion) {
                     m,
                     &mut d,
                     black_box(q),
-                    m.end_effector,
+                    m.end_effector(),
                     Reference::World,
                     &mut jac,
                 )

@@ -71,7 +71,7 @@ fn bench_model(c: &mut Criterion, model: &Model) {
     let tau = algorithm::rnea(model, &mut data, &q, &v, &a)
         .unwrap()
         .clone();
-    let name = &model.name;
+    let name = &model.name();
     let mut g = c.benchmark_group(format!("{name} ({n} dof)"));
     g.bench_function("rnea", |b| {
         b.iter(|| algorithm::rnea(model, &mut data, black_box(&q), &v, &a).unwrap()[0])

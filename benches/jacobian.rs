@@ -28,14 +28,14 @@ fn jacobians(c: &mut Criterion) {
         let q = [0.3, -0.7, 1.1, 0.4, 0.9, -0.2];
         for r in [Reference::World, Reference::Local, Reference::Spatial] {
             c.bench_function(
-                &format!("frame_jacobian/{}/{}", model.name, r.as_str()),
+                &format!("frame_jacobian/{}/{}", model.name(), r.as_str()),
                 |b| {
                     b.iter(|| {
                         frame_jacobian(
                             &model,
                             &mut data,
                             black_box(&q),
-                            model.end_effector,
+                            model.end_effector(),
                             r,
                             &mut j,
                         )
@@ -44,13 +44,13 @@ fn jacobians(c: &mut Criterion) {
                 },
             );
         }
-        c.bench_function(&format!("singularity_report/{}", model.name), |b| {
+        c.bench_function(&format!("singularity_report/{}", model.name()), |b| {
             b.iter(|| {
                 singularity(
                     &model,
                     &mut data,
                     black_box(&q),
-                    model.end_effector,
+                    model.end_effector(),
                     &Axes::All,
                     None,
                 )

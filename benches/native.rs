@@ -47,7 +47,7 @@ fn jac(m: &Model, d: &mut Data, c: &Conf) {
         m,
         d,
         &c.0,
-        m.end_effector,
+        m.end_effector(),
         alg::jacobian::Reference::World,
         &mut j,
     );

@@ -9,14 +9,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let table = arm.dh.as_ref().ok_or("not a DH robot")?;
+    let table = arm.dh().ok_or("not a DH robot")?;
     for (i, a) in table.a_matrices(&q)?.iter().enumerate() {
         println!("A_{} = {:.4}", i + 1, a.to_homogeneous());
     }
     let mut data = Data::new(&arm); // sized once; reuse it for every call
     forward_kinematics(&arm, &mut data, &q)?;
     update_frames(&arm, &mut data);
-    let tool = data.world_from_frame[arm.end_effector];
+    let tool = data.world_from_frame[arm.end_effector()];
     println!("T_0^6 = {:.4}", tool.to_homogeneous());
     println!("tool position: {:.4?}", tool.trans.as_slice());
     Ok(())

@@ -43,7 +43,7 @@ fn run(m: &Model, frame: usize) {
     let all = t0.elapsed().as_secs_f64() / (reps * targets.len()) as f64 * 1e6;
     println!(
         "{}: solve {solve:.2} us ({:.1} candidates), solve + polish + finish {all:.2} us ({:.1} solutions)",
-        m.name,
+        m.name(),
         k as f64 / (reps * targets.len()) as f64,
         n as f64 / (reps * targets.len()) as f64
     );
@@ -51,10 +51,10 @@ fn run(m: &Model, frame: usize) {
 
 fn main() {
     let ur5 = models::ur5().unwrap();
-    run(&ur5, ur5.end_effector);
+    run(&ur5, ur5.end_effector());
     if let Some(p) = std::env::args().nth(1) {
         let m = denavit::model::urdf::from_file(std::path::Path::new(&p)).unwrap();
-        let f = m.frame_index("tool0").unwrap_or(m.end_effector);
+        let f = m.frame_index("tool0").unwrap_or(m.end_effector());
         run(&m, f);
     }
 }

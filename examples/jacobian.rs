@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &arm,
             &mut data,
             &q,
-            arm.end_effector,
+            arm.end_effector(),
             Reference::World,
             &mut j,
         )?;

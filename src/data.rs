@@ -5,7 +5,7 @@
 //! A `Data` is only meaningful for the model it was made for.
 
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, InertiaMatrix, Motion, SpatialInertia, SE3};
+use crate::spatial::{Force, InertiaMatrix, Motion, SpatialInertia, SE3};
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// Workspace and results for one model. See the module docs.
@@ -32,8 +32,6 @@ pub struct Data {
     pub a: Vec<Motion>,
     /// (n) spatial force each body's joint transmits, joint frame.
     pub f: Vec<Force>,
-    /// (n) composite rigid-body inertia of each subtree, joint frame.
-    pub ycrb: Vec<Inertia>,
     /// (n) a spare motion per joint (CRBA/ABA/Coriolis temporaries).
     pub tmp_motion: Vec<Motion>,
     /// (n) a spare force per joint.
@@ -41,15 +39,10 @@ pub struct Data {
     /// (n x n) joint-space mass matrix D(q). Sized by [`Data::new`] up to [`EAGER_SQUARE`]
     /// joints; larger models get it on first use ([`Data::ensure_square`]).
     pub mass_matrix: DMatrix<f64>,
-    /// (n x n) Coriolis matrix C(q, qdot), or the Cholesky factor of D (see the algorithm);
-    /// sized as `mass_matrix`.
-    pub matrix_nn: DMatrix<f64>,
     /// (n) joint torques (the output of inverse dynamics).
     pub tau: DVector<f64>,
     /// (n) joint accelerations (the output of forward dynamics).
     pub ddq: DVector<f64>,
-    /// (n) a spare joint-space vector.
-    pub vec_n: DVector<f64>,
     /// (n) articulated-body inertia `IA_i` of each joint's subtree (ABA), joint frame, a
     /// symmetric 6x6 on `[linear; angular]` in 3x3 blocks.
     pub articulated_inertia: Vec<InertiaMatrix>,
@@ -161,14 +154,11 @@ impl Data {
             v: vec![Motion::zero(); n],
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
-            ycrb: vec![Inertia::zero(); n],
             tmp_motion: vec![Motion::zero(); n],
             tmp_force: vec![Force::zero(); n],
             mass_matrix: DMatrix::zeros(sq, sq),
-            matrix_nn: DMatrix::zeros(sq, sq),
             tau: DVector::zeros(n),
             ddq: DVector::zeros(n),
-            vec_n: DVector::zeros(n),
             articulated_inertia: vec![InertiaMatrix::zero(); n],
             articulated_bias: vec![Force::zero(); n],
             aba_u: vec![Vector6::zeros(); n],
@@ -246,24 +236,17 @@ impl Data {
         Ok(())
     }
 
-    /// Size `mass_matrix`, `matrix_nn` and `coriolis` (n x n each, n = the model's dof) if
+    /// Size `mass_matrix` and `coriolis` (n x n each, n = the model's dof) if
     /// [`Data::new`] left them empty; [`crate::Error::OutOfMemory`] instead of an abort when
     /// they cannot be allocated. The checked algorithms that use them call this.
     pub fn ensure_square(&mut self) -> crate::Result<()> {
         let n = self.tau.len();
-        if self.mass_matrix.nrows() == n
-            && self.matrix_nn.nrows() == n
-            && self.coriolis.nrows() == n
-        {
+        if self.mass_matrix.nrows() == n && self.coriolis.nrows() == n {
             return Ok(());
         }
         let what = || format!("{n} x {n} joint-space matrix");
         let len = n.checked_mul(n).unwrap_or(usize::MAX);
-        for m in [
-            &mut self.mass_matrix,
-            &mut self.matrix_nn,
-            &mut self.coriolis,
-        ] {
+        for m in [&mut self.mass_matrix, &mut self.coriolis] {
             if m.nrows() != n {
                 // free the old one first, so at most one new buffer is in flight
                 *m = DMatrix::zeros(0, 0);

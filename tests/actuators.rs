@@ -180,11 +180,14 @@ fn actuator_values_are_checked() {
     m.set_armature(&[0.25; 6]).unwrap();
     let back = Model::from_bytes(&m.to_bytes().unwrap()).unwrap();
     assert_eq!(back, m);
-    let mut bad = m.clone();
+    let mut bad = m.clone().into_parts();
     bad.armature[2] = -1.0;
     assert!(Model::from_bytes(&bad.to_bytes().unwrap()).is_err());
+    assert!(Model::from_parts(bad.clone()).is_err());
+    bad.armature[2] = 0.0;
     bad.armature.pop();
     assert!(Model::from_bytes(&bad.to_bytes().unwrap()).is_err());
+    assert!(Model::from_parts(bad).is_err());
 }
 
 #[test]
@@ -213,9 +216,9 @@ gear_ratio = 10.0
 "#;
     let (t, _) = DhTable::from_toml_str(toml).unwrap();
     let m = t.to_model("two").unwrap();
-    assert_eq!(m.armature, vec![2e-4 * 2500.0, 0.0]);
-    assert_eq!(m.viscous_friction, vec![1e-3 * 2500.0, 0.0]);
-    assert_eq!(m.coulomb_friction, vec![[10.0, -10.0], [3.0, -1.0]]);
+    assert_eq!(m.armature(), vec![2e-4 * 2500.0, 0.0]);
+    assert_eq!(m.viscous_friction(), vec![1e-3 * 2500.0, 0.0]);
+    assert_eq!(m.coulomb_friction(), vec![[10.0, -10.0], [3.0, -1.0]]);
     let bad = toml.replace("[0.3, -0.1]", "[0.3, 0.1]");
     let (t, _) = DhTable::from_toml_str(&bad).unwrap();
     assert!(matches!(t.to_model("two"), Err(Error::DhTable { .. })));
@@ -243,8 +246,8 @@ fn urdf_dynamics_only_when_asked_and_exported() {
         ..Default::default()
     };
     let m = urdf::from_str_with(URDF, opts).unwrap();
-    assert_eq!(m.viscous_friction, vec![0.7, 0.1]);
-    assert_eq!(m.coulomb_friction, vec![[0.25, -0.25], [0.0, 0.0]]);
+    assert_eq!(m.viscous_friction(), vec![0.7, 0.1]);
+    assert_eq!(m.coulomb_friction(), vec![[0.25, -0.25], [0.0, 0.0]]);
     let (q, v, a) = ([0.3, -0.2], [-1.5, 2.0], [0.4, 0.1]);
     let (mut dp, mut dm) = (Data::new(&plain), Data::new(&m));
     let base = algorithm::rnea(&plain, &mut dp, &q, &v, &a)
@@ -258,8 +261,8 @@ fn urdf_dynamics_only_when_asked_and_exported() {
         "urdf friction",
     );
     let back = urdf::from_str_with(&m.to_urdf().unwrap(), opts).unwrap();
-    assert_eq!(back.viscous_friction, m.viscous_friction);
-    assert_eq!(back.coulomb_friction, m.coulomb_friction);
+    assert_eq!(back.viscous_friction(), m.viscous_friction());
+    assert_eq!(back.coulomb_friction(), m.coulomb_friction());
     let neg = URDF.replace("damping=\"0.7\"", "damping=\"-0.7\"");
     assert!(urdf::from_str(&neg).is_ok());
     assert!(matches!(
@@ -344,7 +347,7 @@ fn frame_wrenches_are_minus_j_transpose_w() {
         let a: Vec<f64> = (0..n).map(|i| -0.2 + 0.1 * i as f64).collect();
         let base = algorithm::rnea(&model, &mut d, &q, &v, &a).unwrap().clone();
         let frames: Vec<usize> = model
-            .frames
+            .frames()
             .iter()
             .enumerate()
             .filter(|(_, f)| f.parent.is_some())
@@ -377,7 +380,7 @@ fn frame_wrenches_are_minus_j_transpose_w() {
                 tau.as_slice(),
                 expect.as_slice(),
                 1e-13,
-                &format!("{} {reference:?}", model.name),
+                &format!("{} {reference:?}", model.name()),
             );
             let back = aba_with_frame_wrenches(
                 &model,

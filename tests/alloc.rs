@@ -82,9 +82,9 @@ fn forward_kinematics_does_not_allocate() {
         let n = allocations(|| {
             alg::forward_kinematics(&m, &mut d, &q).unwrap();
             alg::update_frames(&m, &mut d);
-            std::hint::black_box(alg::frame_placement(&m, &d, m.end_effector));
+            std::hint::black_box(alg::frame_placement(&m, &d, m.end_effector()));
         });
-        assert_eq!(n, 0, "{}: forward kinematics allocated {n} times", m.name);
+        assert_eq!(n, 0, "{}: forward kinematics allocated {n} times", m.name());
     }
 }
 
@@ -98,7 +98,7 @@ fn jacobian_and_dynamics_do_not_allocate() {
         let mut j = nalgebra::Matrix6xX::zeros(n);
         let mut run = |d: &mut Data| {
             for r in [Reference::World, Reference::Local, Reference::Spatial] {
-                alg::frame_jacobian(&m, d, &q, m.end_effector, r, &mut j).unwrap();
+                alg::frame_jacobian(&m, d, &q, m.end_effector(), r, &mut j).unwrap();
             }
             alg::rnea(&m, d, &q, &v, &a).unwrap();
             alg::nonlinear_effects(&m, d, &q, &v).unwrap();
@@ -111,7 +111,7 @@ fn jacobian_and_dynamics_do_not_allocate() {
             alg::aba_derivatives(&m, d, &q, &v, &a).unwrap();
             alg::regressor(&m, d, &q, &v, &a).unwrap();
             let push = alg::wrench::FrameWrench {
-                frame: m.end_effector,
+                frame: m.end_effector(),
                 wrench: denavit::Force::new(
                     nalgebra::Vector3::new(1.0, 2.0, 3.0),
                     nalgebra::Vector3::zeros(),
@@ -143,9 +143,10 @@ fn jacobian_and_dynamics_do_not_allocate() {
         run(&mut d);
         let count = allocations(|| run(&mut d));
         assert_eq!(
-            count, 0,
+            count,
+            0,
             "{}: the workspace path allocated {count} times",
-            m.name
+            m.name()
         );
     }
 }

@@ -156,11 +156,11 @@ fn config(m: &Model, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = m.dof();
     let mut q = rvec(rng, n, 2.0);
     for i in 0..n {
-        if m.joint_types[i] == JointType::Prismatic
-            && m.lower_limits[i].is_finite()
-            && m.upper_limits[i].is_finite()
+        if m.joint_types()[i] == JointType::Prismatic
+            && m.lower_limits()[i].is_finite()
+            && m.upper_limits()[i].is_finite()
         {
-            q[i] = rng.random_range(m.lower_limits[i]..m.upper_limits[i]);
+            q[i] = rng.random_range(m.lower_limits()[i]..m.upper_limits()[i]);
         }
     }
     (q, rvec(rng, n, 1.5), rvec(rng, n, 3.0))
@@ -223,9 +223,9 @@ fn rnea_derivatives_equal_central_differences() {
             let fq = central_differences(&q, |x| rnea(&m, x, &v, &a));
             let fv = central_differences(&v, |x| rnea(&m, &q, x, &a));
             let fa = central_differences(&a, |x| rnea(&m, &q, &v, x));
-            assert_close(&format!("{} dtau/dq", m.name), &dd.dtau_dq, &fq, 1e-7);
-            assert_close(&format!("{} dtau/dv", m.name), &dd.dtau_dv, &fv, 1e-7);
-            assert_close(&format!("{} dtau/da", m.name), &dd.dtau_da, &fa, 1e-7);
+            assert_close(&format!("{} dtau/dq", m.name()), &dd.dtau_dq, &fq, 1e-7);
+            assert_close(&format!("{} dtau/dv", m.name()), &dd.dtau_dv, &fv, 1e-7);
+            assert_close(&format!("{} dtau/da", m.name()), &dd.dtau_da, &fa, 1e-7);
             let mut d2 = Data::new(&m);
             let mass = algorithm::crba(&m, &mut d2, &q).unwrap();
             assert_close("dtau/da = D", &dd.dtau_da, mass, 1e-13);
@@ -248,9 +248,9 @@ fn aba_derivatives_equal_central_differences() {
             let fq = central_differences(&q, |x| aba(&m, x, &v, &tau));
             let fv = central_differences(&v, |x| aba(&m, &q, x, &tau));
             let ft = central_differences(&tau, |x| aba(&m, &q, &v, x));
-            assert_close(&format!("{} dqdd/dq", m.name), &dd.ddq_dq, &fq, 1e-6);
-            assert_close(&format!("{} dqdd/dv", m.name), &dd.ddq_dv, &fv, 1e-6);
-            assert_close(&format!("{} dqdd/dtau", m.name), &dd.ddq_dtau, &ft, 1e-6);
+            assert_close(&format!("{} dqdd/dq", m.name()), &dd.ddq_dq, &fq, 1e-6);
+            assert_close(&format!("{} dqdd/dv", m.name()), &dd.ddq_dv, &fv, 1e-6);
+            assert_close(&format!("{} dqdd/dtau", m.name()), &dd.ddq_dtau, &ft, 1e-6);
             let mut d2 = Data::new(&m);
             let minv = algorithm::crba(&m, &mut d2, &q)
                 .unwrap()
@@ -334,17 +334,18 @@ fn regressor_times_parameters_is_the_rnea() {
                 .clone();
             let tau = DMatrix::from_column_slice(m.dof(), 1, &rnea(&m, &q, &v, &a));
             let ypi = DMatrix::from_column_slice(m.dof(), 1, (&y * &pi).as_slice());
-            assert_close(&format!("{} Y pi", m.name), &ypi, &tau, 1e-12);
+            assert_close(&format!("{} Y pi", m.name()), &ypi, &tau, 1e-12);
             // each body's block is the torque that body alone causes (its parameters only)
             for j in 0..m.dof() {
                 let mut pj = DVector::zeros(pi.len());
                 pj.rows_mut(10 * j, 10).copy_from(&pi.rows(10 * j, 10));
-                let mut mj = m.clone();
-                for (k, inertia) in mj.inertias.iter_mut().enumerate() {
+                let mut pj_parts = m.clone().into_parts();
+                for (k, inertia) in pj_parts.inertias.iter_mut().enumerate() {
                     if k != j {
                         *inertia = Inertia::zero();
                     }
                 }
+                let mj = Model::from_parts(pj_parts).unwrap();
                 let tj = DMatrix::from_column_slice(m.dof(), 1, &rnea(&mj, &q, &v, &a));
                 let yj = DMatrix::from_column_slice(m.dof(), 1, (&y * &pj).as_slice());
                 assert_close("one body", &yj, &tj, 1e-12);
@@ -373,7 +374,7 @@ fn identification_from_noiseless_data_predicts_fresh_states() {
             a.extend(as_);
         }
         let id = regressor::identify(&m, &q, &v, &a, &tau, 1e-8).unwrap();
-        assert!(id.residual < 1e-9, "{}: residual {}", m.name, id.residual);
+        assert!(id.residual < 1e-9, "{}: residual {}", m.name(), id.residual);
         assert!(id.base_parameters.len() < 10 * n);
         // beta = E pi for the true parameters
         let pi = DVector::from_vec(regressor::inertial_parameters(&m));
@@ -382,7 +383,7 @@ fn identification_from_noiseless_data_predicts_fresh_states() {
             assert!(
                 (b - beta[k]).abs() <= 1e-7 * (1.0 + beta[k].abs()),
                 "{}: beta {k}: {b} vs {}",
-                m.name,
+                m.name(),
                 beta[k]
             );
         }
@@ -397,7 +398,7 @@ fn identification_from_noiseless_data_predicts_fresh_states() {
                 assert!(
                     (pred[k] - want[k]).abs() <= 1e-8 * scale,
                     "{}: {pred:?} vs {want:?}",
-                    m.name
+                    m.name()
                 );
             }
             // Y = Y_b E on the fresh state too

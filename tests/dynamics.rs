@@ -166,11 +166,11 @@ fn config(m: &Model, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut q = rvec(rng, n, 2.0);
     // Keep the Stanford arm's prismatic joint inside its stroke.
     for i in 0..n {
-        if m.lower_limits[i].is_finite()
-            && m.upper_limits[i].is_finite()
-            && m.joint_types[i] == JointType::Prismatic
+        if m.lower_limits()[i].is_finite()
+            && m.upper_limits()[i].is_finite()
+            && m.joint_types()[i] == JointType::Prismatic
         {
-            q[i] = rng.random_range(m.lower_limits[i]..m.upper_limits[i]);
+            q[i] = rng.random_range(m.lower_limits()[i]..m.upper_limits()[i]);
         }
     }
     (q, rvec(rng, n, 1.5), rvec(rng, n, 3.0))
@@ -195,8 +195,8 @@ fn rnea_equals_d_a_plus_c_v_plus_g() {
             let dm = mass_matrix(&m, &q);
             let c = coriolis(&m, &q, &v);
             let rhs = &dm * col(&a) + &c * col(&v) + &g;
-            assert!(close(&tau, &rhs, 1e-10), "{}: {tau} vs {rhs}", m.name);
-            assert!(close(&h, &(&c * col(&v) + &g), 1e-10), "{}", m.name);
+            assert!(close(&tau, &rhs, 1e-10), "{}: {tau} vs {rhs}", m.name());
+            assert!(close(&h, &(&c * col(&v) + &g), 1e-10), "{}", m.name());
         }
     }
 }
@@ -217,7 +217,7 @@ fn aba_inverts_rnea_and_matches_d_inverse() {
             assert!(
                 close(&ddq, &col(&a), 1e-10 * scale),
                 "{}: {ddq} vs {:?}",
-                m.name,
+                m.name(),
                 a
             );
         }
@@ -231,11 +231,11 @@ fn mass_matrix_is_symmetric_positive_definite() {
         for _ in 0..5 {
             let (q, _, _) = config(&m, &mut rng);
             let d = mass_matrix(&m, &q);
-            assert_eq!(d, d.transpose(), "{}", m.name);
+            assert_eq!(d, d.transpose(), "{}", m.name());
             assert!(
                 d.clone().cholesky().is_some(),
                 "{}: D not positive definite",
-                m.name
+                m.name()
             );
         }
     }
@@ -254,7 +254,7 @@ fn mass_matrix_is_hessian_of_kinetic_energy() {
         assert!(
             (t - expect).abs() <= 1e-12 * (1.0 + expect.abs()),
             "{}: {t} vs {expect}",
-            m.name
+            m.name()
         );
     }
 }
@@ -274,7 +274,7 @@ fn ddot_equals_c_plus_c_transpose() {
             assert!(
                 close(&(&c + c.transpose()), &ddot, 1e-7),
                 "{}: {} vs {ddot}",
-                m.name,
+                m.name(),
                 &c + c.transpose()
             );
             let n_skew = &ddot - 2.0 * &c;
@@ -316,13 +316,13 @@ fn christoffel_symbols_match_finite_differences_and_coriolis() {
                     assert!(
                         (analytic[at(i, j, k)] - dd[i][(j, k)]).abs() < 1e-7 * scale,
                         "{} dD",
-                        m.name
+                        m.name()
                     );
                     let fd = 0.5 * (dd[i][(k, j)] + dd[j][(k, i)] - dd[k][(i, j)]);
                     assert!(
                         (c[at(i, j, k)] - fd).abs() < 1e-7 * scale,
                         "{}: c[{i}][{j}][{k}] {} vs {fd}",
-                        m.name,
+                        m.name(),
                         c[at(i, j, k)]
                     );
                     assert_eq!(c[at(i, j, k)], c[at(j, i, k)], "c_ijk == c_jik");
@@ -332,7 +332,7 @@ fn christoffel_symbols_match_finite_differences_and_coriolis() {
         // C_kj = sum_i c_ijk v_i.
         let cm = coriolis(&m, &q, &v);
         let from_c = DMatrix::from_fn(n, n, |k, j| (0..n).map(|i| c[at(i, j, k)] * v[i]).sum());
-        assert!(close(&cm, &from_c, 1e-11), "{}: {cm} vs {from_c}", m.name);
+        assert!(close(&cm, &from_c, 1e-11), "{}: {cm} vs {from_c}", m.name());
     }
 }
 
@@ -357,7 +357,7 @@ fn gravity_is_gradient_of_potential_energy() {
             assert!(
                 (g[i] - fd).abs() < 1e-6 * (1.0 + g.amax()),
                 "{}: g[{i}] {} vs {fd}",
-                m.name,
+                m.name(),
                 g[i]
             );
         }
@@ -372,8 +372,8 @@ fn potential_energy_and_centre_of_mass_agree() {
         let (q, _, _) = config(&m, &mut rng);
         let com = algorithm::center_of_mass(&m, &mut data, &q).unwrap();
         let v = algorithm::potential_energy(&m, &mut data, &q).unwrap();
-        let expect = -m.total_mass() * m.gravity.dot(&com);
-        assert!((v - expect).abs() < 1e-10 * (1.0 + v.abs()), "{}", m.name);
+        let expect = -m.total_mass() * m.gravity().dot(&com);
+        assert!((v - expect).abs() < 1e-10 * (1.0 + v.abs()), "{}", m.name());
     }
 }
 
@@ -399,7 +399,7 @@ fn energy_balance_power_equals_tau_dot_v() {
         assert!(
             (de - p).abs() < 1e-6 * (1.0 + p.abs()),
             "{}: {de} vs {p}",
-            m.name
+            m.name()
         );
     }
 }
@@ -429,7 +429,7 @@ fn external_wrenches_enter_through_the_body_jacobian_transpose() {
         for b in 0..n {
             for j in m.support(b) {
                 let s_world = data.world_from_joint[j]
-                    .act_motion(&m.joint_types[j].motion_subspace(&m.joint_axes[j]));
+                    .act_motion(&m.joint_types()[j].motion_subspace(&m.joint_axes()[j]));
                 let s_b: Motion = data.world_from_joint[b].act_inv_motion(&s_world);
                 expect[j] -= s_b.dot(&f_ext[b]);
             }
@@ -437,7 +437,7 @@ fn external_wrenches_enter_through_the_body_jacobian_transpose() {
         assert!(
             (&tau - &expect).amax() < 1e-10 * (1.0 + tau.amax()),
             "{}",
-            m.name
+            m.name()
         );
         let ddq =
             algorithm::aba_with_external(&m, &mut data, &q, &v, tau.as_slice(), &f_ext).unwrap();
@@ -446,7 +446,7 @@ fn external_wrenches_enter_through_the_body_jacobian_transpose() {
         assert!(
             (ddq - DVector::from_row_slice(&a)).amax() < 1e-10 * scale * (1.0 + 3.0),
             "{}",
-            m.name
+            m.name()
         );
     }
 }

@@ -130,9 +130,9 @@ fn urdf_acceptances() {
     ] {
         let m = odd(name);
         assert!(
-            m.warnings.iter().any(|w| w.contains(note)),
+            m.warnings().iter().any(|w| w.to_string().contains(note)),
             "{name}: {:?}",
-            m.warnings
+            m.warnings()
         );
         let e = strict(name);
         assert!(
@@ -142,8 +142,8 @@ fn urdf_acceptances() {
     }
     assert_eq!(odd("single_link").dof(), 0);
     assert_eq!(odd("only_fixed").dof(), 0);
-    assert!(odd("mimic_on_fixed").mimics.is_empty());
-    assert_eq!(odd("unknown_elements").joint_names, vec!["j1"]);
+    assert!(odd("mimic_on_fixed").mimics().is_empty());
+    assert_eq!(odd("unknown_elements").joint_names(), vec!["j1"]);
     // A zero-dof model evaluates.
     let m = odd("single_link");
     let mut d = Data::new(&m);
@@ -282,7 +282,7 @@ fn algorithm_input_catalogue() {
     );
     // Jacobian output buffer of the wrong size.
     let mut j = Matrix6xX::zeros(5);
-    let e = frame_jacobian(&m, &mut d, &z, m.end_effector, Reference::World, &mut j).unwrap_err();
+    let e = frame_jacobian(&m, &mut d, &z, m.end_effector(), Reference::World, &mut j).unwrap_err();
     assert!(e.to_string().contains("jacobian"), "{e}");
     let mut j = Matrix6xX::zeros(6);
     let e = frame_jacobian(&m, &mut d, &z, 999, Reference::World, &mut j).unwrap_err();

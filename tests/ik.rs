@@ -14,7 +14,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 fn fk(model: &Model, q: &[f64]) -> SE3 {
     let mut d = Data::new(model);
     forward_kinematics(model, &mut d, q).unwrap();
-    frame_placement(model, &d, model.end_effector)
+    frame_placement(model, &d, model.end_effector())
 }
 
 /// Position error (m) and rotation angle (rad) between two poses, computed independently of the
@@ -40,8 +40,8 @@ fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
     (0..model.dof())
         .map(|i| {
             let (lo, hi) = (
-                model.lower_limits[i].max(-PI),
-                model.upper_limits[i].min(PI),
+                model.lower_limits()[i].max(-PI),
+                model.upper_limits()[i].min(PI),
             );
             rng.random_range(lo..hi)
         })
@@ -64,7 +64,7 @@ fn solve(model: &Model, t: &SE3) -> denavit::algorithm::ik_closed::ClosedFormRes
         model,
         &mut d,
         &ClosedFormTarget::Pose(*t),
-        model.end_effector,
+        model.end_effector(),
     )
     .unwrap()
 }
@@ -79,7 +79,7 @@ fn check_all_solutions(
     assert!(
         !r.solutions.is_empty(),
         "{}: no solution for q = {q:?}",
-        model.name
+        model.name()
     );
     for s in &r.solutions {
         assert!(s.iter().all(|x| x.is_finite()));
@@ -87,13 +87,13 @@ fn check_all_solutions(
         assert!(
             ep < 1e-9 && eo < 1e-9,
             "{}: solution {s:?} misses by {ep:e} m, {eo:e} rad",
-            model.name
+            model.name()
         );
     }
     assert!(
         contains(&r.solutions, q, 1e-6),
         "{}: q = {q:?} not among {:?}",
-        model.name,
+        model.name(),
         r.solutions
     );
     assert_eq!(r.within_limits.len(), r.solutions.len());
@@ -101,7 +101,7 @@ fn check_all_solutions(
         let inside = s
             .iter()
             .enumerate()
-            .all(|(i, x)| *x >= model.lower_limits[i] && *x <= model.upper_limits[i]);
+            .all(|(i, x)| *x >= model.lower_limits()[i] && *x <= model.upper_limits()[i]);
         assert_eq!(inside, *w);
     }
 }
@@ -134,10 +134,11 @@ fn solver_detected_from_geometry() {
         .to_string();
     assert!(e.contains("closed-form") && e.contains("numeric"), "{e}");
     // A UR5 renamed "puma560" is still a UR; a Puma with an offset wrist (a_5 != 0) has no closed form.
-    let mut ur = models::ur5().unwrap();
+    let mut ur = models::ur5().unwrap().into_parts();
     ur.name = "puma560".into();
+    let ur = Model::from_parts(ur).unwrap();
     assert_eq!(closed_form_solver(&ur).unwrap(), ClosedFormSolver::UrFamily);
-    let mut dh = models::puma560().unwrap().dh.unwrap();
+    let mut dh = models::puma560().unwrap().dh().unwrap().clone();
     dh.links[4].a = 0.05;
     assert!(closed_form_solver(&dh.to_model("offset_wrist").unwrap()).is_err());
 }
@@ -208,7 +209,7 @@ fn planar_2r_both_elbows() {
             &model,
             &mut d,
             &ClosedFormTarget::Position(t.trans),
-            model.end_effector,
+            model.end_effector(),
         )
         .unwrap();
         assert_eq!(r.status, ClosedFormStatus::Ok);
@@ -229,7 +230,7 @@ fn planar_2r_both_elbows() {
         &model,
         &mut d,
         &ClosedFormTarget::Position(Vector3::new(0.0, 1.7, 0.0)),
-        model.end_effector,
+        model.end_effector(),
     )
     .unwrap();
     assert_eq!(r.status, ClosedFormStatus::Singular);
@@ -243,7 +244,7 @@ fn planar_2r_both_elbows() {
             &model,
             &mut d,
             &ClosedFormTarget::Position(p),
-            model.end_effector,
+            model.end_effector(),
         )
         .unwrap();
         assert_eq!(r.status, ClosedFormStatus::Unreachable, "{p}");
@@ -259,7 +260,7 @@ fn planar_2r_equal_links_at_base_is_a_family() {
         &model,
         &mut d,
         &ClosedFormTarget::Position(Vector3::zeros()),
-        model.end_effector,
+        model.end_effector(),
     )
     .unwrap();
     assert_eq!(r.status, ClosedFormStatus::Singular);
@@ -286,7 +287,7 @@ fn cartesian_arm_is_linear() {
         &model,
         &mut d,
         &ClosedFormTarget::Position(Vector3::new(2.0, 0.5, 0.5)),
-        model.end_effector,
+        model.end_effector(),
     )
     .unwrap();
     assert_eq!(r.solutions.len(), 1);
@@ -306,7 +307,7 @@ fn wrist_singularity_reports_the_family() {
         let q = [0.4, 0.7, -0.5, 0.3, 0.0, 0.2];
         let t = fk(&model, &q);
         let r = solve(&model, &t);
-        assert_eq!(r.status, ClosedFormStatus::Singular, "{}", model.name);
+        assert_eq!(r.status, ClosedFormStatus::Singular, "{}", model.name());
         let free = r.free.clone().unwrap();
         // alpha_4 = -alpha_5 for both arms: Rx(alpha_4) Rx(alpha_5) = I, so the sum is fixed.
         assert!(free.contains("q4 + q6"), "{free}");
@@ -368,7 +369,7 @@ fn unreachable_targets_have_no_solution() {
                 r.status,
                 ClosedFormStatus::Unreachable,
                 "{} {p}",
-                model.name
+                model.name()
             );
             assert!(r.solutions.is_empty());
             assert!(!r.detail.is_empty());
@@ -382,7 +383,7 @@ fn unreachable_targets_have_no_solution() {
 
 #[test]
 fn tool_and_base_transforms_are_honoured() {
-    let mut dh: DhTable = models::puma560().unwrap().dh.unwrap();
+    let mut dh: DhTable = models::puma560().unwrap().dh().unwrap().clone();
     dh.base = SE3::from_rpy_xyz([0.1, -0.2, 0.3], [0.5, -0.2, 0.8]);
     dh.tool = SE3::from_rpy_xyz([0.0, FRAC_PI_2, 0.2], [0.0, 0.02, 0.1]);
     let model = dh.to_model("puma_on_a_table").unwrap();
@@ -452,7 +453,7 @@ fn limited_random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
     (0..model.dof())
         .map(|i| {
             rng.random_range(
-                model.lower_limits[i].max(-2.0 * PI)..model.upper_limits[i].min(2.0 * PI),
+                model.lower_limits()[i].max(-2.0 * PI)..model.upper_limits()[i].min(2.0 * PI),
             )
         })
         .collect()
@@ -461,7 +462,7 @@ fn limited_random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
 fn inside_limits(model: &Model, q: &[f64]) -> bool {
     q.iter()
         .enumerate()
-        .all(|(i, x)| *x >= model.lower_limits[i] && *x <= model.upper_limits[i])
+        .all(|(i, x)| *x >= model.lower_limits()[i] && *x <= model.upper_limits()[i])
 }
 
 #[test]
@@ -483,22 +484,22 @@ fn round_trips_with_limits_several_robots() {
         for _ in 0..25 {
             let q = limited_random_q(model, &mut rng);
             let t = fk(model, &q);
-            let r = ik(model, &mut data, &t, None, model.end_effector, &opt).unwrap();
+            let r = ik(model, &mut data, &t, None, model.end_effector(), &opt).unwrap();
             assert_eq!(
                 r.report.status,
                 IkStatus::Converged,
                 "{}: q = {q:?}, {:?}",
-                model.name,
+                model.name(),
                 r.report
             );
             assert!(r.report.success());
             let (ep, eo) = pose_error(&fk(model, &r.q), &t);
-            assert!(ep < 1e-9 && eo < 1e-9, "{}: {ep:e} {eo:e}", model.name);
+            assert!(ep < 1e-9 && eo < 1e-9, "{}: {ep:e} {eo:e}", model.name());
             assert!((ep - r.report.position_error).abs() < 1e-12);
             assert!(
                 inside_limits(model, &r.q),
                 "{}: {:?} outside limits",
-                model.name,
+                model.name(),
                 r.q
             );
         }
@@ -516,8 +517,8 @@ fn batch_matches_single_solves_and_is_reproducible() {
         seed: 3,
         ..IkOptions::default()
     };
-    let a = ik_batch(&model, &targets, None, model.end_effector, &opt).unwrap();
-    let b = ik_batch(&model, &targets, None, model.end_effector, &opt).unwrap();
+    let a = ik_batch(&model, &targets, None, model.end_effector(), &opt).unwrap();
+    let b = ik_batch(&model, &targets, None, model.end_effector(), &opt).unwrap();
     assert_eq!(a, b);
     for (r, t) in a.iter().zip(&targets) {
         assert!(r.report.success());
@@ -529,7 +530,7 @@ fn batch_matches_single_solves_and_is_reproducible() {
         &model,
         &targets,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             seed: 4,
             ..opt.clone()
@@ -539,7 +540,7 @@ fn batch_matches_single_solves_and_is_reproducible() {
     assert!(a.iter().zip(&c).any(|(x, y)| x.q != y.q));
     // q0 rows: starting at the answer converges at once.
     let starts: Vec<f64> = a.iter().flat_map(|r| r.q.clone()).collect();
-    let d = ik_batch(&model, &targets, Some(&starts), model.end_effector, &opt).unwrap();
+    let d = ik_batch(&model, &targets, Some(&starts), model.end_effector(), &opt).unwrap();
     assert!(d
         .iter()
         .all(|r| r.report.iterations <= 1 && r.report.attempts == 1));
@@ -558,27 +559,27 @@ fn a_batch_solved_in_slices_equals_one_batch() {
         restarts: 4,
         ..IkOptions::default()
     };
-    let whole = ik_batch(&model, &targets, None, model.end_effector, &opt).unwrap();
+    let whole = ik_batch(&model, &targets, None, model.end_effector(), &opt).unwrap();
     let mut sliced = Vec::new();
     for a in (0..targets.len()).step_by(4) {
         let b = (a + 4).min(targets.len());
         let part = &targets[a..b];
-        sliced.extend(ik_batch_from(&model, part, None, model.end_effector, &opt, a).unwrap());
+        sliced.extend(ik_batch_from(&model, part, None, model.end_effector(), &opt, a).unwrap());
     }
     assert_eq!(whole, sliced);
     // without the offset the streams differ, and so (in general) do the random restarts
-    let shifted = ik_batch(&model, &targets[4..], None, model.end_effector, &opt).unwrap();
+    let shifted = ik_batch(&model, &targets[4..], None, model.end_effector(), &opt).unwrap();
     assert!(shifted.iter().zip(&whole[4..]).any(|(x, y)| x != y));
 
     // check_batch names the bad row before anything is solved
     let mut bad = targets.clone();
     bad[7].rot[(0, 0)] *= 2.0;
-    let e = check_batch(&model, &bad, None, model.end_effector, &opt).unwrap_err();
+    let e = check_batch(&model, &bad, None, model.end_effector(), &opt).unwrap_err();
     assert!(e.to_string().contains("row 7"), "{e}");
     let q0 = vec![0.0; 6 * targets.len()];
-    assert!(check_batch(&model, &targets, Some(&q0), model.end_effector, &opt).unwrap());
-    assert!(!check_batch(&model, &targets, Some(&q0[..6]), model.end_effector, &opt).unwrap());
-    assert!(check_batch(&model, &targets, Some(&q0[..7]), model.end_effector, &opt).is_err());
+    assert!(check_batch(&model, &targets, Some(&q0), model.end_effector(), &opt).unwrap());
+    assert!(!check_batch(&model, &targets, Some(&q0[..6]), model.end_effector(), &opt).unwrap());
+    assert!(check_batch(&model, &targets, Some(&q0[..7]), model.end_effector(), &opt).is_err());
 }
 
 #[test]
@@ -594,7 +595,7 @@ fn position_only_and_row_selection() {
         &mut data,
         &goal,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             axes: IkAxes::Position,
             ..Default::default()
@@ -609,7 +610,7 @@ fn position_only_and_row_selection() {
         &mut data,
         &goal,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             axes: IkAxes::Rows(vec![0, 2]),
             ..Default::default()
@@ -625,7 +626,7 @@ fn position_only_and_row_selection() {
         &mut data,
         &goal,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             axes: IkAxes::Orientation,
             ..Default::default()
@@ -662,8 +663,8 @@ fn unreachable_targets_are_never_a_success() {
     ] {
         let mut data = Data::new(&model);
         let t = SE3::translation(3.0, 1.0, 0.5);
-        let r = ik(&model, &mut data, &t, None, model.end_effector, &opt).unwrap();
-        assert_eq!(r.report.status, IkStatus::Unreachable, "{}", model.name);
+        let r = ik(&model, &mut data, &t, None, model.end_effector(), &opt).unwrap();
+        assert_eq!(r.report.status, IkStatus::Unreachable, "{}", model.name());
         assert!(!r.report.success());
         assert!(r.q.iter().all(|x| x.is_finite()));
         assert!(r.report.position_error.is_finite() && r.report.position_error > 1.0);
@@ -679,7 +680,7 @@ fn unreachable_targets_are_never_a_success() {
             &mut data,
             &SE3::translation(p.x, p.y, p.z),
             None,
-            model.end_effector,
+            model.end_effector(),
             &IkOptions {
                 axes: IkAxes::Position,
                 ..opt.clone()
@@ -707,7 +708,7 @@ fn unreachable_targets_are_never_a_success() {
         &mut data,
         &SE3::translation(0.5, 0.5, 1.5),
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             axes: IkAxes::Position,
             ..opt.clone()
@@ -729,7 +730,7 @@ fn a_singular_target_is_reached_or_reported() {
         &mut data,
         &t,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             axes: IkAxes::Position,
             ..Default::default()
@@ -748,7 +749,7 @@ fn a_singular_target_is_reached_or_reported() {
         &mut data,
         &SE3::translation(0.0, 2.0 + 1e-4, 0.0),
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             axes: IkAxes::Position,
             ..Default::default()
@@ -766,7 +767,7 @@ fn a_singular_target_is_reached_or_reported() {
         &mut data,
         &t,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions::default(),
     )
     .unwrap();
@@ -783,7 +784,7 @@ fn bad_inputs_are_errors() {
         &mut data,
         &t,
         Some(&[0.0; 5]),
-        model.end_effector,
+        model.end_effector(),
         &IkOptions::default()
     )
     .is_err());
@@ -792,7 +793,7 @@ fn bad_inputs_are_errors() {
         &mut data,
         &t,
         Some(&[f64::NAN; 6]),
-        model.end_effector,
+        model.end_effector(),
         &IkOptions::default()
     )
     .is_err());
@@ -802,7 +803,7 @@ fn bad_inputs_are_errors() {
         &mut data,
         &SE3::translation(f64::NAN, 0.0, 0.0),
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions::default()
     )
     .is_err());
@@ -813,7 +814,7 @@ fn bad_inputs_are_errors() {
         &mut data,
         &skew,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions::default()
     )
     .is_err());
@@ -822,7 +823,7 @@ fn bad_inputs_are_errors() {
         &mut data,
         &t,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             position_tolerance: 0.0,
             ..Default::default()
@@ -834,7 +835,7 @@ fn bad_inputs_are_errors() {
         &mut data,
         &t,
         None,
-        model.end_effector,
+        model.end_effector(),
         &IkOptions {
             max_iterations: 0,
             ..Default::default()

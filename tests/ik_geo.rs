@@ -35,7 +35,7 @@ fn dist(model: &Model, a: &[f64], b: &[f64]) -> f64 {
     (0..model.dof())
         .map(|i| {
             let d = a[i] - b[i];
-            if model.joint_types[i] == JointType::Revolute {
+            if model.joint_types()[i] == JointType::Revolute {
                 let d = d.rem_euclid(2.0 * PI);
                 d.min(2.0 * PI - d)
             } else {
@@ -49,8 +49,8 @@ fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
     (0..model.dof())
         .map(|i| {
             let (lo, hi) = (
-                model.lower_limits[i].max(-PI),
-                model.upper_limits[i].min(PI),
+                model.lower_limits()[i].max(-PI),
+                model.upper_limits()[i].min(PI),
             );
             rng.random_range(lo..hi)
         })
@@ -63,7 +63,7 @@ fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
 fn check_arm(model: &Model, solver: &str, targets: usize, starts: usize, seed: u64) -> Vec<usize> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut data = Data::new(model);
-    let frame = model.end_effector;
+    let frame = model.end_effector();
     let mut counts = Vec::new();
     for _ in 0..targets {
         let q0 = random_q(model, &mut rng);
@@ -74,17 +74,17 @@ fn check_arm(model: &Model, solver: &str, targets: usize, starts: usize, seed: u
             r.status,
             ClosedFormStatus::Ok,
             "{} at {q0:?}: {}",
-            model.name,
+            model.name(),
             r.detail
         );
         for s in &r.solutions {
             let (ep, er) = pose_error(&fk(model, s, frame), &t);
-            assert!(ep < 1e-9 && er < 1e-9, "{}: {ep:e} {er:e}", model.name);
+            assert!(ep < 1e-9 && er < 1e-9, "{}: {ep:e} {er:e}", model.name());
         }
         assert!(
             r.solutions.iter().any(|s| dist(model, s, &q0) < 1e-7),
             "{}: q0 {q0:?} not among {:?}",
-            model.name,
+            model.name(),
             r.solutions
         );
         let opts = IkOptions {
@@ -103,7 +103,7 @@ fn check_arm(model: &Model, solver: &str, targets: usize, starts: usize, seed: u
                 assert!(
                     r.solutions.iter().any(|s| dist(model, s, &n.q) < 1e-5),
                     "{}: numeric solution {:?} missed by ik_all ({} solutions)",
-                    model.name,
+                    model.name(),
                     n.q,
                     r.solutions.len()
                 );
@@ -250,7 +250,7 @@ fn random_spherical_wrist_arms() {
 fn wrist_at_the_base_by_reversal() {
     // the Puma read backwards: the spherical wrist at the base
     let p = models::puma560().unwrap();
-    let dh = p.dh.clone().unwrap();
+    let dh = p.dh().clone().unwrap();
     let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
     // a reversed Puma-like chain built by hand: a spherical joint at the base, then 2 || 3
     rows.push((0.0, -FRAC_PI_2, 0.3, 0.0));
@@ -271,8 +271,15 @@ fn singular_and_unreachable_targets() {
     let p = models::puma560().unwrap();
     data = Data::new(&p);
     let q = [0.4, 0.7, -0.5, 0.3, 0.0, 0.2];
-    let t = fk(&p, &q, p.end_effector);
-    let r = ik_all(&p, &mut data, &t, p.end_effector, &IkAllOptions::default()).unwrap();
+    let t = fk(&p, &q, p.end_effector());
+    let r = ik_all(
+        &p,
+        &mut data,
+        &t,
+        p.end_effector(),
+        &IkAllOptions::default(),
+    )
+    .unwrap();
     assert_eq!(r.status, ClosedFormStatus::Singular);
     let f = r.free.clone().unwrap();
     assert_eq!(
@@ -291,14 +298,21 @@ fn singular_and_unreachable_targets() {
         let mut x = s.clone();
         x[3] += 0.7;
         x[5] -= 0.7;
-        let (ep, er) = pose_error(&fk(&p, &x, p.end_effector), &t);
+        let (ep, er) = pose_error(&fk(&p, &x, p.end_effector()), &t);
         assert!(ep < 1e-9 && er < 1e-9);
     }
     // UR5 wrist q5 = 0: joints 2, 3, 4, 6 parallel; the family moves q2, q3, q4, q6
     let u = models::ur5().unwrap();
     data = Data::new(&u);
-    let t = fk(&u, &[0.4, -1.1, 1.2, -0.5, 0.0, 0.7], u.end_effector);
-    let r = ik_all(&u, &mut data, &t, u.end_effector, &IkAllOptions::default()).unwrap();
+    let t = fk(&u, &[0.4, -1.1, 1.2, -0.5, 0.0, 0.7], u.end_effector());
+    let r = ik_all(
+        &u,
+        &mut data,
+        &t,
+        u.end_effector(),
+        &IkAllOptions::default(),
+    )
+    .unwrap();
     assert_eq!(r.status, ClosedFormStatus::Singular, "{}", r.detail);
     let f = r.free.clone().unwrap();
     assert_eq!(f.kind, "wrist");
@@ -308,8 +322,15 @@ fn singular_and_unreachable_targets() {
     );
     // elbow stretched (q3 = 0 on the Puma is not stretched: a3 and d4 offset); UR elbow q3 = 0
     let q0 = [0.4, -1.1, 0.0, -0.5, 0.9, 0.7];
-    let t = fk(&u, &q0, u.end_effector);
-    let r = ik_all(&u, &mut data, &t, u.end_effector, &IkAllOptions::default()).unwrap();
+    let t = fk(&u, &q0, u.end_effector());
+    let r = ik_all(
+        &u,
+        &mut data,
+        &t,
+        u.end_effector(),
+        &IkAllOptions::default(),
+    )
+    .unwrap();
     assert_eq!(r.status, ClosedFormStatus::Singular, "{}", r.detail);
     // the other branches do not reach the stretched elbow's distance: q0 alone, reported once
     assert!(r.free.is_none() && r.solutions.iter().any(|s| dist(&u, s, &q0) < 1e-7));
@@ -321,7 +342,7 @@ fn singular_and_unreachable_targets() {
         &u,
         &mut data,
         &far,
-        u.end_effector,
+        u.end_effector(),
         &IkAllOptions::default(),
     )
     .unwrap();
@@ -332,7 +353,7 @@ fn singular_and_unreachable_targets() {
         &p,
         &mut data,
         &far,
-        p.end_effector,
+        p.end_effector(),
         &IkAllOptions::default(),
     )
     .unwrap();
@@ -351,16 +372,16 @@ fn same_set_from_dh_and_from_urdf() {
         let (mut d1, mut d2) = (Data::new(&m), Data::new(&u));
         for _ in 0..4 {
             let q0 = random_q(&m, &mut rng);
-            let t = fk(&m, &q0, m.end_effector);
-            let tu = fk(&u, &q0, u.end_effector);
-            let a = ik_all(&m, &mut d1, &t, m.end_effector, &IkAllOptions::default()).unwrap();
-            let b = ik_all(&u, &mut d2, &tu, u.end_effector, &IkAllOptions::default()).unwrap();
-            assert_eq!(a.solutions.len(), b.solutions.len(), "{}", m.name);
+            let t = fk(&m, &q0, m.end_effector());
+            let tu = fk(&u, &q0, u.end_effector());
+            let a = ik_all(&m, &mut d1, &t, m.end_effector(), &IkAllOptions::default()).unwrap();
+            let b = ik_all(&u, &mut d2, &tu, u.end_effector(), &IkAllOptions::default()).unwrap();
+            assert_eq!(a.solutions.len(), b.solutions.len(), "{}", m.name());
             for s in &a.solutions {
                 assert!(
                     b.solutions.iter().any(|x| dist(&m, x, s) < 1e-8),
                     "{}",
-                    m.name
+                    m.name()
                 );
             }
         }

@@ -127,8 +127,8 @@ fn fd_column(model: &Model, q: &[f64], frame: usize, j: usize, reference: Refere
 fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> Vec<f64> {
     (0..model.dof())
         .map(|i| {
-            let lo = model.lower_limits[i].max(-3.0);
-            let hi = model.upper_limits[i].min(3.0);
+            let lo = model.lower_limits()[i].max(-3.0);
+            let hi = model.upper_limits()[i].min(3.0);
             rng.random_range(lo..hi)
         })
         .collect()
@@ -154,8 +154,8 @@ fn every_column_matches_finite_differences_in_all_references() {
                             assert!(
                                 err < 1e-7,
                                 "{} frame {} ({:?}) column {j} row {row}: {} vs FD {} (q = {q:?})",
-                                model.name,
-                                model.frames[frame].name,
+                                model.name(),
+                                model.frames()[frame].name,
                                 r,
                                 jac[(row, j)],
                                 fd[row]
@@ -228,8 +228,8 @@ fn jacobian_dot_matches_finite_differences_of_the_jacobian() {
                     assert!(
                         err < 1e-7,
                         "{} frame {} {:?}: Jdot error {err:e}\n{jd}\n{fd}",
-                        model.name,
-                        model.frames[frame].name,
+                        model.name(),
+                        model.frames()[frame].name,
                         r
                     );
                 }
@@ -250,7 +250,7 @@ fn world_jacobian_times_qdot_is_the_frame_velocity() {
         &model,
         &mut data,
         &q,
-        model.end_effector,
+        model.end_effector(),
         Reference::World,
         &mut jac,
     )
@@ -259,7 +259,7 @@ fn world_jacobian_times_qdot_is_the_frame_velocity() {
     let h = 1e-6;
     let qp: Vec<f64> = q.iter().zip(qdot.iter()).map(|(a, b)| a + h * b).collect();
     let qm: Vec<f64> = q.iter().zip(qdot.iter()).map(|(a, b)| a - h * b).collect();
-    let dp = (homog(&model, &qp, model.end_effector) - homog(&model, &qm, model.end_effector))
+    let dp = (homog(&model, &qp, model.end_effector()) - homog(&model, &qm, model.end_effector()))
         / (2.0 * h);
     for k in 0..3 {
         assert!((v[k] - dp[(k, 3)]).abs() < 1e-8);
@@ -273,7 +273,7 @@ fn analytic_jacobian_matches_finite_differences_of_the_angles() {
         for model in [models::puma560().unwrap(), models::ur5().unwrap(), tree()] {
             let mut data = Data::new(&model);
             let mut ja = Matrix6xX::zeros(model.dof());
-            let frame = model.end_effector;
+            let frame = model.end_effector();
             for _ in 0..5 {
                 let q = random_q(&model, &mut rng);
                 let phi = analytic_jacobian(&model, &mut data, &q, frame, conv, &mut ja).unwrap();
@@ -302,7 +302,7 @@ fn analytic_jacobian_matches_finite_differences_of_the_angles() {
                         assert!(
                             (ja[(3 + k, j)] - fd).abs() < 1e-6,
                             "{} {:?} col {j} angle {k}: {} vs {fd}",
-                            model.name,
+                            model.name(),
                             conv,
                             ja[(3 + k, j)]
                         );
@@ -324,7 +324,7 @@ fn analytic_jacobian_reports_representation_singularities() {
         &model,
         &mut data,
         &[0.2, 0.3, 0.4],
-        model.end_effector,
+        model.end_effector(),
         EulerConvention::Rpy,
         &mut ja,
     );
@@ -336,7 +336,7 @@ fn analytic_jacobian_reports_representation_singularities() {
         &model,
         &mut data,
         &[0.2, 0.3, 0.4],
-        model.end_effector,
+        model.end_effector(),
         EulerConvention::Zyz,
         &mut ja,
     )
@@ -358,7 +358,7 @@ fn analytic_jacobian_reports_representation_singularities() {
             &planar,
             &mut d2,
             &[0.3, 0.2],
-            planar.end_effector,
+            planar.end_effector(),
             EulerConvention::Zyz,
             &mut j2
         ),

@@ -177,7 +177,7 @@ fn builtin_models_load() {
     for name in models::NAMES {
         let m = models::by_name(name).unwrap().unwrap();
         assert!(m.dof() >= 2, "{name}");
-        assert_eq!(m.frames[m.end_effector].name, "tool");
+        assert_eq!(m.frames()[m.end_effector()].name, "tool");
     }
 }
 

@@ -83,7 +83,7 @@ proptest! {
         let m = tree(&specs);
         let n = m.dof();
         let mut d = Data::new(&m);
-        let f = m.frames.len() - 1;
+        let f = m.frames().len() - 1;
         let mut j = Matrix6xX::zeros(n);
         frame_jacobian(&m, &mut d, &q, f, Reference::World, &mut j).unwrap();
         let pos = |d: &mut Data, q: &[f64]| {
@@ -119,8 +119,9 @@ proptest! {
 
     #[test]
     fn model_bytes_round_trip_exactly((specs, q, _, _) in arb_case()) {
-        let mut m = tree(&specs);
-        m.lower_limits[0] = f64::NEG_INFINITY;
+        let mut p = tree(&specs).into_parts();
+        p.lower_limits[0] = f64::NEG_INFINITY;
+        let m = Model::from_parts(p).unwrap();
         let back = Model::from_bytes(&m.to_bytes().unwrap()).unwrap();
         prop_assert_eq!(&back, &m);
         let (mut d1, mut d2) = (Data::new(&m), Data::new(&back));
@@ -132,7 +133,7 @@ proptest! {
     #[test]
     fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..256)) {
         // with a valid checksum, so the bytes reach the decoder and `validate`
-        let mut b = b"DNVT\x02".to_vec();
+        let mut b = b"DNVT\x03".to_vec();
         b.extend_from_slice(&crc32(&bytes).to_le_bytes());
         b.extend_from_slice(&bytes);
         if let Ok(m) = Model::from_bytes(&b) {
@@ -164,7 +165,7 @@ fn crc32_matches_the_standard_check_value() {
     assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
     let m = denavit::models::puma560().unwrap();
     let bytes = m.to_bytes().unwrap();
-    assert_eq!(&bytes[..5], b"DNVT\x02");
+    assert_eq!(&bytes[..5], b"DNVT\x03");
     assert_eq!(
         u32::from_le_bytes(bytes[5..9].try_into().unwrap()),
         crc32(&bytes[9..])

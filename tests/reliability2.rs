@@ -89,24 +89,21 @@ fn impossible_allocations_are_errors_with_the_size() {
 fn validate_refuses_placements_that_are_not_rotations_and_indefinite_inertias() {
     let good = chain(&["a", "b"], Some((-1.0, 1.0)));
     good.validate().unwrap();
-    let mut m = good.clone();
+    let mut m = good.clone().into_parts();
     m.joint_placements[1].rot[(0, 0)] *= 1.5;
-    assert!(m
-        .validate()
+    assert!(Model::from_parts(m)
         .unwrap_err()
         .to_string()
         .contains("not a rotation"));
-    let mut m = good.clone();
+    let mut m = good.clone().into_parts();
     m.joint_placements[0].rot = -m.joint_placements[0].rot; // orthogonal, det -1: a reflection
-    assert!(m
-        .validate()
+    assert!(Model::from_parts(m)
         .unwrap_err()
         .to_string()
         .contains("not a rotation"));
-    let mut m = good.clone();
+    let mut m = good.clone().into_parts();
     m.inertias[1].inertia_com[(2, 2)] = -1.0;
-    assert!(m
-        .validate()
+    assert!(Model::from_parts(m.clone())
         .unwrap_err()
         .to_string()
         .contains("positive semi-definite"));
@@ -141,8 +138,8 @@ fn to_urdf_round_trips_hostile_names() {
         let xml = m.to_urdf().unwrap();
         let back =
             denavit::model::urdf::from_str(&xml).unwrap_or_else(|e| panic!("{name:?}: {e}\n{xml}"));
-        assert_eq!(back.joint_names, m.joint_names, "{name:?}");
-        assert_eq!(back.lower_limits, m.lower_limits);
+        assert_eq!(back.joint_names(), m.joint_names(), "{name:?}");
+        assert_eq!(back.lower_limits(), m.lower_limits());
         let q = [0.3, 0.1];
         let (mut d0, mut d1) = (Data::new(&m), Data::new(&back));
         forward_kinematics(&m, &mut d0, &q).unwrap();

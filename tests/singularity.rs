@@ -14,7 +14,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 fn report(model: &Model, q: &[f64], axes: &Axes) -> SingularityReport {
     let mut d = Data::new(model);
-    singularity(model, &mut d, q, model.end_effector, axes, None).unwrap()
+    singularity(model, &mut d, q, model.end_effector(), axes, None).unwrap()
 }
 
 /// Origin and z axis of joint `j` (DH frame j-1 for DH models) in world coordinates.
@@ -22,7 +22,7 @@ fn joint_line(model: &Model, q: &[f64], j: usize) -> (Vector3<f64>, Vector3<f64>
     let mut d = Data::new(model);
     forward_kinematics(model, &mut d, q).unwrap();
     let t = d.world_from_joint[j];
-    (t.trans, t.rot * model.joint_axes[j])
+    (t.trans, t.rot * model.joint_axes()[j])
 }
 
 /// A root of `f` on [lo, hi] by sign change on a fine grid, then bisection.
@@ -85,8 +85,8 @@ fn spherical_wrists_are_detected_from_geometry() {
     ] {
         let mut d = Data::new(&m);
         forward_kinematics(&m, &mut d, &vec![0.3; m.dof()]).unwrap();
-        let w = spherical_wrist(&m, &d, m.end_effector);
-        assert_eq!(w.is_some(), expect, "{}", m.name);
+        let w = spherical_wrist(&m, &d, m.end_effector());
+        assert_eq!(w.is_some(), expect, "{}", m.name());
         if let Some(w) = w {
             // The centre is on every wrist axis.
             for j in w.wrist {
@@ -148,7 +148,7 @@ fn notes_arm_shoulder_singularity_with_wrist_centre_on_axis_1() {
     let w = {
         let mut d = Data::new(&m);
         forward_kinematics(&m, &mut d, &q).unwrap();
-        spherical_wrist(&m, &d, m.end_effector).unwrap().centre
+        spherical_wrist(&m, &d, m.end_effector()).unwrap().centre
     };
     assert!(
         w.x.hypot(w.y) < 1e-12,
@@ -175,7 +175,7 @@ fn puma_wrist_elbow_and_shoulder() {
     let wc = |q: &[f64]| {
         let mut d = Data::new(&m);
         forward_kinematics(&m, &mut d, q).unwrap();
-        spherical_wrist(&m, &d, m.end_effector).unwrap().centre
+        spherical_wrist(&m, &d, m.end_effector()).unwrap().centre
     };
     let elbow = |q3: f64| {
         let q = [0.2, 0.4, q3, 0.5, 0.8, 0.7];
@@ -306,7 +306,9 @@ fn generic_configurations_are_full_rank() {
     ] {
         for _ in 0..20 {
             let q: Vec<f64> = (0..6)
-                .map(|i| rng.random_range(m.lower_limits[i].max(-3.0)..m.upper_limits[i].min(3.0)))
+                .map(|i| {
+                    rng.random_range(m.lower_limits()[i].max(-3.0)..m.upper_limits()[i].min(3.0))
+                })
                 .collect();
             let r = report(&m, &q, &Axes::All);
             // A random configuration is singular with probability 0; require a clear margin.
@@ -314,7 +316,7 @@ fn generic_configurations_are_full_rank() {
                 assert!(
                     !r.is_singular && r.rank == 6 && r.kind == SingularityKind::None,
                     "{}: {r}",
-                    m.name
+                    m.name()
                 );
                 assert_eq!(r.lost_directions.ncols(), 0);
                 assert_eq!(r.self_motions.ncols(), 0);
@@ -324,7 +326,7 @@ fn generic_configurations_are_full_rank() {
             let det = (&r.jacobian * r.jacobian.transpose()).determinant();
             assert!((r.manipulability - det.sqrt()).abs() < 1e-9 * (1.0 + r.manipulability));
             let mut d = Data::new(&m);
-            let w = manipulability(&m, &mut d, &q, m.end_effector, &Axes::All).unwrap();
+            let w = manipulability(&m, &mut d, &q, m.end_effector(), &Axes::All).unwrap();
             assert!((w - r.manipulability).abs() < 1e-9 * (1.0 + w));
         }
     }
@@ -365,7 +367,7 @@ fn explicit_tolerance_and_bad_axes() {
         &m,
         &mut d,
         &[0.0, 1e-3],
-        m.end_effector,
+        m.end_effector(),
         &Axes::Rows(vec![0, 1]),
         Some(1e-2),
     )
@@ -375,7 +377,7 @@ fn explicit_tolerance_and_bad_axes() {
         &m,
         &mut d,
         &[0.0, 1e-3],
-        m.end_effector,
+        m.end_effector(),
         &Axes::Rows(vec![0, 1]),
         None,
     )
@@ -386,7 +388,7 @@ fn explicit_tolerance_and_bad_axes() {
         &m,
         &mut d,
         &[0.0, 0.1],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         Some(-1.0)
     )
@@ -395,7 +397,7 @@ fn explicit_tolerance_and_bad_axes() {
         &m,
         &mut d,
         &[0.0, 0.1],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         Some(f64::NAN)
     )
@@ -415,7 +417,7 @@ fn search_finds_a_nearby_singularity() {
         &m,
         &mut d,
         &[0.2, 0.4, -0.3, 0.5, 0.3, 0.7],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         &SearchOptions::default(),
     )
@@ -423,7 +425,7 @@ fn search_finds_a_nearby_singularity() {
     assert!(res.converged, "{}", res.report);
     assert!(res.report.is_singular && res.sigma_min < 1e-9);
     for (i, x) in res.q.iter().enumerate() {
-        assert!(*x >= m.lower_limits[i] && *x <= m.upper_limits[i]);
+        assert!(*x >= m.lower_limits()[i] && *x <= m.upper_limits()[i]);
     }
     let p = models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
     let mut d = Data::new(&p);
@@ -431,7 +433,7 @@ fn search_finds_a_nearby_singularity() {
         &p,
         &mut d,
         &[0.3, 0.5],
-        p.end_effector,
+        p.end_effector(),
         &Axes::Rows(vec![0, 1]),
         &SearchOptions::default(),
     )
@@ -446,7 +448,7 @@ fn search_finds_a_nearby_singularity() {
         &c,
         &mut d,
         &[0.5, 0.5, 0.5],
-        c.end_effector,
+        c.end_effector(),
         &Axes::Position,
         &SearchOptions::default(),
     )
@@ -463,7 +465,7 @@ fn scans_return_the_map_and_the_loci() {
         &p,
         &mut d,
         &[0.2, 0.0],
-        p.end_effector,
+        p.end_effector(),
         &Axes::Rows(vec![0, 1]),
         &[1],
         Some(&[(-PI, PI)]),
@@ -498,7 +500,7 @@ fn scans_return_the_map_and_the_loci() {
         &m,
         &mut d,
         &[0.2, 0.4, 0.0, 0.5, 0.0, 0.7],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         &[4, 2],
         Some(&[(-1.0, 1.0), (-3.0, 0.5)]),
@@ -523,7 +525,7 @@ fn scans_return_the_map_and_the_loci() {
             &m,
             &mut dd,
             &[0.2, 0.4, l[1], 0.5, l[0], 0.7],
-            m.end_effector,
+            m.end_effector(),
             &Axes::All,
             Some(1e-6),
         )
@@ -539,7 +541,7 @@ fn scans_return_the_map_and_the_loci() {
         &m,
         &mut d,
         &[0.0; 6],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         &[1, 1],
         None,
@@ -551,7 +553,7 @@ fn scans_return_the_map_and_the_loci() {
         &m,
         &mut d,
         &[0.0; 6],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         &[9],
         None,
@@ -563,7 +565,7 @@ fn scans_return_the_map_and_the_loci() {
         &m,
         &mut d,
         &[0.0; 6],
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         &[1],
         None,
@@ -640,7 +642,7 @@ fn jacobian_in_report_is_the_world_jacobian() {
     let r = report(&m, &q, &Axes::Rows(vec![0, 2, 4]));
     let mut d = Data::new(&m);
     let mut j = Matrix6xX::zeros(6);
-    frame_jacobian(&m, &mut d, &q, m.end_effector, Reference::World, &mut j).unwrap();
+    frame_jacobian(&m, &mut d, &q, m.end_effector(), Reference::World, &mut j).unwrap();
     for (i, &row) in [0usize, 2, 4].iter().enumerate() {
         for c in 0..6 {
             assert_eq!(r.jacobian[(i, c)], j[(row, c)]);

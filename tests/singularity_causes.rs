@@ -17,7 +17,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 fn report(model: &Model, q: &[f64]) -> SingularityReport {
     let mut d = Data::new(model);
-    singularity(model, &mut d, q, model.end_effector, &Axes::All, None).unwrap()
+    singularity(model, &mut d, q, model.end_effector(), &Axes::All, None).unwrap()
 }
 
 /// Point and unit direction of joint `j`'s axis in world coordinates.
@@ -25,7 +25,7 @@ fn line(model: &Model, q: &[f64], j: usize) -> (Vector3<f64>, Vector3<f64>) {
     let mut d = Data::new(model);
     forward_kinematics(model, &mut d, q).unwrap();
     let t = d.world_from_joint[j];
-    (t.trans, (t.rot * model.joint_axes[j]).normalize())
+    (t.trans, (t.rot * model.joint_axes()[j]).normalize())
 }
 
 /// The point where the axes of joints `a` and `b` meet (closest point of the two lines).
@@ -253,7 +253,7 @@ fn random_configurations_have_no_cause() {
         for _ in 0..20 {
             let q: Vec<f64> = (0..m.dof())
                 .map(|j| {
-                    let (lo, hi) = (m.lower_limits[j].max(-PI), m.upper_limits[j].min(PI));
+                    let (lo, hi) = (m.lower_limits()[j].max(-PI), m.upper_limits()[j].min(PI));
                     rng.random_range(lo..hi)
                 })
                 .collect();
@@ -284,31 +284,31 @@ fn the_verdict_does_not_depend_on_the_unit_of_length() {
     let robots: Vec<(DhTable, Vec<f64>, usize, f64)> = vec![
         // (table, singular q, the joint to move off it, its singular value)
         (
-            models::ur5().unwrap().dh.unwrap(),
+            models::ur5().unwrap().dh().unwrap().clone(),
             vec![0.3, -1.0, 1.2, 0.4, 0.0, 0.5],
             4,
             0.0,
         ),
         (
-            models::ur5().unwrap().dh.unwrap(),
+            models::ur5().unwrap().dh().unwrap().clone(),
             vec![0.3, -1.0, 0.0, 0.4, 0.9, 0.5],
             2,
             0.0,
         ),
         (
-            models::puma560().unwrap().dh.unwrap(),
+            models::puma560().unwrap().dh().unwrap().clone(),
             vec![0.2, 0.4, -0.3, 0.5, 0.0, 0.7],
             4,
             0.0,
         ),
         (
-            notes_arm().dh.unwrap(),
+            notes_arm().dh().unwrap().clone(),
             vec![0.3, 0.5, PI, 0.4, 0.9, -0.6],
             2,
             PI,
         ),
         (
-            models::stanford().unwrap().dh.unwrap(),
+            models::stanford().unwrap().dh().unwrap().clone(),
             vec![0.2, 0.4, 0.5, 0.5, 0.0, 0.7],
             4,
             0.0,
@@ -333,7 +333,7 @@ fn the_verdict_does_not_depend_on_the_unit_of_length() {
                         .iter()
                         .enumerate()
                         .map(|(k, x)| {
-                            if m.joint_types[k] == denavit::model::JointType::Prismatic {
+                            if m.joint_types()[k] == denavit::model::JointType::Prismatic {
                                 x * s
                             } else {
                                 *x
@@ -362,7 +362,11 @@ fn the_verdict_does_not_depend_on_the_unit_of_length() {
 
 #[test]
 fn planar_2r_in_a_rotated_plane_with_all_position_rows() {
-    let mut table = models::planar_2r(1.0, 0.7, 1.0, 1.0).unwrap().dh.unwrap();
+    let mut table = models::planar_2r(1.0, 0.7, 1.0, 1.0)
+        .unwrap()
+        .dh()
+        .unwrap()
+        .clone();
     let base = SE3::rot_x(0.7).mul(&SE3::rot_z(0.4));
     table.base = SE3::new(base.rot, Vector3::new(0.2, -0.1, 0.3));
     let m = table.to_model("tilted_2r").unwrap();
@@ -370,14 +374,14 @@ fn planar_2r_in_a_rotated_plane_with_all_position_rows() {
     let mut d = Data::new(&m);
     for q2 in [0.0, PI] {
         let q = [0.6, q2];
-        let r = singularity(&m, &mut d, &q, m.end_effector, &Axes::Position, None).unwrap();
+        let r = singularity(&m, &mut d, &q, m.end_effector(), &Axes::Position, None).unwrap();
         assert!(r.is_singular && r.rank == 1 && r.generic_rank == 2, "{r}");
         assert_eq!(r.kind, SingularityKind::Translational);
         // Radial: from the first axis's point towards the frame origin.
         let (o1, _) = line(&m, &q, 0);
         let mut df = Data::new(&m);
         forward_kinematics(&m, &mut df, &q).unwrap();
-        let p = denavit::algorithm::frame_placement(&m, &df, m.end_effector).trans;
+        let p = denavit::algorithm::frame_placement(&m, &df, m.end_effector()).trans;
         let radial = (p - o1).normalize();
         assert_eq!(r.lost_directions.ncols(), 1);
         assert_eq!(r.structural_directions.ncols(), 1);
@@ -398,7 +402,7 @@ fn planar_2r_in_a_rotated_plane_with_all_position_rows() {
         &m,
         &mut d,
         &[0.6, 0.9],
-        m.end_effector,
+        m.end_effector(),
         &Axes::Position,
         None,
     )
@@ -455,7 +459,7 @@ fn search_finds_rank_deficient_configurations_of_a_redundant_arm() {
             &m,
             &mut d,
             &q0,
-            m.end_effector,
+            m.end_effector(),
             &Axes::All,
             &SearchOptions::default(),
         )
@@ -499,7 +503,7 @@ fn a_general_arm_gets_a_dependent_cause_and_no_named_kind() {
         &m,
         &mut d,
         &q0,
-        m.end_effector,
+        m.end_effector(),
         &Axes::All,
         &SearchOptions::default(),
     )

@@ -31,7 +31,7 @@ fn rot(axis: [f64; 3], angle: f64) -> SE3 {
 fn branching_tree_structure_and_fk() {
     let m = urdf::from_str(&fixture("urdf/branching.urdf")).unwrap();
     assert_eq!(
-        m.joint_names,
+        m.joint_names(),
         [
             "torso_yaw",
             "left_shoulder",
@@ -40,22 +40,22 @@ fn branching_tree_structure_and_fk() {
             "right_slide"
         ]
     );
-    assert_eq!(m.parents, [None, Some(0), Some(1), Some(0), Some(3)]);
-    assert_eq!(m.joint_types[4], JointType::Prismatic);
+    assert_eq!(m.parents(), [None, Some(0), Some(1), Some(0), Some(3)]);
+    assert_eq!(m.joint_types()[4], JointType::Prismatic);
     assert!(
-        m.lower_limits[1].is_infinite() && m.upper_limits[1].is_infinite(),
+        m.lower_limits()[1].is_infinite() && m.upper_limits()[1].is_infinite(),
         "continuous joint is unlimited"
     );
-    assert_eq!((m.lower_limits[4], m.upper_limits[4]), (0.0, 0.3));
-    assert_eq!(m.velocity_limits[0], 3.0);
-    assert_eq!(m.effort_limits[0], 50.0);
-    assert_eq!(m.mimics.len(), 1);
+    assert_eq!((m.lower_limits()[4], m.upper_limits()[4]), (0.0, 0.3));
+    assert_eq!(m.velocity_limits()[0], 3.0);
+    assert_eq!(m.effort_limits()[0], 50.0);
+    assert_eq!(m.mimics().len(), 1);
     assert_eq!(
         (
-            m.mimics[0].joint,
-            m.mimics[0].mimicked,
-            m.mimics[0].multiplier,
-            m.mimics[0].offset
+            m.mimics()[0].joint,
+            m.mimics()[0].mimicked,
+            m.mimics()[0].multiplier,
+            m.mimics()[0].offset
         ),
         (2, 1, 0.5, 0.1)
     );
@@ -113,12 +113,12 @@ fn inertias_merge_fixed_links_and_rotate_inertial_origins() {
     let pa =
         |m: f64, r: Vector3<f64>| m * (Matrix3::identity() * r.norm_squared() - r * r.transpose());
     let ic = torso_ic + s_ic + pa(2.0, torso_c - c) + pa(0.2, s_c - c);
-    let got = m.inertias[0];
+    let got = m.inertias()[0];
     assert!((got.mass - mass).abs() < 1e-14);
     assert!((got.com - c).amax() < 1e-14);
     assert!((got.inertia_com - ic).amax() < 1e-14);
     // The root link is welded to the world and kept apart.
-    assert_eq!(m.world_inertia.mass, 5.0);
+    assert_eq!(m.world_inertia().mass, 5.0);
     assert!((m.total_mass() - (2.2 + 1.0 + 0.5 + 1.0 + 0.3)).abs() < 1e-12);
 }
 
@@ -176,11 +176,12 @@ fn inconsistent_inertia_is_a_warning_or_a_strict_error() {
         + "</robot>";
     let m = urdf::from_str(&xml).unwrap();
     assert!(
-        m.warnings
+        m.warnings()
             .iter()
+            .map(|w| w.to_string())
             .any(|w| w.contains("triangle inequality") && w.contains("link 'b'")),
         "{:?}",
-        m.warnings
+        m.warnings()
     );
     let strict = urdf::from_str_with(
         &xml,
@@ -269,8 +270,8 @@ fn default_end_effector_is_on_the_deepest_joint() {
         + "<joint name='f' type='fixed'><parent link='c'/><child link='tip'/></joint>"
         + "<joint name='g' type='fixed'><parent link='a'/><child link='stand'/></joint></robot>";
     let m = urdf::from_str(&xml).unwrap();
-    assert_eq!(m.frames[m.end_effector].name, "tip");
+    assert_eq!(m.frames()[m.end_effector()].name, "tip");
     let b = urdf::from_str(&fixture("urdf/branching.urdf")).unwrap();
     // left_elbow and right_slide are both at depth 3: ties go to the last frame added.
-    assert_eq!(b.frames[b.end_effector].name, "right_slider");
+    assert_eq!(b.frames()[b.end_effector()].name, "right_slider");
 }

@@ -15,7 +15,7 @@ fn frames(model: &Model, q: &[f64]) -> Vec<(String, SE3)> {
     forward_kinematics(model, &mut d, q).unwrap();
     update_frames(model, &mut d);
     model
-        .frames
+        .frames()
         .iter()
         .map(|f| f.name.clone())
         .zip(d.world_from_frame.iter().copied())
@@ -24,31 +24,35 @@ fn frames(model: &Model, q: &[f64]) -> Vec<(String, SE3)> {
 
 /// Same joints, same tree, same bodies; every common frame at the same place for random q.
 fn assert_same(a: &Model, b: &Model, tol: f64) {
-    assert_eq!(a.joint_names, b.joint_names);
-    assert_eq!(a.joint_types, b.joint_types);
-    assert_eq!(a.parents, b.parents);
+    assert_eq!(a.joint_names(), b.joint_names());
+    assert_eq!(a.joint_types(), b.joint_types());
+    assert_eq!(a.parents(), b.parents());
     for j in 0..a.dof() {
-        assert!((a.joint_axes[j] - b.joint_axes[j]).amax() < tol, "axis {j}");
         assert!(
-            a.joint_placements[j].approx_eq(&b.joint_placements[j], tol),
+            (a.joint_axes()[j] - b.joint_axes()[j]).amax() < tol,
+            "axis {j}"
+        );
+        assert!(
+            a.joint_placements()[j].approx_eq(&b.joint_placements()[j], tol),
             "placement {j}"
         );
-        let (ia, ib) = (a.inertias[j].to_matrix(), b.inertias[j].to_matrix());
+        let (ia, ib) = (a.inertias()[j].to_matrix(), b.inertias()[j].to_matrix());
         assert!(
             (ia - ib).amax() < tol * (1.0 + ia.amax()),
             "inertia of body {j}: {ia} vs {ib}"
         );
         for (x, y) in [
-            (a.lower_limits[j], b.lower_limits[j]),
-            (a.upper_limits[j], b.upper_limits[j]),
+            (a.lower_limits()[j], b.lower_limits()[j]),
+            (a.upper_limits()[j], b.upper_limits()[j]),
         ] {
             assert!(x == y || (x - y).abs() < tol, "limits of {j}: {x} vs {y}");
         }
-        assert_eq!(a.velocity_limits[j], b.velocity_limits[j]);
-        assert_eq!(a.effort_limits[j], b.effort_limits[j]);
+        assert_eq!(a.velocity_limits()[j], b.velocity_limits()[j]);
+        assert_eq!(a.effort_limits()[j], b.effort_limits()[j]);
     }
     assert_eq!(
-        a.frames[a.end_effector].name, b.frames[b.end_effector].name,
+        a.frames()[a.end_effector()].name,
+        b.frames()[b.end_effector()].name,
         "end effector"
     );
     let mut rng = ChaCha8Rng::seed_from_u64(7);
@@ -81,8 +85,8 @@ fn dh_robots_round_trip() {
         models::planar_2r(1.0, 0.7, 2.0, 1.0).unwrap(),
     ] {
         let xml = m.to_urdf().unwrap();
-        let back = urdf::from_str(&xml).unwrap_or_else(|e| panic!("{}: {e}\n{xml}", m.name));
-        assert_eq!(back.name, m.name);
+        let back = urdf::from_str(&xml).unwrap_or_else(|e| panic!("{}: {e}\n{xml}", m.name()));
+        assert_eq!(back.name(), m.name());
         assert_same(&m, &back, 1e-13);
         assert!((back.total_mass() - m.total_mass()).abs() < 1e-12);
         // And once more: URDF -> denavit -> URDF is a fixed point of the text.
@@ -142,9 +146,11 @@ fn puma_is_written_as_published_and_flagged_as_not_physical() {
     let back = urdf::from_str(&xml).unwrap();
     assert_same(&m, &back, 1e-13);
     assert!(
-        back.warnings.iter().any(|w| w.contains("joint1_body")),
+        back.warnings()
+            .iter()
+            .any(|w| w.to_string().contains("joint1_body")),
         "{:?}",
-        back.warnings
+        back.warnings()
     );
     // ... a strict reader refuses it and names the link.
     let strict = urdf::UrdfOptions {
@@ -199,10 +205,10 @@ fn branching_urdf_round_trips_with_names_mimic_and_limits() {
     let m = urdf::from_str(TREE).unwrap();
     let xml = m.to_urdf().unwrap();
     let back = urdf::from_str(&xml).unwrap_or_else(|e| panic!("{e}\n{xml}"));
-    assert_eq!(back.name, "tree & co");
+    assert_eq!(back.name(), "tree & co");
     assert_same(&m, &back, 1e-13);
-    assert_eq!(back.mimics, m.mimics);
-    assert!((back.world_inertia.to_matrix() - m.world_inertia.to_matrix()).amax() < 1e-13);
+    assert_eq!(back.mimics(), m.mimics());
+    assert!((back.world_inertia().to_matrix() - m.world_inertia().to_matrix()).amax() < 1e-13);
     // Link names survive (moving links are their joint frames; no invented names).
     assert_eq!(back.frame_names(), m.frame_names());
     assert!(!xml.contains("_body"), "{xml}");
@@ -259,7 +265,7 @@ fn round_trip_keeps_the_dynamics() {
         tree,
     ] {
         let mut back = urdf::from_str(&m.to_urdf().unwrap()).unwrap();
-        back.set_gravity(m.gravity).unwrap();
+        back.set_gravity(m.gravity()).unwrap();
         let (mut da, mut db) = (Data::new(&m), Data::new(&back));
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let n = m.dof();
@@ -271,14 +277,14 @@ fn round_trip_keeps_the_dynamics() {
             assert!(
                 (&ma - &mb).amax() < 1e-12 * (1.0 + ma.amax()),
                 "{}: D {ma} vs {mb}",
-                m.name
+                m.name()
             );
             let ta = rnea(&m, &mut da, &q, &v, &a).unwrap().clone();
             let tb = rnea(&back, &mut db, &q, &v, &a).unwrap().clone();
             assert!(
                 (&ta - &tb).amax() < 1e-12 * (1.0 + ta.amax()),
                 "{}: tau {ta} vs {tb}",
-                m.name
+                m.name()
             );
         }
     }

@@ -93,8 +93,9 @@ pub fn robots(filter: &[String]) -> Vec<Bot> {
                 // the benchmarked end effector: the last frame on the last joint (a URDF's
                 // default can be a world-fixed frame, as UR5's `base`)
                 let last = model.dof() - 1;
-                if let Some(k) = model.frames.iter().rposition(|f| f.parent == Some(last)) {
-                    model.end_effector = k;
+                if let Some(k) = model.frames().iter().rposition(|f| f.parent == Some(last)) {
+                    let name = model.frames()[k].name.clone();
+                    model.set_end_effector(&name).expect("a frame of the model");
                 }
                 out.push(Bot { name, model })
             }
@@ -112,7 +113,7 @@ pub fn configs(model: &Model, k: usize) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
         .map(|_| {
             let q = (0..n)
                 .map(|i| {
-                    let (lo, hi) = (model.lower_limits[i], model.upper_limits[i]);
+                    let (lo, hi) = (model.lower_limits()[i], model.upper_limits()[i]);
                     if lo.is_finite() && hi.is_finite() && hi > lo {
                         rng.random_range(lo..hi)
                     } else {
@@ -138,26 +139,26 @@ fn nums(s: &mut String, xs: impl IntoIterator<Item = f64>) {
 /// `frame NAME PARENT R00..R22 px py pz` (`PARENT` -1 for the world), rotations row-major.
 pub fn dump_model(m: &Model) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "name {}", m.name.replace(' ', "_"));
+    let _ = writeln!(s, "name {}", m.name().replace(' ', "_"));
     let mut g = String::new();
-    nums(&mut g, m.gravity.iter().copied());
+    nums(&mut g, m.gravity().iter().copied());
     let _ = writeln!(s, "gravity{g}");
     let _ = writeln!(s, "njoints {}", m.dof());
     for i in 0..m.dof() {
-        let t = match m.joint_types[i] {
+        let t = match m.joint_types()[i] {
             JointType::Revolute => "R",
             JointType::Prismatic => "P",
         };
-        let p = m.parents[i].map_or(-1, |p| p as i64);
-        let _ = write!(s, "joint {} {t} {p}", m.joint_names[i].replace(' ', "_"));
-        nums(&mut s, m.joint_axes[i].iter().copied());
-        let pl = &m.joint_placements[i];
+        let p = m.parents()[i].map_or(-1, |p| p as i64);
+        let _ = write!(s, "joint {} {t} {p}", m.joint_names()[i].replace(' ', "_"));
+        nums(&mut s, m.joint_axes()[i].iter().copied());
+        let pl = &m.joint_placements()[i];
         nums(
             &mut s,
             (0..3).flat_map(|r| (0..3).map(move |c| pl.rot[(r, c)])),
         );
         nums(&mut s, pl.trans.iter().copied());
-        let y = &m.inertias[i];
+        let y = &m.inertias()[i];
         nums(&mut s, [y.mass]);
         nums(&mut s, y.com.iter().copied());
         let ic = &y.inertia_com;
@@ -175,7 +176,7 @@ pub fn dump_model(m: &Model) -> String {
         s.push('\n');
     }
     let _ = writeln!(s, "nframes {}", m.nframes());
-    for f in &m.frames {
+    for f in m.frames() {
         let p = f.parent.map_or(-1, |p| p as i64);
         let _ = write!(s, "frame {} {p}", f.name.replace(' ', "_"));
         let pl = &f.placement;
@@ -186,7 +187,7 @@ pub fn dump_model(m: &Model) -> String {
         nums(&mut s, pl.trans.iter().copied());
         s.push('\n');
     }
-    let _ = writeln!(s, "ee {}", m.end_effector);
+    let _ = writeln!(s, "ee {}", m.end_effector());
     s
 }
 

@@ -67,39 +67,14 @@ pub fn aba_with_external<'a>(
     Ok(&data.ddq)
 }
 
-/// Where a joint's motion subspace `S` sits in a 6-vector: `Some((index, sign))` when `S` is
-/// `sign * e_index` (a revolute or prismatic joint along a coordinate axis), so `IA S` is a
-/// column of `IA` and `S . f` one component of `f`.
-#[inline]
-fn subspace_index(model: &Model, i: usize) -> Option<(usize, f64)> {
-    let a = &model.joint_axes[i];
-    let (k, sign) = match (a.x, a.y, a.z) {
-        (x, y, z) if y == 0.0 && z == 0.0 && x.abs() == 1.0 => (0, x),
-        (x, y, z) if x == 0.0 && z == 0.0 && y.abs() == 1.0 => (1, y),
-        (x, y, z) if x == 0.0 && y == 0.0 && z.abs() == 1.0 => (2, z),
-        _ => return None,
-    };
-    match model.joint_types[i] {
-        crate::model::JointType::Revolute => Some((k + 3, sign)),
-        crate::model::JointType::Prismatic => Some((k, sign)),
-    }
-}
-
-#[inline]
-fn component(f: &Force, k: usize) -> f64 {
-    if k < 3 {
-        f.linear[k]
-    } else {
-        f.angular[k - 3]
-    }
-}
-
 /// [`aba`] without the input checks (the positive-definiteness check stays).
 ///
-/// Specialised for joints along a coordinate axis: `U = IA S` is a signed column of `IA`,
-/// `D = S^T U` one entry, and the articulated inertia handed to the parent is the symmetric
+/// The joint terms `S qdot`, `v x S qdot`, `U = IA S`, `S^T U` and `S^T pA` are the typed
+/// joint's methods ([`crate::model::Joint`]: a signed column of `IA` and one entry for a joint
+/// along a coordinate axis). The articulated inertia handed to the parent is the symmetric
 /// rank-1 update `IA - U U^T / D` in 3x3 blocks ([`InertiaMatrix`]), moved by
-/// [`crate::spatial::SE3::act_inertia_blocks`]; a chain link's inertia and bias reach the parent in registers.
+/// [`crate::spatial::SE3::act_inertia_blocks`]; a chain link's inertia and bias reach the parent
+/// in registers.
 pub fn aba_unchecked(
     model: &Model,
     data: &mut Data,
@@ -124,15 +99,15 @@ pub(crate) fn aba_passes(
     let a_base = Motion::new(-model.gravity, Vector3::zeros());
     // Pass 1 (forward): velocities, velocity-product terms c_i, rigid inertias and bias forces.
     for i in 0..n {
-        let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
-        let vj = s * v[i];
-        let vi = match model.parents[i] {
-            Some(p) => data.parent_from_joint[i].act_inv_motion(&data.v[p]) + vj,
-            None => vj,
+        let joint = &model.joints[i];
+        let v_parent = match model.parents[i] {
+            Some(p) => data.parent_from_joint[i].act_inv_motion(&data.v[p]),
+            None => Motion::zero(),
         };
+        let vi = joint.add_motion(&v_parent, v[i]);
         let inertia = model.inertias[i].about_origin();
         data.v[i] = vi;
-        data.tmp_motion[i] = vi.cross(&vj);
+        data.tmp_motion[i] = joint.cross_motion(&vi, v[i]);
         data.articulated_inertia[i] = InertiaMatrix::from_inertia(&inertia);
         let mut p = vi.cross_force(&inertia.mul_motion(&vi));
         if let Some(fe) = f_ext {
@@ -149,18 +124,10 @@ pub(crate) fn aba_passes(
             ia += carry.0;
             pa += carry.1;
         }
-        let (u_vec, d, s_pa) = match subspace_index(model, i) {
-            Some((k, sign)) => {
-                let col = ia.column(k);
-                (col * sign, component(&col, k), sign * component(&pa, k))
-            }
-            None => {
-                let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
-                let u = ia.mul_motion(&s);
-                (u, s.dot(&u), s.dot(&pa))
-            }
-        };
-        let d = d + model.armature[i];
+        let joint = &model.joints[i];
+        // U = IA S, D = S^T U + armature, u = tau - F(qdot) - S^T pA
+        let u_vec = joint.inertia_times(&ia);
+        let d = joint.project(&u_vec) + model.armature[i];
         let scale = ia.max_diagonal().max(model.armature[i]);
         if !d.is_finite() || d <= 1e-12 * scale {
             return Err(Error::NotPositiveDefinite {
@@ -171,7 +138,7 @@ pub(crate) fn aba_passes(
                 ),
             });
         }
-        let u = tau[i] - friction_torque(model, i, v[i]) - s_pa;
+        let u = tau[i] - friction_torque(model, i, v[i]) - joint.project(&pa);
         data.aba_u[i] = u_vec.to_vector();
         data.aba_d[i] = d;
         data.aba_bias[i] = u;
@@ -196,7 +163,6 @@ pub(crate) fn aba_passes(
     }
     // Pass 3 (forward): accelerations.
     for i in 0..n {
-        let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
         let a_parent = match model.parents[i] {
             Some(p) => data.a[p],
             None => a_base,
@@ -204,7 +170,7 @@ pub(crate) fn aba_passes(
         let a_prime = data.parent_from_joint[i].act_inv_motion(&a_parent) + data.tmp_motion[i];
         let qdd = (data.aba_bias[i] - data.aba_u[i].dot(&a_prime.to_vector())) / data.aba_d[i];
         data.ddq[i] = qdd;
-        data.a[i] = a_prime + s * qdd;
+        data.a[i] = model.joints[i].add_motion(&a_prime, qdd);
     }
     Ok(())
 }

@@ -49,7 +49,7 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     for i in 0..n {
         let x = &data.world_from_joint[i];
-        data.world_axis[i] = model.joint_types[i].subspace_in(x, &model.joint_axes[i]);
+        data.world_axis[i] = model.joints[i].subspace_in(x);
         data.world_ycrb[i] = x.act_spatial_inertia(&model.inertias[i].about_origin());
     }
     data.mass_matrix.as_mut_slice().fill(0.0);

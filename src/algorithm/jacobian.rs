@@ -28,7 +28,7 @@
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::model::{rotate_axis, JointType, Model};
+use crate::model::{JointType, Model};
 use crate::spatial::{Motion, SE3};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
@@ -102,7 +102,7 @@ fn check_out(model: &Model, out: &Matrix6xX<f64>, what: &str) -> Result<()> {
 /// Joint `j`'s motion subspace in world spatial coordinates (after forward kinematics).
 #[inline]
 fn world_axis(model: &Model, data: &Data, j: usize) -> Motion {
-    data.world_from_joint[j].act_motion(&model.joint_types[j].motion_subspace(&model.joint_axes[j]))
+    model.joints[j].subspace_in(&data.world_from_joint[j])
 }
 
 /// Re-express a spatial (world, about the origin) twist in `reference` for a frame at `o_m_f`.
@@ -205,17 +205,14 @@ pub fn frame_jacobian_unchecked(
     let mut j = Some(pj);
     while let Some(k) = j {
         let x = &data.world_from_joint[k];
-        let col = match (reference, model.joint_types[k]) {
+        let joint = &model.joints[k];
+        let col = match (reference, joint.joint_type()) {
             // [w x (p_frame - p_joint); w]: one cross product
             (Reference::World, JointType::Revolute) => {
-                let w = rotate_axis(&x.rot, &model.joint_axes[k]);
+                let w = joint.direction_in(&x.rot);
                 Motion::new(w.cross(&(o_m_f.trans - x.trans)), w)
             }
-            _ => from_spatial(
-                &model.joint_types[k].subspace_in(x, &model.joint_axes[k]),
-                &o_m_f,
-                reference,
-            ),
+            _ => from_spatial(&joint.subspace_in(x), &o_m_f, reference),
         };
         set_col(out, k, &col);
         j = model.parents[k];

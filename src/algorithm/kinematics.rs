@@ -17,7 +17,7 @@ use crate::spatial::SE3;
 /// let mut data = denavit::Data::new(&model);
 /// denavit::algorithm::forward_kinematics(&model, &mut data, &[0.0, 0.0]).unwrap();
 /// denavit::algorithm::update_frames(&model, &mut data);
-/// let tip = data.world_from_frame[model.end_effector];
+/// let tip = data.world_from_frame[model.end_effector()];
 /// assert!((tip.trans.x - 2.0).abs() < 1e-12);
 /// ```
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
@@ -41,11 +41,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 #[inline(always)]
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.dof() {
-        let lmi = model.joint_types[i].compose_after(
-            &model.joint_placements[i],
-            &model.joint_axes[i],
-            q[i],
-        );
+        let lmi = model.joints[i].compose_after(&model.joint_placements[i], q[i]);
         data.parent_from_joint[i] = lmi;
         data.world_from_joint[i] = match model.parents[i] {
             Some(p) => data.world_from_joint[p] * lmi,
@@ -73,11 +69,7 @@ pub fn forward_kinematics_support_unchecked(
     }
     for c in (0..data.chain.len()).rev() {
         let i = data.chain[c];
-        let lmi = model.joint_types[i].compose_after(
-            &model.joint_placements[i],
-            &model.joint_axes[i],
-            q[i],
-        );
+        let lmi = model.joints[i].compose_after(&model.joint_placements[i], q[i]);
         data.parent_from_joint[i] = lmi;
         data.world_from_joint[i] = match model.parents[i] {
             Some(p) => data.world_from_joint[p] * lmi,

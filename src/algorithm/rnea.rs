@@ -116,7 +116,7 @@ pub(crate) fn rnea_passes(
     let a_base = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
     // Forward pass: velocities, accelerations, net body forces.
     for i in 0..n {
-        let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
+        let joint = &model.joints[i];
         let parent_from_joint = &data.parent_from_joint[i];
         let qd = v.map_or(0.0, |v| v[i]);
         let qdd = a.map_or(0.0, |a| a[i]);
@@ -124,9 +124,10 @@ pub(crate) fn rnea_passes(
             Some(p) => (data.v[p], data.a[p]),
             None => (Motion::zero(), a_base),
         };
-        let vj = s * qd;
-        let vi = parent_from_joint.act_inv_motion(&v_parent) + vj;
-        let ai = parent_from_joint.act_inv_motion(&a_parent) + s * qdd + vi.cross(&vj);
+        // v_i = X v_parent + S qd,  a_i = X a_parent + S qdd + v_i x (S qd)
+        let vi = joint.add_motion(&parent_from_joint.act_inv_motion(&v_parent), qd);
+        let ai = joint.add_motion(&parent_from_joint.act_inv_motion(&a_parent), qdd)
+            + joint.cross_motion(&vi, qd);
         let inertia = &model.inertias[i];
         let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
         if let Some(fe) = f_ext {
@@ -139,9 +140,8 @@ pub(crate) fn rnea_passes(
     // Backward pass: project on the joint axes (plus the joint's actuator torque), pass the
     // force to the parent.
     for i in (0..n).rev() {
-        let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
         let (qd, qdd) = (v.map_or(0.0, |v| v[i]), a.map_or(0.0, |a| a[i]));
-        data.tau[i] = s.dot(&data.f[i]) + actuator_torque(model, i, qd, qdd);
+        data.tau[i] = model.joints[i].project(&data.f[i]) + actuator_torque(model, i, qd, qdd);
         if let Some(p) = model.parents[i] {
             let f_parent = data.parent_from_joint[i].act_force(&data.f[i]);
             data.f[p] += f_parent;

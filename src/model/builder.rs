@@ -1,6 +1,6 @@
 //! Assembling a [`Model`] joint by joint, with validation at the end.
 
-use super::{Frame, FrameKind, JointType, Mimic, Model, DEFAULT_GRAVITY};
+use super::{Frame, FrameKind, JointType, Mimic, Model, ModelWarning, DEFAULT_GRAVITY};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, SE3};
 use nalgebra::Vector3;
@@ -56,6 +56,7 @@ impl ModelBuilder {
                 mimics: vec![],
                 dh: None,
                 warnings: vec![],
+                joints: vec![],
             },
             end_effector: None,
             frame_names: Default::default(),
@@ -202,9 +203,15 @@ impl ModelBuilder {
         self.end_effector = Some(name.to_string());
     }
 
-    /// Record a note about something accepted but suspicious (see [`Model::warnings`]).
+    /// Record a note about something accepted but suspicious (see [`Model::warnings`]), in
+    /// words ([`ModelWarning::Note`]).
     pub fn warn(&mut self, message: String) {
-        self.model.warnings.push(message);
+        self.add_warning(ModelWarning::Note(message));
+    }
+
+    /// Record a typed warning (see [`Model::warnings`]).
+    pub fn add_warning(&mut self, warning: ModelWarning) {
+        self.model.warnings.push(warning);
     }
 
     /// Attach the DH table the model was made from.
@@ -287,6 +294,6 @@ impl ModelBuilder {
                     .unwrap_or(0)
             }
         };
-        Ok(m)
+        m.sealed()
     }
 }

@@ -378,7 +378,10 @@ impl DhTable {
                 })?;
             let inertia = Inertia::try_new(l.mass, l.com, l.inertia, &format!("link {i}"))?;
             for issue in inertia.physical_issues() {
-                b.warn(format!("link {i} inertia: {issue}"));
+                b.add_warning(super::ModelWarning::InconsistentInertia {
+                    body: format!("link {i} inertia"),
+                    issue,
+                });
             }
             b.add_inertia(j, post.act_inertia(&inertia));
             b.add_frame(&format!("link{i}"), Some(j), post, FrameKind::Link)?;

@@ -1,6 +1,15 @@
 //! One-degree-of-freedom joints: revolute (and URDF continuous) and prismatic.
+//!
+//! [`JointType`] is what a user declares (revolute or prismatic, about or along a unit axis);
+//! [`Joint`] is the kind the model resolves once, when it is built, as Pinocchio's joint types
+//! (`RX`, `RY`, `RZ`, `RevoluteUnaligned`, `PX`, ...): a joint about or along `+-x`, `+-y` or `+-z`
+//! has a motion subspace with one non-zero entry, so `S qdot` sets one number, `S^T f` reads
+//! one, `IA S` is a column and the joint transform mixes two columns of a rotation. The
+//! algorithms call [`Joint`]'s methods and read like the book for every joint; the shortcuts live
+//! here. [`Joint::unaligned`] gives the general kernel for any axis, which the tests compare the
+//! typed ones against.
 
-use crate::spatial::{Motion, SE3};
+use crate::spatial::{Force, InertiaMatrix, Motion, SE3};
 use nalgebra::{Matrix3, Vector3};
 
 /// The type of a 1-DOF joint. The joint moves along or about its unit axis, given in its frame.
@@ -122,6 +131,311 @@ impl JointType {
     }
 }
 
+/// A joint as the algorithms see it: its type and axis resolved once, when the model is built
+/// ([`Joint::new`]). The `f64` of an aligned kind is the axis' sign (`+1.0` or `-1.0`): the axis
+/// is `sign * e_x` etc. An unaligned kind carries its unit axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Joint {
+    /// Revolute about `sign * x`.
+    RevoluteX(f64),
+    /// Revolute about `sign * y`.
+    RevoluteY(f64),
+    /// Revolute about `sign * z`.
+    RevoluteZ(f64),
+    /// Revolute about a general unit axis.
+    RevoluteUnaligned(Vector3<f64>),
+    /// Prismatic along `sign * x`.
+    PrismaticX(f64),
+    /// Prismatic along `sign * y`.
+    PrismaticY(f64),
+    /// Prismatic along `sign * z`.
+    PrismaticZ(f64),
+    /// Prismatic along a general unit axis.
+    PrismaticUnaligned(Vector3<f64>),
+}
+
+/// Dispatch on the joint kind: `$rev::<K>(sign, ..)` / `$pri::<K>(sign, ..)` for the aligned
+/// kinds (K = 0, 1, 2 a compile-time axis index) and `$gen(type, axis, ..)` for the unaligned.
+macro_rules! dispatch {
+    ($self:expr, $rev:ident, $pri:ident, $gen:ident, ($($arg:expr),*)) => {
+        match *$self {
+            Joint::RevoluteX(s) => $rev::<0>(s, $($arg),*),
+            Joint::RevoluteY(s) => $rev::<1>(s, $($arg),*),
+            Joint::RevoluteZ(s) => $rev::<2>(s, $($arg),*),
+            Joint::PrismaticX(s) => $pri::<0>(s, $($arg),*),
+            Joint::PrismaticY(s) => $pri::<1>(s, $($arg),*),
+            Joint::PrismaticZ(s) => $pri::<2>(s, $($arg),*),
+            Joint::RevoluteUnaligned(a) => $gen(JointType::Revolute, &a, $($arg),*),
+            Joint::PrismaticUnaligned(a) => $gen(JointType::Prismatic, &a, $($arg),*),
+        }
+    };
+}
+
+impl Joint {
+    /// The kind of a `joint_type` joint about or along the unit `axis`: aligned when `axis` is
+    /// exactly `+-e_x`, `+-e_y` or `+-e_z`, unaligned otherwise.
+    pub fn new(joint_type: JointType, axis: &Vector3<f64>) -> Joint {
+        match (joint_type, unit_axis(axis)) {
+            (JointType::Revolute, Some((0, s))) => Joint::RevoluteX(s),
+            (JointType::Revolute, Some((1, s))) => Joint::RevoluteY(s),
+            (JointType::Revolute, Some((_, s))) => Joint::RevoluteZ(s),
+            (JointType::Prismatic, Some((0, s))) => Joint::PrismaticX(s),
+            (JointType::Prismatic, Some((1, s))) => Joint::PrismaticY(s),
+            (JointType::Prismatic, Some((_, s))) => Joint::PrismaticZ(s),
+            _ => Joint::unaligned(joint_type, axis),
+        }
+    }
+
+    /// The general (unaligned) kind for any axis, even a coordinate one: the reference the typed
+    /// kernels are tested against.
+    pub fn unaligned(joint_type: JointType, axis: &Vector3<f64>) -> Joint {
+        match joint_type {
+            JointType::Revolute => Joint::RevoluteUnaligned(*axis),
+            JointType::Prismatic => Joint::PrismaticUnaligned(*axis),
+        }
+    }
+
+    /// Revolute or prismatic.
+    #[inline]
+    pub fn joint_type(&self) -> JointType {
+        match self {
+            Joint::RevoluteX(_)
+            | Joint::RevoluteY(_)
+            | Joint::RevoluteZ(_)
+            | Joint::RevoluteUnaligned(_) => JointType::Revolute,
+            _ => JointType::Prismatic,
+        }
+    }
+
+    /// The unit axis in the joint's frame.
+    #[inline]
+    pub fn axis(&self) -> Vector3<f64> {
+        let e = |k: usize, s: f64| {
+            let mut a = Vector3::zeros();
+            a[k] = s;
+            a
+        };
+        match *self {
+            Joint::RevoluteX(s) | Joint::PrismaticX(s) => e(0, s),
+            Joint::RevoluteY(s) | Joint::PrismaticY(s) => e(1, s),
+            Joint::RevoluteZ(s) | Joint::PrismaticZ(s) => e(2, s),
+            Joint::RevoluteUnaligned(a) | Joint::PrismaticUnaligned(a) => a,
+        }
+    }
+
+    /// Whether the axis is a signed coordinate axis (the typed kernels apply).
+    #[inline]
+    pub fn is_aligned(&self) -> bool {
+        !matches!(
+            self,
+            Joint::RevoluteUnaligned(_) | Joint::PrismaticUnaligned(_)
+        )
+    }
+
+    /// `joint_from_child` for joint value `q`: the motion the joint adds.
+    #[inline]
+    pub fn transform(&self, q: f64) -> SE3 {
+        self.joint_type().transform(&self.axis(), q)
+    }
+
+    /// `placement * transform(q)` without forming the joint transform: an aligned revolute joint
+    /// mixes two columns of the placement's rotation (12 multiplications instead of 27 + 36), an
+    /// aligned prismatic joint adds one scaled column.
+    #[inline(always)]
+    pub fn compose_after(&self, placement: &SE3, q: f64) -> SE3 {
+        #[inline(always)]
+        fn rev<const K: usize>(sign: f64, x: &SE3, q: f64) -> SE3 {
+            let (s, c) = sin_cos(q);
+            let s = sign * s;
+            // columns (a, b) of R mix as R Rk(q): x -> (1, 2), y -> (2, 0), z -> (0, 1)
+            let (ia, ib) = ((K + 1) % 3, (K + 2) % 3);
+            let r = &x.rot;
+            let ca = r.column(ia).into_owned();
+            let cb = r.column(ib).into_owned();
+            let mut rot = *r;
+            rot.set_column(ia, &(ca * c + cb * s));
+            rot.set_column(ib, &(cb * c - ca * s));
+            SE3 {
+                rot,
+                trans: x.trans,
+            }
+        }
+        #[inline(always)]
+        fn pri<const K: usize>(sign: f64, x: &SE3, q: f64) -> SE3 {
+            SE3 {
+                rot: x.rot,
+                trans: x.trans + x.rot.column(K) * (sign * q),
+            }
+        }
+        #[inline(always)]
+        fn gen(t: JointType, a: &Vector3<f64>, x: &SE3, q: f64) -> SE3 {
+            match t {
+                JointType::Revolute => SE3 {
+                    rot: x.rot * axis_angle(a, q),
+                    trans: x.trans,
+                },
+                JointType::Prismatic => SE3 {
+                    rot: x.rot,
+                    trans: x.trans + x.rot * (a * q),
+                },
+            }
+        }
+        dispatch!(self, rev, pri, gen, (placement, q))
+    }
+
+    /// The motion subspace `S` (the joint's twist per unit velocity, in its frame).
+    #[inline(always)]
+    pub fn motion_subspace(&self) -> Motion {
+        self.motion(1.0)
+    }
+
+    /// `S x`: the joint's twist at velocity `x` (or its acceleration term at `x = qddot`).
+    #[inline(always)]
+    pub fn motion(&self, x: f64) -> Motion {
+        self.add_motion(&Motion::zero(), x)
+    }
+
+    /// `m + S x`, touching one entry of `m` for an aligned joint.
+    #[inline(always)]
+    pub fn add_motion(&self, m: &Motion, x: f64) -> Motion {
+        #[inline(always)]
+        fn rev<const K: usize>(sign: f64, m: &Motion, x: f64) -> Motion {
+            let mut m = *m;
+            m.angular[K] += sign * x;
+            m
+        }
+        #[inline(always)]
+        fn pri<const K: usize>(sign: f64, m: &Motion, x: f64) -> Motion {
+            let mut m = *m;
+            m.linear[K] += sign * x;
+            m
+        }
+        #[inline(always)]
+        fn gen(t: JointType, a: &Vector3<f64>, m: &Motion, x: f64) -> Motion {
+            let mut m = *m;
+            match t {
+                JointType::Revolute => m.angular += a * x,
+                JointType::Prismatic => m.linear += a * x,
+            }
+            m
+        }
+        dispatch!(self, rev, pri, gen, (m, x))
+    }
+
+    /// `S^T f`: the joint-space component of a force (one entry for an aligned joint).
+    #[inline(always)]
+    pub fn project(&self, f: &Force) -> f64 {
+        #[inline(always)]
+        fn rev<const K: usize>(sign: f64, f: &Force) -> f64 {
+            sign * f.angular[K]
+        }
+        #[inline(always)]
+        fn pri<const K: usize>(sign: f64, f: &Force) -> f64 {
+            sign * f.linear[K]
+        }
+        #[inline(always)]
+        fn gen(t: JointType, a: &Vector3<f64>, f: &Force) -> f64 {
+            match t {
+                JointType::Revolute => a.dot(&f.angular),
+                JointType::Prismatic => a.dot(&f.linear),
+            }
+        }
+        dispatch!(self, rev, pri, gen, (f))
+    }
+
+    /// `v x (S x)`: the velocity-product term of a body moving at `v` whose joint moves at `x`
+    /// (two multiplications per non-zero entry for an aligned joint).
+    #[inline(always)]
+    pub fn cross_motion(&self, v: &Motion, x: f64) -> Motion {
+        // a x (s e_K) = s (a_{K+2} e_{K+1} - a_{K+1} e_{K+2})
+        #[inline(always)]
+        fn cross_e<const K: usize>(a: &Vector3<f64>, s: f64) -> Vector3<f64> {
+            let (i1, i2) = ((K + 1) % 3, (K + 2) % 3);
+            let mut out = Vector3::zeros();
+            out[i1] = s * a[i2];
+            out[i2] = -s * a[i1];
+            out
+        }
+        #[inline(always)]
+        fn rev<const K: usize>(sign: f64, v: &Motion, x: f64) -> Motion {
+            let s = sign * x;
+            Motion {
+                linear: cross_e::<K>(&v.linear, s),
+                angular: cross_e::<K>(&v.angular, s),
+            }
+        }
+        #[inline(always)]
+        fn pri<const K: usize>(sign: f64, v: &Motion, x: f64) -> Motion {
+            Motion {
+                linear: cross_e::<K>(&v.angular, sign * x),
+                angular: Vector3::zeros(),
+            }
+        }
+        #[inline(always)]
+        fn gen(t: JointType, a: &Vector3<f64>, v: &Motion, x: f64) -> Motion {
+            v.cross(&t.motion_subspace(a)) * x
+        }
+        dispatch!(self, rev, pri, gen, (v, x))
+    }
+
+    /// `IA S`: the force a unit joint velocity meets through the inertia `ia` (a signed column
+    /// for an aligned joint).
+    #[inline(always)]
+    pub fn inertia_times(&self, ia: &InertiaMatrix) -> Force {
+        #[inline(always)]
+        fn rev<const K: usize>(sign: f64, ia: &InertiaMatrix) -> Force {
+            Force {
+                linear: ia.b.column(K) * sign,
+                angular: ia.c.column(K) * sign,
+            }
+        }
+        #[inline(always)]
+        fn pri<const K: usize>(sign: f64, ia: &InertiaMatrix) -> Force {
+            Force {
+                linear: ia.a.column(K) * sign,
+                angular: ia.b.row(K).transpose() * sign,
+            }
+        }
+        #[inline(always)]
+        fn gen(t: JointType, a: &Vector3<f64>, ia: &InertiaMatrix) -> Force {
+            ia.mul_motion(&t.motion_subspace(a))
+        }
+        dispatch!(self, rev, pri, gen, (ia))
+    }
+
+    /// The joint's axis direction in the axes of `rot` (`rot * axis`: a signed column for an
+    /// aligned joint).
+    #[inline(always)]
+    pub fn direction_in(&self, rot: &Matrix3<f64>) -> Vector3<f64> {
+        #[inline(always)]
+        fn col<const K: usize>(sign: f64, rot: &Matrix3<f64>) -> Vector3<f64> {
+            rot.column(K) * sign
+        }
+        #[inline(always)]
+        fn gen(_: JointType, a: &Vector3<f64>, rot: &Matrix3<f64>) -> Vector3<f64> {
+            rot * a
+        }
+        dispatch!(self, col, col, gen, (rot))
+    }
+
+    /// The motion subspace expressed by `x = a_from_joint`: `x.act_motion(S)` without the
+    /// products by zeros (`[p x w; w]` for a revolute joint, `[R a; 0]` for a prismatic one).
+    #[inline(always)]
+    pub fn subspace_in(&self, x: &SE3) -> Motion {
+        let dir = self.direction_in(&x.rot);
+        match self.joint_type() {
+            JointType::Revolute => Motion {
+                linear: x.trans.cross(&dir),
+                angular: dir,
+            },
+            JointType::Prismatic => Motion {
+                linear: dir,
+                angular: Vector3::zeros(),
+            },
+        }
+    }
+}
+
 /// `(sin q, cos q)` in one libm call where glibc offers `sincos` (Rust's `f64::sin_cos` makes
 /// two calls, `sin` and `cos`: about 6% of a Talos CRBA under perf), else `f64::sin_cos`.
 #[inline]
@@ -226,6 +540,63 @@ mod tests {
                     let fast = jt.compose_after(&placement, a, q);
                     let slow = placement * jt.transform(a, q);
                     assert!(fast.approx_eq(&slow, 1e-14), "{jt:?} about {a:?} at {q}");
+                }
+            }
+        }
+    }
+
+    /// Every typed method equals the general (unaligned) kernel and the dense definition, for
+    /// every signed coordinate axis and a general one, both joint types.
+    #[test]
+    fn typed_joint_methods_equal_the_unaligned_ones() {
+        let x = SE3::from_rpy_xyz([0.3, -0.7, 1.1], [0.1, -0.2, 0.3]);
+        let v = Motion::new(Vector3::new(0.3, -1.2, 0.7), Vector3::new(-0.4, 0.9, 1.6));
+        let f = Force::new(Vector3::new(1.5, -0.2, 0.8), Vector3::new(0.6, 1.1, -2.3));
+        let si = crate::spatial::Inertia::new(
+            2.0,
+            Vector3::new(0.1, -0.3, 0.2),
+            Matrix3::new(0.5, 0.01, -0.02, 0.01, 0.4, 0.03, -0.02, 0.03, 0.3),
+        );
+        let ia = InertiaMatrix::from_inertia(&si.about_origin());
+        let axes = [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+            Vector3::new(0.48, -0.6, 0.64),
+        ];
+        let close = |a: nalgebra::Vector6<f64>, b: nalgebra::Vector6<f64>| (a - b).amax() < 1e-14;
+        for jt in [JointType::Revolute, JointType::Prismatic] {
+            for (k, a) in axes.iter().enumerate() {
+                let typed = Joint::new(jt, a);
+                let gen = Joint::unaligned(jt, a);
+                assert_eq!(typed.is_aligned(), k < 6, "{typed:?}");
+                assert!(!gen.is_aligned());
+                assert_eq!(typed.joint_type(), jt);
+                assert_eq!(typed.axis(), *a);
+                let s = jt.motion_subspace(a);
+                for j in [typed, gen] {
+                    for q in [-2.1, 0.0, 0.4, 3.0] {
+                        let want = x * jt.transform(a, q);
+                        assert!(j.compose_after(&x, q).approx_eq(&want, 1e-14), "{j:?} {q}");
+                        assert!(j.transform(q).approx_eq(&jt.transform(a, q), 1e-14));
+                        assert!(close(j.motion(q).to_vector(), (s * q).to_vector()));
+                        assert!(close(
+                            j.add_motion(&v, q).to_vector(),
+                            (v + s * q).to_vector()
+                        ));
+                        let want = v.cross(&(s * q)).to_vector();
+                        assert!(close(j.cross_motion(&v, q).to_vector(), want), "{j:?}");
+                    }
+                    assert!((j.project(&f) - s.dot(&f)).abs() < 1e-14);
+                    let want = ia.to_matrix() * s.to_vector();
+                    assert!(close(j.inertia_times(&ia).to_vector(), want), "{j:?}");
+                    assert!((j.direction_in(&x.rot) - x.rot * a).amax() < 1e-15);
+                    let want = x.act_motion(&s).to_vector();
+                    assert!(close(j.subspace_in(&x).to_vector(), want));
+                    assert!(close(j.motion_subspace().to_vector(), s.to_vector()));
                 }
             }
         }

@@ -23,10 +23,11 @@ mod urdf_scan;
 mod builder;
 mod joint;
 mod serial;
+mod warning;
 
 pub use builder::ModelBuilder;
-pub(crate) use joint::rotate_axis;
-pub use joint::JointType;
+pub use joint::{Joint, JointType};
+pub use warning::ModelWarning;
 
 use crate::error::{close_matches, Error, Result};
 use crate::spatial::{Inertia, SE3};
@@ -73,8 +74,78 @@ pub struct Mimic {
 }
 
 /// An immutable kinematic tree with inertias. See the module docs for the layout.
+///
+/// Its fields are read through methods of the same name (`model.parents()`, ...); a model is
+/// only made by [`ModelBuilder::build`] (which DH tables and URDFs go through),
+/// [`Model::from_parts`] and [`Model::from_bytes`], each of which checks every invariant the
+/// algorithms rely on ([`Model::validate`]) and resolves the typed [`Joint`]s. The setters
+/// (`set_gravity`, `set_armature`, ...) keep them.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "ModelParts")]
 pub struct Model {
+    /// The robot's name.
+    pub(crate) name: String,
+    /// Joint names (n), in configuration order.
+    pub(crate) joint_names: Vec<String>,
+    /// Joint types (n).
+    pub(crate) joint_types: Vec<JointType>,
+    /// Joint axes (n), unit vectors in the joint's own frame.
+    pub(crate) joint_axes: Vec<Vector3<f64>>,
+    /// Parent joint of each joint (n); `None` for joints attached to the world. `parents[i] < i`.
+    pub(crate) parents: Vec<Option<usize>>,
+    /// `parent_from_joint` at `q = 0` (n): the joint frame in its parent joint's frame (or world).
+    pub(crate) joint_placements: Vec<SE3>,
+    /// Inertia of the body moved by each joint (n), in that joint's frame, welded links merged.
+    pub(crate) inertias: Vec<Inertia>,
+    /// Lower position limits (n), rad or m; `-inf` when unlimited.
+    pub(crate) lower_limits: Vec<f64>,
+    /// Upper position limits (n), rad or m; `+inf` when unlimited.
+    pub(crate) upper_limits: Vec<f64>,
+    /// Velocity limits (n), rad/s or m/s; `+inf` when unknown.
+    pub(crate) velocity_limits: Vec<f64>,
+    /// Effort limits (n), N m or N; `+inf` when unknown.
+    pub(crate) effort_limits: Vec<f64>,
+    /// Armature (n), kg m^2 or kg: the rotor inertia reflected through the gearbox,
+    /// `Jm G^2`, added to `D_ii` (as Pinocchio's `model.armature`). Zero by default.
+    /// See [`crate::algorithm::actuator`].
+    pub(crate) armature: Vec<f64>,
+    /// Viscous friction (n), N m s/rad or N s/m, link side (`B G^2` of a motor-side `B`):
+    /// inverse dynamics adds `viscous_friction[i] * qdot[i]`. Zero by default.
+    pub(crate) viscous_friction: Vec<f64>,
+    /// Coulomb friction (n) as `[tau_plus, tau_minus]`, N m or N, link side (`|G| (Tc+, Tc-)`):
+    /// inverse dynamics adds `tau_plus` when `qdot[i] > 0`, `tau_minus` (<= 0) when
+    /// `qdot[i] < 0` and nothing at `qdot[i] = 0` (no stiction). Zero by default.
+    pub(crate) coulomb_friction: Vec<[f64; 2]>,
+    /// Children of each joint (n).
+    #[serde(skip)]
+    pub(crate) children: Vec<Vec<usize>>,
+    /// The named frames.
+    pub(crate) frames: Vec<Frame>,
+    /// Index into `frames` of the default end effector.
+    pub(crate) end_effector: usize,
+    /// Gravity acceleration in world axes, m/s^2. Default `[0, 0, -9.81]`.
+    pub(crate) gravity: Vector3<f64>,
+    /// Inertia of links welded to the world (world frame). Not part of the dynamics.
+    pub(crate) world_inertia: Inertia,
+    /// Mimic relations from a URDF (loaded as independent joints).
+    pub(crate) mimics: Vec<Mimic>,
+    /// The DH table the model came from, if any.
+    pub(crate) dh: Option<dh::DhTable>,
+    /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
+    pub(crate) warnings: Vec<ModelWarning>,
+    /// The joints as the algorithms see them (n): `joint_types` and `joint_axes` resolved into
+    /// typed kinds once, when the model is made ([`Joint::new`]).
+    #[serde(skip)]
+    pub(crate) joints: Vec<Joint>,
+}
+
+/// Everything a [`Model`] is made of, as plain public fields, unchecked: what
+/// [`Model::from_parts`] validates into a model and [`Model::into_parts`] gives back (to edit a
+/// model in ways its setters do not offer). Same meaning and sizes as the [`Model`] accessors of
+/// the same names; the children of each joint and the typed joints are derived from `parents`,
+/// `joint_types` and `joint_axes`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ModelParts {
     /// The robot's name.
     pub name: String,
     /// Joint names (n), in configuration order.
@@ -108,8 +179,6 @@ pub struct Model {
     /// inverse dynamics adds `tau_plus` when `qdot[i] > 0`, `tau_minus` (<= 0) when
     /// `qdot[i] < 0` and nothing at `qdot[i] = 0` (no stiction). Zero by default.
     pub coulomb_friction: Vec<[f64; 2]>,
-    /// Children of each joint (n).
-    pub children: Vec<Vec<usize>>,
     /// The named frames.
     pub frames: Vec<Frame>,
     /// Index into `frames` of the default end effector.
@@ -123,7 +192,276 @@ pub struct Model {
     /// The DH table the model came from, if any.
     pub dh: Option<dh::DhTable>,
     /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
-    pub warnings: Vec<String>,
+    pub warnings: Vec<ModelWarning>,
+}
+
+impl TryFrom<ModelParts> for Model {
+    type Error = Error;
+    fn try_from(p: ModelParts) -> Result<Model> {
+        Model::from_parts(p)
+    }
+}
+
+impl Model {
+    /// A model from its parts, checked with [`Model::validate`] (the validated constructor: the
+    /// same door as [`ModelBuilder::build`] and [`Model::from_bytes`]). Refused with
+    /// [`Error::SizeMismatch`] or [`Error::InvalidParameter`] naming what is inconsistent.
+    ///
+    /// # Example
+    /// ```
+    /// let m = denavit::models::puma560().unwrap();
+    /// let mut parts = m.clone().into_parts();
+    /// parts.lower_limits[0] = f64::NEG_INFINITY;
+    /// let unlimited = denavit::Model::from_parts(parts).unwrap();
+    /// assert_eq!(unlimited.lower_limits()[0], f64::NEG_INFINITY);
+    /// let mut parts = m.into_parts();
+    /// parts.parents[0] = Some(3); // not an earlier joint
+    /// assert!(denavit::Model::from_parts(parts).is_err());
+    /// ```
+    pub fn from_parts(p: ModelParts) -> Result<Model> {
+        let n = p.joint_names.len();
+        let mut children = Vec::new();
+        children
+            .try_reserve_exact(n)
+            .map_err(|_| Error::InvalidParameter {
+                what: "model size".into(),
+                message: format!("{n} joints cannot be allocated"),
+            })?;
+        children.resize(n, Vec::new());
+        for (i, parent) in p.parents.iter().enumerate() {
+            if let Some(j) = *parent {
+                if j < i && i < n {
+                    children[j].push(i);
+                }
+            }
+        }
+        let m = Model {
+            name: p.name,
+            joint_names: p.joint_names,
+            joint_types: p.joint_types,
+            joint_axes: p.joint_axes,
+            parents: p.parents,
+            joint_placements: p.joint_placements,
+            inertias: p.inertias,
+            lower_limits: p.lower_limits,
+            upper_limits: p.upper_limits,
+            velocity_limits: p.velocity_limits,
+            effort_limits: p.effort_limits,
+            armature: p.armature,
+            viscous_friction: p.viscous_friction,
+            coulomb_friction: p.coulomb_friction,
+            children,
+            frames: p.frames,
+            end_effector: p.end_effector,
+            gravity: p.gravity,
+            world_inertia: p.world_inertia,
+            mimics: p.mimics,
+            dh: p.dh,
+            warnings: p.warnings,
+            joints: Vec::new(),
+        };
+        m.sealed()
+    }
+
+    /// The model's parts (see [`ModelParts`]); [`Model::from_parts`] makes it again.
+    pub fn into_parts(self) -> ModelParts {
+        ModelParts {
+            name: self.name,
+            joint_names: self.joint_names,
+            joint_types: self.joint_types,
+            joint_axes: self.joint_axes,
+            parents: self.parents,
+            joint_placements: self.joint_placements,
+            inertias: self.inertias,
+            lower_limits: self.lower_limits,
+            upper_limits: self.upper_limits,
+            velocity_limits: self.velocity_limits,
+            effort_limits: self.effort_limits,
+            armature: self.armature,
+            viscous_friction: self.viscous_friction,
+            coulomb_friction: self.coulomb_friction,
+            frames: self.frames,
+            end_effector: self.end_effector,
+            gravity: self.gravity,
+            world_inertia: self.world_inertia,
+            mimics: self.mimics,
+            dh: self.dh,
+            warnings: self.warnings,
+        }
+    }
+
+    /// The one door every model goes through: check the invariants ([`Model::validate`]), then
+    /// resolve the typed joints.
+    pub(crate) fn sealed(mut self) -> Result<Model> {
+        self.joints.clear();
+        self.validate()?;
+        self.joints = self
+            .joint_types
+            .iter()
+            .zip(&self.joint_axes)
+            .map(|(t, a)| Joint::new(*t, a))
+            .collect();
+        Ok(self)
+    }
+
+    /// The same model with every joint on the general (unaligned) kernels, whatever its axes:
+    /// the reference the typed kernels are tested and measured against.
+    #[doc(hidden)]
+    pub fn with_unaligned_joints(&self) -> Model {
+        let mut m = self.clone();
+        for (j, (t, a)) in m
+            .joints
+            .iter_mut()
+            .zip(self.joint_types.iter().zip(&self.joint_axes))
+        {
+            *j = Joint::unaligned(*t, a);
+        }
+        m
+    }
+
+    /// The robot's name.
+    #[inline]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Joint names (n), in configuration order.
+    #[inline]
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// Joint types (n).
+    #[inline]
+    pub fn joint_types(&self) -> &[JointType] {
+        &self.joint_types
+    }
+
+    /// Joint axes (n), unit vectors in the joint's own frame.
+    #[inline]
+    pub fn joint_axes(&self) -> &[Vector3<f64>] {
+        &self.joint_axes
+    }
+
+    /// Parent joint of each joint (n); `None` for joints attached to the world. `parents[i] < i`.
+    #[inline]
+    pub fn parents(&self) -> &[Option<usize>] {
+        &self.parents
+    }
+
+    /// `parent_from_joint` at `q = 0` (n): the joint frame in its parent joint's frame (or world).
+    #[inline]
+    pub fn joint_placements(&self) -> &[SE3] {
+        &self.joint_placements
+    }
+
+    /// Inertia of the body moved by each joint (n), in that joint's frame, welded links merged.
+    #[inline]
+    pub fn inertias(&self) -> &[Inertia] {
+        &self.inertias
+    }
+
+    /// Lower position limits (n), rad or m; `-inf` when unlimited.
+    #[inline]
+    pub fn lower_limits(&self) -> &[f64] {
+        &self.lower_limits
+    }
+
+    /// Upper position limits (n), rad or m; `+inf` when unlimited.
+    #[inline]
+    pub fn upper_limits(&self) -> &[f64] {
+        &self.upper_limits
+    }
+
+    /// Velocity limits (n), rad/s or m/s; `+inf` when unknown.
+    #[inline]
+    pub fn velocity_limits(&self) -> &[f64] {
+        &self.velocity_limits
+    }
+
+    /// Effort limits (n), N m or N; `+inf` when unknown.
+    #[inline]
+    pub fn effort_limits(&self) -> &[f64] {
+        &self.effort_limits
+    }
+
+    /// Armature (n), kg m^2 or kg: the rotor inertia reflected through the gearbox,
+    /// `Jm G^2`, added to `D_ii` (as Pinocchio's `model.armature`). Zero by default.
+    /// See [`crate::algorithm::actuator`].
+    #[inline]
+    pub fn armature(&self) -> &[f64] {
+        &self.armature
+    }
+
+    /// Viscous friction (n), N m s/rad or N s/m, link side (`B G^2` of a motor-side `B`):
+    /// inverse dynamics adds `viscous_friction[i] * qdot[i]`. Zero by default.
+    #[inline]
+    pub fn viscous_friction(&self) -> &[f64] {
+        &self.viscous_friction
+    }
+
+    /// Coulomb friction (n) as `[tau_plus, tau_minus]`, N m or N, link side (`|G| (Tc+, Tc-)`):
+    /// inverse dynamics adds `tau_plus` when `qdot[i] > 0`, `tau_minus` (<= 0) when
+    /// `qdot[i] < 0` and nothing at `qdot[i] = 0` (no stiction). Zero by default.
+    #[inline]
+    pub fn coulomb_friction(&self) -> &[[f64; 2]] {
+        &self.coulomb_friction
+    }
+
+    /// Children of each joint (n).
+    #[inline]
+    pub fn children(&self) -> &[Vec<usize>] {
+        &self.children
+    }
+
+    /// The named frames.
+    #[inline]
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// Index into `frames` of the default end effector.
+    #[inline]
+    pub fn end_effector(&self) -> usize {
+        self.end_effector
+    }
+
+    /// Gravity acceleration in world axes, m/s^2. Default `[0, 0, -9.81]`.
+    #[inline]
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// Inertia of links welded to the world (world frame). Not part of the dynamics.
+    #[inline]
+    pub fn world_inertia(&self) -> &Inertia {
+        &self.world_inertia
+    }
+
+    /// Mimic relations from a URDF (loaded as independent joints).
+    #[inline]
+    pub fn mimics(&self) -> &[Mimic] {
+        &self.mimics
+    }
+
+    /// The DH table the model came from, if any.
+    #[inline]
+    pub fn dh(&self) -> Option<&dh::DhTable> {
+        self.dh.as_ref()
+    }
+
+    /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
+    #[inline]
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
+    }
+
+    /// The typed joints (n), in configuration order: each joint's type and axis resolved once,
+    /// when the model was made (see [`Joint`]).
+    #[inline]
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
 }
 
 /// Largest armature or friction coefficient accepted (larger finite numbers are surely a unit

@@ -9,13 +9,14 @@
 //! disagree (the unchecked algorithm kernels index by them) or that is not physical (placements
 //! that are not rotations, moving inertias that are not positive semi-definite), whoever made it.
 
-use super::Model;
+use super::{Model, ModelParts};
 use crate::error::{Error, Result};
 
 const MAGIC: &[u8; 4] = b"DNVT";
 /// Bump when `Model` (or anything in it) changes shape; old bytes are then refused by name.
-/// Version 2 added the checksum and the actuator fields (armature, friction).
-const VERSION: u8 = 2;
+/// Version 2 added the checksum and the actuator fields (armature, friction); version 3 encodes
+/// [`ModelParts`] (no `children`, derived from `parents`) with typed warnings.
+const VERSION: u8 = 3;
 
 /// CRC-32 (IEEE 802.3 polynomial, reflected; the checksum of zip, PNG and Ethernet).
 fn crc32(bytes: &[u8]) -> u32 {
@@ -33,6 +34,15 @@ fn bad(message: impl Into<String>) -> Error {
     Error::InvalidParameter {
         what: "model bytes".into(),
         message: message.into(),
+    }
+}
+
+impl ModelParts {
+    /// The parts as the bytes of a model, unchecked: [`Model::from_bytes`] validates them (so
+    /// the bytes of inconsistent parts are refused there).
+    pub fn to_bytes(&self) -> Result<Vec<u8>> {
+        let body = postcard::to_allocvec(self).map_err(|e| bad(format!("cannot encode: {e}")))?;
+        Ok(Model::bytes_from_body(&body))
     }
 }
 
@@ -86,13 +96,13 @@ impl Model {
                         "checksum mismatch: the bytes were damaged or changed after to_bytes",
                     ));
                 }
-                let (m, tail): (Model, &[u8]) =
+                let (parts, tail): (ModelParts, &[u8]) =
                     postcard::take_from_bytes(body).map_err(|e| bad(format!("corrupt: {e}")))?;
                 if !tail.is_empty() {
                     return Err(bad(format!("{} trailing bytes", tail.len())));
                 }
-                m.validate()?;
-                Ok(m)
+                // the same door as every model: validate, then resolve the typed joints
+                Model::from_parts(parts)
             }
             Some((v, _)) => Err(bad(format!(
                 "format version {v}, this denavit reads version {VERSION} (bytes from another denavit release: rebuild the model from its URDF or DH table)"

@@ -25,7 +25,7 @@
 //! order the document lists them. A revolute or prismatic joint whose `<limit>` gives
 //! `lower == upper == 0` (what an omitted `lower`/`upper` reads as) is treated as unlimited.
 
-use super::{FrameKind, JointType, Mimic, Model, ModelBuilder};
+use super::{FrameKind, JointType, Mimic, Model, ModelBuilder, ModelWarning};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, SE3};
 use nalgebra::{Matrix3, Vector3};
@@ -203,7 +203,10 @@ fn link_inertia(l: &urdf_rs::Link, options: UrdfOptions, b: &mut ModelBuilder) -
     }
     .map_err(|e| urdf_err(&el, e.to_string()))?;
     for issue in local.physical_issues() {
-        b.warn(format!("{el}: {issue}"));
+        b.add_warning(ModelWarning::InconsistentInertia {
+            body: el.to_string(),
+            issue,
+        });
     }
     Ok(o.act_inertia(&local))
 }
@@ -349,11 +352,11 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                     }
                     let norm = axis.norm();
                     if (norm - 1.0).abs() > 1e-9 {
-                        b.warn(format!(
-                            "{el}: axis {:?} is not a unit vector (norm {norm}); normalised to {:?}",
-                            j.axis.xyz.0,
-                            (axis / norm).as_slice()
-                        ));
+                        b.add_warning(ModelWarning::AxisNormalised {
+                            element: el.to_string(),
+                            axis: j.axis.xyz.0,
+                            norm,
+                        });
                     }
                     let jt = if *t == urdf_rs::JointType::Prismatic {
                         JointType::Prismatic
@@ -449,10 +452,11 @@ pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
                 else {
                     // A fixed joint cannot follow or be followed: nothing moves, so the relation
                     // is void (Talos' grippers do this). Accepted with a note.
-                    b.warn(format!(
-                        "{el}: ignored, joint '{}' or '{}' is fixed",
-                        j.name, m.joint
-                    ));
+                    b.add_warning(ModelWarning::MimicIgnored {
+                        element: el.to_string(),
+                        joint: j.name.clone(),
+                        mimicked: m.joint.clone(),
+                    });
                     continue;
                 };
                 let multiplier = m.multiplier.unwrap_or(1.0);

@@ -170,7 +170,10 @@ impl PyRobot {
                 })
                 .collect();
             d.set_item("mimics", mimics)?;
-            d.set_item("warnings", &m.warnings)?;
+            d.set_item(
+                "warnings",
+                m.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+            )?;
             d.set_item("armature", convert::array(py, &[n], m.armature.clone())?)?;
             d.set_item(
                 "viscous_friction",

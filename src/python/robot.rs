@@ -531,7 +531,14 @@ impl PyRobot {
     /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
     #[getter]
     fn warnings(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.model().warnings.clone()))
+        guard(|| {
+            Ok(self
+                .model()
+                .warnings
+                .iter()
+                .map(|w| w.to_string())
+                .collect())
+        })
     }
 
     /// A built-in robot by name (see `denavit.models`).

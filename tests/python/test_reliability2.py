@@ -295,7 +295,7 @@ def test_empty_joint_ranges_are_refused(limits):
 
 def test_model_bytes_have_a_checksum_every_single_bit_flip_is_refused():
     data = dv.models.puma560().to_bytes()
-    assert data[:4] == b"DNVT" and data[4] == 2
+    assert data[:4] == b"DNVT" and data[4] == 3
     rng = np.random.default_rng(0)
     for bit in rng.choice(len(data) * 8, size=300, replace=False):
         bad = bytearray(data)

@@ -1,0 +1,440 @@
+//! The typed joints ([`denavit::model::Joint`], resolved when a model is built) against the
+//! general kernel: every algorithm that reads the joints gives the same numbers, to 1e-14
+//! relative, on a model and on the same model forced onto the unaligned path
+//! ([`Model::with_unaligned_joints`]): random trees mixing aligned and general axes, the built-in
+//! DH robots, the URDF fixtures and, when example-robot-data is installed, UR5, Panda and Talos.
+//! Also: the builder resolves the kinds, and the model keeps its invariants by construction.
+
+use denavit::algorithm::{self, jacobian::Reference};
+use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder, ModelWarning};
+use denavit::{models, Data, Force, Inertia, Model, SE3};
+use nalgebra::{DMatrix, Matrix3, Matrix6xX, Rotation3, Unit, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+
+fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let n = v.norm();
+        if n > 0.1 && n < 1.0 {
+            return v / n;
+        }
+    }
+}
+
+/// An axis that is a signed coordinate axis two times in three, a general one otherwise.
+fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    let k = rng.random_range(0..9);
+    if k < 6 {
+        let mut a = Vector3::zeros();
+        a[k % 3] = if k < 3 { 1.0 } else { -1.0 };
+        a
+    } else {
+        rand_unit(rng)
+    }
+}
+
+/// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
+/// frames and gravity.
+fn random_tree(seed: u64, n: usize) -> Model {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut b = ModelBuilder::new("random_tree");
+    for i in 0..n {
+        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.15 {
+            None
+        } else if rng.random_range(0.0..1.0) < 0.6 {
+            Some(i - 1)
+        } else {
+            Some(rng.random_range(0..i))
+        };
+        let rot = Rotation3::from_axis_angle(
+            &Unit::new_normalize(rand_unit(&mut rng)),
+            rng.random_range(-3.0..3.0),
+        );
+        let placement = SE3::new(
+            *rot.matrix(),
+            Vector3::new(
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+            ),
+        );
+        let jt = if rng.random_range(0.0..1.0) < 0.3 {
+            JointType::Prismatic
+        } else {
+            JointType::Revolute
+        };
+        let j = b
+            .add_joint(
+                &format!("j{i}"),
+                parent,
+                placement,
+                jt,
+                rand_axis(&mut rng),
+                None,
+            )
+            .unwrap();
+        let l = Vector3::new(
+            rng.random_range(0.1..1.0),
+            rng.random_range(0.1..1.0),
+            rng.random_range(0.1..1.0),
+        );
+        let mass = rng.random_range(0.5..3.0);
+        let ic = Matrix3::from_diagonal(&Vector3::new(
+            mass * (l.y * l.y + l.z * l.z) / 12.0,
+            mass * (l.x * l.x + l.z * l.z) / 12.0,
+            mass * (l.x * l.x + l.y * l.y) / 12.0,
+        ));
+        let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(&mut rng)), 0.7);
+        let com = Vector3::new(
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+        );
+        b.add_inertia(j, Inertia::new(mass, com, r * ic * r.transpose()));
+        let tool = SE3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, -0.3));
+        b.add_frame(&format!("l{i}"), Some(j), tool, FrameKind::Link)
+            .unwrap();
+    }
+    let mut m = b.build().unwrap();
+    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
+    m
+}
+
+fn robots_dir() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
+        return Some(PathBuf::from(d));
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    for venv in [root.join(".venv"), PathBuf::from("/work/venv")] {
+        let Ok(rd) = std::fs::read_dir(venv.join("lib")) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e
+                .path()
+                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
+            if p.is_dir() {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// The models compared: random trees, the DH library, the URDF fixtures and (when found) the
+/// example-robot-data URDFs.
+fn models_under_test() -> Vec<Model> {
+    let mut v = vec![
+        models::ur5().unwrap(),
+        models::puma560().unwrap(),
+        models::stanford().unwrap(),
+        models::planar_2r(0.7, 0.5, 1.3, 0.8).unwrap(),
+    ];
+    for (seed, n) in [(1, 4), (2, 9), (3, 15), (4, 24), (5, 40)] {
+        v.push(random_tree(seed, n));
+    }
+    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
+    v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
+    match robots_dir() {
+        Some(d) => {
+            for rel in [
+                "ur_description/urdf/ur5_robot.urdf",
+                "panda_description/urdf/panda.urdf",
+                "talos_data/robots/talos_reduced.urdf",
+            ] {
+                if let Ok(xml) = std::fs::read_to_string(d.join(rel)) {
+                    v.push(urdf::from_str(&xml).unwrap());
+                } else {
+                    eprintln!("{rel} not found under {}", d.display());
+                }
+            }
+        }
+        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
+    }
+    v
+}
+
+fn assert_close(what: &str, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len(), "{what}");
+    let scale = want.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= 1e-14 * scale,
+            "{what}[{k}]: typed {g}, unaligned {w} (scale {scale})"
+        );
+    }
+}
+
+fn flat_poses(t: &[SE3]) -> Vec<f64> {
+    t.iter()
+        .flat_map(|x| {
+            x.rot
+                .iter()
+                .chain(x.trans.iter())
+                .copied()
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+#[test]
+fn typed_and_unaligned_kernels_agree_on_every_algorithm() {
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    for typed in models_under_test() {
+        let gen = typed.with_unaligned_joints();
+        assert!(gen.joints().iter().all(|j| !j.is_aligned()));
+        let n = typed.dof();
+        let name = typed.name().to_string();
+        let (mut dt, mut dg) = (Data::new(&typed), Data::new(&gen));
+        for trial in 0..3 {
+            let mut r = |s: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-s..s)).collect() };
+            let (q, v, a, tau) = (r(3.0), r(2.0), r(5.0), r(10.0));
+            let fext: Vec<Force> = (0..n)
+                .map(|_| {
+                    Force::new(
+                        Vector3::new(r(1.0)[0], 0.5, -0.2) * 3.0,
+                        Vector3::new(0.1, r(1.0)[0], 0.3),
+                    )
+                })
+                .collect();
+            let w = |s: &str| format!("{name} trial {trial}: {s}");
+            algorithm::forward_kinematics(&typed, &mut dt, &q).unwrap();
+            algorithm::forward_kinematics(&gen, &mut dg, &q).unwrap();
+            algorithm::update_frames(&typed, &mut dt);
+            algorithm::update_frames(&gen, &mut dg);
+            assert_close(
+                &w("fk"),
+                &flat_poses(&dt.world_from_joint),
+                &flat_poses(&dg.world_from_joint),
+            );
+            assert_close(
+                &w("frames"),
+                &flat_poses(&dt.world_from_frame),
+                &flat_poses(&dg.world_from_frame),
+            );
+
+            let t1 = algorithm::rnea(&typed, &mut dt, &q, &v, &a)
+                .unwrap()
+                .clone();
+            let t2 = algorithm::rnea(&gen, &mut dg, &q, &v, &a).unwrap().clone();
+            assert_close(&w("rnea"), t1.as_slice(), t2.as_slice());
+            let t1 = algorithm::rnea::rnea_with_external(&typed, &mut dt, &q, &v, &a, &fext)
+                .unwrap()
+                .clone();
+            let t2 = algorithm::rnea::rnea_with_external(&gen, &mut dg, &q, &v, &a, &fext)
+                .unwrap()
+                .clone();
+            assert_close(&w("rnea f_ext"), t1.as_slice(), t2.as_slice());
+
+            let m1 = algorithm::crba(&typed, &mut dt, &q).unwrap().clone();
+            let m2 = algorithm::crba(&gen, &mut dg, &q).unwrap().clone();
+            assert_close(&w("crba"), m1.as_slice(), m2.as_slice());
+
+            let a1 = algorithm::aba(&typed, &mut dt, &q, &v, &tau)
+                .unwrap()
+                .clone();
+            let a2 = algorithm::aba(&gen, &mut dg, &q, &v, &tau).unwrap().clone();
+            assert_close(&w("aba"), a1.as_slice(), a2.as_slice());
+            let a1 = algorithm::aba::aba_with_external(&typed, &mut dt, &q, &v, &tau, &fext)
+                .unwrap()
+                .clone();
+            let a2 = algorithm::aba::aba_with_external(&gen, &mut dg, &q, &v, &tau, &fext)
+                .unwrap()
+                .clone();
+            assert_close(&w("aba f_ext"), a1.as_slice(), a2.as_slice());
+
+            for frame in [typed.end_effector(), typed.nframes() - 1, 0] {
+                for reference in [Reference::World, Reference::Local, Reference::Spatial] {
+                    let (mut j1, mut j2) = (Matrix6xX::zeros(n), Matrix6xX::zeros(n));
+                    algorithm::jacobian::frame_jacobian_at_unchecked(
+                        &typed, &mut dt, &q, frame, reference, &mut j1,
+                    );
+                    algorithm::jacobian::frame_jacobian_at_unchecked(
+                        &gen, &mut dg, &q, frame, reference, &mut j2,
+                    );
+                    assert_close(
+                        &w(&format!("jacobian {frame} {reference:?}")),
+                        j1.as_slice(),
+                        j2.as_slice(),
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_builder_resolves_joint_kinds() {
+    // DH arms turn about their z axes: every joint is typed
+    let ur5 = models::ur5().unwrap();
+    assert!(ur5
+        .joints()
+        .iter()
+        .all(|j| matches!(j, Joint::RevoluteZ(s) if *s == 1.0)));
+    let stanford = models::stanford().unwrap();
+    assert!(matches!(stanford.joints()[2], Joint::PrismaticZ(_)));
+    let mut b = ModelBuilder::new("kinds");
+    let axes = [
+        (JointType::Revolute, Vector3::new(0.0, -2.0, 0.0)), // normalised to -y: aligned
+        (JointType::Prismatic, Vector3::new(1.0, 1.0, 0.0)),
+        (JointType::Revolute, Vector3::new(0.0, 0.0, 1.0)),
+        (JointType::Prismatic, Vector3::new(-1.0, 0.0, 0.0)),
+    ];
+    let mut parent = None;
+    for (i, (t, a)) in axes.iter().enumerate() {
+        let j = b
+            .add_joint(&format!("j{i}"), parent, SE3::identity(), *t, *a, None)
+            .unwrap();
+        b.add_inertia(j, Inertia::new(1.0, Vector3::x(), Matrix3::identity()));
+        parent = Some(j);
+    }
+    let m = b.build().unwrap();
+    assert_eq!(m.joints()[0], Joint::RevoluteY(-1.0));
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    match m.joints()[1] {
+        Joint::PrismaticUnaligned(a) => assert!((a - Vector3::new(s, s, 0.0)).amax() < 1e-15),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(m.joints()[2], Joint::RevoluteZ(1.0));
+    assert_eq!(m.joints()[3], Joint::PrismaticX(-1.0));
+    // the typed joints survive the bytes (they are resolved again on the way back)
+    let back = Model::from_bytes(&m.to_bytes().unwrap()).unwrap();
+    assert_eq!(back.joints(), m.joints());
+    assert_eq!(back, m);
+    // and the parts
+    let again = Model::from_parts(m.clone().into_parts()).unwrap();
+    assert_eq!(again, m);
+    assert_eq!(again.children(), m.children());
+}
+
+#[test]
+fn from_parts_refuses_what_the_kernels_cannot_index() {
+    let m = models::puma560().unwrap();
+    let cases: Vec<(&str, Box<dyn Fn(&mut denavit::model::ModelParts)>)> = vec![
+        ("parent", Box::new(|p| p.parents[2] = Some(4))),
+        (
+            "joint_axes",
+            Box::new(|p| {
+                p.joint_axes.pop();
+            }),
+        ),
+        (
+            "unit",
+            Box::new(|p| p.joint_axes[1] = Vector3::new(0.0, 0.0, 2.0)),
+        ),
+        ("end effector", Box::new(|p| p.end_effector = 99)),
+        ("frame", Box::new(|p| p.frames[3].parent = Some(17))),
+        (
+            "ordered",
+            Box::new(|p| {
+                p.lower_limits[0] = 2.0;
+                p.upper_limits[0] = 1.0;
+            }),
+        ),
+        (
+            "mimic",
+            Box::new(|p| {
+                p.mimics.push(denavit::model::Mimic {
+                    joint: 9,
+                    mimicked: 0,
+                    multiplier: 1.0,
+                    offset: 0.0,
+                })
+            }),
+        ),
+    ];
+    for (needle, edit) in cases {
+        let mut p = m.clone().into_parts();
+        edit(&mut p);
+        let e = Model::from_parts(p.clone()).unwrap_err().to_string();
+        assert!(e.contains(needle), "{needle}: {e}");
+        // the bytes of such parts are refused by the same check
+        let e2 = Model::from_bytes(&p.to_bytes().unwrap())
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, e2);
+    }
+}
+
+#[test]
+fn warnings_are_typed_and_read_as_before() {
+    let xml = r#"<robot name='w'>
+      <link name='a'/>
+      <link name='b'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='5'/></inertial></link>
+      <joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 2'/>
+        <limit lower='-1' upper='1' effort='1' velocity='1'/></joint>
+    </robot>"#;
+    let m = urdf::from_str(xml).unwrap();
+    let axis = m
+        .warnings()
+        .iter()
+        .find_map(|w| match w {
+            ModelWarning::AxisNormalised { axis, norm, .. } => Some((*axis, *norm)),
+            _ => None,
+        })
+        .expect("an axis warning");
+    assert_eq!(axis, ([0.0, 0.0, 2.0], 2.0));
+    let text: Vec<String> = m.warnings().iter().map(|w| w.to_string()).collect();
+    assert!(
+        text.iter().any(|t| t.contains(
+            "axis [0.0, 0.0, 2.0] is not a unit vector (norm 2); normalised to [0.0, 0.0, 1.0]"
+        )),
+        "{text:?}"
+    );
+    assert!(m
+        .warnings()
+        .iter()
+        .any(|w| matches!(w, ModelWarning::InconsistentInertia { issue, .. } if issue.contains("triangle"))));
+    // and they survive the bytes
+    let back = Model::from_bytes(&m.to_bytes().unwrap()).unwrap();
+    assert_eq!(back.warnings(), m.warnings());
+    let mut b = ModelBuilder::new("note");
+    b.warn("a note".into());
+    assert_eq!(
+        b.build().unwrap().warnings(),
+        &[ModelWarning::Note("a note".into())]
+    );
+}
+
+#[test]
+fn crba_of_the_unaligned_path_is_symmetric_positive_definite() {
+    // guards the comparison above against both paths being wrong the same way: the unaligned
+    // kernel is the textbook one, checked here against M = sum J^T I J on a random tree
+    let m = random_tree(11, 8).with_unaligned_joints();
+    let n = m.dof();
+    let mut d = Data::new(&m);
+    let q: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 1.0).collect();
+    let mass = algorithm::crba(&m, &mut d, &q).unwrap().clone();
+    // kinetic energy of each body from its own twist, v = 1 on one joint at a time
+    let mut want = DMatrix::zeros(n, n);
+    for i in 0..n {
+        for k in 0..n {
+            let mut ei = vec![0.0; n];
+            let mut ek = vec![0.0; n];
+            ei[i] = 1.0;
+            ek[k] = 1.0;
+            let mut e = vec![0.0; n];
+            for (x, (a, b)) in e.iter_mut().zip(ei.iter().zip(&ek)) {
+                *x = a + b;
+            }
+            let ke = |v: &[f64], d: &mut Data| {
+                algorithm::rnea(&m, d, &q, v, &vec![0.0; n]).unwrap();
+                (0..n)
+                    .map(|b| m.inertias()[b].kinetic_energy(&d.v[b]))
+                    .sum::<f64>()
+            };
+            // polarisation: v_i^T M v_k = T(e_i + e_k) - T(e_i) - T(e_k)
+            want[(i, k)] = ke(&e, &mut d) - ke(&ei, &mut d) - ke(&ek, &mut d);
+        }
+    }
+    assert!(
+        (&mass - &want).amax() < 1e-12 * (1.0 + want.amax()),
+        "{mass} vs {want}"
+    );
+}
