@@ -117,6 +117,8 @@ def build_cpp() -> Path:
         os.environ.get("CXX", "g++"), "-std=c++17", "-O3", "-DNDEBUG",
         *[f"-D{d}" for d in defs],
         f"-I{p / 'include'}", f"-I{p / 'include' / 'eigen3'}",
+        # Eigen from elsewhere when the pin wheel's prefix lacks it (an unpacked cmeel-eigen wheel)
+        *([f"-I{os.environ['EIGEN3_INCLUDE_DIR']}"] if os.environ.get("EIGEN3_INCLUDE_DIR") else []),
         str(src), "-o", str(exe),
         f"-L{p / 'lib'}", "-lpinocchio_default", "-lboost_serialization", f"-Wl,-rpath,{p / 'lib'}",
     ]

@@ -1,14 +1,15 @@
 //! The native half of the side-by-side benchmark (`benches/compare.py` drives it).
 //!
 //! `cargo bench --bench native -- [--dump DIR] [--robots ur5,panda7] [--ops fk_all,rnea]
-//! [--calls N]`
+//! [--calls N] [--unaligned]`
 //! times each operation on each robot (median ns per call over many batches, cycling through
 //! 64 fixed configurations) and prints one JSON object on stdout. `--dump DIR` also writes
 //! `DIR/<robot>.model` and `DIR/<robot>.conf` for `benches/pinocchio_cpp`, which then times
 //! Pinocchio on exactly the same model and configurations. Each result carries a `check`
 //! vector (outputs at configuration 0) so the driver can confirm both libraries computed the
 //! same thing. `--calls N` runs each operation exactly N times untimed and prints no results:
-//! a fixed workload for `perf stat -e instructions` or `perf record`.
+//! a fixed workload for `perf stat -e instructions` or `perf record`. `--unaligned` runs every
+//! joint on the general (unaligned) kernel, to measure what the typed joints save.
 
 mod common;
 
@@ -268,9 +269,17 @@ fn main() {
     let calls: Option<usize> = arg_list(&args, "--calls")
         .first()
         .and_then(|s| s.parse().ok());
+    // `--unaligned`: every joint on the general kernel (what the typed joints save)
+    let unaligned = args.iter().any(|a| a == "--unaligned");
     let mut out = Vec::new();
     for bot in &robots {
-        let m = &bot.model;
+        let general;
+        let m = if unaligned {
+            general = bot.model.with_unaligned_joints();
+            &general
+        } else {
+            &bot.model
+        };
         let confs = common::configs(m, 64);
         if let Some(dir) = &dump {
             let _ = std::fs::create_dir_all(dir);

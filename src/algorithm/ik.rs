@@ -380,8 +380,8 @@ pub fn reach_bound(model: &Model, frame: usize) -> (Vector3<f64>, f64) {
 /// let mut data = denavit::Data::new(&model);
 /// let q = [0.3, 0.5, -0.8, 0.4, 0.6, -0.2];
 /// denavit::algorithm::forward_kinematics(&model, &mut data, &q).unwrap();
-/// let target = denavit::algorithm::frame_placement(&model, &data, model.end_effector);
-/// let r = ik(&model, &mut data, &target, None, model.end_effector, &IkOptions::default()).unwrap();
+/// let target = denavit::algorithm::frame_placement(&model, &data, model.end_effector());
+/// let r = ik(&model, &mut data, &target, None, model.end_effector(), &IkOptions::default()).unwrap();
 /// assert_eq!(r.report.status, IkStatus::Converged);
 /// assert!(r.report.position_error < 1e-10 && r.report.orientation_error < 1e-10);
 /// ```

@@ -213,7 +213,7 @@ pub fn closed_form_solver(model: &Model) -> Result<ClosedFormSolver> {
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
 /// let mut data = denavit::Data::new(&model);
 /// let target = ClosedFormTarget::Position(nalgebra::Vector3::new(1.0, 1.0, 0.0));
-/// let r = ik_closed_form(&model, &mut data, &target, model.end_effector).unwrap();
+/// let r = ik_closed_form(&model, &mut data, &target, model.end_effector()).unwrap();
 /// assert_eq!(r.status, ClosedFormStatus::Ok);
 /// assert_eq!(r.solutions.len(), 2); // elbow up and elbow down
 /// ```

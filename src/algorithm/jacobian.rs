@@ -141,7 +141,7 @@ fn set_col(out: &mut Matrix6xX<f64>, j: usize, m: &Motion) {
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
 /// let mut data = denavit::Data::new(&model);
 /// let mut j = nalgebra::Matrix6xX::zeros(model.dof());
-/// frame_jacobian(&model, &mut data, &[0.0, 0.0], model.end_effector, Reference::World, &mut j).unwrap();
+/// frame_jacobian(&model, &mut data, &[0.0, 0.0], model.end_effector(), Reference::World, &mut j).unwrap();
 /// assert!((j[(1, 0)] - 2.0).abs() < 1e-12 && (j[(5, 0)] - 1.0).abs() < 1e-12);
 /// ```
 pub fn frame_jacobian(

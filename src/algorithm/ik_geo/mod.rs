@@ -131,8 +131,8 @@ fn describe(c: &Chain) -> String {
 /// let mut data = denavit::Data::new(&model);
 /// let q = [0.3, -1.0, 1.2, -0.4, 0.8, 0.5];
 /// denavit::algorithm::forward_kinematics(&model, &mut data, &q).unwrap();
-/// let target = denavit::algorithm::frame_placement(&model, &data, model.end_effector);
-/// let r = ik_all(&model, &mut data, &target, model.end_effector, &IkAllOptions::default()).unwrap();
+/// let target = denavit::algorithm::frame_placement(&model, &data, model.end_effector());
+/// let r = ik_all(&model, &mut data, &target, model.end_effector(), &IkAllOptions::default()).unwrap();
 /// assert_eq!((r.solver, r.solutions.len()), ("three_parallel", 8));
 /// ```
 pub fn ik_all(

@@ -60,7 +60,7 @@ impl ManipulabilityMethod {
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
 /// let mut data = denavit::Data::new(&model);
 /// let rows = Axes::Rows(vec![0, 1]);
-/// let w = manipulability_measure(&model, &mut data, &[0.3, 0.5], model.end_effector, &rows,
+/// let w = manipulability_measure(&model, &mut data, &[0.3, 0.5], model.end_effector(), &rows,
 ///     ManipulabilityMethod::Yoshikawa).unwrap();
 /// assert!((w - 0.5f64.sin()).abs() < 1e-12); // |det J| = l1 l2 |sin q2|
 /// ```

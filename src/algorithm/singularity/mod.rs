@@ -444,7 +444,7 @@ fn smallest_singular_value3(m: &Matrix3<f64>) -> (f64, f64) {
 /// use denavit::algorithm::singularity::{singularity, Axes, SingularityKind};
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
 /// let mut data = denavit::Data::new(&model);
-/// let r = singularity(&model, &mut data, &[0.3, 0.0], model.end_effector, &Axes::Rows(vec![0, 1]), None).unwrap();
+/// let r = singularity(&model, &mut data, &[0.3, 0.0], model.end_effector(), &Axes::Rows(vec![0, 1]), None).unwrap();
 /// assert!(r.is_singular && r.rank == 1 && r.kind == SingularityKind::Translational);
 /// ```
 pub fn singularity(

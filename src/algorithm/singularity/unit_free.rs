@@ -35,7 +35,7 @@ use super::DEFAULT_RELATIVE_TOL;
 /// ```
 /// use denavit::algorithm::singularity::characteristic_length;
 /// let model = denavit::models::planar_2r(1.0, 0.5, 1.0, 1.0).unwrap();
-/// assert!((characteristic_length(&model, model.end_effector) - 1.5).abs() < 1e-12);
+/// assert!((characteristic_length(&model, model.end_effector()) - 1.5).abs() < 1e-12);
 /// ```
 pub fn characteristic_length(model: &Model, frame: usize) -> f64 {
     let s = match model.frames.get(frame).and_then(|f| f.parent) {
