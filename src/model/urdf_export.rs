@@ -285,8 +285,8 @@ impl Model {
     /// let ur5 = denavit::models::ur5().unwrap();
     /// let xml = ur5.to_urdf().unwrap();
     /// let back = denavit::model::urdf::from_str(&xml).unwrap();
-    /// assert_eq!(back.joint_names, ur5.joint_names);
-    /// assert_eq!(back.frames[back.end_effector].name, "tool");
+    /// assert_eq!(back.joint_names(), ur5.joint_names());
+    /// assert_eq!(back.frames()[back.end_effector()].name, "tool");
     /// ```
     pub fn to_urdf(&self) -> Result<String> {
         to_string(self)
