@@ -316,7 +316,8 @@ fn the_builder_resolves_joint_kinds() {
 #[test]
 fn from_parts_refuses_what_the_kernels_cannot_index() {
     let m = models::puma560().unwrap();
-    let cases: Vec<(&str, Box<dyn Fn(&mut denavit::model::ModelParts)>)> = vec![
+    type Edit = Box<dyn Fn(&mut denavit::model::ModelParts)>;
+    let cases: Vec<(&str, Edit)> = vec![
         ("parent", Box::new(|p| p.parents[2] = Some(4))),
         (
             "joint_axes",

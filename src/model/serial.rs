@@ -253,8 +253,6 @@ impl Model {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-
     /// A model encodes as its parts (the derived `children` and typed joints are skipped), so
     /// `from_bytes` can decode the parts and send them through `Model::from_parts`.
     #[test]
@@ -263,6 +261,9 @@ mod tests {
         let whole = postcard::to_allocvec(&m).unwrap();
         let parts = postcard::to_allocvec(&m.clone().into_parts()).unwrap();
         assert_eq!(whole, parts);
-        assert_eq!(m.to_bytes().unwrap(), m.clone().into_parts().to_bytes().unwrap());
+        assert_eq!(
+            m.to_bytes().unwrap(),
+            m.clone().into_parts().to_bytes().unwrap()
+        );
     }
 }
