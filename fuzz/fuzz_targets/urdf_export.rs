@@ -47,11 +47,11 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let back = denavit::model::urdf::from_str(&xml).expect("an exported URDF must load back");
-    assert_eq!(back.name, model.name, "robot name");
-    assert_eq!(back.joint_names, model.joint_names, "joint names");
-    assert_eq!(back.joint_types, model.joint_types, "joint types");
-    assert_eq!(back.lower_limits, model.lower_limits, "lower limits");
-    assert_eq!(back.upper_limits, model.upper_limits, "upper limits");
+    assert_eq!(back.name(), model.name(), "robot name");
+    assert_eq!(back.joint_names(), model.joint_names(), "joint names");
+    assert_eq!(back.joint_types(), model.joint_types(), "joint types");
+    assert_eq!(back.lower_limits(), model.lower_limits(), "lower limits");
+    assert_eq!(back.upper_limits(), model.upper_limits(), "upper limits");
     let q = vec![0.3; model.dof()];
     let (mut d0, mut d1) = (denavit::Data::new(&model), denavit::Data::new(&back));
     denavit::algorithm::forward_kinematics(&model, &mut d0, &q).expect("fk");
