@@ -28,7 +28,7 @@
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::model::{rotate_axis, JointType, Model};
+use crate::model::{JointType, Model};
 use crate::spatial::{Motion, SE3};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
@@ -102,7 +102,7 @@ fn check_out(model: &Model, out: &Matrix6xX<f64>, what: &str) -> Result<()> {
 /// Joint `j`'s motion subspace in world spatial coordinates (after forward kinematics).
 #[inline]
 fn world_axis(model: &Model, data: &Data, j: usize) -> Motion {
-    data.world_from_joint[j].act_motion(&model.joint_types[j].motion_subspace(&model.joint_axes[j]))
+    model.joints[j].subspace_in(&data.world_from_joint[j])
 }
 
 /// Re-express a spatial (world, about the origin) twist in `reference` for a frame at `o_m_f`.
@@ -146,7 +146,7 @@ fn set_col(out: &mut Matrix6xX<f64>, j: usize, m: &Motion) {
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
 /// let mut data = denavit::Data::new(&model);
 /// let mut j = nalgebra::Matrix6xX::zeros(model.dof());
-/// frame_jacobian(&model, &mut data, &[0.0, 0.0], model.end_effector, Reference::World, &mut j).unwrap();
+/// frame_jacobian(&model, &mut data, &[0.0, 0.0], model.end_effector(), Reference::World, &mut j).unwrap();
 /// assert!((j[(1, 0)] - 2.0).abs() < 1e-12 && (j[(5, 0)] - 1.0).abs() < 1e-12);
 /// ```
 pub fn frame_jacobian(
@@ -210,17 +210,14 @@ pub fn frame_jacobian_unchecked(
     let mut j = Some(pj);
     while let Some(k) = j {
         let x = &data.world_from_joint[k];
-        let col = match (reference, model.joint_types[k]) {
+        let joint = &model.joints[k];
+        let col = match (reference, joint.joint_type()) {
             // [w x (p_frame - p_joint); w]: one cross product
             (Reference::World, JointType::Revolute) => {
-                let w = rotate_axis(&x.rot, &model.joint_axes[k]);
+                let w = joint.direction_in(&x.rot);
                 Motion::new(w.cross(&(o_m_f.trans - x.trans)), w)
             }
-            _ => from_spatial(
-                &model.joint_types[k].subspace_in(x, &model.joint_axes[k]),
-                &o_m_f,
-                reference,
-            ),
+            _ => from_spatial(&joint.subspace_in(x), &o_m_f, reference),
         };
         set_col(out, k, &col);
         j = model.parents[k];
