@@ -472,8 +472,8 @@ fn into_kernels_equal_the_data_ones() {
             let (g1, g2) = rest.split_at_mut(n * n);
             derivatives::rnea_derivatives_into(&m, &mut e, &q, &v, &a, [g0, g1, g2]);
         }
-        assert_eq!(got, want, "{} inverse", m.name);
-        assert_eq!(e.tau, d.tau, "{} torques", m.name);
+        assert_eq!(got, want, "{} inverse", m.name());
+        assert_eq!(e.tau, d.tau, "{} torques", m.name());
         derivatives::aba_derivatives(&m, &mut d, &q, &v, &a).unwrap();
         let dd = &d.derivatives;
         derivatives::write_row_major3(n, [&dd.ddq_dq, &dd.ddq_dv, &dd.ddq_dtau], &mut want);
@@ -483,12 +483,16 @@ fn into_kernels_equal_the_data_ones() {
             let (g1, g2) = rest.split_at_mut(n * n);
             derivatives::aba_derivatives_into(&m, &mut e, &q, &v, &a, [g0, g1, g2]).unwrap();
         }
-        assert_eq!(got, want, "{} forward", m.name);
+        assert_eq!(got, want, "{} forward", m.name());
         // D^-1 is exactly symmetric and inverts dtau_da = D + diag(armature)
         let inv = DMatrix::from_row_slice(n, n, &got[2 * n * n..]);
         assert_eq!(inv, inv.transpose());
         let eye = &inv * &d.derivatives.dtau_da;
-        assert!((eye - DMatrix::identity(n, n)).amax() < 1e-9, "{}", m.name);
+        assert!(
+            (eye - DMatrix::identity(n, n)).amax() < 1e-9,
+            "{}",
+            m.name()
+        );
     }
 }
 

@@ -425,7 +425,7 @@ fn general_6r_random_dh() {
         &m,
         &mut data,
         &far,
-        m.end_effector,
+        m.end_effector(),
         &IkAllOptions::default(),
     )
     .unwrap();
@@ -445,10 +445,10 @@ fn general_6r_same_set_from_urdf() {
         let (mut d1, mut d2) = (Data::new(&m), Data::new(&u));
         for _ in 0..3 {
             let q0 = random_q(&m, &mut rng);
-            let t = fk(&m, &q0, m.end_effector);
-            let tu = fk(&u, &q0, u.end_effector);
-            let a = ik_all(&m, &mut d1, &t, m.end_effector, &IkAllOptions::default()).unwrap();
-            let b = ik_all(&u, &mut d2, &tu, u.end_effector, &IkAllOptions::default()).unwrap();
+            let t = fk(&m, &q0, m.end_effector());
+            let tu = fk(&u, &q0, u.end_effector());
+            let a = ik_all(&m, &mut d1, &t, m.end_effector(), &IkAllOptions::default()).unwrap();
+            let b = ik_all(&u, &mut d2, &tu, u.end_effector(), &IkAllOptions::default()).unwrap();
             assert_eq!((a.solver, b.solver), ("general_6r", "general_6r"));
             assert_eq!(a.solutions.len(), b.solutions.len());
             for s in &a.solutions {
@@ -495,18 +495,25 @@ fn general_6r_on_special_arms_cross_check() {
     let mut rng = ChaCha8Rng::seed_from_u64(630);
     for m in [models::puma560().unwrap(), models::ur5().unwrap(), kr5] {
         let mut data = Data::new(&m);
-        let chain = Chain::extract(&m, &mut data, m.end_effector, &[], None).unwrap();
+        let chain = Chain::extract(&m, &mut data, m.end_effector(), &[], None).unwrap();
         let ok = general::applicable(&chain);
-        eprintln!("{}: general 6R applicable {ok}", m.name);
+        eprintln!("{}: general 6R applicable {ok}", m.name());
         if !ok {
             continue;
         }
         for _ in 0..3 {
             let q0 = random_q(&m, &mut rng);
-            let t = fk(&m, &q0, m.end_effector);
-            let a = ik_all(&m, &mut data, &t, m.end_effector, &IkAllOptions::default()).unwrap();
+            let t = fk(&m, &q0, m.end_effector());
+            let a = ik_all(
+                &m,
+                &mut data,
+                &t,
+                m.end_effector(),
+                &IkAllOptions::default(),
+            )
+            .unwrap();
             let g = ik_all_on(&m, &chain, Family::General6R, &t).unwrap();
-            assert_eq!(a.solutions.len(), g.solutions.len(), "{}", m.name);
+            assert_eq!(a.solutions.len(), g.solutions.len(), "{}", m.name());
             for s in &a.solutions {
                 assert!(g.solutions.iter().any(|x| dist(&m, x, s) < 1e-8));
             }

@@ -209,7 +209,7 @@ const DTD_ARM: &str = r#"<?xml version="1.0"?>
 #[test]
 fn a_urdf_with_an_internal_dtd_subset_loads_with_its_entities_expanded() {
     let m = denavit::model::urdf::from_str(DTD_ARM).unwrap();
-    assert_eq!(m.name, "arm & \"co\"");
+    assert_eq!(m.name(), "arm & \"co\"");
     assert_eq!(m.dof(), 1);
     // the same robot written out without the DTD
     let plain = DTD_ARM
@@ -220,8 +220,8 @@ fn a_urdf_with_an_internal_dtd_subset_loads_with_its_entities_expanded() {
         .replace("&half;", "0.25")
         .replace("&up;", "0 0 0.5");
     let want = denavit::model::urdf::from_str(&plain).unwrap();
-    assert_eq!(m.joint_placements, want.joint_placements);
-    assert_eq!(m.joint_placements[0].trans, Vector3::new(0.0, 0.0, 0.5));
+    assert_eq!(m.joint_placements(), want.joint_placements());
+    assert_eq!(m.joint_placements()[0].trans, Vector3::new(0.0, 0.0, 0.5));
     assert_eq!(m.dof(), want.dof());
     // line numbers in messages still count the DTD's lines
     let bad = DTD_ARM.replace(r#"<mass value="1"/>"#, r#"<mass value="&l;x"/>"#);
@@ -274,7 +274,7 @@ fn dtd_constructs_that_cannot_be_supported_are_refused_by_name() {
         .to_string();
     assert!(msg.contains("'robot.dtd' is never read"), "{msg}");
     let ok = r#"<!DOCTYPE robot SYSTEM "robot.dtd"><robot name="r"><link name="a"/></robot>"#;
-    assert_eq!(denavit::model::urdf::from_str(ok).unwrap().name, "r");
+    assert_eq!(denavit::model::urdf::from_str(ok).unwrap().name(), "r");
 }
 
 #[test]
@@ -304,7 +304,7 @@ fn entity_bombs_are_refused_before_they_are_built() {
         "&a;".repeat(100)
     );
     assert_eq!(
-        denavit::model::urdf::from_str(&xml).unwrap().name,
+        denavit::model::urdf::from_str(&xml).unwrap().name(),
         "0.5 ".repeat(100)
     );
 }

@@ -181,13 +181,7 @@ impl PyRobot {
         signature = (samples=Int::Small(32), tol=1e-9, seed=Int::Small(0)),
         text_signature = "($self, samples=32, tol=1e-9, seed=0)"
     )]
-    fn coupling(
-        &self,
-        py: Python<'_>,
-        samples: Int,
-        tol: f64,
-        seed: Int,
-    ) -> PyResult<PyCoupling> {
+    fn coupling(&self, py: Python<'_>, samples: Int, tol: f64, seed: Int) -> PyResult<PyCoupling> {
         guard(|| {
             let samples = samples.to_usize("samples")?;
             let seed = seed.to_u64("seed")?;
