@@ -242,7 +242,12 @@ fn empty(n: usize, what: &str) -> PyResult<Vec<f64>> {
 pub fn check_headroom(what: &str, done: usize, total: usize) -> PyResult<()> {
     let mut v: Vec<u8> = Vec::new();
     // reserved, never touched: costs an mmap and an munmap, no memory
-    v.try_reserve_exact(HEADROOM).map_err(|_| {
+    let r = v.try_reserve_exact(HEADROOM);
+    // The pointer must escape: an allocation whose only use is its own free may be removed by
+    // LLVM (allocation elision), and then the probe "succeeds" without asking the kernel. The
+    // fat-LTO release wheel is where this can happen (quick and dev builds kept the probe).
+    std::hint::black_box(v.as_mut_ptr());
+    r.map_err(|_| {
         PyMemoryError::new_err(format!(
             "{what}: memory ran out after {done} of {total} rows (each row's result is a Python object); split the batch"
         ))
@@ -250,9 +255,7 @@ pub fn check_headroom(what: &str, done: usize, total: usize) -> PyResult<()> {
 }
 
 /// Address space [`check_headroom`] wants left (256 MiB): a worker thread whose malloc arena is
-/// full asks glibc for a new heap, which reserves twice its 64 MiB maximum to align it. (The
-/// release wheel still aborts a small allocation in batched singular reports under a 0.6 GB
-/// RLIMIT_AS, which this margin did not cure: a known defect, xfail in test_reliability2.py.)
+/// full asks glibc for a new heap, which reserves twice its 64 MiB maximum to align it.
 const HEADROOM: usize = 256 << 20;
 
 fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
