@@ -124,14 +124,10 @@ pub fn options(
             let j = if let Ok(s) = k.cast::<PyString>() {
                 model.joint_index(s.to_str()?).py()?
             } else if k.cast::<PyInt>().is_ok() {
-                let i: i64 = k.extract()?;
-                if i < 0 || i as usize >= model.dof() {
-                    return Err(InvalidParameterError::new_err(format!(
-                        "locked: joint index {i} is not in 0..{}",
-                        model.dof()
-                    )));
-                }
-                i as usize
+                // any size of int: -1 or 10**30 is a ValueError naming the range, never
+                // pyo3's OverflowError
+                let i = k.extract::<super::args::Int>()?;
+                i.in_range("locked: joint index", 0, model.dof() as i128 - 1)? as usize
             } else {
                 return Err(InvalidParameterError::new_err(
                     "locked: keys are joint names or indices",

@@ -113,6 +113,12 @@ def test_panda_joint7_locked_fingers_from_q_rest():
     sol = robot.ik_all(robot.fk(q, frame=frame), frame=frame, locked={6: -0.6}, q_rest=q_rest)
     assert sol.status == "ok" and len(sol) >= 2
     assert np.allclose(sol.solutions[:, 6], -0.6) and np.allclose(sol.solutions[:, 7:], [0.02, 0.03])
+    # a locked index out of range, of any size, is a ValueError naming the range (never
+    # pyo3's OverflowError)
+    t = robot.fk(q, frame=frame)
+    for bad in (-1, 9, 10**30, -10**30):
+        with pytest.raises(denavit.InvalidParameterError, match=r"locked: joint index.*0\.\.=8"):
+            robot.ik_all(t, frame=frame, locked={bad: 0.0})
 
 
 def iiwa():
