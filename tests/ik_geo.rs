@@ -536,7 +536,21 @@ fn fast_sin_cos_matches_the_standard_library() {
         let (s0, c0) = x.sin_cos();
         worst = worst.max((s - s0).abs()).max((c - c0).abs());
     }
-    for x in [0.0, PI, -PI, FRAC_PI_2, 2.0 * PI, 1e6, f64::NAN] {
+    // odd multiples of pi / 4 sit on the rounding ties of the reduction; 99_999 near its end
+    for x in [
+        0.0,
+        PI,
+        -PI,
+        FRAC_PI_2,
+        2.0 * PI,
+        0.75 * PI,
+        -0.75 * PI,
+        1.25 * PI,
+        -99_999.0,
+        99_999.0,
+        1e6,
+        f64::NAN,
+    ] {
         let (s, c) = sin_cos(x);
         let (s0, c0) = x.sin_cos();
         assert!(

@@ -16,7 +16,7 @@ thread_local! {
 }
 use crate::model::Model;
 use crate::spatial::SE3;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt, PyString};
 
@@ -191,14 +191,28 @@ fn convert_result(
 ) -> PyResult<PyIkSolutions> {
     let n = dof;
     let k = r.solutions.len();
-    let flat: Vec<f64> = r.solutions.iter().flat_map(|s| s.iter().copied()).collect();
+    // written straight into the numpy buffer: one allocation, no intermediate flat Vec
+    let solutions = convert::fill_array(py, &[k, n], |out| {
+        for (row, s) in out.chunks_exact_mut(n.max(1)).zip(&r.solutions) {
+            if s.len() != n {
+                return Err(super::errors::DimensionError::new_err(format!(
+                    "internal: a solution of {} values for {n} joints",
+                    s.len()
+                )));
+            }
+            row.copy_from_slice(s);
+        }
+        Ok(())
+    })?;
     let free = match &r.free {
         Some(f) => Some(free_family(py, f)?),
         None => None,
     };
     Ok(PyIkSolutions {
-        solutions: convert::array(py, &[k, n], flat)?.unbind(),
-        within_limits: r.within_limits.clone().into_pyarray(py).into_any().unbind(),
+        solutions: solutions.unbind(),
+        within_limits: PyArray1::from_slice(py, &r.within_limits)
+            .into_any()
+            .unbind(),
         status: r.status.as_str().to_string(),
         free,
         detail: r.detail,

@@ -16,7 +16,7 @@
 //! Candidates go back unpolished: [`super::ik_all`] polishes, deduplicates and decides the status.
 
 use super::geometry::Chain;
-use super::subproblems::{real_roots, rot, sp1, sp2, sp3, sp4};
+use super::subproblems::{real_roots, rot, sp1, sp2, sp3, sp4, Roots};
 use crate::model::JointType;
 use crate::spatial::SE3;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
@@ -553,7 +553,7 @@ fn solve_cos_sin(
     raw: &mut Raw,
     free: Option<FreeKind>,
     why: &'static str,
-) -> Vec<f64> {
+) -> Roots {
     let r = (a * a + b * b).sqrt();
     let scale = r.max(e.abs()).max(1e-300);
     let mut f = super::subproblems::SpFlags::default();
@@ -562,31 +562,31 @@ fn solve_cos_sin(
         if e.abs() > 1e-7 {
             f.least_squares = true;
         }
-        vec![0.0]
+        Roots::one(0.0)
     } else {
         let phi = b.atan2(a);
         let x = e / r;
         if x.abs() > 1.0 + 1e-9 {
             f.least_squares = true;
             if x.abs() > 1.0 + super::subproblems::LS_KEEP {
-                Vec::new()
+                Roots::NONE
             } else {
-                vec![if x > 0.0 {
+                Roots::one(if x > 0.0 {
                     phi
                 } else {
                     phi + std::f64::consts::PI
-                }]
+                })
             }
         } else if x.abs() >= 1.0 - 1e-9 {
             f.tangent = true;
-            vec![if x > 0.0 {
+            Roots::one(if x > 0.0 {
                 phi
             } else {
                 phi + std::f64::consts::PI
-            }]
+            })
         } else {
             let t = x.acos();
-            vec![phi + t, phi - t]
+            Roots::two(phi + t, phi - t)
         }
     };
     raw.note(f, why, free);

@@ -182,10 +182,12 @@ fn pose_error(t: &SE3, x: &SE3) -> Vector6<f64> {
         );
     let s = v.norm();
     let er = if r.trace() > 1.0 {
-        if s > 1e-300 {
-            v * (s.min(1.0).asin() / s)
+        if s < 1e-4 {
+            // asin(s) / s = 1 + s^2 / 6 + 3 s^4 / 40 + ...: the cut series is exact in f64 here
+            // (every verified candidate lands in this branch; no libm call)
+            v * (1.0 + s * s / 6.0)
         } else {
-            v
+            v * (s.min(1.0).asin() / s)
         }
     } else {
         Rotation3::from_matrix_unchecked(r).scaled_axis()
@@ -241,6 +243,18 @@ fn polish(c: &Chain, t: &SE3, q: &mut [f64; 6]) -> bool {
 }
 
 fn wrap(x: f64) -> f64 {
+    // the closed forms' angles (atan2, acos sums) are almost always within (-3 pi, 3 pi]: one
+    // shift there instead of `rem_euclid` (an fmod call); the result is in (-pi, pi] as below
+    if x > -PI && x <= PI {
+        return x;
+    }
+    if x > PI && x <= 3.0 * PI {
+        return x - 2.0 * PI;
+    }
+    if x <= -PI && x > -3.0 * PI {
+        let y = x + 2.0 * PI;
+        return if y > -PI { y } else { y + 2.0 * PI };
+    }
     let mut y = x.rem_euclid(2.0 * PI);
     if y > PI {
         y -= 2.0 * PI;
@@ -416,4 +430,49 @@ fn family(
         value,
         text,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap;
+    use std::f64::consts::PI;
+
+    /// The reference: `rem_euclid` into (-pi, pi].
+    fn wrap_ref(x: f64) -> f64 {
+        let mut y = x.rem_euclid(2.0 * PI);
+        if y > PI {
+            y -= 2.0 * PI;
+        }
+        y
+    }
+
+    #[test]
+    fn wrap_fast_paths_match_rem_euclid() {
+        let mut xs = vec![
+            0.0,
+            PI,
+            -PI,
+            3.0 * PI,
+            -3.0 * PI,
+            2.0 * PI,
+            -2.0 * PI,
+            1e3,
+            -1e3,
+        ];
+        for k in -40..=40 {
+            let x = k as f64 * 0.25 * PI;
+            xs.extend([x, x.next_up(), x.next_down()]);
+        }
+        for i in 0..2000 {
+            xs.push(-12.0 + 24.0 * i as f64 / 1999.0);
+        }
+        for x in xs {
+            let (a, b) = (wrap(x), wrap_ref(x));
+            assert!(a > -PI && a <= PI, "{x}: {a}");
+            // the fast paths shift by one 2 pi without fmod's exact remainder: an ulp apart, or
+            // on opposite ends of (-pi, pi] just above -pi, where the reference rounds to pi
+            let (d, tol) = ((a - b).abs(), 4.0 * f64::EPSILON * x.abs().max(1.0));
+            assert!(d <= tol || (d - 2.0 * PI).abs() <= tol, "{x}: {a} {b}");
+        }
+    }
 }

@@ -27,7 +27,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
     const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
-    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    // round to nearest by the 1.5 * 2^52 trick (`f64::round` is a libm call without SSE4.1;
+    // ties go to even, which the reduction does not mind since |x| <= 1e5)
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::FRAC_2_PI + MAGIC) - MAGIC;
     let y = (x - k * PIO2_1) - k * PIO2_1T;
     let z = y * y;
     let sn = y + y
@@ -75,6 +78,41 @@ pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
     )
 }
 
+/// At most two angles, inline (the subproblems run several times per target: no heap).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Roots {
+    v: [f64; 2],
+    n: usize,
+}
+
+impl Roots {
+    /// No angle.
+    pub const NONE: Roots = Roots { v: [0.0; 2], n: 0 };
+    /// One angle.
+    pub fn one(a: f64) -> Roots {
+        Roots { v: [a, 0.0], n: 1 }
+    }
+    /// Two angles.
+    pub fn two(a: f64, b: f64) -> Roots {
+        Roots { v: [a, b], n: 2 }
+    }
+}
+
+impl std::ops::Deref for Roots {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.v[..self.n]
+    }
+}
+
+impl IntoIterator for Roots {
+    type Item = f64;
+    type IntoIter = std::iter::Take<std::array::IntoIter<f64, 2>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.v.into_iter().take(self.n)
+    }
+}
+
 /// What a subproblem found besides its angles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SpFlags {
@@ -109,7 +147,7 @@ pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> (f64, SpFl
 }
 
 /// Subproblem 4: every `theta` with `h . rot(k, theta) p = d` (at most 2).
-pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec<f64>, SpFlags) {
+pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Roots, SpFlags) {
     let kp = k.dot(p);
     let a = h.dot(&(p - k * kp));
     let b = h.dot(&k.cross(p));
@@ -123,7 +161,7 @@ pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec
         if rhs.abs() > 1e-7 * scale.max(d.abs()) {
             f.least_squares = true;
         }
-        return (vec![0.0], f);
+        return (Roots::one(0.0), f);
     }
     let phi = b.atan2(a);
     let x = rhs / r;
@@ -131,35 +169,35 @@ pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec
         f.least_squares = true;
         // far beyond reach: no candidate (Newton from a least-squares point would only fail)
         if x.abs() > 1.0 + LS_KEEP {
-            return (Vec::new(), f);
+            return (Roots::NONE, f);
         }
         return (
-            vec![if x > 0.0 {
+            Roots::one(if x > 0.0 {
                 phi
             } else {
                 phi + std::f64::consts::PI
-            }],
+            }),
             f,
         );
     }
     if x.abs() >= 1.0 - TANGENT_TOL {
         f.tangent = true;
         return (
-            vec![if x > 0.0 {
+            Roots::one(if x > 0.0 {
                 phi
             } else {
                 phi + std::f64::consts::PI
-            }],
+            }),
             f,
         );
     }
     let t = x.acos();
-    (vec![phi + t, phi - t], f)
+    (Roots::two(phi + t, phi - t), f)
 }
 
 /// Subproblem 3: every `theta` with `|rot(k, theta) p1 - p2| = d` (at most 2), as subproblem 4
 /// on `p2 . rot(k, theta) p1 = (|p1|^2 + |p2|^2 - d^2) / 2`.
-pub fn sp3(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Vec<f64>, SpFlags) {
+pub fn sp3(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Roots, SpFlags) {
     sp4(
         p2,
         p1,
