@@ -113,6 +113,14 @@ impl IntoIterator for Roots {
     }
 }
 
+impl<'a> IntoIterator for &'a Roots {
+    type Item = &'a f64;
+    type IntoIter = std::slice::Iter<'a, f64>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.v[..self.n].iter()
+    }
+}
+
 /// What a subproblem found besides its angles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SpFlags {
