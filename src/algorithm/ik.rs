@@ -288,13 +288,50 @@ pub fn ik(
 ) -> Result<IkResult> {
     let mut ws = IkWorkspace::new(model);
     let mut q = vec![0.0; model.dof()];
-    let report = ik_into(model, data, &mut ws, target, q0, frame, options, 0, &mut q)?;
+    let problem = IkProblem::new(target, q0, frame, options);
+    let report = ik_solve_into(model, data, &mut ws, &problem, &mut q)?;
     Ok(IkResult { q, report })
 }
 
+/// One numeric IK problem: frame `frame` to `target` (`world_from_frame`) from `q0` (a random
+/// start when `None`), with `options`; `stream` selects an independent random stream for the
+/// restarts (batches use the target's index; [`IkProblem::new`] takes 0).
+#[derive(Debug, Clone, Copy)]
+pub struct IkProblem<'a> {
+    /// Where the frame should be (`world_from_frame`).
+    pub target: &'a SE3,
+    /// The first attempt's start (dof), or `None` for a random one.
+    pub q0: Option<&'a [f64]>,
+    /// The frame to place.
+    pub frame: usize,
+    /// Solver options.
+    pub options: &'a IkOptions,
+    /// Random stream of the restarts.
+    pub stream: u64,
+}
+
+impl<'a> IkProblem<'a> {
+    /// The problem on random stream 0.
+    pub fn new(
+        target: &'a SE3,
+        q0: Option<&'a [f64]>,
+        frame: usize,
+        options: &'a IkOptions,
+    ) -> Self {
+        Self {
+            target,
+            q0,
+            frame,
+            options,
+            stream: 0,
+        }
+    }
+}
+
 /// [`ik`] with a caller-held workspace and output buffer (no allocation). `stream` selects an
-/// independent random stream for the restarts (batches use the target's index).
-#[allow(clippy::too_many_arguments)]
+/// independent random stream for the restarts (batches use the target's index). The argument
+/// list of [`ik_solve_into`], kept for existing callers.
+#[allow(clippy::too_many_arguments)] // public signature kept; new code calls ik_solve_into
 pub fn ik_into(
     model: &Model,
     data: &mut Data,
@@ -306,6 +343,34 @@ pub fn ik_into(
     stream: u64,
     q_out: &mut [f64],
 ) -> Result<IkReport> {
+    let problem = IkProblem {
+        target,
+        q0,
+        frame,
+        options,
+        stream,
+    };
+    ik_solve_into(model, data, ws, &problem, q_out)
+}
+
+/// [`ik`] of `problem` with a caller-held workspace and output buffer (no allocation).
+///
+/// # Errors
+/// As [`ik`]; [`Error::SizeMismatch`] when `q_out` is not of length dof.
+pub fn ik_solve_into(
+    model: &Model,
+    data: &mut Data,
+    ws: &mut IkWorkspace,
+    problem: &IkProblem,
+    q_out: &mut [f64],
+) -> Result<IkReport> {
+    let IkProblem {
+        target,
+        q0,
+        frame,
+        options,
+        ..
+    } = *problem;
     check_inputs(model, target, q0, frame, options)?;
     if q_out.len() != model.dof() {
         return Err(Error::SizeMismatch {
@@ -318,9 +383,7 @@ pub fn ik_into(
     // An interrupted solve (Ctrl-C between restarts) is an error, not a result: the caller
     // must not go on (e.g. to `ik_explain`'s second solve) as if the restarts had run.
     let stop = crate::parallel::Interrupt::new();
-    let report = ik_unchecked(
-        model, data, ws, target, q0, frame, options, &mask, stream, q_out,
-    );
+    let report = ik_solve_unchecked(model, data, ws, problem, &mask, q_out);
     stop.check()?;
     Ok(report)
 }
@@ -412,21 +475,29 @@ enum End {
     Interrupted,
 }
 
+/// How long an attempt may run: its iterations, and whether it gives up on stagnation.
+#[derive(Debug, Clone, Copy)]
+struct Budget {
+    max_iter: usize,
+    stall_check: bool,
+}
+
 /// One LM attempt from `ws.x`; leaves the final iterate in `ws.x`. Returns how it ended, the
 /// iterations used and the final cost.
-#[allow(clippy::too_many_arguments)]
 fn attempt(
     model: &Model,
     data: &mut Data,
     ws: &mut IkWorkspace,
-    target: &SE3,
-    frame: usize,
-    opt: &IkOptions,
+    problem: &IkProblem,
     mask: &[bool; 6],
-    max_iter: usize,
-    stall_check: bool,
+    budget: Budget,
     stop: &crate::parallel::Interrupt,
 ) -> (End, usize, f64) {
+    let (target, frame, opt) = (problem.target, problem.frame, problem.options);
+    let Budget {
+        max_iter,
+        stall_check,
+    } = budget;
     let n = model.dof();
     let mut e = evaluate(model, data, &ws.x, frame, target, mask);
     let converged = |e: &Vector6<f64>| {
@@ -551,8 +622,9 @@ fn attempt(
 }
 
 /// [`ik_into`] without the checks: `mask` from `options.axes`, `q0` of length dof and finite,
-/// `frame` valid, `q_out` of length dof.
-#[allow(clippy::too_many_arguments)]
+/// `frame` valid, `q_out` of length dof. The argument list of [`ik_solve_unchecked`], kept for
+/// existing callers.
+#[allow(clippy::too_many_arguments)] // public signature kept; new code calls ik_solve_unchecked
 pub fn ik_unchecked(
     model: &Model,
     data: &mut Data,
@@ -565,6 +637,33 @@ pub fn ik_unchecked(
     stream: u64,
     q_out: &mut [f64],
 ) -> IkReport {
+    let problem = IkProblem {
+        target,
+        q0,
+        frame,
+        options,
+        stream,
+    };
+    ik_solve_unchecked(model, data, ws, &problem, mask, q_out)
+}
+
+/// [`ik_solve_into`] without the checks: `mask` from `problem.options.axes`, `problem.q0` of
+/// length dof and finite, `problem.frame` valid, `q_out` of length dof.
+pub fn ik_solve_unchecked(
+    model: &Model,
+    data: &mut Data,
+    ws: &mut IkWorkspace,
+    problem: &IkProblem,
+    mask: &[bool; 6],
+    q_out: &mut [f64],
+) -> IkReport {
+    let IkProblem {
+        target,
+        q0,
+        frame,
+        options,
+        stream,
+    } = *problem;
     let n = model.dof();
     for i in 0..n {
         if options.respect_limits {
@@ -623,18 +722,11 @@ pub fn ik_unchecked(
             random_start(ws);
         }
         attempts += 1;
-        let (end, its, f) = attempt(
-            model,
-            data,
-            ws,
-            target,
-            frame,
-            options,
-            mask,
-            options.max_iterations,
-            true,
-            &stop,
-        );
+        let budget = Budget {
+            max_iter: options.max_iterations,
+            stall_check: true,
+        };
+        let (end, its, f) = attempt(model, data, ws, problem, mask, budget, &stop);
         iterations += its;
         if end == End::Interrupted {
             interrupted = true;
@@ -654,18 +746,11 @@ pub fn ik_unchecked(
     // verdict are the minimum's, not wherever an attempt stalled.
     if !converged && !interrupted && best_end == End::Stalled {
         ws.x.copy_from_slice(&ws.best);
-        let (end, its, f) = attempt(
-            model,
-            data,
-            ws,
-            target,
-            frame,
-            options,
-            mask,
-            options.max_iterations.saturating_mul(10),
-            false,
-            &stop,
-        );
+        let budget = Budget {
+            max_iter: options.max_iterations.saturating_mul(10),
+            stall_check: false,
+        };
+        let (end, its, f) = attempt(model, data, ws, problem, mask, budget, &stop);
         iterations += its;
         if f <= best_f {
             best_f = f;
@@ -819,27 +904,40 @@ pub fn ik_batch_from(
     let per_target = check_batch(model, targets, q0, frame, options)?;
     let mask = options.axes.mask()?;
     let stop = crate::parallel::Interrupt::new();
-    let results = stop.watch(|| {
-        crate::parallel::install(|| {
-            ik_rows(model, targets, q0, frame, options, first, per_target, &mask)
-        })
-    });
+    let rows = Rows {
+        targets,
+        q0,
+        per_target,
+        frame,
+        options,
+        first,
+    };
+    let results = stop.watch(|| crate::parallel::install(|| ik_rows(model, &rows, &mask)));
     stop.check()?;
     Ok(results)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn ik_rows(
-    model: &Model,
-    targets: &[SE3],
-    q0: Option<&[f64]>,
-    frame: usize,
-    options: &IkOptions,
-    first: usize,
+/// A checked batch: the targets, their start(s) (`per_target`: one row of `q0` each), and the
+/// index of the first target in the whole batch (its random stream).
+struct Rows<'a> {
+    targets: &'a [SE3],
+    q0: Option<&'a [f64]>,
     per_target: bool,
-    mask: &[bool; 6],
-) -> Vec<IkResult> {
+    frame: usize,
+    options: &'a IkOptions,
+    first: usize,
+}
+
+fn ik_rows(model: &Model, rows: &Rows, mask: &[bool; 6]) -> Vec<IkResult> {
     let n = model.dof();
+    let Rows {
+        targets,
+        q0,
+        per_target,
+        frame,
+        options,
+        first,
+    } = *rows;
     targets
         .par_iter()
         .enumerate()
@@ -854,18 +952,14 @@ fn ik_rows(
                     }
                 });
                 let mut q = vec![0.0; n];
-                let report = ik_unchecked(
-                    model,
-                    data,
-                    ws,
-                    t,
-                    start,
+                let problem = IkProblem {
+                    target: t,
+                    q0: start,
                     frame,
                     options,
-                    mask,
-                    (first + i) as u64,
-                    &mut q,
-                );
+                    stream: (first + i) as u64,
+                };
+                let report = ik_solve_unchecked(model, data, ws, &problem, mask, &mut q);
                 IkResult { q, report }
             },
         )

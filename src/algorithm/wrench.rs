@@ -113,10 +113,36 @@ pub enum Recursion {
     Forward,
 }
 
+/// The state a wrench-loaded dynamics call starts from, `(q, v, a)` for RNEA or `(q, v, tau)`
+/// for ABA (each of length dof), and which recursion runs.
+#[derive(Debug, Clone, Copy)]
+pub struct DynamicsInputs<'a> {
+    /// Joint positions.
+    pub q: &'a [f64],
+    /// Joint velocities.
+    pub v: &'a [f64],
+    /// Joint accelerations (RNEA) or torques (ABA).
+    pub a_or_tau: &'a [f64],
+    /// RNEA or ABA.
+    pub recursion: Recursion,
+}
+
+/// The loads besides gravity: wrenches at frames (axes of `reference`) and optional per-joint
+/// wrenches `f_ext` (n, joint frames).
+#[derive(Debug, Clone, Copy)]
+pub struct FrameLoads<'a> {
+    /// Wrenches at frames.
+    pub wrenches: &'a [FrameWrench],
+    /// The axes (and moment point) the frame wrenches are given in.
+    pub reference: Reference,
+    /// Per-joint wrenches (joint frames), or `None`.
+    pub f_ext: Option<&'a [Force]>,
+}
+
 /// Kinematics at `q`, then `f_ext` (or zero) plus the frame wrenches (`(frame index, wrench)`,
 /// unchecked) in joint frames, then the recursion (`data.tau` or `data.ddq`). No input checks;
 /// no allocation (`data.tmp_force` is moved out for the call and put back).
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // public signature kept; a wrapper of frame_wrench_dynamics_with
 pub fn frame_wrench_dynamics_unchecked(
     model: &Model,
     data: &mut Data,
@@ -132,25 +158,31 @@ pub fn frame_wrench_dynamics_unchecked(
         Some(fe) => buf.copy_from_slice(fe),
         None => buf.fill(Force::zero()),
     };
-    frame_wrench_dynamics_with(
-        model, data, q, v, a_or_tau, wrenches, reference, init, recursion,
-    )
+    let inputs = DynamicsInputs {
+        q,
+        v,
+        a_or_tau,
+        recursion,
+    };
+    frame_wrench_dynamics_with(model, data, inputs, wrenches, reference, init)
 }
 
 /// [`frame_wrench_dynamics_unchecked`] with the per-joint wrenches written by `init` into the
 /// (n) buffer the frame wrenches are then added to.
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn frame_wrench_dynamics_with(
     model: &Model,
     data: &mut Data,
-    q: &[f64],
-    v: &[f64],
-    a_or_tau: &[f64],
+    inputs: DynamicsInputs,
     wrenches: impl IntoIterator<Item = (usize, Force)>,
     reference: Reference,
     init: impl FnOnce(&mut [Force]),
-    recursion: Recursion,
 ) -> Result<()> {
+    let DynamicsInputs {
+        q,
+        v,
+        a_or_tau,
+        recursion,
+    } = inputs;
     forward_kinematics_unchecked(model, data, q);
     let mut buf = std::mem::take(&mut data.tmp_force);
     init(&mut buf);
@@ -189,7 +221,10 @@ pub(crate) fn frame_wrench_dynamics_with(
 /// let tau = rnea_with_frame_wrenches(&model, &mut data, &[0.0; 2], &[0.0; 2], &[0.0; 2], &[push], Reference::World, None).unwrap();
 /// assert!((tau[0] - (free - 20.0)).abs() < 1e-12);
 /// ```
-#[allow(clippy::too_many_arguments)]
+///
+/// # Errors
+/// As [`rnea_with_loads`].
+#[allow(clippy::too_many_arguments)] // public signature kept; a wrapper of rnea_with_loads
 pub fn rnea_with_frame_wrenches<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -200,29 +235,64 @@ pub fn rnea_with_frame_wrenches<'a>(
     reference: Reference,
     f_ext: Option<&[Force]>,
 ) -> Result<&'a DVector<f64>> {
-    check_qva(model, q, v, a)?;
-    check_frame_wrenches(model, wrenches)?;
-    if let Some(fe) = f_ext {
-        check_external(model, fe)?;
-    }
-    let ws = wrenches.iter().map(|w| (w.frame, w.wrench));
-    frame_wrench_dynamics_unchecked(
-        model,
-        data,
-        q,
-        v,
-        a,
-        ws,
+    let loads = FrameLoads {
+        wrenches,
         reference,
         f_ext,
-        Recursion::Inverse,
-    )?;
+    };
+    rnea_with_loads(model, data, q, v, a, &loads)
+}
+
+/// [`rnea_with_frame_wrenches`] with the loads in one struct: `tau` (n) in `data.tau`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`, `v`, `a` or `f_ext`;
+/// [`Error::InvalidParameter`] for a frame index out of range; [`Error::NonFinite`] for a
+/// non-finite wrench.
+pub fn rnea_with_loads<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    loads: &FrameLoads,
+) -> Result<&'a DVector<f64>> {
+    let inputs = DynamicsInputs {
+        q,
+        v,
+        a_or_tau: a,
+        recursion: Recursion::Inverse,
+    };
+    checked_loaded_dynamics(model, data, inputs, loads)?;
     Ok(&data.tau)
+}
+
+/// Check `inputs` and `loads`, then [`frame_wrench_dynamics_with`].
+fn checked_loaded_dynamics(
+    model: &Model,
+    data: &mut Data,
+    inputs: DynamicsInputs,
+    loads: &FrameLoads,
+) -> Result<()> {
+    check_qva(model, inputs.q, inputs.v, inputs.a_or_tau)?;
+    check_frame_wrenches(model, loads.wrenches)?;
+    if let Some(fe) = loads.f_ext {
+        check_external(model, fe)?;
+    }
+    let ws = loads.wrenches.iter().map(|w| (w.frame, w.wrench));
+    let init = |buf: &mut [Force]| match loads.f_ext {
+        Some(fe) => buf.copy_from_slice(fe),
+        None => buf.fill(Force::zero()),
+    };
+    frame_wrench_dynamics_with(model, data, inputs, ws, loads.reference, init)
 }
 
 /// Forward dynamics with wrenches at frames (and optionally per-joint `f_ext`): the inverse of
 /// [`rnea_with_frame_wrenches`], `qddot` (n) in `data.ddq`.
-#[allow(clippy::too_many_arguments)]
+///
+/// # Errors
+/// As [`aba_with_loads`].
+#[allow(clippy::too_many_arguments)] // public signature kept; a wrapper of aba_with_loads
 pub fn aba_with_frame_wrenches<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -233,22 +303,32 @@ pub fn aba_with_frame_wrenches<'a>(
     reference: Reference,
     f_ext: Option<&[Force]>,
 ) -> Result<&'a DVector<f64>> {
-    check_qva(model, q, v, tau)?;
-    check_frame_wrenches(model, wrenches)?;
-    if let Some(fe) = f_ext {
-        check_external(model, fe)?;
-    }
-    let ws = wrenches.iter().map(|w| (w.frame, w.wrench));
-    frame_wrench_dynamics_unchecked(
-        model,
-        data,
-        q,
-        v,
-        tau,
-        ws,
+    let loads = FrameLoads {
+        wrenches,
         reference,
         f_ext,
-        Recursion::Forward,
-    )?;
+    };
+    aba_with_loads(model, data, q, v, tau, &loads)
+}
+
+/// [`aba_with_frame_wrenches`] with the loads in one struct: `qddot` (n) in `data.ddq`.
+///
+/// # Errors
+/// As [`rnea_with_loads`] (with `tau` for `a`); the errors of [`super::aba`].
+pub fn aba_with_loads<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    loads: &FrameLoads,
+) -> Result<&'a DVector<f64>> {
+    let inputs = DynamicsInputs {
+        q,
+        v,
+        a_or_tau: tau,
+        recursion: Recursion::Forward,
+    };
+    checked_loaded_dynamics(model, data, inputs, loads)?;
     Ok(&data.ddq)
 }

@@ -168,16 +168,19 @@ fn dynamics_row(
                 Some(row) => fill_wrenches(buf, row),
                 None => buf.fill(Force::zero()),
             };
+            let inputs = wrench::DynamicsInputs {
+                q: ins[0],
+                v: ins[1],
+                a_or_tau: ins[2],
+                recursion,
+            };
             wrench::frame_wrench_dynamics_with(
                 m,
                 d,
-                ins[0],
-                ins[1],
-                ins[2],
+                inputs,
                 frame_wrench_iter(frames, w),
                 reference,
                 init,
-                recursion,
             )
         }
         (Some(fe_row), None) => with_wrenches(d, fe_row, |d, fe| match recursion {
