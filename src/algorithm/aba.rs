@@ -122,14 +122,17 @@ pub(crate) fn aba_passes(
         }
         data.articulated_bias[i] = p;
     }
-    // Pass 2 (backward): articulated inertias and bias forces, handed to the parents.
-    let mut carry = (InertiaMatrix::zero(), Force::zero());
+    // Pass 2 (backward): articulated inertias and bias forces, handed to the parents
+    // (`IA_p += X IA^a_i`, `pA_p += X pA^a_i`; a chain link's sum waits in `from_child`).
+    let mut from_child = (InertiaMatrix::zero(), Force::zero());
+    let mut pending = false;
     for i in (0..n).rev() {
         let mut ia = data.articulated_inertia[i];
         let mut pa = data.articulated_bias[i];
-        if i + 1 < n && model.parents[i + 1] == Some(i) {
-            ia += carry.0;
-            pa += carry.1;
+        if pending {
+            ia += from_child.0;
+            pa += from_child.1;
+            pending = false;
         }
         let joint = &model.joints[i];
         // U = IA S, D = S^T U + armature, u = tau - F(qdot) - S^T pA
@@ -158,8 +161,9 @@ pub(crate) fn aba_passes(
             let x = &data.parent_from_joint[i];
             let ia_p = x.act_inertia_blocks(&ia_a);
             let pa_p = x.act_force(&pa_a);
-            if p + 1 == i {
-                carry = (ia_p, pa_p);
+            if model.parent_is_previous(i) {
+                from_child = (ia_p, pa_p);
+                pending = true;
             } else {
                 data.articulated_inertia[p] += ia_p;
                 data.articulated_bias[p] += pa_p;

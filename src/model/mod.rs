@@ -414,6 +414,14 @@ impl Model {
         &self.children
     }
 
+    /// Whether joint `i` exists and its parent is joint `i - 1` (a chain link). The backward
+    /// passes hand such a joint's contribution to its parent in registers instead of through
+    /// the parent's slot in `Data`; the numbers are the same.
+    #[inline]
+    pub(crate) fn parent_is_previous(&self, i: usize) -> bool {
+        matches!(self.parents.get(i), Some(&Some(p)) if p + 1 == i)
+    }
+
     /// The named frames.
     #[inline]
     pub fn frames(&self) -> &[Frame] {
