@@ -60,12 +60,9 @@ MEMORY_CASES = [
     pytest.param(
         "singularity 10^6 rows",
         "r = dv.models.puma560()\nr.singularity(np.broadcast_to(np.zeros(6), (10**6, 6)))", 0.6, "",
-        # Known defect (issue #19 stays open for it): with the release build (fat LTO) and the
-        # singular reports' cause search, a small Rust allocation aborts before the per-block
-        # headroom check sees the address space run out (quick and dev builds raise MemoryError
-        # at 0.6, 1.0 and 1.5 GB). Not strict: it must pass again once fixed.
-        marks=pytest.mark.xfail(reason="release build aborts in batched singular reports under RLIMIT_AS (#19)",
-                                strict=False),
+        # The release wheel (fat LTO) used to abort here: LLVM elided check_headroom's unused
+        # probe allocation, so the per-block check always passed until a small Rust allocation
+        # failed. The probe's pointer now escapes (black_box) and the wheel raises MemoryError.
         id="singularity 10^6 rows",
     ),
     ("ik 10^8 broadcast targets",
