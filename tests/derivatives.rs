@@ -5,97 +5,20 @@
 //! joint), the UR5 and random branching trees.
 
 use denavit::algorithm::{self, derivatives, regressor};
-use denavit::model::{FrameKind, JointType, ModelBuilder};
+use denavit::model::JointType;
 use denavit::{models, Data, DhConvention, DhLink, DhTable, Inertia, Model, SE3};
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::FRAC_PI_2;
 
-fn rvec(rng: &mut ChaCha8Rng, n: usize, r: f64) -> Vec<f64> {
-    (0..n).map(|_| rng.random_range(-r..r)).collect()
-}
-
-fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        if v.norm() > 0.2 && v.norm() < 1.0 {
-            return v.normalize();
-        }
-    }
-}
-
-fn rand_rotation(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
-    let axis = Unit::new_normalize(rand_unit(rng));
-    *Rotation3::from_axis_angle(&axis, rng.random_range(-3.0..3.0)).matrix()
-}
-
-fn rand_inertia(rng: &mut ChaCha8Rng) -> Inertia {
-    let r = rand_rotation(rng);
-    let d = Matrix3::from_diagonal(&Vector3::new(
-        rng.random_range(0.05..0.1),
-        rng.random_range(0.05..0.1),
-        rng.random_range(0.05..0.1),
-    ));
-    let com = Vector3::new(
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-    );
-    Inertia::try_new(
-        rng.random_range(0.5..2.0),
-        com,
-        r * d * r.transpose(),
-        "random",
-    )
-    .unwrap()
-}
+mod common;
+use common::{rand_inertia, rand_rotation, rvec};
 
 /// A random branching tree of `n` joints (a quarter prismatic, some on the world), random
 /// placements, axes, inertias and gravity direction.
 fn random_tree(seed: u64, n: usize) -> Model {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new("random_tree");
-    for i in 0..n {
-        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.1 {
-            None
-        } else {
-            Some(rng.random_range(0..i))
-        };
-        let placement = SE3::new(
-            rand_rotation(&mut rng),
-            Vector3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            ),
-        );
-        let jt = if rng.random_range(0.0..1.0) < 0.25 {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        };
-        let j = b
-            .add_joint(
-                &format!("j{i}"),
-                parent,
-                placement,
-                jt,
-                rand_unit(&mut rng),
-                None,
-            )
-            .unwrap();
-        b.add_inertia(j, rand_inertia(&mut rng));
-        b.add_frame(&format!("l{i}"), Some(j), SE3::identity(), FrameKind::Link)
-            .unwrap();
-    }
-    let mut m = b.build().unwrap();
-    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
-    m
+    common::random_tree(seed, n, &common::TreeShape::GENERAL)
 }
 
 /// A 4-joint modified-DH (Craig) arm with a prismatic third joint and a base transform.

@@ -3,13 +3,16 @@
 //! differences, and against the planar 2R arm's closed form derived here.
 
 use denavit::algorithm::{self, lagrange, rnea};
-use denavit::model::{FrameKind, JointType, ModelBuilder};
-use denavit::{models, Data, Error, Force, Inertia, Model, Motion, SE3};
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
+use denavit::model::JointType;
+use denavit::{models, Data, Error, Force, Model, Motion};
+use nalgebra::{DMatrix, DVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+
+mod common;
+use common::rvec;
 
 /// Counts heap allocations per thread, to check that the algorithms allocate nothing per call.
 struct CountingAllocator;
@@ -39,92 +42,10 @@ fn allocations() -> usize {
     ALLOCATIONS.with(|c| c.get())
 }
 
-fn rvec(rng: &mut ChaCha8Rng, n: usize, r: f64) -> Vec<f64> {
-    (0..n).map(|_| rng.random_range(-r..r)).collect()
-}
-
-fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        if v.norm() > 0.2 && v.norm() < 1.0 {
-            return v.normalize();
-        }
-    }
-}
-
-fn rand_rotation(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
-    let axis = Unit::new_normalize(rand_unit(rng));
-    *Rotation3::from_axis_angle(&axis, rng.random_range(-3.0..3.0)).matrix()
-}
-
-/// A random physically consistent inertia: mass in [0.5, 2], principal moments in [0.05, 0.1]
-/// (so the triangle inequality holds) in random axes, centre of mass within 0.3 m.
-fn rand_inertia(rng: &mut ChaCha8Rng) -> Inertia {
-    let r = rand_rotation(rng);
-    let d = Matrix3::from_diagonal(&Vector3::new(
-        rng.random_range(0.05..0.1),
-        rng.random_range(0.05..0.1),
-        rng.random_range(0.05..0.1),
-    ));
-    let com = Vector3::new(
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-    );
-    Inertia::try_new(
-        rng.random_range(0.5..2.0),
-        com,
-        r * d * r.transpose(),
-        "random",
-    )
-    .unwrap()
-}
-
-/// A random branching tree of `n` joints (some prismatic, a few on the world), random placements,
-/// axes and inertias, and a random gravity direction.
+/// A random branching tree of `n` joints (a quarter prismatic, some on the world), random
+/// placements, axes, inertias and gravity direction.
 fn random_tree(seed: u64, n: usize) -> Model {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new("random_tree");
-    for i in 0..n {
-        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.1 {
-            None
-        } else {
-            Some(rng.random_range(0..i))
-        };
-        let placement = SE3::new(
-            rand_rotation(&mut rng),
-            Vector3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            ),
-        );
-        let jt = if rng.random_range(0.0..1.0) < 0.25 {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        };
-        let j = b
-            .add_joint(
-                &format!("j{i}"),
-                parent,
-                placement,
-                jt,
-                rand_unit(&mut rng),
-                None,
-            )
-            .unwrap();
-        b.add_inertia(j, rand_inertia(&mut rng));
-        b.add_frame(&format!("l{i}"), Some(j), SE3::identity(), FrameKind::Link)
-            .unwrap();
-    }
-    let mut m = b.build().unwrap();
-    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
-    m
+    common::random_tree(seed, n, &common::TreeShape::GENERAL)
 }
 
 /// The models every identity is checked on.

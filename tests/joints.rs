@@ -6,25 +6,17 @@
 //! Also: the builder resolves the kinds, and the model keeps its invariants by construction.
 
 use denavit::algorithm::{self, jacobian::Reference};
-use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder, ModelWarning};
+use denavit::model::{urdf, Joint, JointType, ModelBuilder, ModelWarning};
 use denavit::{models, Data, Force, Inertia, Model, SE3};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Rotation3, Unit, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
+mod common;
+
 fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let n = v.norm();
-        if n > 0.1 && n < 1.0 {
-            return v / n;
-        }
-    }
+    common::rand_unit_min(rng, 0.1)
 }
 
 /// An axis that is a signed coordinate axis two times in three, a general one otherwise.
@@ -39,71 +31,42 @@ fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     }
 }
 
+/// The inertia of a uniform box with sides in [0.1, 1] m and mass in [0.5, 3] kg, turned by
+/// 0.7 rad about a random axis, centre of mass within 0.3 m.
+fn rand_box_inertia(rng: &mut ChaCha8Rng) -> Inertia {
+    let l = Vector3::new(
+        rng.random_range(0.1..1.0),
+        rng.random_range(0.1..1.0),
+        rng.random_range(0.1..1.0),
+    );
+    let mass = rng.random_range(0.5..3.0);
+    let ic = Matrix3::from_diagonal(&Vector3::new(
+        mass * (l.y * l.y + l.z * l.z) / 12.0,
+        mass * (l.x * l.x + l.z * l.z) / 12.0,
+        mass * (l.x * l.x + l.y * l.y) / 12.0,
+    ));
+    let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(rng)), 0.7);
+    let com = Vector3::new(
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+    );
+    Inertia::new(mass, com, r * ic * r.transpose())
+}
+
 /// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
 /// frames and gravity.
 fn random_tree(seed: u64, n: usize) -> Model {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new("random_tree");
-    for i in 0..n {
-        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.15 {
-            None
-        } else if rng.random_range(0.0..1.0) < 0.6 {
-            Some(i - 1)
-        } else {
-            Some(rng.random_range(0..i))
-        };
-        let rot = Rotation3::from_axis_angle(
-            &Unit::new_normalize(rand_unit(&mut rng)),
-            rng.random_range(-3.0..3.0),
-        );
-        let placement = SE3::new(
-            *rot.matrix(),
-            Vector3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            ),
-        );
-        let jt = if rng.random_range(0.0..1.0) < 0.3 {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        };
-        let j = b
-            .add_joint(
-                &format!("j{i}"),
-                parent,
-                placement,
-                jt,
-                rand_axis(&mut rng),
-                None,
-            )
-            .unwrap();
-        let l = Vector3::new(
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-        );
-        let mass = rng.random_range(0.5..3.0);
-        let ic = Matrix3::from_diagonal(&Vector3::new(
-            mass * (l.y * l.y + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.y * l.y) / 12.0,
-        ));
-        let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(&mut rng)), 0.7);
-        let com = Vector3::new(
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-        );
-        b.add_inertia(j, Inertia::new(mass, com, r * ic * r.transpose()));
-        let tool = SE3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, -0.3));
-        b.add_frame(&format!("l{i}"), Some(j), tool, FrameKind::Link)
-            .unwrap();
-    }
-    let mut m = b.build().unwrap();
-    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
-    m
+    let shape = common::TreeShape {
+        root: 0.15,
+        chain: Some(0.6),
+        prismatic: 0.3,
+        unit: rand_unit,
+        axis: rand_axis,
+        inertia: rand_box_inertia,
+        link_offset: [0.1, 0.2, -0.3],
+    };
+    common::random_tree(seed, n, &shape)
 }
 
 fn robots_dir() -> Option<PathBuf> {

@@ -1,0 +1,162 @@
+//! Helpers shared by the integration tests (`mod common;` in each test file that uses them):
+//! seeded random vectors, unit vectors, rotations and inertias, and the random branching trees
+//! the dynamics, derivatives and typed-joint tests run on. Each caller picks its tree's
+//! distribution with a [`TreeShape`], so a seed gives the same tree it gave before the helpers
+//! were shared.
+//!
+//! What does not live here: the models themselves (`denavit::models`), reference algorithms.
+
+// Each test crate uses a different subset of these helpers.
+#![allow(dead_code)]
+
+use denavit::model::{FrameKind, JointType, ModelBuilder};
+use denavit::{Inertia, Model, SE3};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// `n` numbers uniform in `(-r, r)`.
+pub fn rvec(rng: &mut ChaCha8Rng, n: usize, r: f64) -> Vec<f64> {
+    (0..n).map(|_| rng.random_range(-r..r)).collect()
+}
+
+/// A random unit vector: a uniform point of the cube `[-1, 1]^3` whose norm lies in
+/// `(min_norm, 1)` (rejection, so the direction is uniform), normalised.
+pub fn rand_unit_min(rng: &mut ChaCha8Rng, min_norm: f64) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let n = v.norm();
+        if n > min_norm && n < 1.0 {
+            return v / n;
+        }
+    }
+}
+
+/// A random unit vector ([`rand_unit_min`] with norms above 0.2).
+pub fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    rand_unit_min(rng, 0.2)
+}
+
+/// A rotation by an angle in `(-3, 3)` about an axis drawn by `unit` (drawn first).
+pub fn rand_rotation_with(
+    rng: &mut ChaCha8Rng,
+    unit: fn(&mut ChaCha8Rng) -> Vector3<f64>,
+) -> Matrix3<f64> {
+    let axis = Unit::new_normalize(unit(rng));
+    *Rotation3::from_axis_angle(&axis, rng.random_range(-3.0..3.0)).matrix()
+}
+
+/// A random rotation ([`rand_rotation_with`] on [`rand_unit`] axes).
+pub fn rand_rotation(rng: &mut ChaCha8Rng) -> Matrix3<f64> {
+    rand_rotation_with(rng, rand_unit)
+}
+
+/// A random physically consistent inertia: mass in [0.5, 2], principal moments in [0.05, 0.1]
+/// (so the triangle inequality holds) in random axes, centre of mass within 0.3 m.
+pub fn rand_inertia(rng: &mut ChaCha8Rng) -> Inertia {
+    let r = rand_rotation(rng);
+    let d = Matrix3::from_diagonal(&Vector3::new(
+        rng.random_range(0.05..0.1),
+        rng.random_range(0.05..0.1),
+        rng.random_range(0.05..0.1),
+    ));
+    let com = Vector3::new(
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+    );
+    Inertia::try_new(
+        rng.random_range(0.5..2.0),
+        com,
+        r * d * r.transpose(),
+        "random",
+    )
+    .unwrap()
+}
+
+/// The distribution of a [`random_tree`]. The draws happen in a fixed order per joint (parent,
+/// placement rotation and translation, type, axis, inertia), then the gravity direction.
+#[derive(Clone, Copy)]
+pub struct TreeShape {
+    /// Probability that a joint after the first hangs from the world.
+    pub root: f64,
+    /// Probability that a joint not on the world continues the chain (its parent is the joint
+    /// before it), drawn after `root`; `None` draws nothing and picks any earlier joint.
+    pub chain: Option<f64>,
+    /// Probability that a joint is prismatic.
+    pub prismatic: f64,
+    /// Unit vectors for the placement rotations' axes and the gravity direction.
+    pub unit: fn(&mut ChaCha8Rng) -> Vector3<f64>,
+    /// The joint axes.
+    pub axis: fn(&mut ChaCha8Rng) -> Vector3<f64>,
+    /// The link inertias.
+    pub inertia: fn(&mut ChaCha8Rng) -> Inertia,
+    /// Where each link frame `l{i}` sits on its joint (a translation).
+    pub link_offset: [f64; 3],
+}
+
+impl TreeShape {
+    /// General axes from [`rand_unit`], a quarter prismatic, a tenth on the world, inertias from
+    /// [`rand_inertia`], link frames at the joints (the dynamics and derivatives tests).
+    pub const GENERAL: TreeShape = TreeShape {
+        root: 0.1,
+        chain: None,
+        prismatic: 0.25,
+        unit: rand_unit,
+        axis: rand_unit,
+        inertia: rand_inertia,
+        link_offset: [0.0; 3],
+    };
+}
+
+/// A random branching tree of `n` joints `j{i}` with link frames `l{i}`, random placements
+/// (rotation about a `shape.unit` axis by up to 3 rad, translation within 0.5 m per
+/// coordinate), joint types, axes, inertias and gravity direction (magnitude 9.81), drawn as
+/// `shape` says from the seed.
+pub fn random_tree(seed: u64, n: usize, shape: &TreeShape) -> Model {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut b = ModelBuilder::new("random_tree");
+    for i in 0..n {
+        let parent = if i == 0 || rng.random_range(0.0..1.0) < shape.root {
+            None
+        } else if shape.chain.is_some_and(|p| rng.random_range(0.0..1.0) < p) {
+            Some(i - 1)
+        } else {
+            Some(rng.random_range(0..i))
+        };
+        let placement = SE3::new(
+            rand_rotation_with(&mut rng, shape.unit),
+            Vector3::new(
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+            ),
+        );
+        let jt = if rng.random_range(0.0..1.0) < shape.prismatic {
+            JointType::Prismatic
+        } else {
+            JointType::Revolute
+        };
+        let j = b
+            .add_joint(
+                &format!("j{i}"),
+                parent,
+                placement,
+                jt,
+                (shape.axis)(&mut rng),
+                None,
+            )
+            .unwrap();
+        b.add_inertia(j, (shape.inertia)(&mut rng));
+        let link = SE3::new(Matrix3::identity(), Vector3::from(shape.link_offset));
+        b.add_frame(&format!("l{i}"), Some(j), link, FrameKind::Link)
+            .unwrap();
+    }
+    let mut m = b.build().unwrap();
+    m.set_gravity((shape.unit)(&mut rng) * 9.81).unwrap();
+    m
+}
