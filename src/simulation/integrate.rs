@@ -92,6 +92,13 @@ impl<P: Plant + ?Sized, T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>>
         Ok(())
     }
 
+    /// The trajectory, done: with the count of evaluations.
+    fn finish(self, mut out: Trajectory) -> Trajectory {
+        out.evaluations = self.evaluations;
+        out
+    }
+
+    /// Appends the sample `(t, x)` to `out`, with the torque there and the energy.
     fn record(&mut self, out: &mut Trajectory, t: f64, x: &[f64]) -> Result<()> {
         let n = self.n;
         let (q, qd) = x.split_at(n);
@@ -120,14 +127,18 @@ impl<P: Plant + ?Sized, T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>>
     }
 }
 
-fn start<'a, P: Plant + ?Sized, T>(
+/// Checks the initial values and sets up both integrators: the right-hand side, the state
+/// `x = [q0; qd0]` and the trajectory with its first sample (at `t0`) recorded.
+fn start<'a, P, T>(
     plant: &'a mut P,
     torque: &'a mut T,
-    q0: &[f64],
-    qd0: &[f64],
-    t0: f64,
-    t1: f64,
-) -> Result<(Rhs<'a, P, T>, Vec<f64>)> {
+    problem: &InitialValue<'_>,
+) -> Result<(Rhs<'a, P, T>, Vec<f64>, Trajectory)>
+where
+    P: Plant + ?Sized,
+    T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
+{
+    let InitialValue { q0, qd0, t0, t1 } = *problem;
     let n = plant.coordinates();
     check_vector("q0", q0, n)?;
     check_vector("qd0", qd0, n)?;
@@ -140,17 +151,20 @@ fn start<'a, P: Plant + ?Sized, T>(
     }
     let mut x = q0.to_vec();
     x.extend_from_slice(qd0);
-    Ok((
-        Rhs {
-            plant,
-            torque,
-            n,
-            tau: vec![0.0; n],
-            evaluations: 0,
-            stop: crate::parallel::Interrupt::new(),
-        },
-        x,
-    ))
+    let mut rhs = Rhs {
+        plant,
+        torque,
+        n,
+        tau: vec![0.0; n],
+        evaluations: 0,
+        stop: crate::parallel::Interrupt::new(),
+    };
+    let mut out = Trajectory {
+        dof: n,
+        ..Default::default()
+    };
+    rhs.record(&mut out, t0, &x)?;
+    Ok((rhs, x, out))
 }
 
 /// Integrate from `t0` to `t1` with the classical fourth-order Runge-Kutta method in
@@ -161,7 +175,6 @@ fn start<'a, P: Plant + ?Sized, T>(
 ///
 /// # Errors
 /// As [`integrate_rk4`].
-#[allow(clippy::too_many_arguments)]
 pub fn rk4<P, T>(
     plant: &mut P,
     torque: &mut T,
@@ -215,14 +228,14 @@ where
     P: Plant + ?Sized,
     T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
 {
-    let InitialValue { q0, qd0, t0, t1 } = *problem;
+    let InitialValue { t0, t1, .. } = *problem;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(Error::InvalidParameter {
             what: "dt".into(),
             message: format!("{dt} is not a positive step"),
         });
     }
-    let (mut rhs, mut x) = start(plant, torque, q0, qd0, t0, t1)?;
+    let (mut rhs, mut x, mut out) = start(plant, torque, problem)?;
     // (t1 - t0) / dt is rounded first so that 2.0 / 0.02 gives 100 steps, not 101.
     let ratio = (t1 - t0) / dt;
     let steps = if (ratio - ratio.round()).abs() < 1e-9 * ratio.max(1.0) {
@@ -242,10 +255,6 @@ where
         0.0
     };
     let m = x.len();
-    let mut out = Trajectory {
-        dof: rhs.n,
-        ..Default::default()
-    };
     let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
         vec![0.0; m],
         vec![0.0; m],
@@ -253,7 +262,6 @@ where
         vec![0.0; m],
         vec![0.0; m],
     );
-    rhs.record(&mut out, t0, &x)?;
     for s in 0..steps {
         let t = t0 + s as f64 * h;
         rhs.eval(t, &x, &mut k1)?;
@@ -279,8 +287,7 @@ where
         };
         rhs.record(&mut out, t_next, &x)?;
     }
-    out.evaluations = rhs.evaluations;
-    Ok(out)
+    Ok(rhs.finish(out))
 }
 
 /// Options of the adaptive integrator [`dopri5`].
@@ -363,7 +370,6 @@ const E: [f64; 7] = [
 ///
 /// # Errors
 /// As [`integrate_dopri5`].
-#[allow(clippy::too_many_arguments)]
 pub fn dopri5<P, T>(
     plant: &mut P,
     torque: &mut T,
@@ -396,7 +402,7 @@ where
     P: Plant + ?Sized,
     T: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<()>,
 {
-    let InitialValue { q0, qd0, t0, t1 } = *problem;
+    let InitialValue { t0, t1, .. } = *problem;
     let positive = |v: f64| v.is_finite() && v > 0.0;
     if !(opts.rtol >= 0.0
         && opts.atol >= 0.0
@@ -415,16 +421,10 @@ where
             message: "steps must be positive".into(),
         });
     }
-    let (mut rhs, mut x) = start(plant, torque, q0, qd0, t0, t1)?;
+    let (mut rhs, mut x, mut out) = start(plant, torque, problem)?;
     let m = x.len();
-    let mut out = Trajectory {
-        dof: rhs.n,
-        ..Default::default()
-    };
-    rhs.record(&mut out, t0, &x)?;
     if t1 == t0 {
-        out.evaluations = rhs.evaluations;
-        return Ok(out);
+        return Ok(rhs.finish(out));
     }
     let mut k: Vec<Vec<f64>> = vec![vec![0.0; m]; 7];
     let mut tmp = vec![0.0; m];
@@ -495,8 +495,8 @@ where
         if err <= 1.0 {
             t = if last { t1 } else { t + h };
             x.copy_from_slice(&xn);
-            let k6 = k[6].clone();
-            k[0].copy_from_slice(&k6);
+            // FSAL: the last stage is the next step's first (the swapped-out k[6] is rewritten)
+            k.swap(0, 6);
             rhs.record(&mut out, t, &x)?;
             h = (h * factor).min(opts.h_max);
         } else {
@@ -510,6 +510,5 @@ where
             }
         }
     }
-    out.evaluations = rhs.evaluations;
-    Ok(out)
+    Ok(rhs.finish(out))
 }
