@@ -118,8 +118,8 @@ pub struct DerivativeData {
     /// (n) body inertia, then the subtree's composite inertia, world frame about the origin.
     pub world_ycrb: Vec<SpatialInertia>,
     /// (n) `B_i = V_i x* I_i - I_i V_i x + (. x* I_i V_i)` (the velocity part of the force's
-    /// derivative), then its subtree sum, world frame, in 12 numbers
-    /// ([`crate::algorithm::derivatives::VelocityFactor`]).
+    /// derivative, twice the Coriolis factor), then its subtree sum, world frame, in 12 numbers
+    /// ([`crate::spatial::CoriolisFactor::doubled`]).
     pub world_b: Vec<crate::algorithm::derivatives::VelocityFactor>,
     /// (n) `dV/dq_i = V_parent x S_i` (the joint's velocity column), world frame.
     pub dv_dq: Vec<Motion>,

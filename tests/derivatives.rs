@@ -354,7 +354,7 @@ fn velocity_factor_is_the_force_derivative_along_the_velocity() {
         };
         let (v, m) = (mot(&mut rng), mot(&mut rng));
         let h = i.mul_motion(&v);
-        let b = derivatives::VelocityFactor::of_body(&i, &v, &h);
+        let b = derivatives::VelocityFactor::doubled(&i, &v, &h);
         let want =
             v.cross_force(&i.mul_motion(&m)) - i.mul_motion(&v.cross(&m)) + m.cross_force(&h);
         let got = b.mul_motion(&m);

@@ -41,8 +41,8 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{skew, Force, Motion, SpatialInertia};
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
+use crate::spatial::{CoriolisFactor, Force, Motion};
+use nalgebra::{DMatrix, Vector3};
 
 /// Analytic derivatives of the RNEA inverse dynamics at `(q, qdot, qddot)`: fills
 /// `data.derivatives.dtau_dq`, `dtau_dv` and `dtau_da = D(q) + diag(armature)` (each n x n, row
@@ -74,85 +74,10 @@ pub fn rnea_derivatives(
     Ok(())
 }
 
-/// The velocity factor `B = V x* I - I [V x] + (. x* h)` of a body with inertia `I` (about the
-/// world origin), velocity `V = [v; w]` and momentum `h = I V = [f; n]` (or the sum of those
-/// of a subtree), `d F = I dA + B dV` for the body force `F = I A + V x* I V`, in 12 numbers
-/// instead of a 6x6. Expanding the three products on `[linear; angular]` with
-/// `I = [[m 1, -[c]], [[c], I_o]]` (`c` the first moment) gives
-/// `B = [[0, -2 [f]], [0, W]]`, `W = -[n] + A + A^T - v c^T - c v^T + 2 (c . v) 1`,
-/// `A = [w] I_o`: the `m [w]` and `m [v]` terms cancel, and the upper-right block of
-/// `-(I [V x]) - (I [V x])^T` is `-[m v - c x w] = -[f]`. Sums over bodies are sums of `f` and
-/// `W`. (It is twice the Coriolis factor of [`super::lagrange`], kept here with the factor
-/// folded in.)
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct VelocityFactor {
-    /// Linear momentum `f` (summed over the subtree), world axes.
-    pub f: Vector3<f64>,
-    /// The lower-right block `W` (summed).
-    pub w: Matrix3<f64>,
-}
-
-impl VelocityFactor {
-    /// The factor of one body with world inertia `i`, velocity `v` and momentum `h = i v`.
-    #[inline(always)]
-    pub fn of_body(i: &SpatialInertia, v: &Motion, h: &Force) -> Self {
-        let (lv, w, c, io) = (&v.linear, &v.angular, &i.h, &i.rot);
-        // A = [w] I_o column by column: w x (I_o e_k)
-        let a0 = w.cross(&Vector3::new(io[(0, 0)], io[(1, 0)], io[(2, 0)]));
-        let a1 = w.cross(&Vector3::new(io[(0, 1)], io[(1, 1)], io[(2, 1)]));
-        let a2 = w.cross(&Vector3::new(io[(0, 2)], io[(1, 2)], io[(2, 2)]));
-        let d = 2.0 * c.dot(lv);
-        let n = &h.angular;
-        // symmetric part S = A + A^T - v c^T - c v^T + d 1, then W = S - [n]
-        let s00 = 2.0 * (a0.x - lv.x * c.x) + d;
-        let s11 = 2.0 * (a1.y - lv.y * c.y) + d;
-        let s22 = 2.0 * (a2.z - lv.z * c.z) + d;
-        let s01 = a1.x + a0.y - lv.x * c.y - c.x * lv.y;
-        let s02 = a2.x + a0.z - lv.x * c.z - c.x * lv.z;
-        let s12 = a2.y + a1.z - lv.y * c.z - c.y * lv.z;
-        Self {
-            f: h.linear,
-            #[rustfmt::skip]
-            w: Matrix3::new(
-                s00, s01 + n.z, s02 - n.y,
-                s01 - n.z, s11, s12 + n.x,
-                s02 + n.y, s12 - n.x, s22,
-            ),
-        }
-    }
-
-    /// `B m = [-2 f x m_w; W m_w]`.
-    #[inline(always)]
-    pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force {
-            linear: -2.0 * self.f.cross(&m.angular),
-            angular: self.w * m.angular,
-        }
-    }
-
-    /// The angular part of `B^T m = [0; 2 f x m_v + W^T m_w]` (its linear part is zero).
-    #[inline(always)]
-    pub fn tr_mul_motion_angular(&self, m: &Motion) -> Vector3<f64> {
-        2.0 * self.f.cross(&m.linear) + self.w.tr_mul(&m.angular)
-    }
-
-    /// The 6x6 matrix on `[linear; angular]`.
-    pub fn to_matrix(&self) -> Matrix6<f64> {
-        let mut b = Matrix6::zeros();
-        b.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&(skew(&self.f) * -2.0));
-        b.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.w);
-        b
-    }
-}
-
-impl std::ops::AddAssign for VelocityFactor {
-    #[inline(always)]
-    fn add_assign(&mut self, o: VelocityFactor) {
-        self.f += o.f;
-        self.w += o.w;
-    }
-}
+/// The velocity factor `B_i = V x* I - I [V x] + (. x* h)` of the derivatives is twice the
+/// Coriolis factor: one type, built by [`CoriolisFactor::doubled`] (this name was a type of its
+/// own, with the same `mul_motion`, `tr_mul_motion_angular` and `to_matrix`).
+pub type VelocityFactor = CoriolisFactor;
 
 /// [`rnea_derivatives`] without the input checks; the buffers must have been sized by
 /// [`Data::ensure_derivatives`] for this model.
@@ -277,7 +202,7 @@ fn forward_pass(model: &Model, data: &mut Data, v: &[f64], a: Option<&[f64]>) {
         let inertia = x.act_spatial_inertia(&model.inertias[i].about_origin());
         let h = inertia.mul_motion(&vi);
         d.world_f[i] = inertia.mul_motion(&ai) + vi.cross_force(&h);
-        d.world_b[i] = VelocityFactor::of_body(&inertia, &vi, &h);
+        d.world_b[i] = CoriolisFactor::doubled(&inertia, &vi, &h);
         d.world_ycrb[i] = inertia;
         data.world_ycrb[i] = inertia;
         d.world_axis[i] = s;

@@ -1,89 +1,111 @@
-//! The Coriolis factor of a rigid body in world coordinates (the building block of the
-//! Coriolis matrix algorithm in `crate::algorithm::coriolis`; `Data` keeps one per body).
+//! The Coriolis factor of a rigid body in world coordinates, in 12 numbers: the building block
+//! of the Coriolis matrix algorithm (`crate::algorithm::coriolis`, which sums `B`) and, doubled,
+//! of the RNEA / ABA derivatives (`crate::algorithm::derivatives`, which sums `2B`, its
+//! "velocity factor"). `Data` keeps one per body for each.
 
 use super::{skew, Force, Motion, SpatialInertia};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// The Coriolis factor `B = 1/2 (v x* I - I v x + (I v) x-bar)` of one body (or the sum over a
-/// subtree) in world coordinates, in 12 numbers. For a body with inertia `(m, h, I_o)` about
-/// the world origin moving with `V = [v; w]` and momentum `I V = [f; n]`, the 6x6 on `[v; w]` is
-/// `B = [[0, -[f]], [0, Bw]]` with `Bw = sym - 1/2 [n]` and the symmetric
-/// `sym = 1/2 ([w] I_o - I_o [w] - [v][h] - [h][v])` (the blocks follow from expanding the three
-/// products: the `m [w]` and `m [v]` terms cancel). Sums over bodies are sums of the parts.
+/// subtree) in world coordinates, or a multiple of it, as the 6x6 `[[0, -[f]], [0, w]]` on
+/// `[v; w]` in 12 numbers.
+///
+/// For a body with inertia `I = [[m 1, -[c]], [[c], I_o]]` about the world origin (`c` the
+/// first moment) moving with `V = [v; w]` and momentum `h = I V = [p; n]`, expanding the three
+/// products gives `B = [[0, -[p]], [0, 1/2 W]]` with
+/// `W = -[n] + A + A^T - v c^T - c v^T + 2 (c . v) 1`, `A = [w] I_o` (the `m [w]` and `m [v]`
+/// terms cancel). [`CoriolisFactor::of_body`] gives `B` (`f = p`, `w = W / 2`);
+/// [`CoriolisFactor::doubled`] gives the velocity factor `2B` (`f = 2p`, `w = W`), with which
+/// the body force `F = I A + V x* I V` changes as `dF = I dA + 2B dV`. Sums over bodies are
+/// sums of `f` and `w`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CoriolisFactor {
-    /// Linear momentum `f` (summed), world axes.
+    /// The upper-right block is `-[f]`: the linear momentum for `B` (twice it for `2B`), summed
+    /// over the subtree, world axes.
     pub f: Vector3<f64>,
-    /// Angular momentum `n` about the world origin (summed).
-    pub n: Vector3<f64>,
-    /// The symmetric part `sym` of the lower-right block (summed).
-    pub sym: Matrix3<f64>,
+    /// The lower-right block (summed).
+    pub w: Matrix3<f64>,
 }
 
 impl CoriolisFactor {
-    /// The factor of a body with world inertia `i` moving with world velocity `v`.
+    /// The Coriolis factor `B` of a body with world inertia `i` moving with world velocity `v`.
     #[inline]
     pub fn of_body(i: &SpatialInertia, v: &Motion) -> Self {
-        let p = i.mul_motion(v);
-        let (lv, w, h) = (&v.linear, &v.angular, &i.h);
-        // [w] I_o column by column: w x (I_o e_c)
-        let io = &i.rot;
-        let a = Matrix3::from_columns(&[
-            w.cross(&io.column(0).into_owned()),
-            w.cross(&io.column(1).into_owned()),
-            w.cross(&io.column(2).into_owned()),
-        ]);
-        // [v][h] + [h][v] = h v^T + v h^T - 2 (v.h) 1
-        let vh = h * lv.transpose();
-        let mut sym = (a + a.transpose() - vh - vh.transpose()) * 0.5;
-        let d = lv.dot(h);
-        sym[(0, 0)] += d;
-        sym[(1, 1)] += d;
-        sym[(2, 2)] += d;
+        let mut b = Self::doubled(i, v, &i.mul_motion(v));
+        // halving is exact: B is 2B to the last bit
+        b.f *= 0.5;
+        b.w *= 0.5;
+        b
+    }
+
+    /// The velocity factor `2B` of one body with world inertia `i`, velocity `v` and momentum
+    /// `h = i v` (the RNEA derivatives' `B_i = V x* I - I [V x] + (. x* h)`).
+    #[inline(always)]
+    pub fn doubled(i: &SpatialInertia, v: &Motion, h: &Force) -> Self {
+        let (lv, w, c, io) = (&v.linear, &v.angular, &i.h, &i.rot);
+        // A = [w] I_o column by column: w x (I_o e_k)
+        let a0 = w.cross(&Vector3::new(io[(0, 0)], io[(1, 0)], io[(2, 0)]));
+        let a1 = w.cross(&Vector3::new(io[(0, 1)], io[(1, 1)], io[(2, 1)]));
+        let a2 = w.cross(&Vector3::new(io[(0, 2)], io[(1, 2)], io[(2, 2)]));
+        let d = 2.0 * c.dot(lv);
+        let n = &h.angular;
+        // symmetric part S = A + A^T - v c^T - c v^T + d 1, then W = S - [n]
+        let s00 = 2.0 * (a0.x - lv.x * c.x) + d;
+        let s11 = 2.0 * (a1.y - lv.y * c.y) + d;
+        let s22 = 2.0 * (a2.z - lv.z * c.z) + d;
+        let s01 = a1.x + a0.y - lv.x * c.y - c.x * lv.y;
+        let s02 = a2.x + a0.z - lv.x * c.z - c.x * lv.z;
+        let s12 = a2.y + a1.z - lv.y * c.z - c.y * lv.z;
         Self {
-            f: p.linear,
-            n: p.angular,
-            sym,
+            f: h.linear * 2.0,
+            #[rustfmt::skip]
+            w: Matrix3::new(
+                s00, s01 + n.z, s02 - n.y,
+                s01 - n.z, s11, s12 + n.x,
+                s02 + n.y, s12 - n.x, s22,
+            ),
         }
     }
 
-    /// `B m` for a motion `m = [a; b]`: `[-f x b; sym b - 1/2 n x b]`.
-    #[inline]
+    /// `B m` for a motion `m = [a; b]`: `[-f x b; w b]`.
+    #[inline(always)]
     pub fn mul_motion(&self, m: &Motion) -> Force {
         Force {
             linear: -self.f.cross(&m.angular),
-            angular: self.sym * m.angular - 0.5 * self.n.cross(&m.angular),
+            angular: self.w * m.angular,
         }
     }
 
-    /// `B^T m`: `[0; f x a + sym b + 1/2 n x b]`.
-    #[inline]
+    /// `B^T m`: `[0; f x a + w^T b]`.
+    #[inline(always)]
     pub fn tr_mul_motion(&self, m: &Motion) -> Force {
         Force {
             linear: Vector3::zeros(),
-            angular: self.f.cross(&m.linear)
-                + self.sym * m.angular
-                + 0.5 * self.n.cross(&m.angular),
+            angular: self.tr_mul_motion_angular(m),
         }
     }
 
-    /// The 6x6 matrix `[[0, -[f]], [0, sym - 1/2 [n]]]` on `[v; w]`.
+    /// The angular part of `B^T m`, `f x a + w^T b` (its linear part is zero).
+    #[inline(always)]
+    pub fn tr_mul_motion_angular(&self, m: &Motion) -> Vector3<f64> {
+        self.f.cross(&m.linear) + self.w.tr_mul(&m.angular)
+    }
+
+    /// The 6x6 matrix `[[0, -[f]], [0, w]]` on `[v; w]`.
     pub fn to_matrix(&self) -> Matrix6<f64> {
         let mut out = Matrix6::zeros();
         out.fixed_view_mut::<3, 3>(0, 3)
             .copy_from(&(-skew(&self.f)));
-        out.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&(self.sym - skew(&self.n) * 0.5));
+        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.w);
         out
     }
 }
 
 impl std::ops::AddAssign for CoriolisFactor {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: CoriolisFactor) {
         self.f += o.f;
-        self.n += o.n;
-        self.sym += o.sym;
+        self.w += o.w;
     }
 }
 
