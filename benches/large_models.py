@@ -13,21 +13,14 @@ which is big/small = 5 for linear work with the default sizes (25 for quadratic 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import denavit as dv
 
-
-def chain_urdf(n: int) -> str:
-    parts = ['<robot name="chain">', '<link name="l0"/>']
-    for i in range(1, n + 1):
-        parts.append(f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" '
-                     f'ixy="0" ixz="0" iyz="0"/></inertial></link>')
-        parts.append(f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
-                     f'<origin xyz="0 0 0.01"/><axis xyz="0 0 1"/>'
-                     f'<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
-    parts.append("</robot>")
-    return "".join(parts)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from large_urdf import chain_urdf  # noqa: E402  (the generator the reliability test uses)
 
 
 def main() -> None:

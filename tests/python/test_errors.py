@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import denavit as dv
+from large_urdf import chain_urdf
 
 DATA = os.path.join(os.path.dirname(__file__), "..", "data")
 BAD_URDF = os.path.join(DATA, "urdf", "bad")
@@ -148,25 +149,10 @@ def test_huge_limits_are_accepted_as_written():
     assert robot.lower_limits[0] == -1e300 and robot.upper_limits[0] == 1e300
 
 
-def chain_urdf(n: int) -> str:
-    parts = ['<robot name="chain">', '<link name="l0"/>']
-    for i in range(1, n + 1):
-        parts.append(
-            f'<link name="l{i}"><inertial><mass value="1"/>'
-            f'<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>'
-        )
-        axis = ["1 0 0", "0 1 0", "0 0 1"][i % 3]
-        parts.append(
-            f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
-            f'<origin xyz="0 0 0.01"/><axis xyz="{axis}"/>'
-            f'<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>'
-        )
-    parts.append("</robot>")
-    return "\n".join(parts)
-
-
 def test_a_2000_link_chain_loads():
-    robot = dv.Robot.from_urdf_string(chain_urdf(2000))
+    robot = dv.Robot.from_urdf_string(
+        chain_urdf(2000, axes=("1 0 0", "0 1 0", "0 0 1"), inertia="0.01", limit="3")
+    )
     assert robot.dof == 2000
     t = robot.fk(np.zeros(2000), frame="l2000")
     assert np.allclose(t[:3, 3], [0, 0, 20.0])

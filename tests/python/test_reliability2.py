@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import denavit as dv
+from large_urdf import chain_urdf
 
 LINUX = sys.platform.startswith("linux")
 
@@ -196,21 +197,9 @@ def test_from_urdf_refuses_a_fifo_instead_of_blocking(tmp_path):
         dv.Robot.from_urdf(str(tmp_path))
 
 
-def _chain_urdf(n: int) -> str:
-    parts = ['<robot name="chain">', '<link name="l0"/>']
-    for i in range(1, n + 1):
-        parts.append(f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" '
-                     f'ixy="0" ixz="0" iyz="0"/></inertial></link>')
-        parts.append(f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>'
-                     f'<origin xyz="0 0 0.01"/><axis xyz="0 0 1"/>'
-                     f'<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
-    parts.append("</robot>")
-    return "".join(parts)
-
-
 def test_no_quadratic_path_in_model_construction_or_name_errors():
     # 20,000 and 100,000 links: linear work grows 5x; the quadratic paths grew 25x (a minute)
-    xml_small, xml = _chain_urdf(20_000), _chain_urdf(100_000)
+    xml_small, xml = chain_urdf(20_000), chain_urdf(100_000)
     t0 = time.perf_counter()
     dv.Robot.from_urdf_string(xml_small)
     t_small = time.perf_counter() - t0
