@@ -89,7 +89,7 @@ impl JointTrajectory {
     ///
     /// # Errors
     /// As [`JointTrajectory::quintic_between`].
-    #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::too_many_arguments)] // public signature kept; a wrapper of quintic_between
     pub fn quintic_with_boundary(
         q0: &[f64],
         q1: &[f64],

@@ -123,7 +123,7 @@ impl Evaluator<'_> {
 ///
 /// # Errors
 /// As [`manipulability_scan_with`].
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // public signature kept; a wrapper of manipulability_scan_with
 pub fn manipulability_scan(
     model: &Model,
     data: &mut Data,
