@@ -195,6 +195,10 @@ impl Data {
     /// Size the derivative buffers of [`Data::derivatives`] (seven n x n matrices and the
     /// per-joint vectors) for a model with `n` joints, once; an error instead of an abort when
     /// they cannot be allocated. A no-op when they already have that size.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] (naming the model size) when the buffers cannot be
+    /// allocated.
     pub fn ensure_derivatives(&mut self, n: usize) -> crate::Result<()> {
         let d = &mut self.derivatives;
         if d.world_b.len() == n && d.dtau_dq.nrows() == n {
@@ -234,6 +238,10 @@ impl Data {
 
     /// Size [`DerivativeData::regressor`] (n x 10 n) once; an error instead of an abort when it
     /// cannot be allocated.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidParameter`] (naming the model size) when the regressor cannot be
+    /// allocated.
     pub fn ensure_regressor(&mut self, n: usize) -> crate::Result<()> {
         let r = &mut self.derivatives.regressor;
         if r.nrows() == n && r.ncols() == 10 * n {
@@ -252,6 +260,9 @@ impl Data {
     /// Size `mass_matrix` and `coriolis` (n x n each, n = the model's dof) if
     /// [`Data::new`] left them empty; [`crate::Error::OutOfMemory`] instead of an abort when
     /// they cannot be allocated. The checked algorithms that use them call this.
+    ///
+    /// # Errors
+    /// [`crate::Error::OutOfMemory`], as above.
     pub fn ensure_square(&mut self) -> crate::Result<()> {
         let n = self.tau.len();
         if self.mass_matrix.nrows() == n && self.coriolis.nrows() == n {
@@ -271,6 +282,9 @@ impl Data {
 
     /// Size `mass_matrix_derivative` and `christoffel` (n^3 each) for a model with `n` joints,
     /// once; an error instead of an abort when they cannot be allocated.
+    ///
+    /// # Errors
+    /// [`crate::Error::OutOfMemory`] when the n^3 buffers cannot be allocated.
     pub fn ensure_cubic(&mut self, n: usize) -> crate::Result<()> {
         let len = n
             .checked_mul(n)

@@ -133,6 +133,10 @@ fn bytes_str(b: usize) -> String {
 
 /// A zeroed vector of `n` values, or [`Error::OutOfMemory`] (never an abort) when it cannot be
 /// had; `what` names the buffer in the error.
+///
+/// # Errors
+/// [`Error::OutOfMemory`] (with `what()` and the bytes asked for) when the allocation fails or its
+/// size overflows.
 pub fn try_zeroed<T: Clone + Default>(n: usize, what: impl FnOnce() -> String) -> Result<Vec<T>> {
     let mut v = Vec::new();
     match n.checked_mul(std::mem::size_of::<T>()) {

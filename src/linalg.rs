@@ -50,11 +50,22 @@ fn not_converged(m: usize, n: usize) -> Error {
     }
 }
 
-/// Full SVD of `a`, by nalgebra or faer as [`uses_faer`] decides.
+/// Full SVD of `a`, by nalgebra or faer as [`uses_faer`] decides. For `m != n` with nalgebra,
+/// `U` and `V` come from two decompositions and a pair `(u_i, v_i)` may differ in sign; their
+/// null-space columns are exact either way.
 ///
-/// Errors: [`Error::NonFinite`] for a non-finite entry, [`Error::Numerical`] if the iteration
-/// does not converge. For `m != n` with nalgebra, `U` and `V` come from two decompositions and a
-/// pair `(u_i, v_i)` may differ in sign; their null-space columns are exact either way.
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite entry, [`Error::Numerical`] if the iteration does not
+/// converge.
+///
+/// # Example
+/// ```
+/// let a = nalgebra::DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 0.0, 2.0, 0.0]);
+/// let svd = denavit::linalg::svd_full(&a).unwrap();
+/// assert_eq!((svd.u.shape(), svd.v.shape()), ((2, 2), (3, 3)));
+/// let s = &svd.singular_values;
+/// assert!((s[0] - 2.0).abs() < 1e-12 && (s[1] - 1.0).abs() < 1e-12);
+/// ```
 pub fn svd_full(a: &DMatrix<f64>) -> Result<FullSvd> {
     if uses_faer(a.nrows(), a.ncols()) {
         svd_full_faer(a)
@@ -130,6 +141,9 @@ fn thin(a: &DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>, DMatrix<f64>)> {
 
 /// [`svd_full`] by nalgebra at any size. A wide matrix (m < n) gets its full `V` from the SVD of
 /// `[A; 0]` (n x n, same right singular vectors), a tall one its full `U` from `[A 0]`.
+///
+/// # Errors
+/// As [`svd_full`].
 pub fn svd_full_nalgebra(a: &DMatrix<f64>) -> Result<FullSvd> {
     check(a)?;
     let (m, n) = a.shape();
@@ -170,6 +184,9 @@ pub fn svd_full_nalgebra(a: &DMatrix<f64>) -> Result<FullSvd> {
 }
 
 /// [`svd_full`] by faer at any size (one decomposition; values already descending).
+///
+/// # Errors
+/// As [`svd_full`].
 pub fn svd_full_faer(a: &DMatrix<f64>) -> Result<FullSvd> {
     check(a)?;
     let (m, n) = a.shape();
@@ -214,6 +231,17 @@ pub fn svd_full_faer(a: &DMatrix<f64>) -> Result<FullSvd> {
 }
 
 /// Singular values only (descending), by nalgebra below [`FAER_SVD_CROSSOVER`], else faer.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite entry, [`Error::Numerical`] if the iteration does not
+/// converge.
+///
+/// # Example
+/// ```
+/// let a = nalgebra::DMatrix::from_row_slice(2, 2, &[3.0, 0.0, 0.0, -4.0]);
+/// let s = denavit::linalg::singular_values(&a).unwrap();
+/// assert!((s[0] - 4.0).abs() < 1e-12 && (s[1] - 3.0).abs() < 1e-12);
+/// ```
 pub fn singular_values(a: &DMatrix<f64>) -> Result<Vec<f64>> {
     check(a)?;
     let (m, n) = a.shape();
@@ -246,8 +274,9 @@ pub struct ColPivQr {
 
 /// Column-pivoted QR of `a` (m x n) by faer, with `Q^T b` for `b` (m).
 ///
-/// Errors: [`Error::NonFinite`] for a non-finite entry of `a` or `b`, [`Error::SizeMismatch`]
-/// when `b` does not have m entries.
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite entry of `a` or `b`, [`Error::SizeMismatch`] when `b`
+/// does not have m entries.
 pub fn col_piv_qr(a: &DMatrix<f64>, b: &[f64]) -> Result<ColPivQr> {
     check(a)?;
     let (m, n) = a.shape();

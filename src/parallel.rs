@@ -127,6 +127,9 @@ impl Interrupt {
 
     /// `Err(Interrupted)` when an interruption was asked for since this computation started
     /// (one atomic load: cheap enough per batch row).
+    ///
+    /// # Errors
+    /// [`Error::Interrupted`], as above.
     #[inline]
     pub fn check(&self) -> Result<()> {
         if EPOCH.load(Ordering::Relaxed) != self.start {
@@ -138,6 +141,9 @@ impl Interrupt {
 
     /// [`Self::check`], and on a thread that is not a pool worker, at most every
     /// [`POLL_PERIOD`], ask the host's hook (which may then interrupt everything).
+    ///
+    /// # Errors
+    /// [`Error::Interrupted`] when interrupted, or when the host's hook asks for it.
     #[inline]
     pub fn poll(&self) -> Result<()> {
         self.check()?;

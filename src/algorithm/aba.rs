@@ -82,6 +82,9 @@ pub fn aba_with_external<'a>(
 /// rank-1 update `IA - U U^T / D` in 3x3 blocks ([`InertiaMatrix`]), moved by
 /// [`crate::spatial::SE3::act_inertia_blocks`]; a chain link's inertia and bias reach the parent
 /// in registers.
+///
+/// # Errors
+/// [`Error::NotPositiveDefinite`] when `D(q)` is singular.
 pub fn aba_unchecked(
     model: &Model,
     data: &mut Data,

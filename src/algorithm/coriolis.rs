@@ -62,6 +62,10 @@ fn world_forward_pass(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64
 /// `Ddot = C + C^T` (so `Ddot - 2C` is skew-symmetric) and `C(q, x) y = C(q, y) x`.
 /// World-frame factorisation, O(n * depth); see the module docs. Checks `q` and `v`.
 ///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q` or `v` does not have `dof` entries, [`Error::NonFinite`] for a
+/// non-finite entry; [`Error::OutOfMemory`] when the n x n matrices cannot be allocated.
+///
 /// # Example
 /// ```
 /// let model = denavit::models::ur5().unwrap();
@@ -132,6 +136,19 @@ pub fn coriolis_matrix_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &
 
 /// Analytic derivative of the mass matrix, `dD_jk/dq_i` at flat index `i*n*n + j*n + k` of
 /// `data.mass_matrix_derivative` (n^3). Checks `q`. See the module docs for the formula.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q` does not have `dof` entries, [`Error::NonFinite`] for a
+/// non-finite entry, [`Error::OutOfMemory`] when the n^3 buffers cannot be allocated.
+///
+/// # Example
+/// ```
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let d = denavit::algorithm::mass_matrix_derivative(&model, &mut data, &[0.3, 0.5]).unwrap().to_vec();
+/// // the planar arm's D depends on the elbow angle only: dD/dq1 = 0
+/// assert!(d[..4].iter().all(|x| x.abs() < 1e-12) && d[4].abs() > 0.1);
+/// ```
 pub fn mass_matrix_derivative<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -225,6 +242,9 @@ pub fn mass_matrix_derivative_unchecked(model: &Model, data: &mut Data, q: &[f64
 /// `data.christoffel` (n^3), from the analytic [`mass_matrix_derivative`]. `c_ijk = c_jik`,
 /// and `C_kj = sum_i c_ijk qdot_i` is [`coriolis_matrix`]. Checks `q`.
 ///
+/// # Errors
+/// As [`mass_matrix_derivative`].
+///
 /// # Example
 /// ```
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
@@ -265,6 +285,19 @@ pub fn christoffel_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 /// Kinetic energy `T = 1/2 qdot^T (D(q) + diag(armature)) qdot = sum_b 1/2 v_b . I_b v_b +
 /// sum_i 1/2 armature_i qdot_i^2`, J (also in
 /// `data.kinetic_energy`; fills `data.v`, joint frames). Checks `q`, `v`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q` or `v` does not have `dof` entries, [`Error::NonFinite`] for a
+/// non-finite entry.
+///
+/// # Example
+/// ```
+/// // one unit rod of 1 kg (the second has no mass) turning at 1 rad/s: T = 1/2 (m l^2 / 3) w^2
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 0.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let t = denavit::algorithm::kinetic_energy(&model, &mut data, &[0.2, 0.0], &[1.0, 0.0]).unwrap();
+/// assert!((t - 1.0 / 6.0).abs() < 1e-12);
+/// ```
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
     model.check_q("q", q)?;
     model.check_q("v", v)?;
@@ -291,6 +324,19 @@ pub fn kinetic_energy_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[
 /// Potential energy `V(q) = -sum_b m_b g . c_b` (world centres of mass `c_b`; zero when every
 /// centre of mass is at `z = 0` for the default gravity), J, with `dV/dq = g(q)`. Also in
 /// `data.potential_energy`. Checks `q`.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q` does not have `dof` entries, [`Error::NonFinite`] for a
+/// non-finite entry.
+///
+/// # Example
+/// ```
+/// // the planar arm (gravity along -y) raised straight up: V = g (m1 l1/2 + m2 (l1 + l2/2))
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let v = denavit::algorithm::potential_energy(&model, &mut data, &[std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+/// assert!((v - 9.81 * 2.0).abs() < 1e-12);
+/// ```
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
     model.check_q("q", q)?;
     forward_kinematics_unchecked(model, data, q);
@@ -309,6 +355,19 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64
 /// Centre of mass of the moving bodies in the world frame, m (also in `data.com`). Links welded
 /// to the world are not included (as Pinocchio). Checks `q`; a model without mass is an
 /// [`Error::Numerical`].
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`; [`Error::Numerical`] for a model
+/// without mass.
+///
+/// # Example
+/// ```
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let c = denavit::algorithm::center_of_mass(&model, &mut data, &[0.0, 0.0]).unwrap();
+/// // two equal rods along x: the middle of the 2 m arm
+/// assert!((c - nalgebra::Vector3::new(1.0, 0.0, 0.0)).norm() < 1e-12);
+/// ```
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>> {
     model.check_q("q", q)?;
     forward_kinematics_unchecked(model, data, q);

@@ -51,6 +51,10 @@ use nalgebra::{DMatrix, Vector3};
 /// terms included). Checks the inputs; sizes the buffers on first use and
 /// allocates nothing afterwards.
 ///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q`, `v` or `a` does not have `dof` entries, [`Error::NonFinite`]
+/// for a non-finite entry, [`Error::InvalidParameter`] when the n x n buffers cannot be allocated.
+///
 /// # Example
 /// ```
 /// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
@@ -341,6 +345,23 @@ fn fd_passes(
 /// not filled: they go, negated, straight into the solves, see [`aba_derivatives_into`]; ask
 /// [`rnea_derivatives`] for them). Checks the inputs;
 /// [`Error::NotPositiveDefinite`] when `D(q)` is singular. No allocation after the first call.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`, `v` or `tau`,
+/// [`Error::InvalidParameter`] when the buffers cannot be allocated, [`Error::NotPositiveDefinite`]
+/// when the joint-space inertia `D(q)` is singular.
+///
+/// # Example
+/// ```
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let (q, v, tau) = ([0.3, -0.2], [0.5, 1.0], [0.1, 0.0]);
+/// denavit::algorithm::derivatives::aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
+/// // d qddot / d tau is the inverse of the mass matrix
+/// let d = denavit::algorithm::crba(&model, &mut denavit::Data::new(&model), &q).unwrap().clone();
+/// let eye = &data.derivatives.ddq_dtau * d;
+/// assert!((eye - nalgebra::DMatrix::identity(2, 2)).amax() < 1e-12);
+/// ```
 pub fn aba_derivatives(
     model: &Model,
     data: &mut Data,
@@ -357,6 +378,9 @@ pub fn aba_derivatives(
 
 /// [`aba_derivatives`] without the input checks (the positive-definiteness checks stay); the
 /// buffers must have been sized by [`Data::ensure_derivatives`].
+///
+/// # Errors
+/// [`Error::NotPositiveDefinite`] when `D(q)` is singular.
 pub fn aba_derivatives_unchecked(
     model: &Model,
     data: &mut Data,
@@ -395,6 +419,9 @@ pub fn aba_derivatives_unchecked(
 /// `data.ddq` and `dtau_da = D(q) + diag(armature)` in `data.derivatives`, but not `dtau_dq`,
 /// `dtau_dv` (those are [`rnea_derivatives`]'). The buffers of `data` must have been sized by
 /// [`Data::ensure_derivatives`]; each of `out` holds n^2 numbers.
+///
+/// # Errors
+/// [`Error::NotPositiveDefinite`] when `D(q)` is singular.
 pub fn aba_derivatives_into(
     model: &Model,
     data: &mut Data,
@@ -551,6 +578,11 @@ fn ltl_inverse(parents: &[Option<usize>], l: &[f64], x: &mut [f64], n: usize) {
 /// Inverse-dynamics derivatives for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one
 /// shared row), `out` is `N x 3 x dof x dof`: per row `dtau_dq`, `dtau_dv`, `dtau_da`, each
 /// row-major.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] for inputs that are neither `N x dof` nor one row or an `out` of the
+/// wrong size, a row's errors as [`rnea_derivatives`] (naming the row), [`Error::Interrupted`] on
+/// Ctrl-C.
 pub fn rnea_derivatives_batch(
     model: &Model,
     q: &[f64],
@@ -575,6 +607,9 @@ pub fn rnea_derivatives_batch(
 
 /// Forward-dynamics derivatives for `N` rows (rayon): `out` is `N x 3 x dof x dof`: per row
 /// `ddq_dq`, `ddq_dv`, `ddq_dtau`, each row-major.
+///
+/// # Errors
+/// As [`rnea_derivatives_batch`], a row's errors as [`aba_derivatives`].
 pub fn aba_derivatives_batch(
     model: &Model,
     q: &[f64],
@@ -607,6 +642,11 @@ const CHUNK3: usize = 64;
 /// [`super::batch::for_each_row`]'s: `N x len_k` or one row every row shares; rayon's pool,
 /// one [`Data`] per work split, Ctrl-C checked every row, the first error in row order
 /// (tagged with its row).
+///
+/// # Errors
+/// [`Error::SizeMismatch`] for inputs or outputs of inconsistent sizes, [`Error::InvalidParameter`]
+/// for more inputs than it takes, the first failing row's error (naming the row),
+/// [`Error::Interrupted`] on Ctrl-C.
 pub fn for_each_row3<F>(
     model: &Model,
     inputs: &[(&[f64], usize)],

@@ -82,6 +82,9 @@ impl Default for IkOptions {
 
 impl IkOptions {
     /// Check the options (positive tolerances, at least one iteration, valid axes).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the option.
     pub fn check(&self) -> Result<()> {
         let bad = |what: &str, message: String| {
             Err(Error::InvalidParameter {
@@ -331,6 +334,9 @@ impl<'a> IkProblem<'a> {
 /// [`ik`] with a caller-held workspace and output buffer (no allocation). `stream` selects an
 /// independent random stream for the restarts (batches use the target's index). The argument
 /// list of [`ik_solve_into`], kept for existing callers.
+///
+/// # Errors
+/// As [`ik_solve_into`].
 #[allow(clippy::too_many_arguments)] // public signature kept; new code calls ik_solve_into
 pub fn ik_into(
     model: &Model,
@@ -842,6 +848,11 @@ fn selected_condition(
 /// Check the inputs of an [`ik_batch`] without solving anything: the frame, the options,
 /// every target (finite, a proper rotation; the error names the row) and `q0` (dof or
 /// N x dof, finite). Returns whether `q0` holds one start per target.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q0` is neither one start nor one per target, [`Error::NonFinite`]
+/// for a non-finite `q0`, [`Error::InvalidParameter`] for a frame out of range or bad options, and
+/// a target's errors as [`ik`] (naming the row).
 pub fn check_batch(
     model: &Model,
     targets: &[SE3],
@@ -893,6 +904,9 @@ pub fn ik_batch(
 /// [`ik_batch`] on a slice of a larger batch that starts at target `first`: target `i` of the
 /// slice uses random stream `first + i`, so solving a batch in consecutive slices (to report
 /// progress between them) gives exactly the results of one [`ik_batch`] call.
+///
+/// # Errors
+/// As [`ik_batch`].
 pub fn ik_batch_from(
     model: &Model,
     targets: &[SE3],

@@ -99,6 +99,10 @@ fn outside_limits(model: &Model, q: &mut [f64]) -> Vec<String> {
 /// reached ("" when it converged). `results[i]` must be the solve of `targets[i]` with
 /// `options`; failed targets whose joint limits could be the cause are solved again without
 /// limits (in parallel, same random streams).
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] for bad `options.axes`, and the errors of solving the failed
+/// targets again (as [`super::ik::ik_batch`], [`crate::Error::Interrupted`] on Ctrl-C).
 pub fn explain_batch(
     model: &Model,
     targets: &[SE3],

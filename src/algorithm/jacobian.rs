@@ -53,6 +53,9 @@ pub enum Reference {
 impl Reference {
     /// Parse `"world"`, `"local"` or `"spatial"` (also the Pinocchio names
     /// `"local_world_aligned"`, `"LOCAL"`, `"WORLD"`; case-insensitive).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for any other name.
     pub fn parse(s: &str) -> Result<Self> {
         match s.to_ascii_lowercase().as_str() {
             "world" | "local_world_aligned" | "lwa" => Ok(Reference::World),
@@ -322,6 +325,9 @@ pub enum EulerConvention {
 
 impl EulerConvention {
     /// Parse `"rpy"` or `"zyz"` (case-insensitive).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for any other name.
     pub fn parse(s: &str) -> Result<Self> {
         match s.to_ascii_lowercase().as_str() {
             "rpy" | "xyz" | "roll-pitch-yaw" => Ok(EulerConvention::Rpy),

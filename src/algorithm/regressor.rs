@@ -94,6 +94,10 @@ fn body_regressor(v: &Motion, a: &Motion) -> [Force; 10] {
 /// `data.v`, `data.a` (joint frames, gravity included). Checks the inputs;
 /// sizes the buffer on first use and allocates nothing afterwards.
 ///
+/// # Errors
+/// [`Error::SizeMismatch`] when `q`, `v` or `a` does not have `dof` entries, [`Error::NonFinite`]
+/// for a non-finite entry, [`Error::InvalidParameter`] when the n x 10n buffer cannot be allocated.
+///
 /// # Example
 /// ```
 /// use denavit::algorithm::{inertial_parameters, regressor};
@@ -167,6 +171,10 @@ pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64],
 
 /// Regressors for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one shared row), `out` is
 /// `N x dof x 10 dof` (row-major per matrix).
+///
+/// # Errors
+/// [`Error::SizeMismatch`] for inputs that are neither `N x dof` nor one row or an `out` of the
+/// wrong size, a row's [`Error::NonFinite`] (naming the row), [`Error::Interrupted`] on Ctrl-C.
 pub fn regressor_batch(
     model: &Model,
     q: &[f64],
@@ -225,6 +233,10 @@ impl Identification {
 
     /// Predicted torques `Y_b(q, qdot, qddot) beta + tau_act(qdot, qddot)` (n) into `tau`, with
     /// the model's actuator terms (armature and friction, zero unless set) added.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] when `tau` does not have `dof` entries or the identification is of
+    /// another model, and as [`regressor`] for `q`, `v`, `a`.
     pub fn predict(
         &self,
         model: &Model,
@@ -266,6 +278,11 @@ impl Identification {
 ///
 /// Errors: sizes or finiteness of the inputs (naming the row), [`Error::InvalidParameter`] for
 /// no samples, a negative tolerance or a regressor without any independent column.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a negative or non-finite `rank_tolerance` or no samples,
+/// [`Error::SizeMismatch`] for inputs that are not all `N x dof`, [`Error::NonFinite`] for a
+/// non-finite sample, and the errors of the least-squares solve.
 pub fn identify(
     model: &Model,
     q: &[f64],

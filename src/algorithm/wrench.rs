@@ -79,6 +79,10 @@ pub fn add_frame_wrenches(
 }
 
 /// Check frame indices and finiteness of frame wrenches.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a frame index out of range, [`Error::NonFinite`] for a
+/// non-finite wrench (both naming the wrench).
 pub fn check_frame_wrenches(model: &Model, wrenches: &[FrameWrench]) -> Result<()> {
     for (k, w) in wrenches.iter().enumerate() {
         if w.frame >= model.nframes() {
@@ -142,6 +146,10 @@ pub struct FrameLoads<'a> {
 /// Kinematics at `q`, then `f_ext` (or zero) plus the frame wrenches (`(frame index, wrench)`,
 /// unchecked) in joint frames, then the recursion (`data.tau` or `data.ddq`). No input checks;
 /// no allocation (`data.tmp_force` is moved out for the call and put back).
+///
+/// # Errors
+/// For `Recursion::Forward`, [`Error::NotPositiveDefinite`] when the ABA meets a joint with no
+/// inertia to move; none for the RNEA.
 #[allow(clippy::too_many_arguments)] // public signature kept; a wrapper of frame_wrench_dynamics_with
 pub fn frame_wrench_dynamics_unchecked(
     model: &Model,

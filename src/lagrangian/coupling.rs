@@ -81,6 +81,10 @@ impl CouplingOptions {
 
     /// The sampled configurations (`samples` points of `dof` coordinates): a SplitMix64 stream
     /// from `seed`, mapped uniformly onto `range`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for bad options (a number of samples out of range, a negative or
+    /// non-finite `tol`, a range that is not a finite interval) or more than 2^28 numbers in all.
     pub fn points(&self, dof: usize) -> Result<Vec<Vec<f64>>> {
         self.check()?;
         if dof.saturating_mul(self.samples) > 1 << 28 {
@@ -157,6 +161,10 @@ pub struct Coupling {
 }
 
 /// Analyse sampled terms (all samples of the same size `n`) with relative tolerance `tol`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for no samples, [`Error::SizeMismatch`] for samples of different
+/// sizes, [`Error::Numerical`] for non-finite terms.
 pub fn analyze_samples(samples: &[CouplingSample], tol: f64) -> Result<Coupling> {
     let Some(first) = samples.first() else {
         return Err(Error::InvalidParameter {
@@ -275,6 +283,10 @@ pub fn analyze_samples(samples: &[CouplingSample], tol: f64) -> Result<Coupling>
 
 /// Sample a system's `D`, `c_ijk`, `phi` and `d phi / d q` (all exact, from dual numbers) at the
 /// points of `opts` and analyse them.
+///
+/// # Errors
+/// As [`CouplingOptions::points`] and [`analyze_samples`], and the system's errors for `D(q)`, the
+/// Christoffel symbols or `phi`.
 pub fn analyze<S: LagrangianSystem + ?Sized>(
     system: &S,
     opts: &CouplingOptions,

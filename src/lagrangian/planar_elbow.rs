@@ -126,6 +126,9 @@ impl Drive {
     }
 
     /// Parse a name (case-insensitive; `"five_bar"`/`"five-bar"` also mean parallelogram).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for any other name.
     pub fn parse(s: &str) -> Result<Drive> {
         match s.to_ascii_lowercase().replace('-', "_").as_str() {
             "direct" => Ok(Drive::Direct),
@@ -472,6 +475,10 @@ pub struct DriveTorques {
 /// The default motion of [`compare_drives`] (and of `denavit drives`): a rest-to-rest quintic
 /// in 1 s of the absolute link angles, upper arm from -45 deg to +90 deg and forearm from
 /// -90 deg (hanging) to 0 deg (horizontal).
+///
+/// # Errors
+/// None in practice (the quintic's fixed ends are valid); the `Result` is
+/// [`crate::simulation::JointTrajectory::quintic`]'s.
 pub fn default_motion() -> Result<crate::simulation::JointTrajectory> {
     crate::simulation::JointTrajectory::quintic(&[-PI / 4.0, -PI / 2.0], &[PI / 2.0, 0.0], 0.0, 1.0)
 }
@@ -480,6 +487,10 @@ pub fn default_motion() -> Result<crate::simulation::JointTrajectory> {
 /// link angles (upper arm, forearm tool-side direction; see
 /// [`PlanarElbow::joint_from_link_angles`]), sampled at `samples` uniform times over the
 /// motion's interval, with the peak and RMS torque of each motor.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] for a motion that is not of two angles, [`Error::InvalidParameter`] for
+/// a number of samples outside `2..=` its bound, and an arm's errors for its dynamics.
 pub fn compare_drives(
     arms: &[PlanarElbow],
     motion: &crate::simulation::JointTrajectory,

@@ -138,6 +138,11 @@ impl ModelBuilder {
     /// Set a joint's actuator terms, link side: `armature` (reflected rotor inertia `Jm G^2`),
     /// `viscous` friction (`B G^2`) and Coulomb friction `[tau_plus, tau_minus]`
     /// (`|G| (Tc+, Tc-)`, `tau_plus >= 0 >= tau_minus`). See [`crate::algorithm::actuator`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a joint index out of range, a negative or non-finite
+    /// `armature` or `viscous`, or Coulomb friction that is not `tau_plus >= 0 >= tau_minus`
+    /// (finite).
     pub fn set_joint_actuator(
         &mut self,
         joint: usize,

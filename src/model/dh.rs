@@ -76,6 +76,16 @@ impl DhConvention {
     }
 
     /// Parse `"standard"` / `"modified"` (also `"craig"`, `"mdh"`, `"sdh"`).
+    ///
+    /// # Errors
+    /// [`Error::DhTable`] for any other name.
+    ///
+    /// # Example
+    /// ```
+    /// use denavit::DhConvention;
+    /// assert_eq!(DhConvention::parse("Craig").unwrap(), DhConvention::Modified);
+    /// assert!(DhConvention::parse("euler").is_err());
+    /// ```
     pub fn parse(s: &str) -> Result<Self> {
         match s.to_ascii_lowercase().as_str() {
             "standard" | "sdh" | "classic" | "dh" => Ok(Self::Standard),
@@ -249,6 +259,19 @@ impl DhTable {
     }
 
     /// `A_i(q_i)` for every row.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] when `q` does not have one entry per row, [`Error::NonFinite`] for a
+    /// non-finite entry.
+    ///
+    /// # Example
+    /// ```
+    /// use denavit::{DhConvention, DhLink, DhTable};
+    /// let t = DhTable::new(DhConvention::Standard, vec![DhLink::revolute(1.0, 0.0, 0.0, 0.0)]);
+    /// let a = t.a_matrices(&[std::f64::consts::FRAC_PI_2]).unwrap();
+    /// // a unit link turned by 90 degrees ends on the y axis
+    /// assert!((a[0].trans - nalgebra::Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-12);
+    /// ```
     pub fn a_matrices(&self, q: &[f64]) -> Result<Vec<SE3>> {
         crate::error::check_vector("q", q, self.links.len())?;
         Ok(self

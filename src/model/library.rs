@@ -91,6 +91,17 @@ pub const NAMES: [&str; BUILTINS.len()] = {
 };
 
 /// A built-in robot by name or alias (case-insensitive, `-` as `_`), with default parameters.
+///
+/// # Errors
+/// `Some(Err)` only as the named robot's constructor (never, for the default parameters); `None`
+/// for an unknown name.
+///
+/// # Example
+/// ```
+/// let ur5 = denavit::models::by_name("UR5").unwrap().unwrap();
+/// assert_eq!(ur5.dof(), 6);
+/// assert!(denavit::models::by_name("r2d2").is_none());
+/// ```
 pub fn by_name(name: &str) -> Option<Result<Model>> {
     let key = name.to_ascii_lowercase().replace('-', "_");
     BUILTINS
@@ -110,6 +121,11 @@ pub fn by_name(name: &str) -> Option<Result<Model>> {
 /// giving `T_0^3 = [[0,0,1,d3],[0,-1,0,d2],[1,0,0,d1]]`: x = d3, y = d2, z = d1.
 /// Joint limits 0..1 m. Each carriage is given 1 kg at its frame origin with the inertia of a
 /// 0.1 m cube (the notes give no masses; these make the dynamics non-trivial).
+///
+/// # Errors
+/// None for these built-in parameters (checked by the tests); the `Result` is
+/// [`crate::DhTable::to_model`]'s ([`crate::Error::DhTable`] or
+/// [`crate::Error::InvalidParameter`]).
 pub fn cartesian() -> Result<Model> {
     let cube = 1.0 * (0.1f64 * 0.1 + 0.1 * 0.1) / 12.0;
     let link = |alpha: f64, theta: f64| {
@@ -145,6 +161,9 @@ pub fn cartesian() -> Result<Model> {
 /// a3 = 0.35, d6 = 0.1 m. Masses (not in the notes): links 2 and 3 uniform aluminium-like rods of
 /// 2 kg and 1.5 kg, the base column 3 kg, the wrist links 0.5, 0.5 and 0.2 kg; limits +-170 deg
 /// (+-120 deg for joint 5).
+///
+/// # Errors
+/// As [`crate::DhTable::to_model`]: [`crate::Error::DhTable`] for non-finite or huge lengths.
 pub fn elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> Result<Model> {
     let rod = |m: f64, l: f64| cylinder(m, 0.04, l, 0);
     let links = vec![
@@ -193,6 +212,17 @@ pub fn elbow_spherical_wrist(d1: f64, a2: f64, a3: f64, d6: f64) -> Result<Model
 /// diagonal inertias about the centre of mass; motor (rotor) inertia and friction are not included.
 /// Link 1 has no mass but a rotational inertia of 0.35 kg m^2 about its y axis (= joint 1's axis),
 /// as published. Limits (deg): [-160 160; -45 225; -225 45; -110 170; -100 100; -266 266].
+///
+/// # Errors
+/// None for these built-in parameters (checked by the tests); the `Result` is
+/// [`crate::DhTable::to_model`]'s ([`crate::Error::DhTable`] or
+/// [`crate::Error::InvalidParameter`]).
+///
+/// # Example
+/// ```
+/// let puma = denavit::models::puma560().unwrap();
+/// assert_eq!(puma.dof(), 6);
+/// ```
 pub fn puma560() -> Result<Model> {
     let lim = [
         (-160.0, 160.0),
@@ -252,6 +282,11 @@ pub fn puma560() -> Result<Model> {
 /// `[11.2e-3, -16.9e-3]`, `[9.26e-3, -14.5e-3]`, `[3.96e-3, -10.5e-3]` N m. The joints get
 /// armature `Jm G^2`, viscous friction `B G^2` and Coulomb friction `|G| Tc`
 /// ([`crate::algorithm::actuator`]).
+///
+/// # Errors
+/// None for these built-in parameters (checked by the tests); the `Result` is
+/// [`crate::DhTable::to_model`]'s ([`crate::Error::DhTable`] or
+/// [`crate::Error::InvalidParameter`]).
 pub fn puma560_with_motors() -> Result<Model> {
     const JM: [f64; 6] = [200e-6, 200e-6, 200e-6, 33e-6, 33e-6, 33e-6];
     const G: [f64; 6] = [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686];
@@ -285,6 +320,11 @@ pub fn puma560_with_motors() -> Result<Model> {
 /// them in link frames; armature inertias are not included. Note that the published centres of
 /// mass of links 2, 3, 5 and 6 (1.054, 6.447, 0.566, 1.554) look like centimetres rather than
 /// metres; they are kept as published so that results compare with the Toolbox.
+///
+/// # Errors
+/// None for these built-in parameters (checked by the tests); the `Result` is
+/// [`crate::DhTable::to_model`]'s ([`crate::Error::DhTable`] or
+/// [`crate::Error::InvalidParameter`]).
 pub fn stanford() -> Result<Model> {
     let r = 170.0 * DEG;
     let links = vec![
@@ -317,6 +357,20 @@ pub fn stanford() -> Result<Model> {
 /// the same page. UR does not publish rotational inertias; we use uniform solid cylinders
 /// (radius 0.06 m for the shoulder and arm links, 0.045 m for the wrists) about each centre of
 /// mass, as ur_description does. Limits +-360 deg on every joint.
+///
+/// # Errors
+/// None for these built-in parameters (checked by the tests); the `Result` is
+/// [`crate::DhTable::to_model`]'s ([`crate::Error::DhTable`] or
+/// [`crate::Error::InvalidParameter`]).
+///
+/// # Example
+/// ```
+/// let ur5 = denavit::models::ur5().unwrap();
+/// let mut data = denavit::Data::new(&ur5);
+/// denavit::algorithm::forward_kinematics(&ur5, &mut data, &[0.0; 6]).unwrap();
+/// // the wrist is about 0.8 m from the base at the zero configuration
+/// assert!(data.world_from_joint[5].trans.norm() > 0.5);
+/// ```
 pub fn ur5() -> Result<Model> {
     let d = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
     let a = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];
@@ -363,6 +417,17 @@ pub fn ur5() -> Result<Model> {
 /// middle, inertia `m_i l_i^2 / 12` about the axes across the rod). The arm moves in a vertical
 /// plane: this model's gravity is `[0, -9.81, 0]` (along -y), unlike the crate's default.
 /// Unlimited joints.
+///
+/// # Errors
+/// As [`crate::DhTable::to_model`]: [`crate::Error::DhTable`] for non-finite or huge lengths,
+/// [`crate::Error::InvalidParameter`] for a negative mass.
+///
+/// # Example
+/// ```
+/// let arm = denavit::models::planar_2r(1.0, 0.5, 2.0, 1.0).unwrap();
+/// assert_eq!(arm.gravity(), nalgebra::Vector3::new(0.0, -9.81, 0.0));
+/// assert!(denavit::models::planar_2r(1.0, 1.0, -1.0, 1.0).is_err());
+/// ```
 pub fn planar_2r(l1: f64, l2: f64, m1: f64, m2: f64) -> Result<Model> {
     let rod = |m: f64, l: f64| diag(0.0, m * l * l / 12.0, m * l * l / 12.0);
     let links = vec![

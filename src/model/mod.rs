@@ -207,6 +207,9 @@ impl Model {
     /// same door as [`ModelBuilder::build`] and [`Model::from_bytes`]). Refused with
     /// [`Error::SizeMismatch`] or [`Error::InvalidParameter`] naming what is inconsistent.
     ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] or [`Error::InvalidParameter`], as above.
+    ///
     /// # Example
     /// ```
     /// let m = denavit::models::puma560().unwrap();
@@ -592,6 +595,17 @@ impl Model {
     }
 
     /// Set the armature of every joint (n values, kg m^2 or kg, each finite and >= 0).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] unless there are `dof` values, [`Error::NonFinite`] for a non-finite
+    /// one, [`Error::InvalidParameter`] for a negative one.
+    ///
+    /// # Example
+    /// ```
+    /// let mut m = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+    /// m.set_armature(&[0.1, 0.05]).unwrap();
+    /// assert!(m.set_armature(&[-1.0, 0.0]).is_err());
+    /// ```
     pub fn set_armature(&mut self, armature: &[f64]) -> Result<()> {
         crate::error::check_vector("armature", armature, self.dof())?;
         for (i, &x) in armature.iter().enumerate() {
@@ -602,6 +616,9 @@ impl Model {
     }
 
     /// Set the link-side viscous friction of every joint (n values, each finite and >= 0).
+    ///
+    /// # Errors
+    /// As [`Model::set_armature`].
     pub fn set_viscous_friction(&mut self, viscous: &[f64]) -> Result<()> {
         crate::error::check_vector("viscous_friction", viscous, self.dof())?;
         for (i, &x) in viscous.iter().enumerate() {
@@ -614,6 +631,10 @@ impl Model {
 
     /// Set the link-side Coulomb friction of every joint, `[tau_plus, tau_minus]` (n pairs,
     /// `tau_plus >= 0`, `tau_minus <= 0`, the Robotics Toolbox's sign convention).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] unless there are `dof` pairs, [`Error::InvalidParameter`] for a pair
+    /// that is not finite with `tau_plus >= 0 >= tau_minus`.
     pub fn set_coulomb_friction(&mut self, coulomb: &[[f64; 2]]) -> Result<()> {
         if coulomb.len() != self.dof() {
             return Err(Error::SizeMismatch {
@@ -646,6 +667,16 @@ impl Model {
     }
 
     /// Set the default end-effector frame by name.
+    ///
+    /// # Errors
+    /// [`Error::UnknownFrame`] for a name no frame has (with the closest names).
+    ///
+    /// # Example
+    /// ```
+    /// let mut m = denavit::models::ur5().unwrap();
+    /// m.set_end_effector("tool").unwrap();
+    /// assert!(m.set_end_effector("no such frame").is_err());
+    /// ```
     pub fn set_end_effector(&mut self, name: &str) -> Result<()> {
         self.end_effector = self.frame_index(name)?;
         Ok(())
@@ -684,6 +715,10 @@ impl Model {
     }
 
     /// Check that `q` has `dof` finite elements.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] (named `what`) unless `q` has `dof` entries, [`Error::NonFinite`]
+    /// for a non-finite entry.
     pub fn check_q(&self, what: &str, q: &[f64]) -> Result<()> {
         crate::error::check_vector(what, q, self.dof())
     }

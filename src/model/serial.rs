@@ -40,6 +40,9 @@ fn bad(message: impl Into<String>) -> Error {
 impl ModelParts {
     /// The parts as the bytes of a model, unchecked: [`Model::from_bytes`] validates them (so
     /// the bytes of inconsistent parts are refused there).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when the parts cannot be encoded.
     pub fn to_bytes(&self) -> Result<Vec<u8>> {
         let body = postcard::to_allocvec(self).map_err(|e| bad(format!("cannot encode: {e}")))?;
         Ok(Model::bytes_from_body(&body))
@@ -49,6 +52,9 @@ impl ModelParts {
 impl Model {
     /// The model as bytes (`DNVT`, version, postcard); [`Model::from_bytes`] gives it back equal
     /// bit for bit.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when the model cannot be encoded.
     ///
     /// # Example
     /// ```
@@ -82,6 +88,20 @@ impl Model {
     /// A model from [`Model::to_bytes`] output, checked with [`Model::validate`]. Refused with
     /// [`Error::InvalidParameter`]: another format or version, truncated or corrupt bytes, and
     /// inconsistent contents.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for another format or version, truncated, damaged (checksum) or
+    /// corrupt bytes; the errors of [`Model::validate`] for inconsistent contents.
+    ///
+    /// # Example
+    /// ```
+    /// let m = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+    /// let mut bytes = m.to_bytes().unwrap();
+    /// assert_eq!(denavit::Model::from_bytes(&bytes).unwrap(), m);
+    /// let last = bytes.len() - 1;
+    /// bytes[last] ^= 1; // one flipped bit is refused by the checksum
+    /// assert!(denavit::Model::from_bytes(&bytes).is_err());
+    /// ```
     pub fn from_bytes(bytes: &[u8]) -> Result<Model> {
         let Some(rest) = bytes.strip_prefix(MAGIC) else {
             return Err(bad("not a denavit model (missing the DNVT header)"));
@@ -116,6 +136,16 @@ impl Model {
     /// existing joints and frames, mimics at existing joints, axes are unit, limits ordered, every
     /// number finite where it must be. [`crate::ModelBuilder::build`] guarantees all of this; a
     /// model assembled by hand or decoded from bytes may not.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] for a per-joint vector of the wrong length,
+    /// [`Error::InvalidParameter`] naming any other broken invariant.
+    ///
+    /// # Example
+    /// ```
+    /// let m = denavit::models::ur5().unwrap();
+    /// assert!(m.validate().is_ok());
+    /// ```
     pub fn validate(&self) -> Result<()> {
         let n = self.dof();
         let sizes = [

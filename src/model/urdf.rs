@@ -92,6 +92,10 @@ pub fn from_str(xml: &str) -> Result<Model> {
 }
 
 /// Parse URDF text into a model.
+///
+/// # Errors
+/// As [`from_str`]; with `options.strict_inertia`, [`Error::InvalidParameter`] also for inertias
+/// that break the triangle inequality or positive semi-definiteness by round-off.
 pub fn from_str_with(xml: &str, options: UrdfOptions) -> Result<Model> {
     // urdf-rs's parsers refuse an internal DTD subset: its entities are expanded (bounded) first.
     let xml = super::urdf_scan::expand_entities(xml)?;
@@ -111,6 +115,9 @@ pub fn from_file(path: &std::path::Path) -> Result<Model> {
 }
 
 /// Read a URDF file into a model.
+///
+/// # Errors
+/// As [`from_file`] and [`from_str_with`].
 pub fn from_file_with(path: &std::path::Path, options: UrdfOptions) -> Result<Model> {
     // A FIFO, socket or device would block the read (forever, past Ctrl-C): refused up front.
     if let Ok(meta) = std::fs::metadata(path) {
@@ -248,6 +255,12 @@ impl TryFrom<&urdf_rs::Robot> for Model {
 }
 
 /// Convert a parsed URDF into a model.
+///
+/// # Errors
+/// [`Error::Urdf`] for a robot that is not a tree of named links (a missing, repeated or
+/// unreachable link, a cycle), [`Error::UnsupportedJoint`] for joint types other than revolute,
+/// continuous, prismatic and fixed, [`Error::InvalidParameter`] for bad limits, axes, poses or
+/// inertias.
 pub fn convert(robot: &urdf_rs::Robot, options: UrdfOptions) -> Result<Model> {
     {
         let mut link_idx: HashMap<&str, usize> = HashMap::new();

@@ -280,6 +280,9 @@ enum Child {
 impl Model {
     /// The model as URDF text. See [`crate::model::urdf_export`] for the layout.
     ///
+    /// # Errors
+    /// As [`to_string`].
+    ///
     /// # Example
     /// ```
     /// let ur5 = denavit::models::ur5().unwrap();
@@ -294,6 +297,11 @@ impl Model {
 }
 
 /// Write `model` as URDF text (the same as [`Model::to_urdf`]).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for what URDF cannot hold: an empty link or joint name, a name with
+/// a character XML cannot represent, a locked joint (lower = upper = 0, which URDF readers take as
+/// no limits).
 pub fn to_string(model: &Model) -> Result<String> {
     let n = model.dof();
     check_name("robot name", &model.name, true)?;

@@ -22,6 +22,11 @@ pub struct ComputedTorque<M: Plant> {
 
 impl<M: Plant> ComputedTorque<M> {
     /// A controller; `kp` and `kd` have one gain per joint (finite, >= 0).
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] for gains or a trajectory of another size than the plant's
+    /// coordinates, [`Error::NonFinite`] for a non-finite gain, [`Error::InvalidParameter`] for a
+    /// negative one.
     pub fn new(model: M, trajectory: JointTrajectory, kp: &[f64], kd: &[f64]) -> Result<Self> {
         let n = model.coordinates();
         check_vector("kp", kp, n)?;
@@ -50,6 +55,9 @@ impl<M: Plant> ComputedTorque<M> {
     }
 
     /// The torque at time `t` and state `(q, qd)`, written into `tau`.
+    ///
+    /// # Errors
+    /// The plant's errors for its inverse dynamics (`torques`).
     pub fn torque(&mut self, t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<()> {
         let [qr, vr, ar, a] = &mut self.buf;
         self.trajectory.evaluate(t, qr, vr, ar);

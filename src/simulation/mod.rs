@@ -76,6 +76,9 @@ impl<S: LagrangianSystem> Plant for S {
 }
 
 /// Zero torque at every joint (free motion).
+///
+/// # Errors
+/// None: always `Ok` (a torque function of the signature the integrators take).
 pub fn no_torque(_t: f64, _q: &[f64], _qd: &[f64], tau: &mut [f64]) -> Result<()> {
     tau.fill(0.0);
     Ok(())

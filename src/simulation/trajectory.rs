@@ -40,6 +40,19 @@ impl JointTrajectory {
     }
 
     /// The rest-to-rest cubic: `q(t0) = q0`, `q(tf) = q1`, zero velocity at both ends.
+    ///
+    /// # Errors
+    /// As [`JointTrajectory::cubic_with_velocities`].
+    ///
+    /// # Example
+    /// ```
+    /// use denavit::simulation::JointTrajectory;
+    /// let tr = JointTrajectory::cubic(&[0.0], &[1.0], 0.0, 2.0).unwrap();
+    /// let (mut q, mut qd, mut qdd) = ([0.0], [0.0], [0.0]);
+    /// tr.evaluate(1.0, &mut q, &mut qd, &mut qdd);
+    /// assert!((q[0] - 0.5).abs() < 1e-12); // half way at half time
+    /// assert!(JointTrajectory::cubic(&[0.0], &[1.0], 1.0, 1.0).is_err()); // no time to move
+    /// ```
     pub fn cubic(q0: &[f64], q1: &[f64], t0: f64, tf: f64) -> Result<Self> {
         let z = vec![0.0; q0.len()];
         Self::cubic_with_velocities(q0, q1, &z, &z, t0, tf)
@@ -47,6 +60,10 @@ impl JointTrajectory {
 
     /// The cubic with end velocities `v0`, `v1`: with `T = tf - t0`, `h = q1 - q0`,
     /// `q = q0 + v0 s + (3h - (2 v0 + v1) T) s^2 / T^2 + (-2h + (v0 + v1) T) s^3 / T^3`.
+    ///
+    /// # Errors
+    /// [`Error::SizeMismatch`] when `q1`, `v0` or `v1` does not have as many entries as `q0`,
+    /// [`Error::NonFinite`] for a non-finite value, [`Error::InvalidParameter`] unless `tf > t0`.
     pub fn cubic_with_velocities(
         q0: &[f64],
         q1: &[f64],
@@ -77,6 +94,9 @@ impl JointTrajectory {
 
     /// The rest-to-rest quintic: zero velocity and acceleration at both ends
     /// (`q = q0 + h (10 u^3 - 15 u^4 + 6 u^5)`, `u = s / T`).
+    ///
+    /// # Errors
+    /// As [`JointTrajectory::quintic_between`].
     pub fn quintic(q0: &[f64], q1: &[f64], t0: f64, tf: f64) -> Result<Self> {
         let z = vec![0.0; q0.len()];
         let rest = |q| BoundaryState { q, v: &z, a: &z };

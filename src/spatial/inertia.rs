@@ -45,6 +45,10 @@ impl Inertia {
     /// non-negative, tensor symmetric (it is symmetrised to round-off). Physical consistency
     /// beyond that is reported by [`Inertia::physical_issues`], not enforced here, because many
     /// published models (Puma 560, Talos, Romeo, Tiago) break it slightly. `what` names the body.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (naming `what`) for a non-finite number, a negative mass or a
+    /// tensor that is not symmetric.
     pub fn try_new(
         mass: f64,
         com: Vector3<f64>,
@@ -78,6 +82,9 @@ impl Inertia {
     }
 
     /// [`Inertia::try_new`] that also refuses every [`Inertia::physical_issues`].
+    ///
+    /// # Errors
+    /// As [`Inertia::try_new`], and [`Error::InvalidParameter`] for the first physical issue.
     pub fn try_new_strict(
         mass: f64,
         com: Vector3<f64>,

@@ -61,6 +61,10 @@ pub fn singularity(
 
 /// [`singularity`] after forward kinematics (no checks on `frame`, `tol`). Overwrites
 /// `data.jacobian`.
+///
+/// # Errors
+/// [`Error::NonFinite`] for a non-finite Jacobian, [`Error::Numerical`] if an SVD does not
+/// converge.
 pub fn singularity_unchecked(
     model: &Model,
     data: &mut Data,

@@ -35,6 +35,9 @@ pub enum ManipulabilityMethod {
 
 impl ManipulabilityMethod {
     /// Parse `"yoshikawa"`, `"invcondition"`, `"minsingular"` or `"asada"`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for any other name.
     pub fn parse(s: &str) -> Result<Self> {
         match s.to_ascii_lowercase().as_str() {
             "yoshikawa" => Ok(Self::Yoshikawa),
@@ -53,6 +56,10 @@ impl ManipulabilityMethod {
 
 /// The manipulability measure `method` of `frame` on `axes` at `q` (see the module docs; no
 /// allocation beyond small matrices). Runs forward kinematics (and CRBA for `asada`).
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`, [`Error::InvalidParameter`] for a
+/// frame out of range or bad `axes`, and as [`manipulability_measure_unchecked`].
 ///
 /// # Example
 /// ```
@@ -79,6 +86,10 @@ pub fn manipulability_measure(
 }
 
 /// [`manipulability_measure`] without the checks on `q` and `frame`; `rows` each < 6.
+///
+/// # Errors
+/// [`Error::Numerical`] if an SVD or the `asada` method's solve fails, [`Error::OutOfMemory`] when
+/// the mass matrix cannot be allocated.
 pub fn manipulability_measure_unchecked(
     model: &Model,
     data: &mut Data,
@@ -149,6 +160,20 @@ pub const OSI_RCOND: f64 = 1e-10;
 /// singularity `J M^-1 J^T` is singular and `Lambda` is its Moore-Penrose pseudo-inverse
 /// (eigenvalues at most [`OSI_RCOND`] times the largest dropped), infinite inertia along the
 /// lost directions taken as none. Runs CRBA. Errors: `NotPositiveDefinite` when `M` is not.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] / [`Error::NonFinite`] for a bad `q`, [`Error::InvalidParameter`] for a
+/// frame out of range, and as [`operational_space_inertia_unchecked`].
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::singularity::operational_space_inertia;
+/// let model = denavit::models::ur5().unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// let tool = model.frame_or_ee(None).unwrap();
+/// let l = operational_space_inertia(&model, &mut data, &[0.1, -1.0, 1.2, -0.5, 1.5, 0.3], tool).unwrap();
+/// assert!((l - l.transpose()).amax() < 1e-9 * l.amax()); // symmetric
+/// ```
 pub fn operational_space_inertia(
     model: &Model,
     data: &mut Data,
@@ -161,6 +186,10 @@ pub fn operational_space_inertia(
 }
 
 /// [`operational_space_inertia`] without the checks on `q` and `frame`.
+///
+/// # Errors
+/// [`Error::NotPositiveDefinite`] when the mass matrix is not positive definite,
+/// [`Error::OutOfMemory`] when it cannot be allocated.
 pub fn operational_space_inertia_unchecked(
     model: &Model,
     data: &mut Data,
