@@ -78,6 +78,17 @@ fn check(a: &DMatrix<f64>) -> Result<()> {
     crate::error::check_finite("matrix", a.as_slice())
 }
 
+/// [`check`], then the SVD of an empty matrix (no values, identity `U` and `V`) if `a` is one.
+fn checked_or_empty(a: &DMatrix<f64>) -> Result<Option<FullSvd>> {
+    check(a)?;
+    let (m, n) = a.shape();
+    Ok((m == 0 || n == 0).then(|| FullSvd {
+        singular_values: vec![],
+        u: DMatrix::identity(m, m),
+        v: DMatrix::identity(n, n),
+    }))
+}
+
 /// Sort an SVD's values descending and permute the matching columns of `u` and/or `v`.
 fn sorted(
     s: &[f64],
@@ -145,15 +156,10 @@ fn thin(a: &DMatrix<f64>) -> Result<(Vec<f64>, DMatrix<f64>, DMatrix<f64>)> {
 /// # Errors
 /// As [`svd_full`].
 pub fn svd_full_nalgebra(a: &DMatrix<f64>) -> Result<FullSvd> {
-    check(a)?;
-    let (m, n) = a.shape();
-    if m == 0 || n == 0 {
-        return Ok(FullSvd {
-            singular_values: vec![],
-            u: DMatrix::identity(m, m),
-            v: DMatrix::identity(n, n),
-        });
+    if let Some(empty) = checked_or_empty(a)? {
+        return Ok(empty);
     }
+    let (m, n) = a.shape();
     let (s, u, v) = thin(a)?;
     if m == n {
         return Ok(FullSvd {
@@ -188,15 +194,10 @@ pub fn svd_full_nalgebra(a: &DMatrix<f64>) -> Result<FullSvd> {
 /// # Errors
 /// As [`svd_full`].
 pub fn svd_full_faer(a: &DMatrix<f64>) -> Result<FullSvd> {
-    check(a)?;
-    let (m, n) = a.shape();
-    if m == 0 || n == 0 {
-        return Ok(FullSvd {
-            singular_values: vec![],
-            u: DMatrix::identity(m, m),
-            v: DMatrix::identity(n, n),
-        });
+    if let Some(empty) = checked_or_empty(a)? {
+        return Ok(empty);
     }
+    let (m, n) = a.shape();
     let fa = faer::Mat::<f64>::from_fn(m, n, |i, j| a[(i, j)]);
     let svd = fa.svd().map_err(|_| not_converged(m, n))?;
     let (fu, fv, fs) = (svd.U(), svd.V(), svd.S());

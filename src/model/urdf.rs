@@ -167,21 +167,7 @@ fn check_nesting(xml: &str) -> Result<()> {
             i = skip_to(i + 1, b">");
         } else {
             // An opening tag: find its end outside quotes; `/>` closes it at once.
-            let mut j = i + 1;
-            let mut quote = 0u8;
-            while j < b.len() {
-                let c = b[j];
-                if quote != 0 {
-                    if c == quote {
-                        quote = 0;
-                    }
-                } else if c == b'"' || c == b'\'' {
-                    quote = c;
-                } else if c == b'>' {
-                    break;
-                }
-                j += 1;
-            }
+            let j = super::urdf_scan::tag_end(b, i + 1);
             if j >= b.len() || b[j - 1] != b'/' {
                 depth += 1;
                 if depth > MAX_DEPTH {

@@ -163,6 +163,27 @@ fn number_problem(text: &str, count: usize) -> Option<String> {
     None
 }
 
+/// The index of the `>` that ends the tag whose body starts at `from` (quoted attribute values
+/// skipped), or `b.len()` for an unterminated tag. Shared with the nesting guard in `urdf.rs`.
+pub(crate) fn tag_end(b: &[u8], from: usize) -> usize {
+    let mut j = from;
+    let mut quote = 0u8;
+    while j < b.len() {
+        let c = b[j];
+        if quote != 0 {
+            if c == quote {
+                quote = 0;
+            }
+        } else if c == b'"' || c == b'\'' {
+            quote = c;
+        } else if c == b'>' {
+            break;
+        }
+        j += 1;
+    }
+    j
+}
+
 /// Refuse the first numeric attribute that does not read as numbers, naming the link or joint
 /// (by name), the element path below it, the attribute, the text and the line.
 pub(crate) fn check(xml: &str) -> Result<()> {
@@ -189,22 +210,7 @@ pub(crate) fn check(xml: &str) -> Result<()> {
             i = find(lt + 1, ">").map_or(b.len(), |p| p + 1);
             continue;
         }
-        // The tag's end, outside quotes.
-        let mut j = lt + 1;
-        let mut quote = 0u8;
-        while j < b.len() {
-            let c = b[j];
-            if quote != 0 {
-                if c == quote {
-                    quote = 0;
-                }
-            } else if c == b'"' || c == b'\'' {
-                quote = c;
-            } else if c == b'>' {
-                break;
-            }
-            j += 1;
-        }
+        let j = tag_end(b, lt + 1);
         if j >= b.len() {
             return Ok(()); // unterminated: urdf-rs will say so
         }
