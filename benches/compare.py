@@ -71,6 +71,88 @@ ROBOT_TITLES = {
     "puma560": "Puma 560 (DH, 6)",
 }
 NATIVE_GOAL = 0.8
+#: Per-operation native goals (issue #18); operations not listed keep NATIVE_GOAL.
+NATIVE_OP_GOALS = {"fk_all": 0.45, "jacobian": 0.5, "rnea": 0.35, "crba": 0.7, "aba": 0.45}
+
+
+def native_goal(op: str) -> float:
+    return NATIVE_OP_GOALS.get(op, NATIVE_GOAL)
+
+
+#: Robots whose RNEA is compared with its operation-count floor: 6-joint arms, every joint
+#: revolute about a coordinate axis of its frame (UR5: y and z; Puma 560's DH frames: z).
+FLOOR_ROBOTS = ["ur5", "puma560"]
+
+
+def rnea_flops(n: int) -> tuple[int, int]:
+    """(multiplications, additions) of denavit's RNEA (`src/algorithm/rnea.rs`) on a chain of
+    `n` revolute joints about coordinate axes, counted term by term from the code (a subtraction
+    or negated product counts as one operation, the `n` sincos calls are not counted: glibc's
+    costs about 130 instructions, outside any flop table). Per joint, with `X = (R, p)` the joint
+    transform and the inertia held as (m, c, Ic):
+
+    | step                                              | mul | add |
+    |---|---:|---:|
+    | `X = placement * joint(q)`: two rotation columns mixed by (c, s), sign * s | 13 | 6 |
+    | `v = X^-1 v_parent + S qd` (`R^T (v - p x w)`, `R^T w`; one entry)  | 25 | 19 |
+    | `a = X^-1 a_parent + S qdd + v x S qd` (4 products of the cross)     | 30 | 25 |
+    | `f = I a + v x* (I v)` (two `I v` of 24 + 18, the cross 18 + 12, sum 6) | 66 | 54 |
+    | `tau = S^T f + armature qdd + friction(qd)`                          | 3 | 3 |
+    | `f_parent += X f` (`R f`, `R n + p x (R f)`, the sum)                | 24 | 24 |
+    | per joint                                                            | 161 | 131 |
+
+    The root has no parent velocity (saves 24 + 18), its parent acceleration is `R^T (-g)` (9 + 6
+    instead of 24 + 18) and it hands no force on (24 + 24): 161 n - 63 multiplications and
+    131 n - 54 additions, 1635 operations for n = 6 (the joint transforms' 13 + 6 per joint are
+    the only kinematics the RNEA needs: it runs in local frames and forms no world poses)."""
+    return 161 * n - 63, 131 * n - 54
+
+
+def cpu_ghz() -> float | None:
+    """The clock /proc/cpuinfo reports (under a hypervisor the nominal one), in GHz."""
+    try:
+        for ln in Path("/proc/cpuinfo").read_text().splitlines():
+            if ln.startswith("cpu MHz"):
+                return float(ln.split(":", 1)[1]) / 1000.0
+    except (OSError, ValueError):
+        pass
+    return None
+
+
+def floor_rows(native: dict) -> list[str]:
+    """The RNEA of each 6-joint arm against its operation-count floor: the flops of
+    `rnea_flops` issued at two multiplications and two additions per cycle (an x86-64 core's two
+    FP multiply and two FP add pipes, scalar code as built for baseline x86-64), so
+    `max(mul, add) / 2` cycles; and at twice that rate (every operation in a 2-wide SSE2 pair)."""
+    ghz = cpu_ghz()
+    rows = []
+    for robot in FLOOR_ROBOTS:
+        r = native.get(robot)
+        ns = r and r["ops"].get("rnea", {}).get("ns")
+        if not ns or not ghz or r["dof"] != 6:
+            continue
+        mul, add = rnea_flops(r["dof"])
+        scalar = max(mul, add) / 2 / ghz
+        packed = scalar / 2
+        title = ROBOT_TITLES.get(robot, robot).format(dof=r["dof"])
+        rows.append(
+            f"| {title} | {mul} + {add} | {scalar:.0f} | {packed:.0f} | {ns:.0f} | {ns / scalar:.2f} | "
+            f"{'yes' if ns <= 3 * scalar else '**no**'} | {ns / packed:.2f} | {'yes' if ns <= 3 * packed else '**no**'} |"
+        )
+    if not rows:
+        return []
+    return [
+        "",
+        f"RNEA against its operation-count floor (native, the same run; clock {ghz:.2f} GHz as "
+        "/proc/cpuinfo reports it). Floor = the multiplications and additions of denavit's RNEA on "
+        "a chain of revolute joints about coordinate axes (161 n - 63 and 131 n - 54, counted term by "
+        "term in `rnea_flops` of benches/compare.py; sincos not counted) issued at 2 multiplications + "
+        "2 additions per cycle (scalar), or twice that (every operation paired in 2-wide SSE2).",
+        "",
+        "| robot | mul + add | floor, scalar (ns) | floor, 2-wide (ns) | denavit (ns) | / scalar floor | within 3x | / 2-wide floor | within 3x |",
+        "|---|---:|---:|---:|---:|---:|:-:|---:|:-:|",
+        *rows,
+    ]
 PYTHON_GOAL = 0.6
 #: Operations whose Python goal differs from PYTHON_GOAL (issue #15: the derivatives, 0.8x per call).
 PYTHON_OP_GOALS = {"rnea_derivatives": 0.8, "aba_derivatives": 0.8}
@@ -463,7 +545,9 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
     lines = [
         f"Measured {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC on {machine()}; "
         "native rows pinned to one core. Ratio = denavit time / Pinocchio time (lower is better; "
-        f"goals: native <= {NATIVE_GOAL}, Python <= {PYTHON_GOAL}, derivatives from Python <= "
+        f"goals: native FK <= {NATIVE_OP_GOALS['fk_all']}, Jacobian <= {NATIVE_OP_GOALS['jacobian']}, "
+        f"RNEA <= {NATIVE_OP_GOALS['rnea']}, CRBA <= {NATIVE_OP_GOALS['crba']}, ABA <= {NATIVE_OP_GOALS['aba']}, "
+        f"other native rows <= {NATIVE_GOAL}, Python <= {PYTHON_GOAL}, derivatives from Python <= "
         f"{PYTHON_OP_GOALS['rnea_derivatives']}).",
         "",
         "| robot | operation | native ratio (vs Pinocchio C++) | goal met | Python ratio (vs Pinocchio Python) | with `out=` | goal met |",
@@ -475,7 +559,7 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
         for op in OPS:
             n_ns = native[robot]["ops"].get(op, {}).get("ns")
             p_ns = pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns")
-            rn, gn = fmt(ratio(n_ns, p_ns), NATIVE_GOAL)
+            rn, gn = fmt(ratio(n_ns, p_ns), native_goal(op))
             pr = py.get(robot, {}).get(op, {})
             rp, _ = fmt(ratio(pr.get("denavit"), pr.get("pinocchio")), PYTHON_GOAL)
             ro, _ = fmt(ratio(pr.get("denavit_out"), pr.get("pinocchio")), PYTHON_GOAL)
@@ -510,11 +594,12 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
         for robot in native:
             title = ROBOT_TITLES.get(robot, robot).format(dof=native[robot]["dof"])
             r_n = ratio(native[robot]["ops"].get(op, {}).get("ns"), pinc.get(robot, {}).get("ops", {}).get(op, {}).get("ns"))
-            if r_n is not None and r_n > NATIVE_GOAL:
+            if r_n is not None and r_n > native_goal(op):
                 where.append(f"{title} {r_n:.2f}")
         if where:
             native_misses.append(f"- {OP_TITLES[op]}, native ({', '.join(where)}): " + NATIVE_NOTES.get(op, "not analysed yet") + ".")
     misses = native_misses + misses
+    lines += floor_rows(native)
     if misses:
         lines += ["", "What stands in the way, per row that misses its goal (from the same run):", ""] + misses
     if batch:

@@ -14,7 +14,7 @@
 //! singular) is reported as [`Error::NotPositiveDefinite`] rather than dividing by zero.
 
 use super::actuator::friction_torque;
-use super::kinematics::forward_kinematics_unchecked;
+use super::kinematics::local_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -22,8 +22,8 @@ use crate::spatial::{Force, InertiaMatrix, Motion};
 use nalgebra::{DVector, Vector3};
 
 /// ABA forward dynamics: `qddot` (n) in `data.ddq` such that `rnea(q, v, qddot) == tau`.
-/// Also fills `data.v`, `data.a` (gravity included), the articulated inertias and the
-/// kinematics. Checks `q`, `v`, `tau`; returns [`Error::NotPositiveDefinite`] when `D(q)` is
+/// Also fills `data.v`, `data.a` (gravity included), the articulated inertias and the joint
+/// transforms `data.parent_from_joint` (not the world poses: the passes run in local frames). Checks `q`, `v`, `tau`; returns [`Error::NotPositiveDefinite`] when `D(q)` is
 /// singular.
 ///
 /// # Errors
@@ -90,7 +90,7 @@ pub fn aba_unchecked(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<()> {
-    forward_kinematics_unchecked(model, data, q);
+    local_kinematics_unchecked(model, data, q);
     aba_passes(model, data, v, tau, f_ext)
 }
 
@@ -174,11 +174,13 @@ pub(crate) fn aba_passes(
     }
     // Pass 3 (forward): accelerations.
     for i in 0..n {
+        let x = &data.parent_from_joint[i];
+        // a root's parent is the base accelerating at -g (no angular part: no products by it)
         let a_parent = match model.parents[i] {
-            Some(p) => data.a[p],
-            None => a_base,
+            Some(p) => x.act_inv_motion(&data.a[p]),
+            None => Motion::new(x.rot.tr_mul(&a_base.linear), Vector3::zeros()),
         };
-        let a_prime = data.parent_from_joint[i].act_inv_motion(&a_parent) + data.tmp_motion[i];
+        let a_prime = a_parent + data.tmp_motion[i];
         let qdd = (data.aba_bias[i] - data.aba_u[i].dot(&a_prime.to_vector())) / data.aba_d[i];
         data.ddq[i] = qdd;
         data.a[i] = model.joints[i].add_motion(&a_prime, qdd);

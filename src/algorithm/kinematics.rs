@@ -54,6 +54,21 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
+/// The joint transforms only: `data.parent_from_joint[i] = placement_i * joint_i(q_i)` for every
+/// joint, without the world poses (`data.world_from_joint` is left as it was). The RNEA and the
+/// ABA work in local joint frames and need nothing else (as Pinocchio's `rnea` and `aba`, which
+/// fill `liMi` but not `oMi`): the six world products of a UR5 are 36 multiplications each.
+/// No checks (`q` has `dof` values).
+#[inline(always)]
+pub fn local_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+    let n = model.dof();
+    let (joints, placements) = (&model.joints[..n], &model.joint_placements[..n]);
+    let (q, out) = (&q[..n], &mut data.parent_from_joint[..n]);
+    for i in 0..n {
+        out[i] = joints[i].compose_after(&placements[i], q[i]);
+    }
+}
+
 /// Forward kinematics of `joint` and its ancestors only (its support, root first): the rest of
 /// `data.parent_from_joint` and `data.world_from_joint` is left as it was. Enough for a frame
 /// Jacobian or placement of a frame on `joint` (on a 32-joint humanoid the hand needs 9 of the

@@ -12,12 +12,12 @@
 //! matrix and energies (`lagrange`).
 
 use super::actuator::actuator_torque;
-use super::kinematics::forward_kinematics_unchecked;
+use super::kinematics::local_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
-use nalgebra::DVector;
+use nalgebra::{DVector, Vector3};
 
 /// RNEA inverse dynamics `tau = D(q) qddot + C(q, qdot) qdot + g(q) + tau_act` (n each;
 /// `tau_act` the actuator terms, see [`super::actuator`]); the result is
@@ -113,7 +113,9 @@ pub fn gravity_torques<'a>(
 }
 
 /// The RNEA without input checks; `None` for `v` or `a` means zero, `f_ext` (n wrenches, joint
-/// frames) is optional. Writes `data.tau`, `data.v`, `data.a`, `data.f` and the kinematics.
+/// frames) is optional. Writes `data.tau`, `data.v`, `data.a`, `data.f` and the joint transforms
+/// `data.parent_from_joint`; the world poses `data.world_from_joint` are not computed (the passes
+/// run in local joint frames; call [`super::forward_kinematics`] for the poses).
 pub fn rnea_unchecked(
     model: &Model,
     data: &mut Data,
@@ -122,7 +124,7 @@ pub fn rnea_unchecked(
     a: Option<&[f64]>,
     f_ext: Option<&[Force]>,
 ) {
-    forward_kinematics_unchecked(model, data, q);
+    local_kinematics_unchecked(model, data, q);
     rnea_passes(model, data, v, a, f_ext);
 }
 
@@ -136,21 +138,31 @@ pub(crate) fn rnea_passes(
 ) {
     let n = model.dof();
     // The base accelerates upwards at -g: every body then feels gravity through its inertia.
-    let a_base = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
+    let a_base = Motion::new(-model.gravity, Vector3::zeros());
     // Forward pass: velocities, accelerations, net body forces.
     for i in 0..n {
         let joint = &model.joints[i];
         let parent_from_joint = &data.parent_from_joint[i];
         let qd = v.map_or(0.0, |v| v[i]);
         let qdd = a.map_or(0.0, |a| a[i]);
+        // X v_parent and X a_parent; a root moves with the base (v = 0, a = -g): no products
+        // by the zeros
         let (v_parent, a_parent) = match model.parents[i] {
-            Some(p) => (data.v[p], data.a[p]),
-            None => (Motion::zero(), a_base),
+            Some(p) => (
+                parent_from_joint.act_inv_motion(&data.v[p]),
+                parent_from_joint.act_inv_motion(&data.a[p]),
+            ),
+            None => (
+                Motion::zero(),
+                Motion::new(
+                    parent_from_joint.rot.tr_mul(&a_base.linear),
+                    Vector3::zeros(),
+                ),
+            ),
         };
         // v_i = X v_parent + S qd,  a_i = X a_parent + S qdd + v_i x (S qd)
-        let vi = joint.add_motion(&parent_from_joint.act_inv_motion(&v_parent), qd);
-        let ai = joint.add_motion(&parent_from_joint.act_inv_motion(&a_parent), qdd)
-            + joint.cross_motion(&vi, qd);
+        let vi = joint.add_motion(&v_parent, qd);
+        let ai = joint.add_motion(&a_parent, qdd) + joint.cross_motion(&vi, qd);
         let inertia = &model.inertias[i];
         let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
         if let Some(fe) = f_ext {
