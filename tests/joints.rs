@@ -439,3 +439,184 @@ fn crba_of_the_unaligned_path_is_symmetric_positive_definite() {
         "{mass} vs {want}"
     );
 }
+
+/// The RNEA as it stood before issue 18's second round (world poses from the full forward
+/// kinematics, the root's parent motion moved like any other): the same primitives in the same
+/// order, so the kernel must agree exactly.
+fn rnea_reference(m: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Vec<f64> {
+    let n = m.dof();
+    let x: Vec<SE3> = (0..n)
+        .map(|i| m.joints()[i].compose_after(&m.joint_placements()[i], q[i]))
+        .collect();
+    let a_base = denavit::Motion::new(-m.gravity(), Vector3::zeros());
+    let (mut vs, mut acc, mut fs) = (vec![], vec![], vec![]);
+    for i in 0..n {
+        let j = &m.joints()[i];
+        let (vp, ap) = match m.parents()[i] {
+            Some(p) => (vs[p], acc[p]),
+            None => (denavit::Motion::zero(), a_base),
+        };
+        let vi = j.add_motion(&x[i].act_inv_motion(&vp), v[i]);
+        let ai = j.add_motion(&x[i].act_inv_motion(&ap), a[i]) + j.cross_motion(&vi, v[i]);
+        let ine = &m.inertias()[i];
+        fs.push(ine.mul_motion(&ai) + vi.cross_force(&ine.mul_motion(&vi)));
+        vs.push(vi);
+        acc.push(ai);
+    }
+    let mut tau = vec![0.0; n];
+    for i in (0..n).rev() {
+        let c = m.coulomb_friction()[i];
+        let coulomb = if v[i] > 0.0 {
+            c[0]
+        } else if v[i] < 0.0 {
+            c[1]
+        } else {
+            0.0
+        };
+        let act = m.armature()[i] * a[i] + (m.viscous_friction()[i] * v[i] + coulomb);
+        tau[i] = m.joints()[i].project(&fs[i]) + act;
+        if let Some(p) = m.parents()[i] {
+            let fp = x[i].act_force(&fs[i]);
+            fs[p] += fp;
+        }
+    }
+    tau
+}
+
+/// The world-frame CRBA as it stood before issue 18's second round.
+fn crba_reference(m: &Model, q: &[f64]) -> Vec<f64> {
+    let n = m.dof();
+    let mut d = Data::new(m);
+    algorithm::forward_kinematics(m, &mut d, q).unwrap();
+    let s: Vec<_> = (0..n)
+        .map(|i| m.joints()[i].subspace_in(&d.world_from_joint[i]))
+        .collect();
+    let mut y: Vec<_> = (0..n)
+        .map(|i| d.world_from_joint[i].act_spatial_inertia(&m.inertias()[i].about_origin()))
+        .collect();
+    for i in (0..n).rev() {
+        if let Some(p) = m.parents()[i] {
+            let yi = y[i];
+            y[p] += yi;
+        }
+    }
+    let mut out = vec![0.0; n * n];
+    for i in (0..n).rev() {
+        let f = y[i].mul_motion(&s[i]);
+        out[i * n + i] = s[i].dot(&f) + m.armature()[i];
+        let mut j = m.parents()[i];
+        while let Some(k) = j {
+            out[k * n + i] = s[k].dot(&f);
+            out[i * n + k] = out[k * n + i];
+            j = m.parents()[k];
+        }
+    }
+    out
+}
+
+/// The ABA as it stood before issue 18's second round (no actuators: the models compared here
+/// have none, see the assertion at the call).
+fn aba_reference(m: &Model, q: &[f64], v: &[f64], tau: &[f64]) -> Vec<f64> {
+    use denavit::spatial::InertiaMatrix;
+    use denavit::Motion;
+    let n = m.dof();
+    let x: Vec<SE3> = (0..n)
+        .map(|i| m.joints()[i].compose_after(&m.joint_placements()[i], q[i]))
+        .collect();
+    let a_base = Motion::new(-m.gravity(), Vector3::zeros());
+    let (mut vs, mut c, mut ia, mut pa) = (vec![], vec![], vec![], vec![]);
+    for i in 0..n {
+        let j = &m.joints()[i];
+        let vp = match m.parents()[i] {
+            Some(p) => x[i].act_inv_motion(&vs[p]),
+            None => Motion::zero(),
+        };
+        let vi = j.add_motion(&vp, v[i]);
+        let ine = m.inertias()[i].about_origin();
+        c.push(j.cross_motion(&vi, v[i]));
+        ia.push(InertiaMatrix::from_inertia(&ine));
+        pa.push(vi.cross_force(&ine.mul_motion(&vi)));
+        vs.push(vi);
+    }
+    let (mut u_vec, mut d, mut u) = (vec![Force::zero(); n], vec![0.0; n], vec![0.0; n]);
+    for i in (0..n).rev() {
+        let j = &m.joints()[i];
+        u_vec[i] = j.inertia_times(&ia[i]);
+        d[i] = j.project(&u_vec[i]);
+        u[i] = tau[i] - j.project(&pa[i]);
+        if let Some(p) = m.parents()[i] {
+            let dinv = 1.0 / d[i];
+            let ia_a = ia[i].rank1_sub(&u_vec[i], dinv);
+            let pa_a =
+                pa[i] + ia[i].mul_motion(&c[i]) + u_vec[i] * ((u[i] - c[i].dot(&u_vec[i])) * dinv);
+            let (ip, fp) = (x[i].act_inertia_blocks(&ia_a), x[i].act_force(&pa_a));
+            ia[p] += ip;
+            pa[p] += fp;
+        }
+    }
+    let mut acc: Vec<Motion> = vec![];
+    let mut qdd = vec![0.0; n];
+    for i in 0..n {
+        let ap = match m.parents()[i] {
+            Some(p) => acc[p],
+            None => a_base,
+        };
+        let a1 = x[i].act_inv_motion(&ap) + c[i];
+        qdd[i] = (u[i] - u_vec[i].to_vector().dot(&a1.to_vector())) / d[i];
+        acc.push(m.joints()[i].add_motion(&a1, qdd[i]));
+    }
+    qdd
+}
+
+/// The kernels of issue 18's second round (local kinematics in the RNEA and ABA, the root's
+/// parent motion without products by zeros, AVX2 copies where the CPU has AVX2) against the
+/// algorithms as they stood: RNEA and CRBA to the last bit (the same operations in the same
+/// order; only signed zeros may differ, and `==` equates them), the ABA to 1e-14 (its
+/// chain-link hand-over sums in another order).
+#[test]
+fn kernels_equal_their_reference_forms() {
+    let mut rng = ChaCha8Rng::seed_from_u64(18);
+    for m in models_under_test() {
+        let n = m.dof();
+        let mut d = Data::new(&m);
+        for trial in 0..3 {
+            let mut r = |s: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-s..s)).collect() };
+            let (q, v, a, tau) = (r(3.0), r(2.0), r(5.0), r(10.0));
+            let what = format!("{} trial {trial}", m.name());
+            let got = algorithm::rnea(&m, &mut d, &q, &v, &a).unwrap().clone();
+            assert_eq!(
+                got.as_slice(),
+                &rnea_reference(&m, &q, &v, &a)[..],
+                "rnea {what}"
+            );
+            let got = algorithm::crba(&m, &mut d, &q).unwrap().clone();
+            assert_eq!(got.as_slice(), &crba_reference(&m, &q)[..], "crba {what}");
+            if !m.has_actuators() {
+                let got = algorithm::aba(&m, &mut d, &q, &v, &tau).unwrap().clone();
+                assert_close(
+                    &format!("aba {what}"),
+                    got.as_slice(),
+                    &aba_reference(&m, &q, &v, &tau),
+                );
+            }
+            // the world poses and frames of the dispatched FK: the plain products
+            algorithm::forward_kinematics(&m, &mut d, &q).unwrap();
+            algorithm::update_frames(&m, &mut d);
+            for (i, &qi) in q.iter().enumerate() {
+                let lmi = m.joints()[i].compose_after(&m.joint_placements()[i], qi);
+                let want = match m.parents()[i] {
+                    Some(p) => d.world_from_joint[p] * lmi,
+                    None => lmi,
+                };
+                assert_eq!(d.world_from_joint[i], want, "fk {what} joint {i}");
+            }
+            for (k, f) in m.frames().iter().enumerate() {
+                let want = match f.parent {
+                    Some(j) => d.world_from_joint[j] * f.placement,
+                    None => f.placement,
+                };
+                assert_eq!(d.world_from_frame[k], want, "frame {k} {what}");
+            }
+        }
+    }
+}

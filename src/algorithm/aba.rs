@@ -90,11 +90,35 @@ pub fn aba_unchecked(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<()> {
+    super::kinematics::avx2_dispatch!(
+        aba_body,
+        aba_avx2,
+        (
+            model: &Model,
+            data: &mut Data,
+            q: &[f64],
+            v: &[f64],
+            tau: &[f64],
+            f_ext: Option<&[Force]>
+        ) -> Result<()>
+    );
+}
+
+#[inline(always)]
+fn aba_body(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<()> {
     local_kinematics_unchecked(model, data, q);
     aba_passes(model, data, v, tau, f_ext)
 }
 
 /// The ABA's three passes with the kinematics already at `q` (`data.parent_from_joint`).
+#[inline(always)]
 pub(crate) fn aba_passes(
     model: &Model,
     data: &mut Data,

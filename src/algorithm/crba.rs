@@ -11,7 +11,7 @@
 //! ancestor `j` of `i` (walking the parent chain: joints on other branches stay zero). Both triangles are filled; entries of joints
 //! on different branches are zero. What does not live here: its derivatives (`lagrange`).
 
-use super::kinematics::forward_kinematics_unchecked;
+use super::kinematics::forward_kinematics_inline;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
@@ -50,7 +50,16 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
 /// numbers, and `D_ij = S_j . (Ycrb_i S_i)` needs one 6-vector dot product per ancestor instead
 /// of a force transform per ancestor.
 pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
-    forward_kinematics_unchecked(model, data, q);
+    super::kinematics::avx2_dispatch!(
+        crba_body,
+        crba_avx2,
+        (model: &Model, data: &mut Data, q: &[f64])
+    );
+}
+
+#[inline(always)]
+fn crba_body(model: &Model, data: &mut Data, q: &[f64]) {
+    forward_kinematics_inline(model, data, q);
     let n = model.dof();
     for i in 0..n {
         let x = &data.world_from_joint[i];

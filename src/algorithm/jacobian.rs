@@ -32,9 +32,7 @@ use crate::model::{JointType, Model};
 use crate::spatial::{Motion, SE3};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
-use super::kinematics::{
-    forward_kinematics, forward_kinematics_support_unchecked, frame_placement,
-};
+use super::kinematics::{forward_kinematics, forward_kinematics_support_inline, frame_placement};
 
 /// The reference in which a frame Jacobian (or twist) is expressed. See the module docs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -185,17 +183,61 @@ pub fn frame_jacobian_at_unchecked(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
+    super::kinematics::avx2_dispatch!(
+        frame_jacobian_at_inline,
+        frame_jacobian_at_avx2,
+        (
+            model: &Model,
+            data: &mut Data,
+            q: &[f64],
+            frame: usize,
+            reference: Reference,
+            out: &mut Matrix6xX<f64>
+        )
+    );
+}
+
+#[inline(always)]
+fn frame_jacobian_at_inline(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+    reference: Reference,
+    out: &mut Matrix6xX<f64>,
+) {
     match model.frames[frame].parent {
-        Some(j) => forward_kinematics_support_unchecked(model, data, q, j),
+        Some(j) => forward_kinematics_support_inline(model, data, q, j),
         None => data.chain.clear(),
     }
-    frame_jacobian_unchecked(model, data, frame, reference, out);
+    frame_jacobian_unchecked_inline(model, data, frame, reference, out);
 }
 
 /// [`frame_jacobian`] from `data.world_from_joint` (forward kinematics already done, at least
 /// along the frame's support), without checks: `frame < nframes`, `out` is 6 x dof. Zero
 /// columns for joints outside the support.
 pub fn frame_jacobian_unchecked(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    reference: Reference,
+    out: &mut Matrix6xX<f64>,
+) {
+    super::kinematics::avx2_dispatch!(
+        frame_jacobian_unchecked_inline,
+        frame_jacobian_avx2,
+        (
+            model: &Model,
+            data: &Data,
+            frame: usize,
+            reference: Reference,
+            out: &mut Matrix6xX<f64>
+        )
+    );
+}
+
+#[inline(always)]
+fn frame_jacobian_unchecked_inline(
     model: &Model,
     data: &Data,
     frame: usize,

@@ -8,6 +8,35 @@ use crate::error::Result;
 use crate::model::Model;
 use crate::spatial::SE3;
 
+/// Whether this CPU runs AVX2 (checked once by the standard library, then a cached flag): the
+/// kernels that pay for it run a copy compiled for AVX2 (VEX three-operand instructions, 256-bit
+/// vectors), bit for bit the same arithmetic (no FMA contraction: Rust never fuses `a * b + c`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+pub(crate) fn has_avx2() -> bool {
+    std::is_x86_feature_detected!("avx2")
+}
+
+/// `$name(args)` dispatching to `$body` compiled for AVX2 when the CPU has it
+/// ([`has_avx2`]), else to `$body` for the baseline target. `$body` must be `#[inline(always)]`
+/// so that each copy is compiled for its target.
+macro_rules! avx2_dispatch {
+    ($body:ident, $avx:ident, ($($arg:ident: $ty:ty),*) $(-> $ret:ty)?) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2")]
+        unsafe fn $avx($($arg: $ty),*) $(-> $ret)? {
+            $body($($arg),*)
+        }
+        #[cfg(target_arch = "x86_64")]
+        if $crate::algorithm::kinematics::has_avx2() {
+            // SAFETY: the CPU supports AVX2 (checked at run time just above).
+            return unsafe { $avx($($arg),*) };
+        }
+        return $body($($arg),*);
+    };
+}
+pub(crate) use avx2_dispatch;
+
 /// Forward kinematics of every joint: fills `data.parent_from_joint` and `data.world_from_joint`
 /// (n each). Checks `q` (dof, finite) and that no pose overflowed ([`crate::Error::Numerical`]).
 ///
@@ -42,8 +71,19 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 }
 
 /// [`forward_kinematics`] without the checks on `q` (its length must be `dof`).
-#[inline(always)]
+#[inline]
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+    avx2_dispatch!(
+        forward_kinematics_inline,
+        fk_avx2,
+        (model: &Model, data: &mut Data, q: &[f64])
+    );
+}
+
+/// [`forward_kinematics_unchecked`] inlined into the caller (a kernel compiled for its own
+/// target, as CRBA's AVX2 copy).
+#[inline(always)]
+pub(crate) fn forward_kinematics_inline(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.dof() {
         let lmi = model.joints[i].compose_after(&model.joint_placements[i], q[i]);
         data.parent_from_joint[i] = lmi;
@@ -64,8 +104,8 @@ pub fn local_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     let (joints, placements) = (&model.joints[..n], &model.joint_placements[..n]);
     let (q, out) = (&q[..n], &mut data.parent_from_joint[..n]);
-    for i in 0..n {
-        out[i] = joints[i].compose_after(&placements[i], q[i]);
+    for ((x, joint), (placement, &qi)) in out.iter_mut().zip(joints).zip(placements.iter().zip(q)) {
+        *x = joint.compose_after(placement, qi);
     }
 }
 
@@ -75,6 +115,21 @@ pub fn local_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 /// 32 joints). Uses `data.chain`; no checks (`joint < dof`, `q` has `dof` values).
 #[inline]
 pub fn forward_kinematics_support_unchecked(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    joint: usize,
+) {
+    avx2_dispatch!(
+        forward_kinematics_support_inline,
+        fk_support_avx2,
+        (model: &Model, data: &mut Data, q: &[f64], joint: usize)
+    );
+}
+
+/// [`forward_kinematics_support_unchecked`] inlined into the caller.
+#[inline(always)]
+pub(crate) fn forward_kinematics_support_inline(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -101,6 +156,15 @@ pub fn forward_kinematics_support_unchecked(
 /// [`forward_kinematics`].
 #[inline]
 pub fn update_frames(model: &Model, data: &mut Data) {
+    avx2_dispatch!(
+        update_frames_inline,
+        update_frames_avx2,
+        (model: &Model, data: &mut Data)
+    );
+}
+
+#[inline(always)]
+fn update_frames_inline(model: &Model, data: &mut Data) {
     for (k, f) in model.frames.iter().enumerate() {
         data.world_from_frame[k] = match f.parent {
             // URDF link frames usually coincide with their joint frame: a copy, not a product

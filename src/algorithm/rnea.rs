@@ -124,11 +124,35 @@ pub fn rnea_unchecked(
     a: Option<&[f64]>,
     f_ext: Option<&[Force]>,
 ) {
+    super::kinematics::avx2_dispatch!(
+        rnea_body,
+        rnea_avx2,
+        (
+            model: &Model,
+            data: &mut Data,
+            q: &[f64],
+            v: Option<&[f64]>,
+            a: Option<&[f64]>,
+            f_ext: Option<&[Force]>
+        )
+    );
+}
+
+#[inline(always)]
+fn rnea_body(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+) {
     local_kinematics_unchecked(model, data, q);
     rnea_passes(model, data, v, a, f_ext);
 }
 
 /// The RNEA's two passes with the kinematics already at `q` (`data.parent_from_joint`).
+#[inline(always)]
 pub(crate) fn rnea_passes(
     model: &Model,
     data: &mut Data,
