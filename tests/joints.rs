@@ -570,9 +570,9 @@ fn aba_reference(m: &Model, q: &[f64], v: &[f64], tau: &[f64]) -> Vec<f64> {
 
 /// The kernels of issue 18's second round (local kinematics in the RNEA and ABA, the root's
 /// parent motion without products by zeros, AVX2 copies where the CPU has AVX2) against the
-/// algorithms as they stood: RNEA and CRBA to the last bit (the same operations in the same
-/// order; only signed zeros may differ, and `==` equates them), the ABA to 1e-14 (its
-/// chain-link hand-over sums in another order).
+/// algorithms as they stood: the RNEA, FK and frames to the last bit (the same operations in the
+/// same order; only signed zeros may differ, and `==` equates them), the CRBA (each body's
+/// inertia now moved to world coordinates in its (m, c, Ic) form) and the ABA to 1e-14.
 #[test]
 fn kernels_equal_their_reference_forms() {
     let mut rng = ChaCha8Rng::seed_from_u64(18);
@@ -590,7 +590,11 @@ fn kernels_equal_their_reference_forms() {
                 "rnea {what}"
             );
             let got = algorithm::crba(&m, &mut d, &q).unwrap().clone();
-            assert_eq!(got.as_slice(), &crba_reference(&m, &q)[..], "crba {what}");
+            assert_close(
+                &format!("crba {what}"),
+                got.as_slice(),
+                &crba_reference(&m, &q),
+            );
             if !m.has_actuators() {
                 let got = algorithm::aba(&m, &mut d, &q, &v, &tau).unwrap().clone();
                 assert_close(

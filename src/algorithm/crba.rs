@@ -64,7 +64,7 @@ fn crba_body(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..n {
         let x = &data.world_from_joint[i];
         data.world_axis[i] = model.joints[i].subspace_in(x);
-        data.world_ycrb[i] = x.act_spatial_inertia(&model.inertias[i].about_origin());
+        data.world_ycrb[i] = x.act_inertia_about_origin(&model.inertias[i]);
     }
     data.mass_matrix.as_mut_slice().fill(0.0);
     let m = data.mass_matrix.as_mut_slice();

@@ -248,7 +248,15 @@ fn frame_jacobian_unchecked_inline(
     let Some(pj) = model.frames[frame].parent else {
         return;
     };
-    let o_m_f = frame_placement(model, data, frame);
+    // the frame's pose; `World` and `Spatial` columns read only its origin (9 products, not the
+    // 36 of the full pose)
+    let o_m_f = match reference {
+        Reference::Local => frame_placement(model, data, frame),
+        Reference::World | Reference::Spatial => SE3::new(
+            Matrix3::identity(),
+            data.world_from_joint[pj].act_point(&model.frames[frame].placement.trans),
+        ),
+    };
     let mut j = Some(pj);
     while let Some(k) = j {
         let x = &data.world_from_joint[k];

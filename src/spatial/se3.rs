@@ -221,6 +221,29 @@ impl SE3 {
         }
     }
 
+    /// An [`Inertia`] (mass, centre of mass, inertia about it) in `b` to a [`SpatialInertia`]
+    /// about `a`'s origin in `a`'s axes: the centre moved, `c = R c_b + p`, the central inertia
+    /// rotated, `Ic = R Ic_b R^T` (upper triangle), then about the origin, `h = m c`,
+    /// `I_o = Ic + m ((c.c) 1 - c c^T)`: 66 multiplications, against 97 for
+    /// [`Inertia::about_origin`] followed by [`SE3::act_spatial_inertia`] (the same inertia to
+    /// rounding).
+    #[inline(always)]
+    pub fn act_inertia_about_origin(&self, i: &Inertia) -> SpatialInertia {
+        let c = mat3_vec(&self.rot, &i.com) + self.trans;
+        let ic = rotate_symmetric(&self.rot, &i.inertia_com);
+        let m = i.mass;
+        let h = c * m;
+        let cc = c.dot(&h);
+        let e = |j: usize, k: usize| ic[(j, k)] - h[j] * c[k];
+        let (a00, a01, a02) = (e(0, 0) + cc, e(0, 1), e(0, 2));
+        let (a11, a12, a22) = (e(1, 1) + cc, e(1, 2), e(2, 2) + cc);
+        SpatialInertia {
+            mass: m,
+            h,
+            rot: Matrix3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22),
+        }
+    }
+
     /// An [`InertiaMatrix`] `M` in `b` expressed in `a`: `X* M X*^T` with the force transform
     /// `X* = [[R, 0], [[p] R, R]]`. The blocks are rotated (`R a R^T`, `R c R^T` on their upper
     /// triangles), then shifted by `P = [p]` with cross products instead of skew-matrix
@@ -344,6 +367,22 @@ impl std::ops::Mul<&SE3> for &SE3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn act_inertia_about_origin_is_the_moved_inertia() {
+        let x = SE3::from_rpy_xyz([0.4, -1.2, 2.0], [0.3, -0.5, 0.7]);
+        let i = Inertia::new(
+            2.5,
+            Vector3::new(0.1, -0.3, 0.2),
+            Matrix3::new(0.4, 0.01, -0.02, 0.01, 0.3, 0.03, -0.02, 0.03, 0.2),
+        );
+        let want = x.act_inertia(&i).to_matrix();
+        let got = x.act_inertia_about_origin(&i);
+        assert!((got.to_matrix() - want).amax() < 1e-14);
+        let old = x.act_spatial_inertia(&i.about_origin()).to_matrix();
+        assert!((got.to_matrix() - old).amax() < 1e-14);
+        assert_eq!(got.rot, got.rot.transpose());
+    }
 
     #[test]
     fn act_inertia_matrix_is_the_congruence_by_the_force_transform() {
