@@ -163,10 +163,19 @@ def py_goal(op: str) -> float:
 BATCH_GOAL = 0.8  # denavit batch time <= 0.8 x Pinocchio's rneaInParallel (beat it by 20%)
 #: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
 NATIVE_NOTES = {
-    "crba": "Pinocchio's crba executes about as many instructions per call as denavit's "
-    "(callgrind on UR5: 5658 vs 5775) at a higher IPC; tried without gain: fusing the kinematics "
-    "and inertia loops, full 3x3 products, a polynomial sincos, a local-frame composite scheme "
-    "(8-15 % slower); left to try: the local scheme specialised for axis-aligned joints",
+    "fk_all": "one sincos per joint (glibc, about 130 instructions) is a third of the call "
+    "(callgrind, UR5: 786 of 2452 instructions per call) and Pinocchio pays the same, which pulls "
+    "the ratio towards 1; the rest is the joint transform (13 mul + 6 add), the world product "
+    "(36 + 27) and the frame poses (copies where a frame sits on its joint); a polynomial sincos "
+    "measured fewer instructions and the same time in the CRBA (docs/PERFORMANCE.md)",
+    "jacobian": "the kinematics along the support (sincos again about a third: 786 of 2440 "
+    "instructions on UR5) and one cross product per column",
+    "rnea": "see the floor table: about 2x the scalar operation-count floor; sincos is 786 of "
+    "4294 instructions per UR5 call",
+    "crba": "denavit now executes fewer instructions than Pinocchio's crba LOCAL (callgrind on UR5: "
+    "4049 against 5658 measured in the second pass) at a lower IPC; tried without gain: fusing the "
+    "kinematics and inertia loops, full 3x3 products, a polynomial sincos, a local-frame composite "
+    "scheme (8-15 % slower)",
 }
 
 
