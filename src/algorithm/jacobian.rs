@@ -32,9 +32,7 @@ use crate::model::{JointType, Model};
 use crate::spatial::{Motion, SE3};
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
-use super::kinematics::{
-    forward_kinematics, forward_kinematics_support_unchecked, frame_placement,
-};
+use super::kinematics::{forward_kinematics, forward_kinematics_support_inline, frame_placement};
 
 /// The reference in which a frame Jacobian (or twist) is expressed. See the module docs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -188,11 +186,34 @@ pub fn frame_jacobian_at_unchecked(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
+    super::kinematics::avx2_dispatch!(
+        frame_jacobian_at_inline,
+        frame_jacobian_at_avx2,
+        (
+            model: &Model,
+            data: &mut Data,
+            q: &[f64],
+            frame: usize,
+            reference: Reference,
+            out: &mut Matrix6xX<f64>
+        )
+    );
+}
+
+#[inline(always)]
+fn frame_jacobian_at_inline(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+    reference: Reference,
+    out: &mut Matrix6xX<f64>,
+) {
     match model.frames[frame].parent {
-        Some(j) => forward_kinematics_support_unchecked(model, data, q, j),
+        Some(j) => forward_kinematics_support_inline(model, data, q, j),
         None => data.chain.clear(),
     }
-    frame_jacobian_unchecked(model, data, frame, reference, out);
+    frame_jacobian_unchecked_inline(model, data, frame, reference, out);
 }
 
 /// [`frame_jacobian`] from `data.world_from_joint` (forward kinematics already done, at least
@@ -205,11 +226,40 @@ pub fn frame_jacobian_unchecked(
     reference: Reference,
     out: &mut Matrix6xX<f64>,
 ) {
+    super::kinematics::avx2_dispatch!(
+        frame_jacobian_unchecked_inline,
+        frame_jacobian_avx2,
+        (
+            model: &Model,
+            data: &Data,
+            frame: usize,
+            reference: Reference,
+            out: &mut Matrix6xX<f64>
+        )
+    );
+}
+
+#[inline(always)]
+fn frame_jacobian_unchecked_inline(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    reference: Reference,
+    out: &mut Matrix6xX<f64>,
+) {
     out.as_mut_slice().fill(0.0);
     let Some(pj) = model.frames[frame].parent else {
         return;
     };
-    let o_m_f = frame_placement(model, data, frame);
+    // the frame's pose; `World` and `Spatial` columns read only its origin (9 products, not the
+    // 36 of the full pose)
+    let o_m_f = match reference {
+        Reference::Local => frame_placement(model, data, frame),
+        Reference::World | Reference::Spatial => SE3::new(
+            Matrix3::identity(),
+            data.world_from_joint[pj].act_point(&model.frames[frame].placement.trans),
+        ),
+    };
     let mut j = Some(pj);
     while let Some(k) = j {
         let x = &data.world_from_joint[k];
