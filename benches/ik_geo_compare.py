@@ -5,16 +5,24 @@ package (Elias and Wen's IK-Geo, Rust core) given the same UR5's axes by hand (i
 general-6R solver (solver "general_6r": every solution from a 24 x 24 eigenproblem) on
 tests/data/dh/general_6r.toml and ik-geo's general-6R 2-D search on the same arm.
 
-Not a test: run `python benches/ik_geo_compare.py` with `pip install ik-geo` in the venv.
-Reports ratios (denavit / ik-geo); the goal is <= 1.0 on the UR5 URDF."""
+Not a test: run `python benches/ik_geo_compare.py [rounds]` with `pip install ik-geo` in the
+venv. Reports ratios (denavit / ik-geo) per round, the rounds interleaved in one process so that
+machine load hits both sides alike, and their median; the goal is <= 1.0 on the UR5 URDF. The
+UR5 from denavit's built-in DH table is timed too. Both libraries solve one target per call
+(`ik_all` takes one pose and rejects a stack; ik-geo's `get_ik` likewise), so there is no batched
+path to compare. OpenBLAS threads are pinned to one (numpy's idle BLAS threads otherwise spin
+on the other core of a small machine while either side is timed)."""
 
 from __future__ import annotations
 
 import os
+import sys
 import sysconfig
 import time
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 
 import denavit
 
@@ -69,14 +77,32 @@ def main():
         agree += ok and len(theirs) == len(ours)
     print(f"UR5 URDF: {agree} of 50 targets with the same solution set in denavit and ik-geo")
 
-    t_dv = best_of(lambda t: robot.ik_all(t, frame=frame), targets)
-    t_geo = best_of(lambda rt: geo.get_ik(rt[0], rt[1]), geo_targets)
+    dh = denavit.models.ur5()
+    dh_targets = [dh.fk(q) for q in qs]
+    assert dh.ik_all(dh_targets[0]).solver == robot.ik_all(targets[0], frame=frame).solver == "three_parallel"
     hard = ik_geo.Robot.ur5()
-    t_hard = best_of(lambda rt: hard.get_ik(rt[0], rt[1]), geo_targets)
-    print(f"denavit ik_all (UR5 URDF, family detected)      {t_dv * 1e6:8.2f} us/target")
-    print(f"ik-geo three_parallel_two_intersecting (h, p)   {t_geo * 1e6:8.2f} us/target")
-    print(f"ik-geo Robot.ur5() (hard-coded)                 {t_hard * 1e6:8.2f} us/target")
-    print(f"ratio denavit / ik-geo (h, p): {t_dv / t_geo:.2f}x;  / ik-geo ur5(): {t_dv / t_hard:.2f}x")
+    rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+    rows = []
+    for k in range(rounds):
+        t_dv = best_of(lambda t: robot.ik_all(t, frame=frame), targets, repeat=3)
+        t_geo = best_of(lambda rt: geo.get_ik(rt[0], rt[1]), geo_targets, repeat=3)
+        t_dh = best_of(lambda t: dh.ik_all(t), dh_targets, repeat=3)
+        t_hard = best_of(lambda rt: hard.get_ik(rt[0], rt[1]), geo_targets, repeat=3)
+        rows.append((t_dv, t_dh, t_geo, t_hard))
+        print(f"round {k + 1}: denavit URDF {t_dv * 1e6:6.2f} us, DH {t_dh * 1e6:6.2f} us; ik-geo (h, p) "
+              f"{t_geo * 1e6:6.2f} us, ur5() {t_hard * 1e6:6.2f} us;  URDF / (h, p) {t_dv / t_geo:.2f}x, "
+              f"DH / (h, p) {t_dh / t_geo:.2f}x, URDF / ur5() {t_dv / t_hard:.2f}x")
+    r = np.array(rows)
+    med = np.median(r, axis=0)
+    ratio = np.median(r[:, 0] / r[:, 2])
+    print(f"median over {rounds} rounds (per target from Python, 300 targets, best of 3 each):")
+    print(f"denavit ik_all (UR5 URDF, family detected)      {med[0] * 1e6:8.2f} us/target")
+    print(f"denavit ik_all (UR5 built-in DH)                {med[1] * 1e6:8.2f} us/target")
+    print(f"ik-geo three_parallel_two_intersecting (h, p)   {med[2] * 1e6:8.2f} us/target")
+    print(f"ik-geo Robot.ur5() (hard-coded)                 {med[3] * 1e6:8.2f} us/target")
+    print(f"ratio denavit URDF / ik-geo (h, p): median {ratio:.2f}x (rounds {np.min(r[:, 0] / r[:, 2]):.2f}-"
+          f"{np.max(r[:, 0] / r[:, 2]):.2f}); DH / (h, p) {np.median(r[:, 1] / r[:, 2]):.2f}x; "
+          f"URDF / ur5() {np.median(r[:, 0] / r[:, 3]):.2f}x")
 
     # a general 6R: denavit's eigenvalue solver; ik-geo's 2-D search
     here = os.path.dirname(os.path.abspath(__file__))

@@ -462,15 +462,26 @@ fn general_6r_same_set_from_urdf() {
 fn general_6r_pairs_meeting_or_parallel_without_a_family() {
     // one pair of successive axes meeting (a2 = 0: axes 2, 3) or parallel (alpha1 = 0: axes 1,
     // 2), nothing else special: no family applies, the elimination does
+    // (a5 = 0: axes 5 and 6 meet, a wrist that is not spherical); `solver` names the structure
     let mut rng = ChaCha8Rng::seed_from_u64(620);
     for k in 0..4 {
         let mut rows = random_general_6r(&mut rng);
-        match k % 2 {
-            0 => rows[1].0 = 0.0,
-            _ => rows[0].1 = 0.0,
-        }
+        let name = match k % 3 {
+            0 => {
+                rows[1].0 = 0.0;
+                "two_intersecting"
+            }
+            1 => {
+                rows[0].1 = 0.0;
+                "two_parallel"
+            }
+            _ => {
+                rows[4].0 = 0.0;
+                "two_intersecting"
+            }
+        };
         let m = std_dh(&rows, "pair");
-        let c = check_arm(&m, "general_6r", 3, 250, 620 + k);
+        let c = check_arm(&m, name, 3, 250, 620 + k);
         assert!(c.iter().all(|n| *n % 2 == 0 && *n <= 16), "{c:?}");
         eprintln!("pair case {k}: counts {c:?}");
     }
@@ -563,4 +574,112 @@ fn fast_sin_cos_matches_the_standard_library() {
         );
     }
     assert!(worst < 4e-16, "{worst:e}");
+}
+
+/// The chain's FK (the local form: a rotation about z, then a fixed product, per joint) against
+/// the product of the joint motions about the lines, on revolute and prismatic chains and on
+/// reversed chains; and the vector Rodrigues and angle-only subproblem 1 against the matrix
+/// forms.
+#[test]
+fn chain_fk_local_form_matches_the_product_of_joint_motions() {
+    use denavit::algorithm::ik_geo::geometry::Chain;
+    use denavit::algorithm::ik_geo::subproblems::{rot, rot_vec, sp1, sp1_angle};
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let gen = random_general_6r(&mut rng);
+    for m in [
+        models::puma560().unwrap(),
+        models::ur5().unwrap(),
+        models::stanford().unwrap(),
+        std_dh(&gen, "general"),
+    ] {
+        let mut data = Data::new(&m);
+        let c = Chain::extract(&m, &mut data, m.end_effector(), &[], None).unwrap();
+        for chain in [c.clone(), c.reversed()] {
+            for _ in 0..50 {
+                let q: [f64; 6] = std::array::from_fn(|_| rng.random_range(-4.0..4.0));
+                let (a, b) = (chain.fk(&q), chain.fk_product(&q));
+                assert!((a.rot - b.rot).amax() < 1e-14, "{}", m.name());
+                assert!((a.trans - b.trans).amax() < 1e-14 * chain.scale.max(1.0));
+            }
+        }
+        // the chain's FK is the model's FK of the chain joints
+        for _ in 0..10 {
+            let q: [f64; 6] = std::array::from_fn(|_| rng.random_range(-2.0..2.0));
+            let mut full = vec![0.0; m.dof()];
+            for (k, j) in c.joints.iter().enumerate() {
+                full[*j] = q[k];
+            }
+            let (ep, er) = pose_error(&c.fk(&q), &fk(&m, &full, m.end_effector()));
+            assert!(ep < 1e-12 && er < 1e-12, "{}", m.name());
+        }
+    }
+    for _ in 0..1000 {
+        let k = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        )
+        .normalize();
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let th = rng.random_range(-7.0..7.0);
+        assert!((rot_vec(&k, th, &v) - rot(&k, th) * v).amax() < 1e-15);
+        let w = rot(&k, th) * v;
+        let d = sp1_angle(&v, &w, &k) - sp1(&v, &w, &k).0;
+        assert!(d.abs() < 1e-12, "{d}");
+    }
+}
+
+#[test]
+fn fast_atan2_matches_the_standard_library() {
+    use denavit::algorithm::ik_geo::subproblems::atan2;
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let mut worst = 0.0_f64;
+    for i in 0..300_000 {
+        let (y, x): (f64, f64) = match i % 4 {
+            0 => (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)),
+            1 => (rng.random_range(-1e6..1e6), rng.random_range(-1e-6..1e-6)),
+            2 => (rng.random_range(-1e-9..1e-9), rng.random_range(-3.0..3.0)),
+            _ => {
+                // near the reduction's breakpoints |y / x| = 7/16, 11/16, 1
+                let t = [0.4375, 0.6875, 1.0][i % 3] * (1.0 + rng.random_range(-1e-12..1e-12));
+                let x = rng.random_range(-2.0..2.0);
+                (t * x * if rng.random_bool(0.5) { 1.0 } else { -1.0 }, x)
+            }
+        };
+        let (a, b) = (atan2(y, x), y.atan2(x));
+        worst = worst.max((a - b).abs() / (b.abs() * f64::EPSILON).max(f64::MIN_POSITIVE));
+    }
+    assert!(worst <= 2.0, "{worst} ulp");
+    for (y, x) in [
+        (0.0, 0.0),
+        (-0.0, 0.0),
+        (0.0, -0.0),
+        (-0.0, -0.0),
+        (0.0, -1.0),
+        (-0.0, -1.0),
+        (0.0, 1.0),
+        (-0.0, 1.0),
+        (1.0, 0.0),
+        (1.0, -0.0),
+        (-1.0, 0.0),
+        (1.0, 1.0),
+        (-1.0, -1.0),
+        (1e-300, 1e300),
+        (1e300, 1e-300),
+        (f64::INFINITY, 1.0),
+        (1.0, f64::NEG_INFINITY),
+        (f64::NAN, 1.0),
+    ] {
+        let (a, b) = (atan2(y, x), y.atan2(x));
+        assert!(
+            (a - b).abs() <= 2.0 * f64::EPSILON * b.abs()
+                && a.is_sign_negative() == b.is_sign_negative()
+                || (a.is_nan() && b.is_nan()),
+            "atan2({y}, {x}) = {a}, std {b}"
+        );
+    }
 }

@@ -461,6 +461,17 @@ robot_methods! {
         q_rest: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<PyIkSolutions> {
         let model = self.model();
+        // a (4, 4) float64 pose on a chain of more than 3 joints: the geometric path without the
+        // general target parser (ik_geo.rs; anything else goes through parse_targets below)
+        if model.dof() > 3 {
+            if let Some(pose) = super::ik_geo::pose44(target) {
+                let f = model.frame_or_ee(frame).py()?;
+                let opts = super::ik_geo::options(&model, locked, q_rest)?;
+                return self.with_data(&model, |d| {
+                    super::ik_geo::solve(py, &model, d, &pose, f, &opts)
+                });
+            }
+        }
         let (t, batched, is_position) = parse_targets(target, true)?;
         if batched {
             return Err(DimensionError::new_err(

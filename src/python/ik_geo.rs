@@ -6,7 +6,9 @@ use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::ik::PyIkSolutions;
 use crate::algorithm::ik_geo::families::Family;
 use crate::algorithm::ik_geo::geometry::Chain;
-use crate::algorithm::ik_geo::{ik_all_family, ik_all_on, FreeFamily, IkAllOptions};
+use crate::algorithm::ik_geo::{
+    ik_all_family, ik_all_on_flat, FreeFamily, IkAllFlat, IkAllOptions,
+};
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -148,6 +150,41 @@ pub fn options(
     Ok(opts)
 }
 
+/// The pose in `obj` when it is a (4, 4) float64 numpy array with finite values and the last
+/// row `[0, 0, 0, 1]`: the common case read without the general parser's buffers (one
+/// read-only borrow, no allocation). `None` for anything else, which the general parser then
+/// reads or rejects with its message.
+pub fn pose44(obj: &Bound<'_, PyAny>) -> Option<SE3> {
+    use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+    let a = obj.cast::<PyArray2<f64>>().ok()?;
+    if a.shape() != [4, 4] {
+        return None;
+    }
+    let ro = a.try_readonly().ok()?;
+    let v = ro.as_array();
+    let c = |i: usize, j: usize| v[[i, j]];
+    if (0..4).any(|i| (0..4).any(|j| !c(i, j).is_finite()))
+        || (0..3).any(|j| c(3, j).abs() > 1e-9)
+        || (c(3, 3) - 1.0).abs() > 1e-9
+    {
+        return None;
+    }
+    Some(SE3::new(
+        nalgebra::Matrix3::new(
+            c(0, 0),
+            c(0, 1),
+            c(0, 2),
+            c(1, 0),
+            c(1, 1),
+            c(1, 2),
+            c(2, 0),
+            c(2, 1),
+            c(2, 2),
+        ),
+        nalgebra::Vector3::new(c(0, 3), c(1, 3), c(2, 3)),
+    ))
+}
+
 /// Solve and convert: the geometric path of `Robot.ik_all`.
 pub fn solve(
     py: Python<'_>,
@@ -164,13 +201,13 @@ pub fn solve(
     if !plain || !LAST.with(|c| hit(&c.borrow())) {
         let (chain, fam) = ik_all_family(model, data, frame, opts).py()?;
         if !plain {
-            let r = ik_all_on(model, &chain, fam, target).py()?;
+            let r = ik_all_on_flat(model, &chain, fam, target).py()?;
             return convert_result(py, model.dof(), r);
         }
         LAST.with(|c| *c.borrow_mut() = Some((model.clone(), frame, chain, fam)));
     }
     let r = LAST.with(|c| match &*c.borrow() {
-        Some((_, _, chain, fam)) => ik_all_on(model, chain, *fam, target),
+        Some((_, _, chain, fam)) => ik_all_on_flat(model, chain, *fam, target),
         None => Err(crate::Error::InvalidParameter {
             what: "ik_all".into(),
             message: "internal: the chain cache is empty".into(),
@@ -180,24 +217,17 @@ pub fn solve(
 }
 
 /// `IkSolutions` from the geometric solver's result.
-fn convert_result(
-    py: Python<'_>,
-    dof: usize,
-    r: crate::algorithm::ik_geo::IkAllResult,
-) -> PyResult<PyIkSolutions> {
-    let n = dof;
-    let k = r.solutions.len();
-    // written straight into the numpy buffer: one allocation, no intermediate flat Vec
-    let solutions = convert::fill_array(py, &[k, n], |out| {
-        for (row, s) in out.chunks_exact_mut(n.max(1)).zip(&r.solutions) {
-            if s.len() != n {
-                return Err(super::errors::DimensionError::new_err(format!(
-                    "internal: a solution of {} values for {n} joints",
-                    s.len()
-                )));
-            }
-            row.copy_from_slice(s);
-        }
+fn convert_result(py: Python<'_>, dof: usize, r: IkAllFlat) -> PyResult<PyIkSolutions> {
+    let k = r.len();
+    if r.dof != dof || r.solutions.len() != k * dof {
+        return Err(super::errors::DimensionError::new_err(format!(
+            "internal: {} solution values for {k} solutions of {dof} joints",
+            r.solutions.len()
+        )));
+    }
+    // written straight into the numpy buffer from the flat rows: one copy
+    let solutions = convert::fill_array(py, &[k, dof], |out| {
+        out.copy_from_slice(&r.solutions);
         Ok(())
     })?;
     let free = match &r.free {

@@ -68,8 +68,45 @@ def check(robot, frame=None, locked=None, targets=4, starts=200, seed=0, chain=N
             assert len(found) > starts // 4
             for qn in found:
                 assert np.min(wrapped(sol.solutions, qn, rev)) < 1e-5, ("missed", qn, sol.solutions)
+        elif starts:
+            # the locked joints stay put: Newton on the chain joints alone, every start at once
+            found = multistart_on_chain(robot, t, frame, q0, chain, starts, rng)
+            assert len(found) > starts // 4
+            for qn in found:
+                assert np.min(wrapped(sol.solutions, qn, rev)) < 1e-5, ("missed", qn, sol.solutions)
         counts.append(len(sol))
     return counts
+
+
+def rotvec(r):
+    """(N, 3) rotation vectors of (N, 3, 3) rotations (angles below pi)."""
+    v = 0.5 * np.stack([r[:, 2, 1] - r[:, 1, 2], r[:, 0, 2] - r[:, 2, 0], r[:, 1, 0] - r[:, 0, 1]], axis=1)
+    s = np.linalg.norm(v, axis=1)
+    c = 0.5 * (np.trace(r, axis1=1, axis2=2) - 1.0)
+    ang = np.arctan2(s, c)
+    return v * np.where(s > 1e-15, ang / np.maximum(s, 1e-300), 1.0)[:, None]
+
+
+def multistart_on_chain(robot, t, frame, q_fixed, chain, starts, rng, iterations=80):
+    """Damped Newton from `starts` random starts moving only the `chain` joints (the others at
+    `q_fixed`), with the world-axes Jacobian's chain columns: the configurations that reach `t` to
+    1e-11. Independent of ik_all (and of the numeric ik, which would move the locked joints)."""
+    chain = np.asarray(chain)
+    q = np.repeat(q_fixed[None], starts, axis=0)
+    q[:, chain] = rng.uniform(-np.pi, np.pi, (starts, len(chain)))
+    for _ in range(iterations):
+        x = robot.fk(q, frame=frame)
+        e = np.concatenate([t[:3, 3] - x[:, :3, 3], rotvec(t[:3, :3] @ np.transpose(x[:, :3, :3], (0, 2, 1)))], axis=1)
+        j = robot.jacobian(q, frame=frame)[:, :, chain]
+        lam = 1e-6
+        jt = np.transpose(j, (0, 2, 1))
+        dq = np.linalg.solve(jt @ j + lam * np.eye(len(chain)), (jt @ e[:, :, None]))[:, :, 0]
+        step = np.max(np.abs(dq), axis=1, keepdims=True)
+        q[:, chain] += dq * np.minimum(1.0, 0.5 / np.maximum(step, 1e-300))
+    x = robot.fk(q, frame=frame)
+    ok = (np.linalg.norm(x[:, :3, 3] - t[:3, 3], axis=1) < 1e-11) & (np.abs(rotvec(
+        t[:3, :3] @ np.transpose(x[:, :3, :3], (0, 2, 1)))).max(axis=1) < 1e-11)
+    return q[ok]
 
 
 def pin_of(path):
@@ -181,6 +218,42 @@ def test_singular_targets_report_the_free_combination():
     assert sol.status == "unreachable" and sol.solutions.shape == (0, 6) and sol.detail
 
 
+def test_shoulder_and_elbow_singular_targets_spherical_wrist():
+    """The notes' arm (no shoulder offset): the wrist centre on joint 1's axis frees q1 (a family
+    with q1 and the wrist moving together), a stretched elbow makes two branches meet (singular,
+    no family); the same from its URDF export."""
+    for robot in [models.elbow_spherical_wrist(), None]:
+        if robot is None:
+            robot = denavit.Robot.from_urdf_string(models.elbow_spherical_wrist().to_urdf())
+        a2, a3, q3 = 0.4, 0.35, 1.0
+        # wrist centre (frame 3's origin) at horizontal distance a2 c2 + a3 c23 = 0 from axis 1
+        q2 = np.arctan2(a2 + a3 * np.cos(q3), a3 * np.sin(q3))
+        q = np.array([0.3, q2, q3, 0.4, 0.8, -0.2])
+        wc = robot.joint_poses(q)[3][:3, 3]
+        assert np.hypot(wc[0], wc[1]) < 1e-12, wc
+        t = robot.fk(q)
+        sol = robot.ik_all(t)
+        assert sol.status == "singular" and sol.free is not None and sol.free.kind == "shoulder", sol
+        assert 0 in sol.free.joints and sol.free.direction.shape == (6,)
+        # the family is real: moving along it (to first order, then Newton-free check of the
+        # tangent) keeps the pose to second order
+        s0 = sol.solutions[0]
+        for h in (1e-4, -1e-4):
+            e = pose_error(robot.fk(s0 + h * sol.free.direction), t)
+            assert e[0] < 1e-6 and e[1] < 1e-6, e
+        for s in sol.solutions:
+            e = pose_error(robot.fk(s), t)
+            assert e[0] < 1e-9 and e[1] < 1e-9
+        # the elbow stretched (q3 = 0): the elbow-up and elbow-down branches meet
+        q = np.array([0.3, 0.5, 0.0, 0.4, 0.8, -0.2])
+        t = robot.fk(q)
+        sol = robot.ik_all(t)
+        assert sol.status == "singular" and sol.free is None and sol.detail, sol
+        rev = np.ones(6, bool)
+        assert np.min(wrapped(sol.solutions, q, rev)) < 1e-7
+        assert np.sum(np.abs(np.angle(np.exp(1j * sol.solutions[:, 2]))) < 1e-6) >= 1
+
+
 def test_cli_ik_all_on_urdf(capsys):
     from denavit.cli import main
 
@@ -255,3 +328,54 @@ def test_other_geometries_refused_naming_them(tmp_path, capsys):
 
     assert main(["report", str(path)]) == 0
     assert "numeric IK of FK(q)" in capsys.readouterr().out
+
+
+PUMA = [(0.0, np.pi / 2, 0.0, 0.0), (0.4318, 0.0, 0.0, 0.0), (0.0203, -np.pi / 2, 0.15005, 0.0),
+        (0.0, np.pi / 2, 0.4318, 0.0), (0.0, -np.pi / 2, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0)]
+KR5 = [(0.18, -np.pi / 2, 0.4, 0.0), (0.6, np.pi, 0.0, 0.0), (0.12, np.pi / 2, 0.0, 0.0),
+       (0.0, np.pi / 2, -0.62, 0.0), (0.0, -np.pi / 2, 0.0, 0.0), (0.0, np.pi, -0.115, 0.0)]
+UR5 = [(0.0, np.pi / 2, 0.089159, 0.0), (-0.425, 0.0, 0.0, 0.0), (-0.39225, 0.0, 0.0, 0.0),
+       (0.0, np.pi / 2, 0.10915, 0.0), (0.0, -np.pi / 2, 0.09465, 0.0), (0.0, 0.0, 0.0823, 0.0)]
+
+
+@pytest.mark.parametrize("rows,solver", [(PUMA, "spherical_wrist"), (KR5, "spherical_wrist"),
+                                         (UR5, "three_parallel")])
+def test_same_set_standard_modified_urdf(rows, solver):
+    """Puma 560, KR5 (alpha_2 = pi) and UR5 as standard DH, as the equivalent modified DH and as
+    the URDF export: the same solutions for the same pose, each reproducing it."""
+    std, mod = std_and_modified(rows)
+    u = denavit.Robot.from_urdf_string(std.to_urdf())
+    rev = np.ones(6, bool)
+    for q in np.random.default_rng(11).uniform(-np.pi, np.pi, (4, 6)):
+        t = std.fk(q)
+        assert np.allclose(mod.fk(q), t, atol=1e-12) and np.allclose(u.fk(q), t, atol=1e-12)
+        a, b, c = std.ik_all(t), mod.ik_all(t), u.ik_all(t)
+        assert a.solver == b.solver == c.solver == solver
+        assert a.status == b.status == c.status == "ok"
+        assert len(a) == len(b) == len(c) >= 4
+        assert np.min(wrapped(a.solutions, q, rev)) < 1e-7
+        for s in a.solutions:
+            assert np.min(wrapped(b.solutions, s, rev)) < 1e-8 and np.min(wrapped(c.solutions, s, rev)) < 1e-8
+            e = pose_error(std.fk(s), t)
+            assert e[0] < 1e-9 and e[1] < 1e-9
+
+
+def test_solver_names_the_structure_of_a_chain_without_a_family():
+    """A random 6R with axes 5 and 6 meeting (a_5 = 0, a wrist that is not spherical) is solved by
+    the general elimination and reported as "two_intersecting"; with axes 1 and 2 parallel,
+    "two_parallel"; every solution checked and a multistart finds nothing missed."""
+    rows = general_rows(21)
+    rows[4] = (0.0,) + tuple(rows[4][1:])
+    std, mod = std_and_modified(rows)
+    counts = check(std, targets=2, starts=250, seed=21, solver="two_intersecting")
+    assert all(c % 2 == 0 for c in counts)
+    q = np.random.default_rng(21).uniform(-np.pi, np.pi, 6)
+    assert mod.ik_all(mod.fk(q)).solver == "two_intersecting"
+    rows = general_rows(22)
+    rows[0] = (rows[0][0], 0.0) + tuple(rows[0][2:])
+    std, _ = std_and_modified(rows)
+    check(std, targets=2, starts=250, seed=22, solver="two_parallel")
+    # the Kinova j2s6s200's wrist is spherical (the "s6s": six joints, spherical wrist)
+    robot = denavit.Robot.from_urdf(erd_urdf("kinova"))
+    t = robot.fk(np.full(robot.dof, 0.3), frame="j2s6s200_end_effector")
+    assert robot.ik_all(t, frame="j2s6s200_end_effector").solver == "spherical_wrist"

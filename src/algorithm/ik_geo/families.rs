@@ -16,7 +16,7 @@
 //! Candidates go back unpolished: [`super::ik_all`] polishes, deduplicates and decides the status.
 
 use super::geometry::Chain;
-use super::subproblems::{real_roots, rot, sp1, sp2, sp3, sp4, Roots};
+use super::subproblems::{real_roots, rot, rot_vec, sp1, sp1_angle, sp2, sp3, sp4, Roots};
 use crate::model::JointType;
 use crate::spatial::SE3;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
@@ -42,12 +42,35 @@ pub enum Family {
 }
 
 impl Family {
-    /// The name reported as `solver`: `"spherical_wrist"`, `"three_parallel"` or `"general_6r"`.
+    /// The solver's name without looking at the chain: `"spherical_wrist"`, `"three_parallel"`
+    /// or `"general_6r"` (the elimination, whatever structure the chain has; see
+    /// [`Family::name_on`] for the name `ik_all` reports).
     pub fn as_str(&self) -> &'static str {
         match self {
             Family::SphericalWrist(_) | Family::SphericalWristBase => "spherical_wrist",
             Family::ThreeParallel | Family::ThreeParallelBase => "three_parallel",
             Family::General6R | Family::General6RBase => "general_6r",
+        }
+    }
+
+    /// The name reported as `solver` for this family on chain `c`: the closed-form families
+    /// by their name; the elimination by the structure the chain has: `"two_intersecting"` when
+    /// two successive axes meet (for example axes 5 and 6, a wrist that is not spherical),
+    /// else `"two_parallel"` when two successive axes are parallel, else `"general_6r"`. Those
+    /// chains have no closed-form family here and are solved by the general-6R elimination
+    /// (every real solution, at most 16), not by IK-Geo's 1-D search for those families.
+    pub fn name_on(&self, c: &Chain) -> &'static str {
+        match self {
+            Family::General6R | Family::General6RBase => {
+                if (0..5).any(|i| c.intersection(i, i + 1).is_some()) {
+                    "two_intersecting"
+                } else if (0..5).any(|i| c.parallel(i, i + 1)) {
+                    "two_parallel"
+                } else {
+                    "general_6r"
+                }
+            }
+            _ => self.as_str(),
         }
     }
 }
@@ -506,29 +529,41 @@ fn three_parallel(c: &Chain, t: &SE3, raw: &mut Raw) {
         }
         for q1 in q1s {
             let x5 = n * Vector2::new(q1.cos(), q1.sin()) - g;
-            pairs.push((q1, x5.y.atan2(x5.x)));
+            pairs.push((q1, super::subproblems::atan2(x5.y, x5.x)));
         }
     }
+    // per (q1, q5) pair the elbow's two candidates share everything but q3: the matrices are
+    // formed once, vectors rotated by Rodrigues where only a product is needed
+    let v = perpendicular(&h[1]);
+    let s3 = h[2].dot(&h[1]).signum();
+    let s4 = h[3].dot(&h[1]).signum();
+    let (p23, p34) = (p[2] - p[1], p[3] - p[2]);
+    let rt = r.transpose();
+    let tp = t.trans - p[0];
     for (q1, q5) in pairs {
         let r1 = rot(&h[0], q1);
         let r5 = rot(&h[4], q5);
+        let r5t = r5.transpose();
         // R6 (R^T R1 h2) = R5^T h2
-        let pa = r.transpose() * r1 * h[1];
+        let pa = rt * (r1 * h[1]);
         let q6 = if pa.cross(&h[5]).norm() < SING_TOL {
             raw.continuum.get_or_insert(FreeKind::Wrist);
             0.0
         } else {
-            sp1(&pa, &(r5.transpose() * h[1]), &h[5]).0
+            sp1_angle(&pa, &(r5t * h[1]), &h[5])
         };
         let r6 = rot(&h[5], q6);
-        let r234 = r1.transpose() * r * r6.transpose() * r5.transpose();
-        let v = perpendicular(&h[1]);
-        let (th, _) = sp1(&v, &(r234 * v), &h[1]);
-        let r234 = rot(&h[1], th);
-        let y = r1.transpose() * (t.trans - p[0])
-            - r234 * ((p[4] - p[3]) + r5 * ((p[5] - p[4]) + r6 * p6t))
+        // R234 = R1^T R R6^T R5^T, a rotation about h2 by th: read from its action on v
+        let r1t = r1.transpose();
+        let w = r1t * (r * (r6.transpose() * (r5t * v)));
+        let th = sp1_angle(&v, &w, &h[1]);
+        let y = r1t * tp
+            - rot_vec(
+                &h[1],
+                th,
+                &((p[4] - p[3]) + r5 * ((p[5] - p[4]) + r6 * p6t)),
+            )
             - (p[1] - p[0]);
-        let (p23, p34) = (p[2] - p[1], p[3] - p[2]);
         let (q3s, f) = sp3(&p34, &(-p23), &h[2], y.norm());
         raw.note(
             f,
@@ -536,10 +571,8 @@ fn three_parallel(c: &Chain, t: &SE3, raw: &mut Raw) {
             None,
         );
         // the parallel axes may point either way: th = q2 + s3 q3 + s4 q4
-        let s3 = h[2].dot(&h[1]).signum();
-        let s4 = h[3].dot(&h[1]).signum();
         for q3 in q3s {
-            let (q2, _) = sp1(&(p23 + rot(&h[2], q3) * p34), &y, &h[1]);
+            let (q2, _) = sp1(&(p23 + rot_vec(&h[2], q3, &p34)), &y, &h[1]);
             raw.q.push([q1, q2, q3, s4 * (th - q2 - s3 * q3), q5, q6]);
         }
     }
@@ -564,7 +597,7 @@ fn solve_cos_sin(
         }
         Roots::one(0.0)
     } else {
-        let phi = b.atan2(a);
+        let phi = super::subproblems::atan2(b, a);
         let x = e / r;
         if x.abs() > 1.0 + 1e-9 {
             f.least_squares = true;

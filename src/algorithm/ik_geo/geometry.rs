@@ -42,6 +42,12 @@ pub struct Chain {
     pub q_ref: Vec<f64>,
     /// The arm's size (m): sum of distances between successive axis points and the tool.
     pub scale: f64,
+    /// The same chain as `A_1 Z(q_1) A_2 ... Z(q_6) A_7` (3 x 4 row-major `[R | t]` each), `Z`
+    /// the motion about or along the z axis of a frame on each joint's line: what [`Chain::fk`]
+    /// multiplies (about half the work of composing six Rodrigues rotations). Set by
+    /// [`Chain::extract`] and [`Chain::reversed`]; [`Chain::refresh`] recomputes it after the
+    /// lines are edited.
+    local: [[[f64; 4]; 4]; 7],
 }
 
 /// `E(q) x`: joint motion about or along the line `(h, p)`.
@@ -162,9 +168,46 @@ impl Chain {
             m,
             q_ref,
             scale: 0.0,
+            local: [[[0.0; 4]; 4]; 7],
         };
-        c.scale = c.size();
+        c.refresh();
         Ok(c)
+    }
+
+    /// Recompute `scale` and the local form [`Chain::fk`] uses from `h`, `p` and `m` (after
+    /// editing them).
+    pub fn refresh(&mut self) {
+        self.scale = self.size();
+        // T_i: z along h_i, origin p_i; A_1 = T_1, A_{i+1} = T_i^-1 T_{i+1}, A_7 = T_6^-1 M
+        let frames: Vec<SE3> = (0..6)
+            .map(|i| {
+                let z = self.h[i];
+                let x = super::families::perpendicular(&z);
+                let y = z.cross(&x);
+                SE3 {
+                    rot: Matrix3::from_columns(&[x, y, z]),
+                    trans: self.p[i],
+                }
+            })
+            .collect();
+        // 4 x 4 with the last row [0, 0, 0, 1]: a product row is then four 4-wide
+        // multiply-adds, which the compiler vectorises
+        let flat = |g: &SE3| {
+            let mut a = [[0.0; 4]; 4];
+            for (r, row) in a.iter_mut().take(3).enumerate() {
+                for (k, v) in row.iter_mut().take(3).enumerate() {
+                    *v = g.rot[(r, k)];
+                }
+                row[3] = g.trans[r];
+            }
+            a[3][3] = 1.0;
+            a
+        };
+        self.local[0] = flat(&frames[0]);
+        for i in 0..5 {
+            self.local[i + 1] = flat(&(frames[i].inverse() * frames[i + 1]));
+        }
+        self.local[6] = flat(&(frames[5].inverse() * self.m));
     }
 
     fn size(&self) -> f64 {
@@ -190,12 +233,50 @@ impl Chain {
             c.p[i] = minv.act_point(&self.p[j]);
         }
         c.m = minv;
-        c.scale = c.size();
+        c.refresh();
         c
     }
 
-    /// `world_from_frame(q)` of the chain.
+    /// `world_from_frame(q)` of the chain (the product of the local form: per joint a rotation
+    /// about z, two columns mixed, or a shift along it, then one fixed 3 x 4 product).
     pub fn fk(&self, q: &[f64; 6]) -> SE3 {
+        let l = &self.local[0];
+        let mut g = [l[0], l[1], l[2]];
+        for i in 0..6 {
+            match self.kinds[i] {
+                JointType::Revolute => {
+                    let (s, c) = super::subproblems::sin_cos(q[i]);
+                    for row in g.iter_mut() {
+                        let (a, b) = (row[0], row[1]);
+                        row[0] = c * a + s * b;
+                        row[1] = c * b - s * a;
+                    }
+                }
+                JointType::Prismatic => {
+                    for row in g.iter_mut() {
+                        row[3] += q[i] * row[2];
+                    }
+                }
+            }
+            let a = &self.local[i + 1];
+            for row in g.iter_mut() {
+                let [x, y, z, w] = *row;
+                for k in 0..4 {
+                    row[k] = x * a[0][k] + y * a[1][k] + z * a[2][k] + w * a[3][k];
+                }
+            }
+        }
+        SE3 {
+            rot: Matrix3::new(
+                g[0][0], g[0][1], g[0][2], g[1][0], g[1][1], g[1][2], g[2][0], g[2][1], g[2][2],
+            ),
+            trans: Vector3::new(g[0][3], g[1][3], g[2][3]),
+        }
+    }
+
+    /// `world_from_frame(q)` as the product of the six joint motions (Rodrigues) and `M`: the
+    /// reference [`Chain::fk`] is checked against.
+    pub fn fk_product(&self, q: &[f64; 6]) -> SE3 {
         let mut g = SE3::identity();
         for i in 0..6 {
             g = g * joint_motion(self.kinds[i], &self.h[i], &self.p[i], q[i]);

@@ -12,7 +12,8 @@
 //!   shoulder geometries, prismatic third joint included; three parallel axes, the UR family).
 //! - [`general`]: every other six-revolute chain (the general 6R, and pairs of meeting or
 //!   parallel axes in no family) by the Raghavan-Roth / Manocha-Canny elimination to a 24 x 24
-//!   eigenproblem, at most 16 solutions.
+//!   eigenproblem, at most 16 solutions; `solver` then names the structure found,
+//!   `"two_intersecting"`, `"two_parallel"` or `"general_6r"` ([`Family::name_on`]).
 //!
 //! [`ik_all`] then polishes every candidate by Newton steps on the chain to `1e-12` (relative),
 //! removes duplicates, shifts revolute angles by `2 pi` into the limits where that helps and
@@ -76,12 +77,63 @@ pub struct IkAllResult {
     pub within_limits: Vec<bool>,
     /// Ok, singular or unreachable.
     pub status: ClosedFormStatus,
-    /// The family solved: `"spherical_wrist"`, `"three_parallel"` or `"general_6r"`.
+    /// The family solved: `"spherical_wrist"`, `"three_parallel"`, or for the general-6R
+    /// elimination the structure found: `"two_intersecting"` (two successive axes meet),
+    /// `"two_parallel"` (two successive axes parallel) or `"general_6r"` ([`Family::name_on`]).
     pub solver: &'static str,
     /// The free family at a singular target that has one.
     pub free: Option<FreeFamily>,
     /// A sentence on the singularity or on why the target is unreachable; empty when ok.
     pub detail: String,
+}
+
+/// [`IkAllResult`] with the solutions flat: row `i` of the (k, dof) row-major `solutions` is
+/// solution `i`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkAllFlat {
+    /// Joints per solution (the model's dof).
+    pub dof: usize,
+    /// (k * dof) the solutions, row-major.
+    pub solutions: Vec<f64>,
+    /// (k) whether each solution is inside every joint limit.
+    pub within_limits: Vec<bool>,
+    /// Ok, singular or unreachable.
+    pub status: ClosedFormStatus,
+    /// As [`IkAllResult::solver`].
+    pub solver: &'static str,
+    /// As [`IkAllResult::free`].
+    pub free: Option<FreeFamily>,
+    /// As [`IkAllResult::detail`].
+    pub detail: String,
+}
+
+impl IkAllFlat {
+    /// The number of solutions `k`.
+    pub fn len(&self) -> usize {
+        self.within_limits.len()
+    }
+
+    /// Whether there is no solution.
+    pub fn is_empty(&self) -> bool {
+        self.within_limits.is_empty()
+    }
+
+    /// The same with one `Vec` per solution.
+    pub fn into_result(self) -> IkAllResult {
+        let n = self.dof.max(1);
+        IkAllResult {
+            solutions: self
+                .solutions
+                .chunks_exact(n)
+                .map(|r| r[..self.dof].to_vec())
+                .collect(),
+            within_limits: self.within_limits,
+            status: self.status,
+            solver: self.solver,
+            free: self.free,
+            detail: self.detail,
+        }
+    }
 }
 
 /// Which family the chain to `frame` belongs to (with `opts`' locked joints), or an error
@@ -155,6 +207,17 @@ pub fn ik_all(
 /// [`ik_all`] on a chain and family already found by [`ik_all_family`] (for callers that solve
 /// many targets on one chain).
 pub fn ik_all_on(model: &Model, chain: &Chain, fam: Family, target: &SE3) -> Result<IkAllResult> {
+    ik_all_on_flat(model, chain, fam, target).map(IkAllFlat::into_result)
+}
+
+/// [`ik_all_on`] with the solutions in one row-major buffer (one allocation per target; what
+/// the Python binding copies into its array).
+pub fn ik_all_on_flat(
+    model: &Model,
+    chain: &Chain,
+    fam: Family,
+    target: &SE3,
+) -> Result<IkAllFlat> {
     check_finite("target", target.rot.as_slice())?;
     check_finite("target", target.trans.as_slice())?;
     if (target.rot.transpose() * target.rot - Matrix3::identity()).amax() > 1e-6
@@ -166,7 +229,7 @@ pub fn ik_all_on(model: &Model, chain: &Chain, fam: Family, target: &SE3) -> Res
         });
     }
     let raw = solve(chain, fam, target);
-    Ok(finish(model, chain, fam, target, raw))
+    finish(model, chain, fam, target, raw)
 }
 
 /// Pose error `[p* - p; log(R* R^T)]`, world frame.
@@ -262,10 +325,24 @@ fn wrap(x: f64) -> f64 {
     y
 }
 
-fn finish(model: &Model, c: &Chain, fam: Family, target: &SE3, raw: families::Raw) -> IkAllResult {
-    let mut found: Vec<[f64; 6]> = Vec::with_capacity(raw.q.len());
+fn finish(
+    model: &Model,
+    c: &Chain,
+    fam: Family,
+    target: &SE3,
+    raw: families::Raw,
+) -> Result<IkAllFlat> {
+    let families::Raw {
+        q: mut found,
+        tangent,
+        continuum,
+        least_squares,
+    } = raw;
+    // polish, wrap and deduplicate in place: the kept candidates move to the front
     let mut merged = false;
-    for mut q in raw.q {
+    let mut kept = 0;
+    for i in 0..found.len() {
+        let mut q = found[i];
         if q.iter().any(|x| !x.is_finite()) || !polish(c, target, &mut q) {
             continue;
         }
@@ -285,20 +362,26 @@ fn finish(model: &Model, c: &Chain, fam: Family, target: &SE3, raw: families::Ra
                 d.abs() < 1e-6
             })
         };
-        if found.iter().any(same) {
+        if found[..kept].iter().any(same) {
             merged = true;
             continue;
         }
-        found.push(q);
+        found[kept] = q;
+        kept += 1;
     }
-    let mut solutions = Vec::with_capacity(found.len());
-    let mut within_limits = Vec::with_capacity(found.len());
-    for q in &found {
-        let mut full = c.q_ref.clone();
-        for (k, j) in c.joints.iter().enumerate() {
+    found.truncate(kept);
+    let n = model.dof();
+    let k = found.len();
+    let mut solutions = crate::error::try_zeroed::<f64>(k.saturating_mul(n), || {
+        format!("ik_all solutions ({k} x {n})")
+    })?;
+    let mut within_limits = Vec::with_capacity(k);
+    for (q, full) in found.iter().zip(solutions.chunks_exact_mut(n.max(1))) {
+        full.copy_from_slice(&c.q_ref);
+        for (i, j) in c.joints.iter().enumerate() {
             let (lo, hi) = (model.lower_limits[*j], model.upper_limits[*j]);
-            let mut x = q[k];
-            if c.kinds[k] == JointType::Revolute && (x < lo || x > hi) {
+            let mut x = q[i];
+            if c.kinds[i] == JointType::Revolute && (x < lo || x > hi) {
                 for s in [-2.0, -1.0, 1.0, 2.0] {
                     let y = x + s * 2.0 * PI;
                     if y >= lo && y <= hi {
@@ -314,31 +397,30 @@ fn finish(model: &Model, c: &Chain, fam: Family, target: &SE3, raw: families::Ra
                 .enumerate()
                 .all(|(i, x)| *x >= model.lower_limits[i] && *x <= model.upper_limits[i]),
         );
-        solutions.push(full);
     }
-    let solver = fam.as_str();
-    if solutions.is_empty() {
-        let why = raw
-            .least_squares
+    let solver = fam.name_on(c);
+    if k == 0 {
+        let why = least_squares
             .first()
             .copied()
             .unwrap_or("no candidate reproduces the target");
-        return IkAllResult {
+        return Ok(IkAllFlat {
+            dof: n,
             solutions,
             within_limits,
             status: ClosedFormStatus::Unreachable,
             solver,
             free: None,
             detail: format!("the target is outside the workspace: {why}"),
-        };
+        });
     }
-    let free = raw.continuum.and_then(|k| {
+    let free = continuum.and_then(|kind| {
         found
             .iter()
-            .zip(&solutions)
-            .find_map(|(q, full)| family(model, c, q, full, k))
+            .zip(solutions.chunks_exact(n.max(1)))
+            .find_map(|(q, full)| family(model, c, q, full, kind))
     });
-    let singular = raw.tangent || merged || free.is_some();
+    let singular = tangent || merged || free.is_some();
     let (status, detail) = if !singular {
         (ClosedFormStatus::Ok, String::new())
     } else if let Some(f) = &free {
@@ -349,14 +431,15 @@ fn finish(model: &Model, c: &Chain, fam: Family, target: &SE3, raw: families::Ra
             "two solution branches coincide (a stretched or folded elbow, or a shoulder at its boundary)".into(),
         )
     };
-    IkAllResult {
+    Ok(IkAllFlat {
+        dof: n,
         solutions,
         within_limits,
         status,
         solver,
         free,
         detail,
-    }
+    })
 }
 
 /// The family through chain configuration `q` (full `full`): the null direction of the

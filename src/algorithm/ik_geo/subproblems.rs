@@ -59,6 +59,78 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// `atan(t)` for `t` in `[0, 1]` (fdlibm's reduction and minimax polynomial, within 1 ulp).
+#[inline]
+fn atan01(t: f64) -> f64 {
+    const ATANHI: [f64; 2] = [
+        4.636_476_090_008_060_935_15e-1,
+        7.853_981_633_974_482_789_99e-1,
+    ];
+    const ATANLO: [f64; 2] = [
+        2.269_877_745_296_168_709_24e-17,
+        3.061_616_997_868_383_017_93e-17,
+    ];
+    const AT: [f64; 11] = [
+        3.333_333_333_333_293_180_27e-1,
+        -1.999_999_999_987_648_324_76e-1,
+        1.428_571_427_250_346_637_11e-1,
+        -1.111_111_040_546_235_578_80e-1,
+        9.090_887_133_436_506_561_96e-2,
+        -7.691_876_205_044_829_994_95e-2,
+        6.661_073_137_387_531_206_69e-2,
+        -5.833_570_133_790_573_486_45e-2,
+        4.976_877_994_615_932_360_17e-2,
+        -3.653_157_274_421_691_552_70e-2,
+        1.628_582_011_536_578_236_23e-2,
+    ];
+    let (x, id) = if t < 0.4375 {
+        if t < 7.450_580_596_923_828e-9 {
+            return t;
+        }
+        (t, None)
+    } else if t < 0.6875 {
+        ((2.0 * t - 1.0) / (2.0 + t), Some(0))
+    } else {
+        ((t - 1.0) / (t + 1.0), Some(1))
+    };
+    let z = x * x;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    match id {
+        None => x - x * (s1 + s2),
+        Some(i) => ATANHI[i] - ((x * (s1 + s2) - ATANLO[i]) - x),
+    }
+}
+
+/// `atan2(y, x)` by octant reduction to [`atan01`] (within 2 ulp of `f64::atan2`, about half
+/// its cost; the subproblems call it a score of times per target). Zeros, infinities and NaN go
+/// to the standard library.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    if !(x.is_finite() && y.is_finite()) || (x == 0.0 && y == 0.0) {
+        return y.atan2(x);
+    }
+    const PIO2_HI: f64 = 1.570_796_326_794_896_558;
+    const PIO2_LO: f64 = 6.123_233_995_736_766_036e-17;
+    const PI_HI: f64 = 3.141_592_653_589_793_116;
+    const PI_LO: f64 = 1.224_646_799_147_353_207e-16;
+    let (ax, ay) = (x.abs(), y.abs());
+    let mut r = if ay > ax {
+        (PIO2_HI - atan01(ax / ay)) + PIO2_LO
+    } else {
+        atan01(ay / ax)
+    };
+    if x < 0.0 {
+        r = (PI_HI - r) + PI_LO;
+    }
+    if y.is_sign_negative() {
+        -r
+    } else {
+        r
+    }
+}
+
 /// `rot(k, theta)`: the rotation by `theta` about the unit axis `k` (Rodrigues).
 #[inline]
 pub fn rot(k: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
@@ -151,7 +223,23 @@ pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> (f64, SpFl
     if (n1 - n2).abs() > 1e-7 * size || (kp1 - kp2).abs() > 1e-7 * size {
         f.least_squares = true;
     }
-    (y.atan2(x), f)
+    (atan2(y, x), f)
+}
+
+/// `rot(k, theta) v` without forming the matrix (Rodrigues on the vector).
+#[inline]
+pub fn rot_vec(k: &Vector3<f64>, theta: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let (s, c) = sin_cos(theta);
+    v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c))
+}
+
+/// The angle of subproblem 1 alone (no flags, no norms): for callers that know `p1` and `p2`
+/// are off the axis `k` and do not need the least-squares test.
+#[inline]
+pub fn sp1_angle(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> f64 {
+    let y = k.dot(&p1.cross(p2));
+    let x = p1.dot(p2) - k.dot(p1) * k.dot(p2);
+    atan2(y, x)
 }
 
 /// Subproblem 4: every `theta` with `h . rot(k, theta) p = d` (at most 2).
@@ -171,7 +259,7 @@ pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> (Roo
         }
         return (Roots::one(0.0), f);
     }
-    let phi = b.atan2(a);
+    let phi = atan2(b, a);
     let x = rhs / r;
     if x.abs() > 1.0 + TANGENT_TOL {
         f.least_squares = true;
