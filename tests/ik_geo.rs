@@ -597,9 +597,11 @@ fn chain_fk_local_form_matches_the_product_of_joint_motions() {
         for chain in [c.clone(), c.reversed()] {
             for _ in 0..50 {
                 let q: [f64; 6] = std::array::from_fn(|_| rng.random_range(-4.0..4.0));
-                let (a, b) = (chain.fk(&q), chain.fk_product(&q));
-                assert!((a.rot - b.rot).amax() < 1e-14, "{}", m.name());
-                assert!((a.trans - b.trans).amax() < 1e-14 * chain.scale.max(1.0));
+                let b = chain.fk_product(&q);
+                for a in [chain.fk(&q), chain.fk_portable(&q)] {
+                    assert!((a.rot - b.rot).amax() < 1e-14, "{}", m.name());
+                    assert!((a.trans - b.trans).amax() < 1e-14 * chain.scale.max(1.0));
+                }
             }
         }
         // the chain's FK is the model's FK of the chain joints

@@ -554,7 +554,8 @@ class Robot:
         was loaded from (standard or modified DH, URDF): a spherical wrist at either end
         (solver "spherical_wrist", revolute or prismatic third joint), three parallel axes
         ("three_parallel", the UR family), or any other six revolute joints by the general-6R
-        eigenproblem ("general_6r", every real solution, at most 16). `locked={name or index:
+        eigenproblem (every real solution, at most 16; solver "two_intersecting" or "two_parallel"
+        when two successive axes meet or are parallel, else "general_6r"). `locked={name or index:
         value}` fixes chain joints until six remain; joints off the chain take `q_rest` (default
         zeros). PPP and planar 2R models keep their DH closed forms ("cartesian", "planar_2r").
         Returns `IkSolutions` (`solutions` (k, dof), `within_limits`, `status` "ok" / "singular"
@@ -644,7 +645,8 @@ class IkSolutions:
         """The singularity, or why the target is unreachable; "" when ok."""
     @property
     def solver(self) -> str:
-        """"spherical_wrist", "three_parallel", "general_6r", "cartesian" or "planar_2r"."""
+        """"spherical_wrist", "three_parallel", "two_intersecting", "two_parallel", "general_6r",
+        "cartesian" or "planar_2r"."""
     def __len__(self) -> int: ...
 
 @final

@@ -238,8 +238,101 @@ impl Chain {
     }
 
     /// `world_from_frame(q)` of the chain (the product of the local form: per joint a rotation
-    /// about z, two columns mixed, or a shift along it, then one fixed 3 x 4 product).
+    /// about z, two columns mixed, or a shift along it, then one fixed product). On x86-64 CPUs
+    /// with AVX2 and FMA the products run 4 wide with fused multiply-adds (detected at run time).
     pub fn fk(&self, q: &[f64; 6]) -> SE3 {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                // SAFETY: the CPU has the features the function is compiled for (checked above)
+                return unsafe { self.fk_avx2_fma(q) };
+            }
+        }
+        self.fk_body(q)
+    }
+
+    /// [`Chain::fk`] without the AVX2 / FMA path (what CPUs without them run; tested against
+    /// [`Chain::fk_product`] everywhere).
+    pub fn fk_portable(&self, q: &[f64; 6]) -> SE3 {
+        self.fk_body(q)
+    }
+
+    /// [`Chain::fk`] with AVX2 and FMA: `g` held as four column vectors (rows in lanes 0-2), so
+    /// the rotation about z mixes two columns and the product with `A` is twelve fused
+    /// multiply-adds of a column by a broadcast entry.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn fk_avx2_fma(&self, q: &[f64; 6]) -> SE3 {
+        use std::arch::x86_64::{
+            _mm256_fmadd_pd, _mm256_fmsub_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_set_pd,
+            _mm256_storeu_pd,
+        };
+        let l = &self.local[0];
+        macro_rules! col {
+            ($k:expr) => {
+                _mm256_set_pd(0.0, l[2][$k], l[1][$k], l[0][$k])
+            };
+        }
+        let (mut c0, mut c1, mut c2, mut c3) = (col!(0), col!(1), col!(2), col!(3));
+        for i in 0..6 {
+            match self.kinds[i] {
+                JointType::Revolute => {
+                    let (s, c) = super::subproblems::sin_cos(q[i]);
+                    let (vs, vc) = (_mm256_set1_pd(s), _mm256_set1_pd(c));
+                    let n0 = _mm256_fmadd_pd(vc, c0, _mm256_mul_pd(vs, c1));
+                    let n1 = _mm256_fmsub_pd(vc, c1, _mm256_mul_pd(vs, c0));
+                    c0 = n0;
+                    c1 = n1;
+                }
+                JointType::Prismatic => {
+                    c3 = _mm256_fmadd_pd(_mm256_set1_pd(q[i]), c2, c3);
+                }
+            }
+            let a = &self.local[i + 1];
+            macro_rules! b {
+                ($j:expr, $k:expr) => {
+                    _mm256_set1_pd(a[$j][$k])
+                };
+            }
+            macro_rules! prod {
+                ($k:expr, $last:expr) => {
+                    _mm256_fmadd_pd(
+                        c0,
+                        b!(0, $k),
+                        _mm256_fmadd_pd(c1, b!(1, $k), _mm256_fmadd_pd(c2, b!(2, $k), $last)),
+                    )
+                };
+            }
+            let n0 = prod!(0, _mm256_set1_pd(0.0));
+            let n1 = prod!(1, _mm256_set1_pd(0.0));
+            let n2 = prod!(2, _mm256_set1_pd(0.0));
+            let n3 = prod!(3, c3);
+            c0 = n0;
+            c1 = n1;
+            c2 = n2;
+            c3 = n3;
+        }
+        let mut o = [[0.0; 4]; 4];
+        // SAFETY: each o[k] holds four f64 (unaligned stores)
+        unsafe {
+            _mm256_storeu_pd(o[0].as_mut_ptr(), c0);
+            _mm256_storeu_pd(o[1].as_mut_ptr(), c1);
+            _mm256_storeu_pd(o[2].as_mut_ptr(), c2);
+            _mm256_storeu_pd(o[3].as_mut_ptr(), c3);
+        }
+        SE3 {
+            rot: Matrix3::new(
+                o[0][0], o[1][0], o[2][0], o[0][1], o[1][1], o[2][1], o[0][2], o[1][2], o[2][2],
+            ),
+            trans: Vector3::new(o[3][0], o[3][1], o[3][2]),
+        }
+    }
+
+    /// The portable product behind [`Chain::fk`].
+    #[inline(always)]
+    fn fk_body(&self, q: &[f64; 6]) -> SE3 {
         let l = &self.local[0];
         let mut g = [l[0], l[1], l[2]];
         for i in 0..6 {
@@ -261,9 +354,10 @@ impl Chain {
             let a = &self.local[i + 1];
             for row in g.iter_mut() {
                 let [x, y, z, w] = *row;
-                for k in 0..4 {
-                    row[k] = x * a[0][k] + y * a[1][k] + z * a[2][k] + w * a[3][k];
+                for k in 0..3 {
+                    row[k] = x * a[0][k] + y * a[1][k] + z * a[2][k];
                 }
+                row[3] = x * a[0][3] + y * a[1][3] + z * a[2][3] + w;
             }
         }
         SE3 {
