@@ -264,6 +264,7 @@ impl Chain {
     /// multiply-adds of a column by a broadcast entry.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
+    #[allow(clippy::needless_range_loop)] // joints indexed in parallel arrays
     unsafe fn fk_avx2_fma(&self, q: &[f64; 6]) -> SE3 {
         use std::arch::x86_64::{
             _mm256_fmadd_pd, _mm256_fmsub_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_set_pd,
@@ -332,6 +333,7 @@ impl Chain {
 
     /// The portable product behind [`Chain::fk`].
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // joints indexed in parallel arrays
     fn fk_body(&self, q: &[f64; 6]) -> SE3 {
         let l = &self.local[0];
         let mut g = [l[0], l[1], l[2]];
@@ -370,6 +372,7 @@ impl Chain {
 
     /// `world_from_frame(q)` as the product of the six joint motions (Rodrigues) and `M`: the
     /// reference [`Chain::fk`] is checked against.
+    #[allow(clippy::needless_range_loop)] // joints indexed in parallel arrays
     pub fn fk_product(&self, q: &[f64; 6]) -> SE3 {
         let mut g = SE3::identity();
         for i in 0..6 {

@@ -325,6 +325,7 @@ fn wrap(x: f64) -> f64 {
     y
 }
 
+#[allow(clippy::needless_range_loop)] // joints indexed in parallel arrays
 fn finish(
     model: &Model,
     c: &Chain,

@@ -6,6 +6,9 @@
 //! `p_par = (k . p) k` and `p_perp = p - p_par`. Lengths are the caller's: the tolerances here
 //! are relative to the sizes of the vectors handed in.
 
+// sin_cos and atan2 keep fdlibm's published constants digit for digit
+#![allow(clippy::excessive_precision)]
+
 use nalgebra::{Matrix3, Vector3};
 
 /// Relative tolerance below which a quantity counts as zero (degenerate subproblem).
