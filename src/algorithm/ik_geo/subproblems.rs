@@ -7,6 +7,10 @@
 //! are relative to the sizes of the vectors handed in.
 
 // sin_cos and atan2 keep fdlibm's published constants digit for digit
+// (the reduction constants and minimax coefficients of fdlibm's k_sin.c, k_cos.c and s_atan.c,
+// which carry this notice: "Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
+// Developed at SunSoft, a Sun Microsystems, Inc. business. Permission to use, copy, modify, and
+// distribute this software is freely granted, provided that this notice is preserved.")
 #![allow(clippy::excessive_precision)]
 
 use nalgebra::{Matrix3, Vector3};
