@@ -465,6 +465,7 @@ class Robot:
         """Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
         to the world are not included. Raises NumericalError for a robot without mass."""
     # END GENERATED dynamics
+    # BEGIN GENERATED derivatives: from src/python/derivatives.rs by `python tests/python/test_stubs.py --write`
     def inverse_dynamics_derivatives(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Analytic (dtau_dq, dtau_dv, dtau_da) of inverse dynamics (gravity included, as
         Pinocchio's computeRNEADerivatives); each (dof, dof) or (N, dof, dof); dtau_da = D(q)."""
@@ -483,6 +484,7 @@ class Robot:
         actuator terms (armature, friction: known, not identified) subtracted from tau first, by least
         squares on the stacked regressor (QR with column pivoting; columns with |R_kk| <=
         rank_tolerance |R_00| are dependent)."""
+    # END GENERATED derivatives
 
     # --- velocity kinematics and singularities ([v; w] = J(q) qdot) ---
     # BEGIN GENERATED jacobian: from src/python/jacobian.rs by `python tests/python/test_stubs.py --write`

@@ -186,23 +186,6 @@ pub(crate) fn aba_passes(
     Ok(())
 }
 
-/// Forward dynamics for `N` rows (rayon): `q`, `v`, `tau` are `N x dof`, `ddq` is `N x dof`.
-///
-/// # Errors
-/// [`Error::SizeMismatch`] when an input is neither `N x dof` (row-major) nor one row (shared
-/// by all), or `ddq` is not `N x dof`; the error of a row that fails
-/// ([`Error::NotPositiveDefinite`] included).
-pub fn aba_batch(model: &Model, q: &[f64], v: &[f64], tau: &[f64], ddq: &mut [f64]) -> Result<()> {
-    let n = model.dof();
-    super::batch::for_each_row(
-        model,
-        &[(q, n), (v, n), (tau, n)],
-        ddq,
-        n,
-        |m, d, ins, out| {
-            aba(m, d, ins[0], ins[1], ins[2])?;
-            out.copy_from_slice(d.ddq.as_slice());
-            Ok(())
-        },
-    )
-}
+/// Moved to [`batch`](super::batch), declared once with the Python binding (see
+/// [`super::batch::aba_batch`]).
+pub use super::batch::aba_batch;

@@ -109,3 +109,280 @@ where
     results.into_iter().collect::<Result<Vec<()>>>()?;
     Ok(())
 }
+
+/// Write a column-major nalgebra matrix into a row-major slice (`out[r * ncols + c]`).
+pub fn write_row_major<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
+    m: &nalgebra::Matrix<f64, R, C, S>,
+    out: &mut [f64],
+) {
+    let nc = m.ncols();
+    for r in 0..m.nrows() {
+        for c in 0..nc {
+            out[r * nc + c] = m[(r, c)];
+        }
+    }
+}
+
+/// The shape of one row's result (at most four axes; empty for one number per row).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape {
+    dims: [usize; 4],
+    rank: usize,
+}
+
+impl Shape {
+    /// A shape of `R <= 4` axes (checked at compile time).
+    pub const fn new<const R: usize>(dims: [usize; R]) -> Self {
+        const { assert!(R <= 4, "a row's result has at most four axes") };
+        let mut all = [0; 4];
+        let mut k = 0;
+        while k < R {
+            all[k] = dims[k];
+            k += 1;
+        }
+        Self { dims: all, rank: R }
+    }
+
+    /// The axes (`[dof, dof]` for a matrix, `[]` for a number).
+    pub fn dims(&self) -> &[usize] {
+        &self.dims[..self.rank]
+    }
+
+    /// The number of values in one row's result (1 for a number).
+    pub fn len(&self) -> usize {
+        self.dims().iter().product()
+    }
+
+    /// True when a row's result holds no value (a robot without joints).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A joint-space operation declared once with [`row_ops!`]: its inputs (each `dof` values), the
+/// shape of one row's result, and the kernel that computes one row. [`run`] maps it over `N`
+/// rows (the public `*_batch` functions); the Python bindings (`array fn name = batch::Op;` in
+/// `src/python/declare.rs`) map the same kernel over numpy arrays.
+pub trait RowOp {
+    /// The inputs' names, in order (`["q", "v", "a"]`); each holds `dof` values.
+    const INPUTS: &'static [&'static str];
+    /// The shape of one row's result for a model with `dof` joints.
+    fn shape(dof: usize) -> Shape;
+    /// One row: `ins` are the row's inputs, already checked (sizes and finiteness); `out` is
+    /// the row's result, `shape(dof).len()` values, row-major.
+    ///
+    /// # Errors
+    /// The operation's own errors (a singular mass matrix, a robot without mass, ...).
+    fn kernel(model: &Model, data: &mut Data, ins: &[&[f64]], out: &mut [f64]) -> Result<()>;
+}
+
+/// The most inputs a [`RowOp`] takes.
+pub const MAX_OP_INPUTS: usize = 4;
+
+/// `Op` for `N` rows (rayon, one [`Data`] per task): each of `inputs` is flat row-major
+/// `N x dof` or one row of `dof` that every row shares; `out` is `N x Op::shape(dof).len()`.
+/// Each row's inputs are checked ([`Model::check_q`]) before the kernel runs.
+///
+/// # Errors
+/// [`Error::SizeMismatch`] when `inputs` does not hold one buffer per [`RowOp::INPUTS`], an
+/// input is neither `N x dof` nor one row, or `out` is not `N x` the row's size; the first
+/// failing row's error (its index attached).
+pub fn run<Op: RowOp>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Result<()> {
+    let n = model.dof();
+    if inputs.len() != Op::INPUTS.len() || inputs.len() > MAX_OP_INPUTS {
+        return Err(Error::SizeMismatch {
+            what: format!("batch inputs ({})", Op::INPUTS.join(", ")),
+            expected: Op::INPUTS.len(),
+            got: inputs.len(),
+        });
+    }
+    let mut bufs: [(&[f64], usize); MAX_OP_INPUTS] = [(&[], 0); MAX_OP_INPUTS];
+    for (slot, x) in bufs.iter_mut().zip(inputs) {
+        *slot = (x, n);
+    }
+    let out_len = Op::shape(n).len();
+    for_each_row(model, &bufs[..inputs.len()], out, out_len, |m, d, ins, o| {
+        for (x, what) in ins.iter().zip(Op::INPUTS) {
+            m.check_q(what, x)?;
+        }
+        Op::kernel(m, d, ins, o)
+    })
+}
+
+/// Declare joint-space operations once: each gives a [`RowOp`] type, the public Rust batch
+/// function `name_batch(model, inputs..., out)` (through [`run`]) and, through `with_row_op!`,
+/// the Python method that names it (`array fn mass_matrix = batch::Crba;` in
+/// `src/python/dynamics.rs`), whose docstring and `.pyi` entry are this declaration's doc.
+///
+/// ```ignore
+/// /// Doc: what one row computes, with its shape in Python terms ((dof, dof) or (N, dof, dof)).
+/// Crba: fn crba_batch(q) -> out |n| [n, n];
+/// kernel |m, d, ins, out| { ...; Ok(()) }
+/// ```
+macro_rules! row_ops {
+    (@with_dollar ($dollar:tt) $(
+        $(#[doc = $doc:literal])*
+        $op:ident: fn $batch:ident($($arg:ident),+) -> $out:ident |$dof:ident| $shape:expr;
+        kernel |$m:ident, $d:ident, $ins:ident, $o:ident| $body:block
+    )*) => {
+        $(
+            $(#[doc = $doc])*
+            #[derive(Clone, Copy, Debug)]
+            pub struct $op;
+
+            impl RowOp for $op {
+                const INPUTS: &'static [&'static str] = &[$(stringify!($arg)),+];
+                #[inline]
+                fn shape($dof: usize) -> Shape {
+                    Shape::new($shape)
+                }
+                #[inline]
+                fn kernel($m: &Model, $d: &mut Data, $ins: &[&[f64]], $o: &mut [f64]) -> Result<()> {
+                    $body
+                }
+            }
+
+            $(#[doc = $doc])*
+            #[doc = ""]
+            #[doc = concat!(
+                " For `N` rows at once ([`", stringify!($op), "`] through [`run`](crate::algorithm::batch::run): rayon, one `Data` per task): ",
+                $("`", stringify!($arg), "` ",)+
+                "each flat row-major `N x dof` (or one row every row shares), `", stringify!($out),
+                "` is `N x` one row's result (", stringify!($shape), ", row-major)."
+            )]
+            #[doc = ""]
+            #[doc = " # Errors"]
+            #[doc = " [`Error::SizeMismatch`](crate::Error::SizeMismatch) when an input is neither `N x dof`"]
+            #[doc = concat!(" nor one row, or `", stringify!($out), "` is not `N x` a row's result; the error of the first row that fails")]
+            #[doc = " (inputs not finite, or the operation's own)."]
+            pub fn $batch(model: &Model, $($arg: &[f64],)+ $out: &mut [f64]) -> Result<()> {
+                run::<$op>(model, &[$($arg),+], $out)
+            }
+        )*
+
+        /// Hands an operation's inputs and doc lines to a declaring macro:
+        /// `with_row_op!(Op, path::to::macro, { tokens })` expands to
+        /// `path::to::macro! { tokens [inputs...] [#[doc = ...]...] }`.
+        #[allow(unused_macros)]
+        macro_rules! with_row_op {
+            $(
+                ($op, $dollar cb:path, { $dollar($dollar pre:tt)* }) => {
+                    $dollar cb! { $dollar($dollar pre)* [$($arg),+] [$(#[doc = $doc])*] }
+                };
+            )*
+        }
+        #[allow(unused_imports)]
+        pub(crate) use with_row_op;
+    };
+    ($($t:tt)*) => { row_ops!(@with_dollar ($) $($t)*); };
+}
+
+use super::{aba, coriolis as lagrange, crba, regressor, rnea};
+
+row_ops! {
+    /// Inverse dynamics by the recursive Newton-Euler algorithm,
+    /// `tau = D(q) a + C(q, v) v + g(q) + tau_act(v, a)` (the actuator terms zero unless the
+    /// model has actuators), (dof,) or (N, dof).
+    Rnea: fn rnea_batch(q, v, a) -> tau |n| [n];
+    kernel |m, d, ins, out| {
+        rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
+        out.copy_from_slice(d.tau.as_slice());
+        Ok(())
+    }
+
+    /// Forward dynamics by the articulated-body algorithm,
+    /// `qddot = (D + diag(armature))^-1 (tau - C v - g - F(v))`, (dof,) or (N, dof); the
+    /// exact inverse of [`Rnea`]. Fails with [`Error::NotPositiveDefinite`] where D(q) is
+    /// singular (a massless chain).
+    Aba: fn aba_batch(q, v, tau) -> ddq |n| [n];
+    kernel |m, d, ins, out| {
+        aba::aba_unchecked(m, d, ins[0], ins[1], ins[2], None)?;
+        out.copy_from_slice(d.ddq.as_slice());
+        Ok(())
+    }
+
+    /// Joint-space mass matrix `D(q) + diag(armature)` by the composite rigid-body algorithm,
+    /// (dof, dof) or (N, dof, dof); symmetric, both triangles filled.
+    Crba: fn crba_batch(q) -> out |n| [n, n];
+    kernel |m, d, ins, out| {
+        d.ensure_square()?;
+        crba::crba_unchecked(m, d, ins[0]);
+        write_row_major(&d.mass_matrix, out);
+        Ok(())
+    }
+
+    /// Nonlinear effects `C(q, v) v + g(q) + F(v)` (friction included: RNEA with zero
+    /// acceleration), (dof,) or (N, dof).
+    NonlinearEffects: fn nonlinear_effects_batch(q, v) -> out |n| [n];
+    kernel |m, d, ins, out| {
+        rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
+        out.copy_from_slice(d.tau.as_slice());
+        Ok(())
+    }
+
+    /// Generalised gravity `g(q) = dV/dq` (the torques that hold the robot still), (dof,) or
+    /// (N, dof).
+    GravityTorques: fn gravity_torques_batch(q) -> out |n| [n];
+    kernel |m, d, ins, out| {
+        rnea::rnea_unchecked(m, d, ins[0], None, None, None);
+        out.copy_from_slice(d.tau.as_slice());
+        Ok(())
+    }
+
+    /// The Christoffel-consistent Coriolis matrix `C(q, v)`, `C[k, j] = sum_i c[i, j, k] v[i]`,
+    /// so that `Ddot - 2 C` is skew-symmetric; (dof, dof) or (N, dof, dof).
+    CoriolisMatrix: fn coriolis_matrix_batch(q, v) -> out |n| [n, n];
+    kernel |m, d, ins, out| {
+        d.ensure_square()?;
+        lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
+        write_row_major(&d.coriolis, out);
+        Ok(())
+    }
+
+    /// Christoffel symbols of the first kind, `c[i, j, k] = c_ijk =
+    /// 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k)` (0-based, the notes' index order),
+    /// from the analytic derivative of the CRBA (no differencing); (dof, dof, dof) or
+    /// (N, dof, dof, dof).
+    Christoffel: fn christoffel_batch(q) -> out |n| [n, n, n];
+    kernel |m, d, ins, out| {
+        lagrange::christoffel(m, d, ins[0])?;
+        out.copy_from_slice(&d.christoffel);
+        Ok(())
+    }
+
+    /// Kinetic energy `1/2 v^T (D(q) + diag(armature)) v` (the rotors included, as
+    /// `mass_matrix`), J: a float, or (N,) for batches.
+    KineticEnergy: fn kinetic_energy_batch(q, v) -> out |_n| [];
+    kernel |m, d, ins, out| {
+        out[0] = lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
+        Ok(())
+    }
+
+    /// Potential energy `V(q) = -sum_i m_i g . c_i` (world centres of mass; zero at z = 0 for
+    /// the default gravity), J: a float, or (N,) for batches.
+    PotentialEnergy: fn potential_energy_batch(q) -> out |_n| [];
+    kernel |m, d, ins, out| {
+        out[0] = lagrange::potential_energy(m, d, ins[0])?;
+        Ok(())
+    }
+
+    /// Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
+    /// to the world are not included. Raises NumericalError for a robot without mass.
+    CenterOfMass: fn center_of_mass_batch(q) -> out |_n| [3];
+    kernel |m, d, ins, out| {
+        let c = lagrange::center_of_mass(m, d, ins[0])?;
+        out.copy_from_slice(c.as_slice());
+        Ok(())
+    }
+
+    /// Joint-torque regressor Y with Y @ inertial_parameters() = inverse_dynamics(q, v, a)
+    /// minus the actuator terms (armature * a + friction; the rigid-body part);
+    /// (dof, 10 dof) or (N, dof, 10 dof).
+    Regressor: fn regressor_batch(q, v, a) -> out |n| [n, 10 * n];
+    kernel |m, d, ins, out| {
+        d.ensure_regressor(m.dof())?;
+        regressor::regressor_unchecked(m, d, ins[0], ins[1], ins[2]);
+        write_row_major(&d.derivatives.regressor, out);
+        Ok(())
+    }
+}

@@ -81,21 +81,6 @@ pub fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-/// Mass matrices for `N` configurations (rayon): `q` is `N x dof`, `out` is `N x dof x dof`
-/// (row-major per matrix).
-///
-/// # Errors
-/// [`SizeMismatch`](crate::Error::SizeMismatch) when `q` is not `N x dof` or `out` not
-/// `N x dof x dof`; the error of a row that fails.
-pub fn crba_batch(model: &Model, q: &[f64], out: &mut [f64]) -> Result<()> {
-    let n = model.dof();
-    super::batch::for_each_row(model, &[(q, n)], out, n * n, |m, d, ins, o| {
-        crba(m, d, ins[0])?;
-        for r in 0..n {
-            for c in 0..n {
-                o[r * n + c] = d.mass_matrix[(r, c)];
-            }
-        }
-        Ok(())
-    })
-}
+/// Moved to [`batch`](super::batch), declared once with the Python binding (see
+/// [`super::batch::crba_batch`]).
+pub use super::batch::crba_batch;

@@ -165,32 +165,9 @@ pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64],
     }
 }
 
-/// Regressors for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one shared row), `out` is
-/// `N x dof x 10 dof` (row-major per matrix).
-pub fn regressor_batch(
-    model: &Model,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
-    out: &mut [f64],
-) -> Result<()> {
-    let n = model.dof();
-    super::batch::for_each_row(
-        model,
-        &[(q, n), (v, n), (a, n)],
-        out,
-        10 * n * n,
-        |m, d, ins, o| {
-            let y = regressor(m, d, ins[0], ins[1], ins[2])?;
-            for r in 0..n {
-                for c in 0..10 * n {
-                    o[r * 10 * n + c] = y[(r, c)];
-                }
-            }
-            Ok(())
-        },
-    )
-}
+/// Moved to [`batch`](super::batch), declared once with the Python binding (see
+/// [`super::batch::regressor_batch`]).
+pub use super::batch::regressor_batch;
 
 /// The result of [`identify`]: base parameters estimated by least squares and how they map to
 /// the inertial parameters `pi` ([`inertial_parameters`]' order).

@@ -172,26 +172,9 @@ pub(crate) fn rnea_passes(
     }
 }
 
-/// Inverse dynamics for `N` rows at once (rayon, one `Data` per task): `q`, `v`, `a` are flat
-/// row-major `N x dof`, `tau` is `N x dof`. Returns the first failing row's error.
-///
-/// # Errors
-/// [`Error::SizeMismatch`] when an input is neither `N x dof` (row-major) nor one row (shared
-/// by all), or `tau` is not `N x dof`; the error of a row that fails.
-pub fn rnea_batch(model: &Model, q: &[f64], v: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
-    let n = model.dof();
-    super::batch::for_each_row(
-        model,
-        &[(q, n), (v, n), (a, n)],
-        tau,
-        n,
-        |m, d, ins, out| {
-            rnea(m, d, ins[0], ins[1], ins[2])?;
-            out.copy_from_slice(d.tau.as_slice());
-            Ok(())
-        },
-    )
-}
+/// Moved to [`batch`](super::batch), declared once with the Python binding (see
+/// [`super::batch::rnea_batch`]).
+pub use super::batch::rnea_batch;
 
 pub(crate) fn check_qva(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<()> {
     model.check_q("q", q)?;

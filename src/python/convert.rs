@@ -560,17 +560,7 @@ pub fn dmatrix<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, Py
 }
 
 /// Write a column-major nalgebra matrix into a row-major slice.
-pub fn write_row_major<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
-    m: &nalgebra::Matrix<f64, R, C, S>,
-    out: &mut [f64],
-) {
-    let nc = m.ncols();
-    for r in 0..m.nrows() {
-        for c in 0..nc {
-            out[r * nc + c] = m[(r, c)];
-        }
-    }
-}
+pub use crate::algorithm::batch::write_row_major;
 
 /// The output shape: `(N, *item)` when batched, `item` otherwise.
 pub fn out_shape(batched: bool, n: usize, item: &[usize]) -> Vec<usize> {

@@ -70,6 +70,79 @@ macro_rules! robot_methods {
         pub(super) const STUBS: &[$crate::python::declare::StubEntry] = &[$($entries,)*];
     };
 
+    // a joint-space operation declared once in `algorithm::batch` (`row_ops!`): its inputs,
+    // shape, kernel and doc come from there (through `with_row_op!`)
+    (@munch $section:literal [$($entries:expr,)*]
+        array fn $name:ident = batch::$op:ident;
+        $($rest:tt)*
+    ) => {
+        $crate::algorithm::batch::with_row_op!($op, $crate::python::declare::robot_methods, {
+            @row_op array $section [$($entries,)*] $name $op { $($rest)* }
+        });
+    };
+    (@munch $section:literal [$($entries:expr,)*]
+        scalar fn $name:ident = batch::$op:ident;
+        $($rest:tt)*
+    ) => {
+        $crate::algorithm::batch::with_row_op!($op, $crate::python::declare::robot_methods, {
+            @row_op scalar $section [$($entries,)*] $name $op { $($rest)* }
+        });
+    };
+    (@row_op array $section:literal [$($entries:expr,)*] $name:ident $op:ident { $($rest:tt)* }
+        [$($arg:ident),+] [$(#[doc = $doc:literal])*]
+    ) => {
+        #[pyo3::pymethods]
+        impl PyRobot {
+            $(#[doc = $doc])*
+            #[pyo3(signature = ($($arg,)+ *, out=None))]
+            fn $name<'py>(
+                &self,
+                py: Python<'py>,
+                $($arg: &Bound<'py, PyAny>,)+
+                out: Option<&Bound<'py, PyAny>>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                guard(|| self.map_row_op::<$crate::algorithm::batch::$op>(py, &[$(($arg, stringify!($arg)),)+], out))
+            }
+        }
+        $crate::python::declare::robot_methods!(@munch $section [$($entries,)* $crate::python::declare::StubEntry {
+            class: "Robot",
+            section: $section,
+            decorators: "",
+            name: stringify!($name),
+            signature: concat!(
+                "(self", $(", ", stringify!($arg), ": ArrayLike",)+
+                ", *, out: Optional[FloatArray] = None) -> FloatArray"
+            ),
+            doc: concat!($($doc, "\n",)*),
+        },] $($rest)*);
+    };
+    (@row_op scalar $section:literal [$($entries:expr,)*] $name:ident $op:ident { $($rest:tt)* }
+        [$($arg:ident),+] [$(#[doc = $doc:literal])*]
+    ) => {
+        #[pyo3::pymethods]
+        impl PyRobot {
+            $(#[doc = $doc])*
+            #[pyo3(signature = ($($arg),+))]
+            fn $name<'py>(
+                &self,
+                py: Python<'py>,
+                $($arg: &Bound<'py, PyAny>,)+
+            ) -> PyResult<Bound<'py, PyAny>> {
+                guard(|| self.map_row_op::<$crate::algorithm::batch::$op>(py, &[$(($arg, stringify!($arg)),)+], None))
+            }
+        }
+        $crate::python::declare::robot_methods!(@munch $section [$($entries,)* $crate::python::declare::StubEntry {
+            class: "Robot",
+            section: $section,
+            decorators: "",
+            name: stringify!($name),
+            signature: concat!(
+                "(self", $(", ", stringify!($arg), ": ArrayLike",)+ ") -> Any"
+            ),
+            doc: concat!($($doc, "\n",)*),
+        },] $($rest)*);
+    };
+
     // a joint-space operation returning an array, with `out=`
     (@munch $section:literal [$($entries:expr,)*]
         $(#[doc = $doc:literal])*

@@ -4,6 +4,7 @@
 //! `(dof,)` or `(N, dof)` like the other dynamics (through `map_joint_rows`, GIL released).
 
 use super::convert;
+use super::declare::robot_methods;
 use super::errors::{guard, DimensionError, IntoPyResult};
 use super::robot::PyRobot;
 use crate::algorithm::{derivatives, regressor};
@@ -140,10 +141,12 @@ impl PyRobot {
     }
 }
 
-#[pymethods]
-impl PyRobot {
-    /// Analytic derivatives of inverse dynamics `tau = RNEA(q, v, a)` (gravity included):
-    /// `(dtau_dq, dtau_dv, dtau_da)`, each (dof, dof) or (N, dof, dof); `dtau_da = D(q)`.
+robot_methods! {
+    section "derivatives";
+
+    /// Analytic (dtau_dq, dtau_dv, dtau_da) of inverse dynamics (gravity included, as
+    /// Pinocchio's computeRNEADerivatives); each (dof, dof) or (N, dof, dof); dtau_da = D(q).
+    stub "(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]";
     #[pyo3(signature = (q, v, a))]
     fn inverse_dynamics_derivatives<'py>(
         &self,
@@ -152,11 +155,12 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         a: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        guard(|| self.derivatives3(py, [(q, "q"), (v, "v"), (a, "a")], rnea_kernel))
+        self.derivatives3(py, [(q, "q"), (v, "v"), (a, "a")], rnea_kernel)
     }
 
-    /// Analytic derivatives of forward dynamics `qddot = ABA(q, v, tau)`:
-    /// `(dqdd_dq, dqdd_dv, dqdd_dtau)`, each (dof, dof) or (N, dof, dof); `dqdd_dtau = D^-1`.
+    /// Analytic (dqdd_dq, dqdd_dv, dqdd_dtau) of forward dynamics (as Pinocchio's
+    /// computeABADerivatives); each (dof, dof) or (N, dof, dof); dqdd_dtau = D(q)^-1.
+    stub "(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]";
     #[pyo3(signature = (q, v, tau))]
     fn forward_dynamics_derivatives<'py>(
         &self,
@@ -165,51 +169,25 @@ impl PyRobot {
         v: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        guard(|| self.derivatives3(py, [(q, "q"), (v, "v"), (tau, "tau")], aba_kernel))
+        self.derivatives3(py, [(q, "q"), (v, "v"), (tau, "tau")], aba_kernel)
     }
 
-    /// The inertial parameters pi (10 per moving body, joint order): m, m c (3), and the
-    /// rotational inertia about the joint frame's origin as xx, xy, yy, xz, yz, zz.
+    /// (10 dof,) pi: per moving body (joint order) m, m c (3), and the rotational inertia
+    /// about the joint frame's origin in its axes as xx, xy, yy, xz, yz, zz.
+    stub "(self) -> FloatArray";
     fn inertial_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            Ok(regressor::inertial_parameters(&self.model())
-                .into_pyarray(py)
-                .into_any())
-        })
+        Ok(regressor::inertial_parameters(&self.model())
+            .into_pyarray(py)
+            .into_any())
     }
 
-    /// Joint-torque regressor Y(q, v, a) with Y pi = the rigid-body inverse dynamics (gravity
-    /// included; without armature and friction), (dof, 10 dof) or (N, dof, 10 dof).
-    #[pyo3(signature = (q, v, a, *, out=None))]
-    fn regressor<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        a: &Bound<'py, PyAny>,
-        out: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let n = self.model().dof();
-            self.map_joint_rows(
-                py,
-                &[(q, "q"), (v, "v"), (a, "a")],
-                None,
-                &[n, 10 * n],
-                out,
-                |m: &Model, d: &mut Data, ins, out| {
-                    d.ensure_regressor(m.dof())?;
-                    regressor::regressor_unchecked(m, d, ins[0], ins[1], ins[2]);
-                    convert::write_row_major(&d.derivatives.regressor, out);
-                    Ok(())
-                },
-            )
-        })
-    }
+    array fn regressor = batch::Regressor;
 
-    /// Identify the base inertial parameters from samples (rows of q, v, a, tau, each
-    /// (N, dof)) by least squares on the stacked regressor, QR with column pivoting, after
-    /// subtracting the robot's known actuator terms (armature a + friction) from tau.
+    /// Base inertial parameters from samples (rows of (N, dof) q, v, a, tau), the robot's own
+    /// actuator terms (armature, friction: known, not identified) subtracted from tau first, by least
+    /// squares on the stacked regressor (QR with column pivoting; columns with |R_kk| <=
+    /// rank_tolerance |R_00| are dependent).
+    stub "(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, tau: ArrayLike, *, rank_tolerance: float = 1e-8) -> Identification";
     #[pyo3(signature = (q, v, a, tau, *, rank_tolerance=1e-8))]
     fn identify(
         &self,
@@ -220,39 +198,37 @@ impl PyRobot {
         tau: &Bound<'_, PyAny>,
         rank_tolerance: f64,
     ) -> PyResult<PyIdentification> {
-        guard(|| {
-            let model = self.model();
-            let n = model.dof();
-            let rows = [
-                convert::rows(q, "q", n)?,
-                convert::rows(v, "v", n)?,
-                convert::rows(a, "a", n)?,
-                convert::rows(tau, "tau", n)?,
-            ];
-            if let Some(r) = rows.iter().find(|r| r.rows != rows[0].rows) {
-                return Err(DimensionError::new_err(format!(
-                    "q, v, a and tau need the same number of rows (samples): {} and {}",
-                    rows[0].rows, r.rows
-                )));
-            }
-            let m: &Model = &model;
-            let id = py.detach(|| {
-                guard(|| {
-                    regressor::identify(
-                        m,
-                        &rows[0].data,
-                        &rows[1].data,
-                        &rows[2].data,
-                        &rows[3].data,
-                        rank_tolerance,
-                    )
-                    .py()
-                })
-            })?;
-            Ok(PyIdentification {
-                robot: PyRobot::new((*model).clone()),
-                id,
+        let model = self.model();
+        let n = model.dof();
+        let rows = [
+            convert::rows(q, "q", n)?,
+            convert::rows(v, "v", n)?,
+            convert::rows(a, "a", n)?,
+            convert::rows(tau, "tau", n)?,
+        ];
+        if let Some(r) = rows.iter().find(|r| r.rows != rows[0].rows) {
+            return Err(DimensionError::new_err(format!(
+                "q, v, a and tau need the same number of rows (samples): {} and {}",
+                rows[0].rows, r.rows
+            )));
+        }
+        let m: &Model = &model;
+        let id = py.detach(|| {
+            guard(|| {
+                regressor::identify(
+                    m,
+                    &rows[0].data,
+                    &rows[1].data,
+                    &rows[2].data,
+                    &rows[3].data,
+                    rank_tolerance,
+                )
+                .py()
             })
+        })?;
+        Ok(PyIdentification {
+            robot: PyRobot::new((*model).clone()),
+            id,
         })
     }
 }

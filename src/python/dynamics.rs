@@ -6,7 +6,8 @@ use super::convert::{self, Rows};
 use super::declare::robot_methods;
 use super::errors::{guard, DimensionError, IntoPyResult, NonFiniteError};
 use super::robot::{PyRobot, MAX_INPUTS};
-use crate::algorithm::{aba, crba, lagrange, rnea, wrench, Reference};
+use crate::algorithm::batch::{self, RowOp};
+use crate::algorithm::{aba, rnea, wrench, Reference};
 use crate::{Data, Force, Model};
 use nalgebra::Vector3;
 use pyo3::prelude::*;
@@ -311,6 +312,19 @@ impl PyRobot {
         self.map_rows_in(py, model.clone(), rows, item, out, f)
     }
 
+    /// A joint-space operation declared in `algorithm::batch` (`row_ops!`) over the named
+    /// inputs, through [`Self::map_joint_rows_in`] with the operation's kernel and row shape.
+    pub(super) fn map_row_op<'py, Op: batch::RowOp>(
+        &self,
+        py: Python<'py>,
+        named: &[(&Bound<'py, PyAny>, &str)],
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let shape = Op::shape(model.dof());
+        self.map_joint_rows_in(py, &model, named, None, shape.dims(), out, Op::kernel)
+    }
+
     /// Inverse or forward dynamics with optional `f_ext` and frame `wrenches` (see
     /// `inverse_dynamics`).
     #[allow(clippy::too_many_arguments)]
@@ -345,6 +359,18 @@ impl PyRobot {
             Some((f, r)) => (f, Some(r)),
             None => (Vec::new(), None),
         };
+        if !has_f_ext && frame_rows.is_none() {
+            // the plain rows: the kernels of `algorithm::batch` (`rnea_batch`, `aba_batch`)
+            let (named, item) = (inputs.as_slice(), &[n][..]);
+            return match recursion {
+                wrench::Recursion::Inverse => {
+                    self.map_joint_rows_in(py, &model, named, None, item, out, batch::Rnea::kernel)
+                }
+                wrench::Recursion::Forward => {
+                    self.map_joint_rows_in(py, &model, named, None, item, out, batch::Aba::kernel)
+                }
+            };
+        }
         let extra = fe.into_iter().chain(frame_rows);
         let f = move |m: &Model, d: &mut Data, ins: &[&[f64]], out: &mut [f64]| {
             dynamics_row(m, d, ins, has_f_ext, &frames, reference, recursion)?;
@@ -389,15 +415,7 @@ robot_methods! {
         self.dynamics(py, &inputs, f_ext, wrenches, wrench_reference, out, wrench::Recursion::Inverse)
     }
 
-    /// Joint-space mass matrix `D(q) + diag(armature)` by the composite rigid-body algorithm,
-    /// (dof, dof) or (N, dof, dof); symmetric, both triangles filled.
-    array fn mass_matrix(q) -> |n| [n, n];
-    kernel |m, d, ins, out| {
-        d.ensure_square()?;
-        crba::crba_unchecked(m, d, ins[0]);
-        convert::write_row_major(&d.mass_matrix, out);
-        Ok(())
-    }
+    array fn mass_matrix = batch::Crba;
 
     /// Forward dynamics by the articulated-body algorithm:
     /// `qddot = (D + diag(armature))^-1 (tau - C v - g - F(v) + sum_i J_i^T f_ext_i +
@@ -422,61 +440,11 @@ robot_methods! {
         self.dynamics(py, &inputs, f_ext, wrenches, wrench_reference, out, wrench::Recursion::Forward)
     }
 
-    /// Nonlinear effects `C(q, v) v + g(q) + F(v)` (friction included: RNEA with zero
-    /// acceleration), (dof,) or (N, dof).
-    array fn nonlinear_effects(q, v) -> |n| [n];
-    kernel |m, d, ins, out| {
-        rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), None, None);
-        out.copy_from_slice(d.tau.as_slice());
-        Ok(())
-    }
-
-    /// Generalised gravity `g(q) = dV/dq` (the torques that hold the robot still), (dof,) or
-    /// (N, dof).
-    array fn gravity_torques(q) -> |n| [n];
-    kernel |m, d, ins, out| {
-        rnea::rnea_unchecked(m, d, ins[0], None, None, None);
-        out.copy_from_slice(d.tau.as_slice());
-        Ok(())
-    }
-
-    /// The Christoffel-consistent Coriolis matrix `C(q, v)`, `C[k, j] = sum_i c[i, j, k] v[i]`,
-    /// so that `Ddot - 2 C` is skew-symmetric; (dof, dof) or (N, dof, dof).
-    array fn coriolis_matrix(q, v) -> |n| [n, n];
-    kernel |m, d, ins, out| {
-        d.ensure_square()?;
-        lagrange::coriolis_matrix_unchecked(m, d, ins[0], ins[1]);
-        convert::write_row_major(&d.coriolis, out);
-        Ok(())
-    }
-
-    /// Christoffel symbols of the first kind, `c[i, j, k] = c_ijk =
-    /// 1/2 (dD[k, j]/dq_i + dD[k, i]/dq_j - dD[i, j]/dq_k)` (0-based, the notes' index order),
-    /// from the analytic derivative of the CRBA (no differencing); (dof, dof, dof) or
-    /// (N, dof, dof, dof).
-    array fn christoffel(q) -> |n| [n, n, n];
-    kernel |m, d, ins, out| {
-        lagrange::christoffel(m, d, ins[0])?;
-        out.copy_from_slice(&d.christoffel);
-        Ok(())
-    }
-
-    /// Kinetic energy `1/2 v^T (D(q) + diag(armature)) v` (the rotors included, as
-    /// `mass_matrix`), J: a float, or (N,) for batches.
-    scalar fn kinetic_energy(q, v);
-    kernel |m, d, ins| lagrange::kinetic_energy_unchecked(m, d, ins[0], ins[1]);
-
-    /// Potential energy `V(q) = -sum_i m_i g . c_i` (world centres of mass; zero at z = 0 for
-    /// the default gravity), J: a float, or (N,) for batches.
-    scalar fn potential_energy(q);
-    kernel |m, d, ins| lagrange::potential_energy(m, d, ins[0])?;
-
-    /// Centre of mass of the moving links in the world frame, m: (3,) or (N, 3). Links welded
-    /// to the world are not included. Raises NumericalError for a robot without mass.
-    array fn center_of_mass(q) -> |_n| [3];
-    kernel |m, d, ins, out| {
-        let c = lagrange::center_of_mass(m, d, ins[0])?;
-        out.copy_from_slice(c.as_slice());
-        Ok(())
-    }
+    array fn nonlinear_effects = batch::NonlinearEffects;
+    array fn gravity_torques = batch::GravityTorques;
+    array fn coriolis_matrix = batch::CoriolisMatrix;
+    array fn christoffel = batch::Christoffel;
+    scalar fn kinetic_energy = batch::KineticEnergy;
+    scalar fn potential_energy = batch::PotentialEnergy;
+    array fn center_of_mass = batch::CenterOfMass;
 }

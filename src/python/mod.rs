@@ -46,6 +46,7 @@ fn __stub_entries__() -> PyResult<
     guard(|| {
         let all = [
             dynamics::STUBS,
+            derivatives::STUBS,
             jacobian::STUBS,
             singularity::STUBS,
             ik::STUBS,
