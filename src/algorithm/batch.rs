@@ -201,12 +201,18 @@ pub fn run<Op: RowOp>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Resu
         *slot = (x, n);
     }
     let out_len = Op::shape(n).len();
-    for_each_row(model, &bufs[..inputs.len()], out, out_len, |m, d, ins, o| {
-        for (x, what) in ins.iter().zip(Op::INPUTS) {
-            m.check_q(what, x)?;
-        }
-        Op::kernel(m, d, ins, o)
-    })
+    for_each_row(
+        model,
+        &bufs[..inputs.len()],
+        out,
+        out_len,
+        |m, d, ins, o| {
+            for (x, what) in ins.iter().zip(Op::INPUTS) {
+                m.check_q(what, x)?;
+            }
+            Op::kernel(m, d, ins, o)
+        },
+    )
 }
 
 /// Declare joint-space operations once: each gives a [`RowOp`] type, the public Rust batch
