@@ -259,14 +259,17 @@ robot_methods! {
     /// doc
     stub "(self) -> int";
     fn c(&self) -> PyResult<usize> { Ok(1) }
+    array fn d = batch::Crba;
+    scalar fn e = batch::KineticEnergy;
 }
 "##;
-    assert_eq!(declared(src), 3);
+    assert_eq!(declared(src), 5);
     let declare = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("src/python/declare.rs"),
     )
     .expect("declare.rs");
-    // the macro's three arms each generate a method; all three bodies are one `guard` call
-    assert_eq!(entry_points(&declare).len(), 3);
+    // the macro's five method arms (array / scalar with an inline kernel or a `batch::` row
+    // operation, stub) each generate a method; all five bodies are one `guard` call
+    assert_eq!(entry_points(&declare).len(), 5);
     assert!(unguarded(&declare).is_empty());
 }
