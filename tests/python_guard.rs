@@ -155,8 +155,9 @@ fn entry_points(src: &str) -> Vec<(String, usize, usize)> {
 }
 
 /// Methods declared in `robot_methods! { ... }` blocks (each `array fn`, `scalar fn` or
-/// `stub "...";` declaration): guarded by construction, since every arm of the macro wraps the
-/// body in `guard` (checked as entry points of src/python/declare.rs).
+/// `stub "...";` declaration) and properties declared in `getters! { ... }` blocks: guarded by
+/// construction, since every arm of the macros wraps the body in `guard` (checked as entry
+/// points of src/python/declare.rs).
 fn declared(src: &str) -> usize {
     let m = mask(src);
     let mut n = 0;
@@ -168,6 +169,16 @@ fn declared(src: &str) -> usize {
         n += body.matches("array fn ").count() + body.matches("scalar fn ").count();
         // `stub "...";`: the string is blanked by `mask`, the keyword is not
         n += body.split_whitespace().filter(|w| *w == "stub").count();
+        k = end;
+    }
+    // `getters! { ...; name: T as "py type" = |s| value; ... }`: one property per `= |`
+    let mut k = 0;
+    while let Some(a) = find(&m, b"getters! {", k) {
+        let open = a + "getters! ".len();
+        let end = close(&m, open);
+        n += String::from_utf8_lossy(&m[open..end])
+            .matches("= |")
+            .count();
         k = end;
     }
     n
@@ -262,14 +273,21 @@ robot_methods! {
     array fn d = batch::Crba;
     scalar fn e = batch::KineticEnergy;
 }
+getters! {
+    const S; class P as "P"; section "x:P";
+    /// doc: = | in a comment does not count
+    f: bool as "bool" = |s| s.f;
+    g<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| convert::array(py, &[1], vec![s.g]);
+}
 "##;
-    assert_eq!(declared(src), 5);
+    assert_eq!(declared(src), 7);
     let declare = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("src/python/declare.rs"),
     )
     .expect("declare.rs");
-    // the macro's five method arms (array / scalar with an inline kernel or a `batch::` row
-    // operation, stub) each generate a method; all five bodies are one `guard` call
-    assert_eq!(entry_points(&declare).len(), 5);
+    // `robot_methods!`'s five method arms (array / scalar with an inline kernel or a `batch::`
+    // row operation, stub) and `getters!`'s two each generate a method; all seven bodies are one
+    // `guard` call
+    assert_eq!(entry_points(&declare).len(), 7);
     assert!(unguarded(&declare).is_empty());
 }

@@ -68,6 +68,36 @@ class DHLink:
     ``inertia`` is about the centre of mass in link-frame axes: (3, 3), or (6,)
     ``[ixx, iyy, izz, ixy, ixz, iyz]``, or (3,) diagonal. ``com`` is in link frame i.
     """
+    # BEGIN GENERATED robot:DHLink: from src/python/robot.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def a(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def d(self) -> float: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def joint(self) -> str: ...
+    @property
+    def limits(self) -> Optional[tuple[float, float]]: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def name(self) -> Optional[str]: ...
+    @property
+    def motor_inertia(self) -> float:
+        """Rotor inertia Jm, motor side (the Robotics Toolbox's Jm), kg m^2."""
+    @property
+    def gear_ratio(self) -> float:
+        """Gear ratio G (the Toolbox's G; may be negative)."""
+    @property
+    def viscous_friction(self) -> float:
+        """Viscous friction B, motor side, N m s/rad."""
+    @property
+    def coulomb_friction(self) -> tuple[float, float]:
+        """Coulomb friction (Tc+, Tc-), motor side, N m (a number c was stored as (c, -c))."""
+    # END GENERATED robot:DHLink
 
     def __new__(
         cls,
@@ -89,37 +119,9 @@ class DHLink:
         coulomb_friction: Union[float, tuple[float, float], None] = None,
     ) -> DHLink: ...
     @property
-    def motor_inertia(self) -> float:
-        """Rotor inertia Jm, motor side (the Robotics Toolbox's Jm), kg m^2."""
-    @property
-    def gear_ratio(self) -> float:
-        """Gear ratio G (the Toolbox's G; may be negative)."""
-    @property
-    def viscous_friction(self) -> float:
-        """Viscous friction B, motor side, N m s/rad."""
-    @property
-    def coulomb_friction(self) -> tuple[float, float]:
-        """Coulomb friction (Tc+, Tc-), motor side, N m (a number c was stored as (c, -c))."""
-    @property
-    def a(self) -> float: ...
-    @property
-    def alpha(self) -> float: ...
-    @property
-    def d(self) -> float: ...
-    @property
-    def theta(self) -> float: ...
-    @property
-    def joint(self) -> str: ...
-    @property
-    def limits(self) -> Optional[tuple[float, float]]: ...
-    @property
-    def mass(self) -> float: ...
-    @property
     def com(self) -> FloatArray: ...
     @property
     def inertia(self) -> FloatArray: ...
-    @property
-    def name(self) -> Optional[str]: ...
     @staticmethod
     def from_toolbox(
         a: float = 0.0,
@@ -147,6 +149,25 @@ class DHLink:
 class SingularityReport:
     """The singularity report of one configuration (``Robot.singularity``). Sizes: ``rows``
     selected task rows, ``k = min(rows, dof)``."""
+    # BEGIN GENERATED jacobian:SingularityReport: from src/python/jacobian.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def lost_descriptions(self) -> list[str]:
+        """Plain words per lost direction, e.g. "translation along [0.00, 0.71, 0.71]"."""
+    @property
+    def kind(self) -> str:
+        """"wrist", "elbow", "shoulder" (6-joint arms on all rows, from the causes),
+        "translational", "rotational", "mixed" (otherwise), or "none" when not singular."""
+    @property
+    def kinds(self) -> list[str]:
+        """Every kind that applies, primary first (empty when not singular)."""
+    @property
+    def notes(self) -> list[str]:
+        """Plain-words explanations of a wrist / elbow / shoulder kind (aligned axes, the
+        direction the wrist centre cannot move)."""
+    @property
+    def rows(self) -> list[int]:
+        """The selected task rows (0-2 linear, 3-5 angular)."""
+    # END GENERATED jacobian:SingularityReport
     @property
     def singular_values(self) -> FloatArray:
         """(k,) singular values of the selected rows of the world Jacobian, descending."""
@@ -170,25 +191,8 @@ class SingularityReport:
         """(rows, generic_rank - rank) unit task directions the singularity removes (produced at
         generic nearby configurations, not here)."""
     @property
-    def lost_descriptions(self) -> list[str]:
-        """Plain words per lost direction, e.g. "translation along [0.00, 0.71, 0.71]"."""
-    @property
     def self_motions(self) -> FloatArray:
         """(dof, dof - rank) orthonormal joint velocities that do not move the frame."""
-    @property
-    def kind(self) -> str:
-        """"wrist", "elbow", "shoulder" (6-joint arms on all rows, from the causes),
-        "translational", "rotational", "mixed" (otherwise), or "none" when not singular."""
-    @property
-    def kinds(self) -> list[str]:
-        """Every kind that applies, primary first."""
-    @property
-    def notes(self) -> list[str]:
-        """Plain-words explanations of a wrist / elbow / shoulder kind (aligned axes, the
-        direction the wrist centre cannot move)."""
-    @property
-    def rows(self) -> list[int]:
-        """The selected task rows (0-2 linear, 3-5 angular)."""
     @property
     def jacobian(self) -> FloatArray:
         """(rows, dof) the analysed rows of the world Jacobian."""
@@ -223,16 +227,18 @@ class SingularityReport:
 class SingularityCause:
     """A geometric cause: a minimal set of joints whose Jacobian columns are dependent here and
     the relation of their axes. ``str()`` counts joints from 1."""
+    # BEGIN GENERATED singularity:SingularityCause: from src/python/singularity.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def relation(self) -> str:
+        """"collinear", "parallel", "coplanar", "concurrent", "point_on_axis", "point_in_plane"
+        or "dependent"."""
+    # END GENERATED singularity:SingularityCause
     @property
     def joints(self) -> tuple[int, ...]:
         """The joints of the dependent set, 0-based, increasing."""
     @property
     def joint_names(self) -> list[str]:
         """Their names."""
-    @property
-    def relation(self) -> str:
-        """"collinear", "parallel", "coplanar", "concurrent", "point_on_axis",
-        "point_in_plane" or "dependent"."""
     @property
     def point_joints(self) -> tuple[int, ...]:
         """Point relations: the joints whose axes meet in the point (empty: the frame origin)."""
@@ -600,6 +606,17 @@ class IkResult:
 @final
 class Identification:
     """Result of ``Robot.identify``."""
+    # BEGIN GENERATED derivatives:Identification: from src/python/derivatives.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def residual(self) -> float:
+        """Root mean square of Y_b beta - tau over all samples and joints (N m)."""
+    @property
+    def condition_number(self) -> float:
+        """Condition number of the stacked Y_b."""
+    @property
+    def samples(self) -> int:
+        """Number of samples used."""
+    # END GENERATED derivatives:Identification
     @property
     def base_parameters(self) -> FloatArray:
         """(r,) estimated base parameters beta = E pi."""
@@ -612,15 +629,6 @@ class Identification:
     @property
     def parameters(self) -> FloatArray:
         """(10 dof,) pi reproducing the identified torques (beta at base_indices, zero elsewhere)."""
-    @property
-    def residual(self) -> float:
-        """Root mean square of Y_b beta - tau over all samples and joints (N m)."""
-    @property
-    def condition_number(self) -> float:
-        """Condition number of the stacked Y_b."""
-    @property
-    def samples(self) -> int:
-        """Number of samples used."""
     def predict(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Y_b(q, v, a) beta + the robot's actuator terms (armature a + friction): (dof,) or (N, dof)."""
 
@@ -699,6 +707,29 @@ class PlanarElbow:
     ``"direct"`` (relative angles), ``"remote"`` (absolute angles, link 2 driven from the base) or
     ``"parallelogram"`` (five-bar linkage, absolute angles of the two driven links). ``m``, ``l``,
     ``lc``, ``I`` have 2 entries (4 for the parallelogram); all None gives the default arm."""
+    # BEGIN GENERATED lagrangian/planar_elbow:PlanarElbow: from src/python/lagrangian/planar_elbow.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def drive(self) -> str:
+        """The drive: ``"direct"``, ``"remote"`` or ``"parallelogram"``."""
+    @property
+    def dof(self) -> int:
+        """Number of coordinates (2)."""
+    @property
+    def m(self) -> list[float]:
+        """Link masses (kg)."""
+    @property
+    def l(self) -> list[float]:
+        """Link lengths (m)."""
+    @property
+    def lc(self) -> list[float]:
+        """Centre-of-mass distances from each link's proximal joint (m)."""
+    @property
+    def g(self) -> float:
+        """Gravity magnitude (m/s^2, along -y)."""
+    @property
+    def decoupling_condition(self) -> Optional[float]:
+        """Parallelogram: m3 l2 lc3 - m4 l1 lc4 (kg m^2, zero = decoupled); else None."""
+    # END GENERATED lagrangian/planar_elbow:PlanarElbow
     def __new__(
         cls,
         drive: str,
@@ -709,22 +740,7 @@ class PlanarElbow:
         g: float = 9.81,
     ) -> PlanarElbow: ...
     @property
-    def drive(self) -> str: ...
-    @property
-    def dof(self) -> int: ...
-    @property
-    def m(self) -> list[float]: ...
-    @property
-    def l(self) -> list[float]: ...
-    @property
-    def lc(self) -> list[float]: ...
-    @property
     def I(self) -> list[float]: ...
-    @property
-    def g(self) -> float: ...
-    @property
-    def decoupling_condition(self) -> Optional[float]:
-        """Parallelogram: m3 l2 lc3 - m4 l1 lc4 (kg m^2, zero = decoupled); else None."""
     def balancing_parameters(self) -> dict[str, float]:
         """Parallelogram: single parameter values that make the condition hold."""
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
@@ -757,47 +773,73 @@ class PlanarElbow:
 @final
 class Coupling:
     """Result of a coupling analysis (indices 0-based; str() gives a summary)."""
+    # BEGIN GENERATED lagrangian/coupling:Coupling: from src/python/lagrangian/coupling.rs by `python tests/python/test_stubs.py --write`
     @property
-    def has_coriolis(self) -> bool: ...
+    def has_coriolis(self) -> bool:
+        """Some equation has a Coriolis term c_ijk qd_i qd_j with i != j."""
     @property
-    def has_centrifugal(self) -> bool: ...
+    def has_centrifugal(self) -> bool:
+        """Some equation has a centrifugal term c_iik qd_i^2."""
     @property
-    def inertia_diagonal(self) -> bool: ...
+    def inertia_diagonal(self) -> bool:
+        """D(q) is diagonal at every sample."""
     @property
-    def inertia_constant(self) -> bool: ...
+    def inertia_constant(self) -> bool:
+        """D does not depend on q."""
     @property
-    def gravity_coupled(self) -> bool: ...
+    def gravity_coupled(self) -> bool:
+        """Some phi_k depends on another joint's coordinate."""
     @property
     def decoupled(self) -> bool:
         """Each equation involves only its own joint."""
     @property
-    def nonzero_christoffel(self) -> list[tuple[int, int, int]]: ...
+    def nonzero_christoffel(self) -> list[tuple[int, int, int]]:
+        """(i, j, k) of every c_ijk that is not identically zero."""
     @property
-    def tol(self) -> float: ...
+    def tol(self) -> float:
+        """The relative tolerance used."""
     @property
-    def samples(self) -> int: ...
+    def samples(self) -> int:
+        """Number of sampled configurations."""
     @property
     def decoupling_condition(self) -> Optional[float]:
-        """Parallelogram: m3 l2 lc3 - m4 l1 lc4; else None."""
+        """Parallelogram only: m3 l2 lc3 - m4 l1 lc4 (kg m^2); None otherwise."""
+    @property
+    def coriolis_in_equation(self) -> list[bool]:
+        """Per equation k: a Coriolis term is present."""
+    @property
+    def centrifugal_in_equation(self) -> list[bool]:
+        """Per equation k: a centrifugal term is present."""
+    @property
+    def inertia_coupling(self) -> list[tuple[int, int]]:
+        """(k, j), k < j, of off-diagonal inertia entries that are not identically zero."""
+    @property
+    def gravity_coupling(self) -> list[tuple[int, int]]:
+        """(k, j), k != j, where phi_k depends on q_j."""
+    @property
+    def dof(self) -> int:
+        """Number of coordinates."""
+    # END GENERATED lagrangian/coupling:Coupling
     @property
     def balancing(self) -> dict[str, float]: ...
     @property
-    def coriolis_in_equation(self) -> list[bool]: ...
-    @property
-    def centrifugal_in_equation(self) -> list[bool]: ...
-    @property
-    def inertia_coupling(self) -> list[tuple[int, int]]: ...
-    @property
-    def gravity_coupling(self) -> list[tuple[int, int]]: ...
-    @property
     def max_abs_christoffel(self) -> FloatArray: ...
-    @property
-    def dof(self) -> int: ...
     def to_dict(self) -> dict[str, Any]: ...
 
 @final
 class JointTrajectory:
     """Cubic or quintic joint-space polynomial from t0 to tf (holds its end values outside)."""
+    # BEGIN GENERATED lagrangian/trajectory:JointTrajectory: from src/python/lagrangian/trajectory.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def t0(self) -> float:
+        """Start time."""
+    @property
+    def tf(self) -> float:
+        """End time."""
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    # END GENERATED lagrangian/trajectory:JointTrajectory
     @staticmethod
     def cubic(
         q0: ArrayLike, q1: ArrayLike, t0: float, tf: float, v0: Optional[ArrayLike] = None, v1: Optional[ArrayLike] = None
@@ -816,18 +858,23 @@ class JointTrajectory:
     def evaluate(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """(q, qd, qdd): (n,) each for scalar t, (N, n) for N times."""
     @property
-    def t0(self) -> float: ...
-    @property
-    def tf(self) -> float: ...
-    @property
-    def dof(self) -> int: ...
-    @property
     def coefficients(self) -> FloatArray:
         """(n, 6), in s = t - t0, lowest degree first."""
 
 @final
 class SimulationResult:
     """t (S,), q, v, tau (S, n), energy K + V (S,)."""
+    # BEGIN GENERATED lagrangian/simulation_result:SimulationResult: from src/python/lagrangian/simulation_result.rs by `python tests/python/test_stubs.py --write`
+    @property
+    def evaluations(self) -> int:
+        """Forward-dynamics evaluations."""
+    @property
+    def rejected(self) -> int:
+        """Rejected steps (adaptive method)."""
+    @property
+    def method(self) -> str:
+        """``"rk4"`` or ``"dopri5"``."""
+    # END GENERATED lagrangian/simulation_result:SimulationResult
     @property
     def t(self) -> FloatArray: ...
     @property
@@ -838,12 +885,6 @@ class SimulationResult:
     def tau(self) -> FloatArray: ...
     @property
     def energy(self) -> FloatArray: ...
-    @property
-    def evaluations(self) -> int: ...
-    @property
-    def rejected(self) -> int: ...
-    @property
-    def method(self) -> str: ...
     def __len__(self) -> int: ...
 
 def simulate(

@@ -262,3 +262,80 @@ macro_rules! robot_methods {
 }
 
 pub(super) use robot_methods;
+
+/// Declare read-only properties of a class once: each entry gives the `#[getter]` (its body in
+/// `guard`) and its `.pyi` entry (`@property`, the Python type, the docstring) in the class's
+/// generated section `"file:Class"`. Produces one `#[pymethods]` block per property and
+/// `const $stubs: &[StubEntry]` (listed in `python::__stub_entries__`).
+///
+/// ```ignore
+/// getters! {
+///     const STUBS_COUPLING; class PyCoupling as "Coupling"; section "lagrangian/coupling:Coupling";
+///     /// Each equation involves only its own joint.
+///     decoupled: bool as "bool" = |s| s.c.decoupled;
+///     /// max over samples |c_ijk|, shape (n, n, n).
+///     max_abs_christoffel<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| convert::array(py, ...);
+/// }
+/// ```
+///
+/// The first form returns the value (`Ok(value)` is added); the second, with the GIL token,
+/// returns a `PyResult` itself.
+macro_rules! getters {
+    (const $stubs:ident; class $cls:ident as $pycls:literal; section $section:literal; $($rest:tt)*) => {
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [] $($rest)*);
+    };
+    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]) => {
+        /// This class's generated entries of the `.pyi` (see `python::declare`).
+        pub(crate) const $stubs: &[$crate::python::declare::StubEntry] = &[$($entries,)*];
+    };
+    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        $name:ident: $t:ty as $pyt:literal = |$s:ident| $e:expr;
+        $($rest:tt)*
+    ) => {
+        #[pyo3::pymethods]
+        impl $cls {
+            $(#[doc = $doc])*
+            #[getter]
+            fn $name(&self) -> PyResult<$t> {
+                guard(|| {
+                    let $s = self;
+                    Ok($e)
+                })
+            }
+        }
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
+            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),] $($rest)*);
+    };
+    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        $name:ident<$lt:lifetime>($py:ident): $t:ty as $pyt:literal = |$s:ident| $e:expr;
+        $($rest:tt)*
+    ) => {
+        #[pyo3::pymethods]
+        impl $cls {
+            $(#[doc = $doc])*
+            #[getter]
+            fn $name<$lt>(&self, $py: Python<$lt>) -> PyResult<$t> {
+                guard(|| {
+                    let $s = self;
+                    $e
+                })
+            }
+        }
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
+            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),] $($rest)*);
+    };
+    (@entry $pycls:literal $section:literal $name:ident $pyt:literal $($doc:literal)*) => {
+        $crate::python::declare::StubEntry {
+            class: $pycls,
+            section: $section,
+            decorators: "@property\n",
+            name: stringify!($name),
+            signature: concat!("(self) -> ", $pyt),
+            doc: concat!($($doc, "\n",)*),
+        }
+    };
+}
+
+pub(super) use getters;

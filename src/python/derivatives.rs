@@ -4,7 +4,7 @@
 //! `(dof,)` or `(N, dof)` like the other dynamics (through `map_joint_rows`, GIL released).
 
 use super::convert;
-use super::declare::robot_methods;
+use super::declare::{getters, robot_methods};
 use super::errors::{guard, DimensionError, IntoPyResult};
 use super::robot::PyRobot;
 use crate::algorithm::{derivatives, regressor};
@@ -242,6 +242,21 @@ pub struct PyIdentification {
     id: regressor::Identification,
 }
 
+getters! {
+    const STUBS_IDENTIFICATION;
+    class PyIdentification as "Identification";
+    section "derivatives:Identification";
+
+    /// Root mean square of Y_b beta - tau over all samples and joints (N m).
+    residual: f64 as "float" = |s| s.id.residual;
+
+    /// Condition number of the stacked Y_b.
+    condition_number: f64 as "float" = |s| s.id.condition_number;
+
+    /// Number of samples used.
+    samples: usize as "int" = |s| s.id.samples;
+}
+
 #[pymethods]
 impl PyIdentification {
     /// (r,) the estimated base parameters beta = E pi.
@@ -267,24 +282,6 @@ impl PyIdentification {
     #[getter]
     fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| Ok(PyArray1::from_vec(py, self.id.parameters())))
-    }
-
-    /// Root mean square of Y_b beta - tau over all samples and joints (N m).
-    #[getter]
-    fn residual(&self) -> PyResult<f64> {
-        guard(|| Ok(self.id.residual))
-    }
-
-    /// Condition number of the stacked Y_b.
-    #[getter]
-    fn condition_number(&self) -> PyResult<f64> {
-        guard(|| Ok(self.id.condition_number))
-    }
-
-    /// Number of samples used.
-    #[getter]
-    fn samples(&self) -> PyResult<usize> {
-        guard(|| Ok(self.id.samples))
     }
 
     /// Predicted torques Y_b(q, v, a) beta + the actuator terms, (dof,) or (N, dof).

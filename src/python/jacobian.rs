@@ -4,7 +4,7 @@
 
 use super::args::Int;
 use super::convert;
-use super::declare::robot_methods;
+use super::declare::{getters, robot_methods};
 use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
 use crate::algorithm::jacobian::{
@@ -80,6 +80,29 @@ pub struct PySingularityReport {
     characteristic_length: f64,
 }
 
+getters! {
+    const STUBS_SINGULARITY_REPORT;
+    class PySingularityReport as "SingularityReport";
+    section "jacobian:SingularityReport";
+
+    /// Plain words per lost direction, e.g. "translation along [0.00, 0.71, 0.71]".
+    lost_descriptions: Vec<String> as "list[str]" = |s| s.report.lost_descriptions.clone();
+
+    /// "wrist", "elbow", "shoulder" (6-joint arms on all rows, from the causes),
+    /// "translational", "rotational", "mixed" (otherwise), or "none" when not singular.
+    kind: &'static str as "str" = |s| s.report.kind.as_str();
+
+    /// Every kind that applies, primary first (empty when not singular).
+    kinds: Vec<&'static str> as "list[str]" = |s| s.report.kinds.iter().map(|k| k.as_str()).collect();
+
+    /// Plain-words explanations of a wrist / elbow / shoulder kind (aligned axes, the
+    /// direction the wrist centre cannot move).
+    notes: Vec<String> as "list[str]" = |s| s.report.note_strings();
+
+    /// The selected task rows (0-2 linear, 3-5 angular).
+    rows: Vec<usize> as "list[int]" = |s| s.report.rows.clone();
+}
+
 #[pymethods]
 impl PySingularityReport {
     /// Singular values of the selected Jacobian rows, descending, shape (min(rows, dof),).
@@ -95,35 +118,10 @@ impl PySingularityReport {
     fn lost_directions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::dmatrix(py, &self.report.lost_directions))
     }
-    /// Plain-words description of each lost direction.
-    #[getter]
-    fn lost_descriptions(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.report.lost_descriptions.clone()))
-    }
     /// Orthonormal joint velocities that do not move the frame, shape (dof, m).
     #[getter]
     fn self_motions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::dmatrix(py, &self.report.self_motions))
-    }
-    /// "wrist", "elbow", "shoulder", "translational", "rotational", "mixed" or "none".
-    #[getter]
-    fn kind(&self) -> PyResult<&'static str> {
-        guard(|| Ok(self.report.kind.as_str()))
-    }
-    /// Every kind that applies, primary first (empty when not singular).
-    #[getter]
-    fn kinds(&self) -> PyResult<Vec<&'static str>> {
-        guard(|| Ok(self.report.kinds.iter().map(|k| k.as_str()).collect()))
-    }
-    /// Plain-words explanations of a wrist / elbow / shoulder kind.
-    #[getter]
-    fn notes(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.report.note_strings()))
-    }
-    /// The selected task rows (0-2 linear, 3-5 angular).
-    #[getter]
-    fn rows(&self) -> PyResult<Vec<usize>> {
-        guard(|| Ok(self.report.rows.clone()))
     }
     /// The selected rows of the world Jacobian, shape (rows, dof).
     #[getter]

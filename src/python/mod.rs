@@ -53,6 +53,14 @@ fn __stub_entries__() -> PyResult<
             export::STUBS,
             interop::STUBS,
             robot::STUBS,
+            robot::STUBS_DHLINK,
+            derivatives::STUBS_IDENTIFICATION,
+            jacobian::STUBS_SINGULARITY_REPORT,
+            singularity::STUBS_SINGULARITY_CAUSE,
+            lagrangian::STUBS_COUPLING,
+            lagrangian::STUBS_PLANAR_ELBOW,
+            lagrangian::STUBS_SIMULATION_RESULT,
+            lagrangian::STUBS_JOINT_TRAJECTORY,
         ];
         Ok(all
             .iter()

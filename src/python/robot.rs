@@ -2,7 +2,7 @@
 //! shared machinery (`map_rows`) every algorithm binding uses for single and batched calls.
 
 use super::convert::{self, Rows};
-use super::declare::robot_methods;
+use super::declare::{getters, robot_methods};
 use super::errors::{guard, DimensionError, IntoPyResult, InvalidParameterError};
 use crate::algorithm::{batch, kinematics};
 use crate::model::dh::{DhConvention, DhLink, DhTable};
@@ -318,6 +318,40 @@ pub struct PyDHLink {
     pub link: DhLink,
 }
 
+getters! {
+    const STUBS_DHLINK;
+    class PyDHLink as "DHLink";
+    section "robot:DHLink";
+
+    a: f64 as "float" = |s| s.link.a;
+
+    alpha: f64 as "float" = |s| s.link.alpha;
+
+    d: f64 as "float" = |s| s.link.d;
+
+    theta: f64 as "float" = |s| s.link.theta;
+
+    joint: &'static str as "str" = |s| s.link.joint.as_str();
+
+    limits: Option<(f64, f64)> as "Optional[tuple[float, float]]" = |s| s.link.limits;
+
+    mass: f64 as "float" = |s| s.link.mass;
+
+    name: Option<String> as "Optional[str]" = |s| s.link.name.clone();
+
+    /// Rotor inertia Jm, motor side (the Robotics Toolbox's Jm), kg m^2.
+    motor_inertia: f64 as "float" = |s| s.link.motor_inertia;
+
+    /// Gear ratio G (the Toolbox's G; may be negative).
+    gear_ratio: f64 as "float" = |s| s.link.gear_ratio;
+
+    /// Viscous friction B, motor side, N m s/rad.
+    viscous_friction: f64 as "float" = |s| s.link.viscous_friction;
+
+    /// Coulomb friction (Tc+, Tc-), motor side, N m (a number c was stored as (c, -c)).
+    coulomb_friction: (f64, f64) as "tuple[float, float]" = |s| (s.link.coulomb_friction[0], s.link.coulomb_friction[1]);
+}
+
 #[pymethods]
 impl PyDHLink {
     #[new]
@@ -389,34 +423,6 @@ impl PyDHLink {
     }
 
     #[getter]
-    fn a(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.a))
-    }
-    #[getter]
-    fn alpha(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.alpha))
-    }
-    #[getter]
-    fn d(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.d))
-    }
-    #[getter]
-    fn theta(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.theta))
-    }
-    #[getter]
-    fn joint(&self) -> PyResult<&'static str> {
-        guard(|| Ok(self.link.joint.as_str()))
-    }
-    #[getter]
-    fn limits(&self) -> PyResult<Option<(f64, f64)>> {
-        guard(|| Ok(self.link.limits))
-    }
-    #[getter]
-    fn mass(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.mass))
-    }
-    #[getter]
     fn com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::array(py, &[3], self.link.com.as_slice().to_vec()))
     }
@@ -428,30 +434,6 @@ impl PyDHLink {
                 &nalgebra::DMatrix::from_iterator(3, 3, self.link.inertia.iter().copied()),
             )
         })
-    }
-    #[getter]
-    fn name(&self) -> PyResult<Option<String>> {
-        guard(|| Ok(self.link.name.clone()))
-    }
-    /// Motor (rotor) inertia Jm, motor side, kg m^2.
-    #[getter]
-    fn motor_inertia(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.motor_inertia))
-    }
-    /// Gear ratio G (motor turns per joint turn).
-    #[getter]
-    fn gear_ratio(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.gear_ratio))
-    }
-    /// Viscous friction B, motor side, N m s/rad.
-    #[getter]
-    fn viscous_friction(&self) -> PyResult<f64> {
-        guard(|| Ok(self.link.viscous_friction))
-    }
-    /// Coulomb friction (Tc+, Tc-), motor side, N m.
-    #[getter]
-    fn coulomb_friction(&self) -> PyResult<(f64, f64)> {
-        guard(|| Ok((self.link.coulomb_friction[0], self.link.coulomb_friction[1])))
     }
 
     fn __repr__(&self) -> PyResult<String> {

@@ -3,7 +3,7 @@
 //! class itself, `manipulability` and the search live in `jacobian.rs`.
 
 use super::convert;
-use super::declare::robot_methods;
+use super::declare::{getters, robot_methods};
 use super::errors::{guard, IntoPyResult};
 use super::jacobian::PySingularityReport;
 use super::robot::PyRobot;
@@ -16,6 +16,16 @@ use pyo3::types::PyTuple;
 pub struct PySingularityCause {
     cause: Cause,
     joint_names: Vec<String>,
+}
+
+getters! {
+    const STUBS_SINGULARITY_CAUSE;
+    class PySingularityCause as "SingularityCause";
+    section "singularity:SingularityCause";
+
+    /// "collinear", "parallel", "coplanar", "concurrent", "point_on_axis", "point_in_plane"
+    /// or "dependent".
+    relation: &'static str as "str" = |s| s.cause.relation.as_str();
 }
 
 #[pymethods]
@@ -36,12 +46,6 @@ impl PySingularityCause {
                 .map(|&j| self.joint_names.get(j).cloned().unwrap_or_default())
                 .collect())
         })
-    }
-    /// "collinear", "parallel", "coplanar", "concurrent", "point_on_axis", "point_in_plane"
-    /// or "dependent".
-    #[getter]
-    fn relation(&self) -> PyResult<&'static str> {
-        guard(|| Ok(self.cause.relation.as_str()))
     }
     /// For point relations: the joints whose axes meet in the point (empty: the frame origin).
     #[getter]

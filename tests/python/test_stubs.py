@@ -52,7 +52,9 @@ STUB = os.path.join(ROOT, "python", "denavit", "_core.pyi")
 
 
 def _begin(section: str) -> str:
-    return f"    # BEGIN GENERATED {section}: from src/python/{section}.rs by `python tests/python/test_stubs.py --write`\n"
+    # a section is a binding file (`dynamics`), or `file:Class` for another class's properties
+    file = section.split(":")[0]
+    return f"    # BEGIN GENERATED {section}: from src/python/{file}.rs by `python tests/python/test_stubs.py --write`\n"
 
 
 def _end(section: str) -> str:
@@ -65,7 +67,7 @@ def render_sections() -> dict[str, str]:
 
     sections: dict[str, list[str]] = {}
     for cls, section, decorators, name, signature, doc in _core.__stub_entries__():
-        assert cls == "Robot", cls
+        assert section.split(":")[1:] in ([], [cls]), (cls, section)
         text = "".join(f"    {d}\n" for d in decorators.splitlines())
         lines = [l[1:] if l.startswith(" ") else l for l in doc.splitlines()]
         while lines and not lines[-1].strip():
@@ -101,10 +103,10 @@ def test_generated_methods_are_declared_once():
     from denavit import _core
 
     stub = open(STUB).read()
-    robot = stub[stub.index("class Robot"):]
-    robot = robot[: re.search(r"\n(@final\n)?class ", robot).start()] if re.search(r"\n(@final\n)?class ", robot) else robot
-    for _, _, _, name, _, _ in _core.__stub_entries__():
-        assert len(re.findall(rf"\n    def {name}\(", robot)) == 1, name
+    for cls, _, _, name, _, _ in _core.__stub_entries__():
+        body = stub[stub.index(f"\nclass {cls}:") + 1:]
+        body = body[: re.search(r"\n(@final\n)?class ", body).start()] if re.search(r"\n(@final\n)?class ", body) else body
+        assert len(re.findall(rf"\n    def {name}\(", body)) == 1, (cls, name)
 
 
 def test_builtin_robots_come_from_one_table():

@@ -2,6 +2,7 @@
 
 use super::super::args::Int;
 use super::super::convert;
+use super::super::declare::getters;
 use super::super::errors::{guard, IntoPyResult};
 use super::super::robot::PyRobot;
 use crate::lagrangian::coupling::{analyze_model, CouplingOptions};
@@ -16,58 +17,59 @@ pub struct PyCoupling {
     pub c: Coupling,
 }
 
+getters! {
+    const STUBS_COUPLING;
+    class PyCoupling as "Coupling";
+    section "lagrangian/coupling:Coupling";
+
+    /// Some equation has a Coriolis term c_ijk qd_i qd_j with i != j.
+    has_coriolis: bool as "bool" = |s| s.c.has_coriolis;
+
+    /// Some equation has a centrifugal term c_iik qd_i^2.
+    has_centrifugal: bool as "bool" = |s| s.c.has_centrifugal;
+
+    /// D(q) is diagonal at every sample.
+    inertia_diagonal: bool as "bool" = |s| s.c.inertia_diagonal;
+
+    /// D does not depend on q.
+    inertia_constant: bool as "bool" = |s| s.c.inertia_constant;
+
+    /// Some phi_k depends on another joint's coordinate.
+    gravity_coupled: bool as "bool" = |s| s.c.gravity_coupled;
+
+    /// Each equation involves only its own joint.
+    decoupled: bool as "bool" = |s| s.c.decoupled;
+
+    /// (i, j, k) of every c_ijk that is not identically zero.
+    nonzero_christoffel: Vec<(usize, usize, usize)> as "list[tuple[int, int, int]]" = |s| s.c.nonzero_christoffel.clone();
+
+    /// The relative tolerance used.
+    tol: f64 as "float" = |s| s.c.tol;
+
+    /// Number of sampled configurations.
+    samples: usize as "int" = |s| s.c.samples;
+
+    /// Parallelogram only: m3 l2 lc3 - m4 l1 lc4 (kg m^2); None otherwise.
+    decoupling_condition: Option<f64> as "Optional[float]" = |s| s.c.decoupling_condition;
+
+    /// Per equation k: a Coriolis term is present.
+    coriolis_in_equation: Vec<bool> as "list[bool]" = |s| s.c.coriolis_in_equation.clone();
+
+    /// Per equation k: a centrifugal term is present.
+    centrifugal_in_equation: Vec<bool> as "list[bool]" = |s| s.c.centrifugal_in_equation.clone();
+
+    /// (k, j), k < j, of off-diagonal inertia entries that are not identically zero.
+    inertia_coupling: Vec<(usize, usize)> as "list[tuple[int, int]]" = |s| s.c.inertia_coupling.clone();
+
+    /// (k, j), k != j, where phi_k depends on q_j.
+    gravity_coupling: Vec<(usize, usize)> as "list[tuple[int, int]]" = |s| s.c.gravity_coupling.clone();
+
+    /// Number of coordinates.
+    dof: usize as "int" = |s| s.c.dof;
+}
+
 #[pymethods]
 impl PyCoupling {
-    /// Some equation has a Coriolis term c_ijk qd_i qd_j with i != j.
-    #[getter]
-    fn has_coriolis(&self) -> PyResult<bool> {
-        guard(|| Ok(self.c.has_coriolis))
-    }
-    /// Some equation has a centrifugal term c_iik qd_i^2.
-    #[getter]
-    fn has_centrifugal(&self) -> PyResult<bool> {
-        guard(|| Ok(self.c.has_centrifugal))
-    }
-    /// D(q) is diagonal at every sample.
-    #[getter]
-    fn inertia_diagonal(&self) -> PyResult<bool> {
-        guard(|| Ok(self.c.inertia_diagonal))
-    }
-    /// D does not depend on q.
-    #[getter]
-    fn inertia_constant(&self) -> PyResult<bool> {
-        guard(|| Ok(self.c.inertia_constant))
-    }
-    /// Some phi_k depends on another joint's coordinate.
-    #[getter]
-    fn gravity_coupled(&self) -> PyResult<bool> {
-        guard(|| Ok(self.c.gravity_coupled))
-    }
-    /// Each equation involves only its own joint.
-    #[getter]
-    fn decoupled(&self) -> PyResult<bool> {
-        guard(|| Ok(self.c.decoupled))
-    }
-    /// (i, j, k) of every c_ijk that is not identically zero.
-    #[getter]
-    fn nonzero_christoffel(&self) -> PyResult<Vec<(usize, usize, usize)>> {
-        guard(|| Ok(self.c.nonzero_christoffel.clone()))
-    }
-    /// The relative tolerance used.
-    #[getter]
-    fn tol(&self) -> PyResult<f64> {
-        guard(|| Ok(self.c.tol))
-    }
-    /// Number of sampled configurations.
-    #[getter]
-    fn samples(&self) -> PyResult<usize> {
-        guard(|| Ok(self.c.samples))
-    }
-    /// Parallelogram only: m3 l2 lc3 - m4 l1 lc4 (kg m^2); None otherwise.
-    #[getter]
-    fn decoupling_condition(&self) -> PyResult<Option<f64>> {
-        guard(|| Ok(self.c.decoupling_condition))
-    }
     /// Parallelogram only: ``{parameter: value}`` changes that satisfy the condition.
     #[getter]
     fn balancing<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -79,26 +81,6 @@ impl PyCoupling {
             Ok(d)
         })
     }
-    /// Per equation k: a Coriolis term is present.
-    #[getter]
-    fn coriolis_in_equation(&self) -> PyResult<Vec<bool>> {
-        guard(|| Ok(self.c.coriolis_in_equation.clone()))
-    }
-    /// Per equation k: a centrifugal term is present.
-    #[getter]
-    fn centrifugal_in_equation(&self) -> PyResult<Vec<bool>> {
-        guard(|| Ok(self.c.centrifugal_in_equation.clone()))
-    }
-    /// (k, j), k < j, of off-diagonal inertia entries that are not identically zero.
-    #[getter]
-    fn inertia_coupling(&self) -> PyResult<Vec<(usize, usize)>> {
-        guard(|| Ok(self.c.inertia_coupling.clone()))
-    }
-    /// (k, j), k != j, where phi_k depends on q_j.
-    #[getter]
-    fn gravity_coupling(&self) -> PyResult<Vec<(usize, usize)>> {
-        guard(|| Ok(self.c.gravity_coupling.clone()))
-    }
     /// max over samples |c_ijk|, shape (n, n, n).
     #[getter]
     fn max_abs_christoffel<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -106,11 +88,6 @@ impl PyCoupling {
             let n = self.c.dof;
             convert::array(py, &[n, n, n], self.c.max_abs_christoffel.clone())
         })
-    }
-    /// Number of coordinates.
-    #[getter]
-    fn dof(&self) -> PyResult<usize> {
-        guard(|| Ok(self.c.dof))
     }
     /// All fields as a plain dict (JSON-ready).
     fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {

@@ -19,9 +19,13 @@ mod simulation_result;
 mod trajectory;
 
 pub use coupling::PyCoupling;
+pub(crate) use coupling::STUBS_COUPLING;
 pub use planar_elbow::PyPlanarElbow;
+pub(crate) use planar_elbow::STUBS_PLANAR_ELBOW;
 pub use simulation_result::PySimulationResult;
+pub(crate) use simulation_result::STUBS_SIMULATION_RESULT;
 pub use trajectory::PyJointTrajectory;
+pub(crate) use trajectory::STUBS_JOINT_TRAJECTORY;
 
 use super::convert::{self, Rows};
 use super::errors::{guard, DimensionError, IntoPyResult};

@@ -2,6 +2,7 @@
 
 use super::super::args::Int;
 use super::super::convert;
+use super::super::declare::getters;
 use super::super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::{map, params, PyCoupling};
 use crate::lagrangian::coupling::CouplingOptions;
@@ -15,6 +16,33 @@ use pyo3::types::PyDict;
 #[pyclass(name = "PlanarElbow", module = "denavit._core", frozen)]
 pub struct PyPlanarElbow {
     pub arm: PlanarElbow,
+}
+
+getters! {
+    const STUBS_PLANAR_ELBOW;
+    class PyPlanarElbow as "PlanarElbow";
+    section "lagrangian/planar_elbow:PlanarElbow";
+
+    /// The drive: ``"direct"``, ``"remote"`` or ``"parallelogram"``.
+    drive: &'static str as "str" = |s| s.arm.drive().name();
+
+    /// Number of coordinates (2).
+    dof: usize as "int" = |_s| 2;
+
+    /// Link masses (kg).
+    m: Vec<f64> as "list[float]" = |s| s.arm.masses().to_vec();
+
+    /// Link lengths (m).
+    l: Vec<f64> as "list[float]" = |s| s.arm.lengths().to_vec();
+
+    /// Centre-of-mass distances from each link's proximal joint (m).
+    lc: Vec<f64> as "list[float]" = |s| s.arm.com_distances().to_vec();
+
+    /// Gravity magnitude (m/s^2, along -y).
+    g: f64 as "float" = |s| s.arm.gravity();
+
+    /// Parallelogram: m3 l2 lc3 - m4 l1 lc4 (kg m^2, zero = decoupled); else None.
+    decoupling_condition: Option<f64> as "Optional[float]" = |s| s.arm.decoupling_condition();
 }
 
 #[pymethods]
@@ -64,46 +92,11 @@ impl PyPlanarElbow {
         })
     }
 
-    /// The drive: ``"direct"``, ``"remote"`` or ``"parallelogram"``.
-    #[getter]
-    fn drive(&self) -> PyResult<&'static str> {
-        guard(|| Ok(self.arm.drive().name()))
-    }
-    /// Number of coordinates (2).
-    #[getter]
-    fn dof(&self) -> PyResult<usize> {
-        guard(|| Ok(2))
-    }
-    /// Link masses (kg).
-    #[getter]
-    fn m(&self) -> PyResult<Vec<f64>> {
-        guard(|| Ok(self.arm.masses().to_vec()))
-    }
-    /// Link lengths (m).
-    #[getter]
-    fn l(&self) -> PyResult<Vec<f64>> {
-        guard(|| Ok(self.arm.lengths().to_vec()))
-    }
-    /// Centre-of-mass distances from each link's proximal joint (m).
-    #[getter]
-    fn lc(&self) -> PyResult<Vec<f64>> {
-        guard(|| Ok(self.arm.com_distances().to_vec()))
-    }
     /// Moments of inertia about the centres of mass (kg m^2).
     #[getter]
     #[allow(non_snake_case)]
     fn I(&self) -> PyResult<Vec<f64>> {
         guard(|| Ok(self.arm.inertias().to_vec()))
-    }
-    /// Gravity magnitude (m/s^2, along -y).
-    #[getter]
-    fn g(&self) -> PyResult<f64> {
-        guard(|| Ok(self.arm.gravity()))
-    }
-    /// ``m3 l2 lc3 - m4 l1 lc4`` for the parallelogram (zero: decoupled), else ``None``.
-    #[getter]
-    fn decoupling_condition(&self) -> PyResult<Option<f64>> {
-        guard(|| Ok(self.arm.decoupling_condition()))
     }
     /// Single parameter changes that make the parallelogram decoupled, ``{name: value}``.
     fn balancing_parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -1,6 +1,7 @@
 //! The `SimulationResult` class: a simulated motion.
 
 use super::super::convert;
+use super::super::declare::getters;
 use super::super::errors::guard;
 use crate::simulation::Trajectory;
 use pyo3::prelude::*;
@@ -11,6 +12,21 @@ use pyo3::prelude::*;
 pub struct PySimulationResult {
     pub(super) tr: Trajectory,
     pub(super) method: &'static str,
+}
+
+getters! {
+    const STUBS_SIMULATION_RESULT;
+    class PySimulationResult as "SimulationResult";
+    section "lagrangian/simulation_result:SimulationResult";
+
+    /// Forward-dynamics evaluations.
+    evaluations: usize as "int" = |s| s.tr.evaluations;
+
+    /// Rejected steps (adaptive method).
+    rejected: usize as "int" = |s| s.tr.rejected;
+
+    /// ``"rk4"`` or ``"dopri5"``.
+    method: &'static str as "str" = |s| s.method;
 }
 
 #[pymethods]
@@ -39,21 +55,6 @@ impl PySimulationResult {
     #[getter]
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::array(py, &[self.tr.len()], self.tr.energy.clone()))
-    }
-    /// Forward-dynamics evaluations.
-    #[getter]
-    fn evaluations(&self) -> PyResult<usize> {
-        guard(|| Ok(self.tr.evaluations))
-    }
-    /// Rejected steps (adaptive method).
-    #[getter]
-    fn rejected(&self) -> PyResult<usize> {
-        guard(|| Ok(self.tr.rejected))
-    }
-    /// ``"rk4"`` or ``"dopri5"``.
-    #[getter]
-    fn method(&self) -> PyResult<&'static str> {
-        guard(|| Ok(self.method))
     }
     fn __len__(&self) -> PyResult<usize> {
         guard(|| Ok(self.tr.len()))

@@ -1,6 +1,7 @@
 //! The `JointTrajectory` class: cubic and quintic joint-space polynomials.
 
 use super::super::convert;
+use super::super::declare::getters;
 use super::super::errors::{guard, DimensionError, IntoPyResult};
 use crate::simulation::{BoundaryState, JointTrajectory};
 use pyo3::prelude::*;
@@ -30,6 +31,21 @@ pub(super) fn endpoints(
     }
     let b = convert::vector(q1, "q1", a.len())?;
     Ok((a, b))
+}
+
+getters! {
+    const STUBS_JOINT_TRAJECTORY;
+    class PyJointTrajectory as "JointTrajectory";
+    section "lagrangian/trajectory:JointTrajectory";
+
+    /// Start time.
+    t0: f64 as "float" = |s| s.tr.interval().0;
+
+    /// End time.
+    tf: f64 as "float" = |s| s.tr.interval().1;
+
+    /// Number of joints.
+    dof: usize as "int" = |s| s.tr.dof();
 }
 
 #[pymethods]
@@ -145,21 +161,6 @@ impl PyJointTrajectory {
                 ],
             )
         })
-    }
-    /// Start time.
-    #[getter]
-    fn t0(&self) -> PyResult<f64> {
-        guard(|| Ok(self.tr.interval().0))
-    }
-    /// End time.
-    #[getter]
-    fn tf(&self) -> PyResult<f64> {
-        guard(|| Ok(self.tr.interval().1))
-    }
-    /// Number of joints.
-    #[getter]
-    fn dof(&self) -> PyResult<usize> {
-        guard(|| Ok(self.tr.dof()))
     }
     /// Polynomial coefficients in s = t - t0, lowest degree first, shape (n, 6).
     #[getter]
