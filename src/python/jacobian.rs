@@ -49,6 +49,39 @@ fn with_jac<R>(d: &mut Data, f: impl FnOnce(&mut Data, &mut Matrix6xX<f64>) -> R
     r
 }
 
+impl PyRobot {
+    /// A (6, dof) Jacobian per row of `q` ((dof,) or (N, dof)) through the row mapper:
+    /// `kernel(model, data, q_row, j)` fills the workspace's Jacobian buffer `j`, which is then
+    /// written row-major into the output.
+    fn map_jacobian_rows<'py>(
+        &self,
+        py: Python<'py>,
+        model: &std::sync::Arc<Model>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+        kernel: impl Fn(&Model, &mut Data, &[f64], &mut Matrix6xX<f64>) -> crate::Result<()>
+            + Sync
+            + Send,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let item = [6, model.dof()];
+        self.map_joint_rows_in(
+            py,
+            model,
+            &[(q, "q")],
+            None,
+            &item,
+            out,
+            move |m, d, ins, out| {
+                with_jac(d, |d, j| {
+                    kernel(m, d, ins[0], j)?;
+                    convert::write_row_major(j, out);
+                    Ok(())
+                })
+            },
+        )
+    }
+}
+
 /// The singularity report of a configuration (see `Robot.singularity`).
 #[pyclass(name = "SingularityReport", module = "denavit._core", frozen)]
 pub struct PySingularityReport {
@@ -264,25 +297,13 @@ robot_methods! {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model();
-        let n = model.dof();
         let f = model.frame_or_ee(frame).py()?;
         let r = Reference::parse(reference).py()?;
-        self.map_joint_rows_in(
-            py,
-            &model,
-            &[(q, "q")],
-            None,
-            &[6, n],
-            out,
-            move |m, d, ins, out| {
-                with_jac(d, |d, j| {
-                    // kinematics along the frame's support only
-                    frame_jacobian_at_unchecked(m, d, ins[0], f, r, j);
-                    convert::write_row_major(j, out);
-                });
-                Ok(())
-            },
-        )
+        self.map_jacobian_rows(py, &model, q, out, move |m, d, q, j| {
+            // kinematics along the frame's support only
+            frame_jacobian_at_unchecked(m, d, q, f, r, j);
+            Ok(())
+        })
     }
 
     /// Time derivative of the Jacobian, dJ/dt (6, dof), at (q, qdot), same references as
@@ -328,24 +349,12 @@ robot_methods! {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model();
-        let n = model.dof();
         let f = model.frame_or_ee(frame).py()?;
         let c = EulerConvention::parse(representation).py()?;
-        self.map_joint_rows_in(
-            py,
-            &model,
-            &[(q, "q")],
-            None,
-            &[6, n],
-            out,
-            move |m, d, ins, out| {
-                with_jac(d, |d, j| {
-                    analytic_jacobian(m, d, ins[0], f, c, j)?;
-                    convert::write_row_major(j, out);
-                    Ok(())
-                })
-            },
-        )
+        self.map_jacobian_rows(py, &model, q, out, move |m, d, q, j| {
+            analytic_jacobian(m, d, q, f, c, j)?;
+            Ok(())
+        })
     }
 
     /// Manipulability of the `axes` rows ("all", "position", "orientation" or a list of rows)

@@ -18,6 +18,22 @@ pub struct PyPlanarElbow {
     pub arm: PlanarElbow,
 }
 
+/// [`map`] over the arm's named joint-space inputs, each (2,) or (N, 2) (converted in order,
+/// the first bad one named in the error).
+fn map_named<'py>(
+    py: Python<'py>,
+    named: &[(&Bound<'py, PyAny>, &str)],
+    item: &[usize],
+    f: impl Fn(&[&[f64]], &mut [f64]) -> crate::Result<()>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let rows = named
+        .iter()
+        .map(|(obj, what)| convert::rows(obj, what, 2))
+        .collect::<PyResult<Vec<_>>>()?;
+    let refs: Vec<&convert::Rows> = rows.iter().collect();
+    map(py, &refs, item, f)
+}
+
 getters! {
     const STUBS_PLANAR_ELBOW;
     class PyPlanarElbow as "PlanarElbow";
@@ -43,6 +59,81 @@ getters! {
 
     /// Parallelogram: m3 l2 lc3 - m4 l1 lc4 (kg m^2, zero = decoupled); else None.
     decoupling_condition: Option<f64> as "Optional[float]" = |s| s.arm.decoupling_condition();
+}
+
+/// `PlanarElbow` methods over joint-space rows: `fn name(q, v) -> [item] = |arm, r, o| body`
+/// gives the pyo3 method (inputs (2,) or (N, 2) each, through [`map_named`], inside `guard`).
+macro_rules! arm_row_methods {
+    ($($(#[doc = $doc:literal])* fn $name:ident($($arg:ident),+) -> [$($item:expr),*] = |$arm:ident, $r:ident, $o:ident| $body:block)*) => {
+        #[pymethods]
+        impl PyPlanarElbow {
+            $(
+                $(#[doc = $doc])*
+                fn $name<'py>(&self, py: Python<'py>, $($arg: &Bound<'py, PyAny>),+) -> PyResult<Bound<'py, PyAny>> {
+                    guard(|| {
+                        let $arm = &self.arm;
+                        map_named(py, &[$(($arg, stringify!($arg))),+], &[$($item),*], |$r, $o| $body)
+                    })
+                }
+            )*
+        }
+    };
+}
+
+arm_row_methods! {
+    /// D(q), shape (2, 2) or (N, 2, 2).
+    fn mass_matrix(q) -> [2, 2] = |arm, r, o| {
+        convert::write_row_major(&arm.try_mass_matrix(r[0])?, o);
+        Ok(())
+    }
+
+    /// c[i, j, k] = c_ijk, shape (2, 2, 2) or (N, 2, 2, 2).
+    fn christoffel(q) -> [2, 2, 2] = |arm, r, o| {
+        o.copy_from_slice(arm.christoffel(r[0])?.as_slice());
+        Ok(())
+    }
+
+    /// C(q, v) with C_kj = sum_i c_ijk v_i.
+    fn coriolis_matrix(q, v) -> [2, 2] = |arm, r, o| {
+        convert::write_row_major(&arm.coriolis_matrix(r[0], r[1])?, o);
+        Ok(())
+    }
+
+    /// g(q) = dV/dq.
+    fn gravity_torques(q) -> [2] = |arm, r, o| {
+        o.copy_from_slice(arm.gravity_torques(r[0])?.as_slice());
+        Ok(())
+    }
+
+    /// d^2 V / dq_j dq_k, shape (2, 2).
+    fn potential_hessian(q) -> [2, 2] = |arm, r, o| {
+        convert::write_row_major(&arm.potential_hessian(r[0])?, o);
+        Ok(())
+    }
+
+    /// tau = D(q) a + C(q, v) v + g(q).
+    fn inverse_dynamics(q, v, a) -> [2] = |arm, r, o| {
+        o.copy_from_slice(arm.inverse_dynamics(r[0], r[1], r[2])?.as_slice());
+        Ok(())
+    }
+
+    /// a = D(q)^-1 (tau - C(q, v) v - g(q)).
+    fn forward_dynamics(q, v, tau) -> [2] = |arm, r, o| {
+        o.copy_from_slice(arm.forward_dynamics(r[0], r[1], r[2])?.as_slice());
+        Ok(())
+    }
+
+    /// K = 1/2 v^T D(q) v (J).
+    fn kinetic_energy(q, v) -> [] = |arm, r, o| {
+        o[0] = arm.kinetic_energy(r[0], r[1])?;
+        Ok(())
+    }
+
+    /// V(q) (J), zero at the base height.
+    fn potential_energy(q) -> [] = |arm, r, o| {
+        o[0] = arm.potential_energy(r[0])?;
+        Ok(())
+    }
 }
 
 #[pymethods]
@@ -109,146 +200,6 @@ impl PyPlanarElbow {
         })
     }
 
-    /// D(q), shape (2, 2) or (N, 2, 2).
-    fn mass_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let q = convert::rows(q, "q", 2)?;
-            map(py, &[&q], &[2, 2], |r, o| {
-                convert::write_row_major(&self.arm.try_mass_matrix(r[0])?, o);
-                Ok(())
-            })
-        })
-    }
-    /// c[i, j, k] = c_ijk, shape (2, 2, 2) or (N, 2, 2, 2).
-    fn christoffel<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let q = convert::rows(q, "q", 2)?;
-            map(py, &[&q], &[2, 2, 2], |r, o| {
-                o.copy_from_slice(self.arm.christoffel(r[0])?.as_slice());
-                Ok(())
-            })
-        })
-    }
-    /// C(q, v) with C_kj = sum_i c_ijk v_i.
-    fn coriolis_matrix<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
-            map(py, &[&q, &v], &[2, 2], |r, o| {
-                convert::write_row_major(&self.arm.coriolis_matrix(r[0], r[1])?, o);
-                Ok(())
-            })
-        })
-    }
-    /// g(q) = dV/dq.
-    fn gravity_torques<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let q = convert::rows(q, "q", 2)?;
-            map(py, &[&q], &[2], |r, o| {
-                o.copy_from_slice(self.arm.gravity_torques(r[0])?.as_slice());
-                Ok(())
-            })
-        })
-    }
-    /// d^2 V / dq_j dq_k, shape (2, 2).
-    fn potential_hessian<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let q = convert::rows(q, "q", 2)?;
-            map(py, &[&q], &[2, 2], |r, o| {
-                convert::write_row_major(&self.arm.potential_hessian(r[0])?, o);
-                Ok(())
-            })
-        })
-    }
-    /// tau = D(q) a + C(q, v) v + g(q).
-    fn inverse_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        a: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let (q, v, a) = (
-                convert::rows(q, "q", 2)?,
-                convert::rows(v, "v", 2)?,
-                convert::rows(a, "a", 2)?,
-            );
-            map(py, &[&q, &v, &a], &[2], |r, o| {
-                o.copy_from_slice(self.arm.inverse_dynamics(r[0], r[1], r[2])?.as_slice());
-                Ok(())
-            })
-        })
-    }
-    /// a = D(q)^-1 (tau - C(q, v) v - g(q)).
-    fn forward_dynamics<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let (q, v, t) = (
-                convert::rows(q, "q", 2)?,
-                convert::rows(v, "v", 2)?,
-                convert::rows(tau, "tau", 2)?,
-            );
-            map(py, &[&q, &v, &t], &[2], |r, o| {
-                o.copy_from_slice(self.arm.forward_dynamics(r[0], r[1], r[2])?.as_slice());
-                Ok(())
-            })
-        })
-    }
-    /// K = 1/2 v^T D(q) v (J).
-    fn kinetic_energy<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let (q, v) = (convert::rows(q, "q", 2)?, convert::rows(v, "v", 2)?);
-            map(py, &[&q, &v], &[], |r, o| {
-                o[0] = self.arm.kinetic_energy(r[0], r[1])?;
-                Ok(())
-            })
-        })
-    }
-    /// V(q) (J), zero at the base height.
-    fn potential_energy<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let q = convert::rows(q, "q", 2)?;
-            map(py, &[&q], &[], |r, o| {
-                o[0] = self.arm.potential_energy(r[0])?;
-                Ok(())
-            })
-        })
-    }
     /// The coupling analysis (sampled, relative tolerance ``tol``).
     #[pyo3(
         signature = (samples=Int::Small(32), tol=1e-9, seed=Int::Small(0)),
