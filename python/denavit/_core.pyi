@@ -369,8 +369,6 @@ class Robot:
     @property
     def joint_axes(self) -> FloatArray:
         """Joint axes (dof, 3), unit vectors in each joint's own frame (DH joints: z)."""
-    def joint_poses(self, q: ArrayLike) -> FloatArray:
-        """World pose of every joint frame, (dof, 4, 4), or (N, dof, 4, 4) for q of shape (N, dof)."""
     def symbolic(self, numeric: bool = False, symbols: Iterable[str] = ..., frame: Optional[str] = None) -> Any:
         """Symbolic A_i, T_0^i and J(q) in the notes' shorthand (a ``denavit.symbolic.SymbolicRobot``;
         needs sympy). Defined in Python (``denavit/__init__.py``), attached to this class."""
@@ -409,6 +407,7 @@ class Robot:
     def from_toolbox(rtb_robot: Any, name: Optional[str] = None) -> Robot:
         """A robot from a Robotics Toolbox ``DHRobot`` (standard or modified DH): links, offsets,
         qlim, m, r, I, base, tool, gravity. Defined in ``denavit/interop.py``."""
+    # BEGIN GENERATED pickle: from src/python/pickle.rs by `python tests/python/test_stubs.py --write`
     def to_bytes(self) -> bytes:
         """The robot as bytes: a versioned, lossless encoding of the model (every number bit for
         bit, +-inf limits, gravity and end effector as set). What pickle stores."""
@@ -416,6 +415,7 @@ class Robot:
     def from_bytes(data: bytes) -> Robot:
         """A robot from ``to_bytes()`` output; corrupt or foreign bytes raise InvalidParameterError."""
     def __reduce__(self) -> tuple[Any, tuple[bytes]]: ...
+    # END GENERATED pickle
     # BEGIN GENERATED export: from src/python/export.rs by `python tests/python/test_stubs.py --write`
     def to_urdf(self, path: Union[str, PathLike[str], None] = None) -> str:
         """The robot as URDF text; also written to `path` when given.
@@ -424,6 +424,9 @@ class Robot:
         (DH link frames, tool, welded URDF links) is a massless link on a fixed joint. Reading
         the text back (`Robot.from_urdf_string`, Pinocchio, MuJoCo) gives the same kinematics and
         dynamics to ~1e-15. Gravity and the DH table are recorded in comments only."""
+    def joint_poses(self, q: ArrayLike) -> FloatArray:
+        """World pose (4, 4) of every joint frame at `q`, shape (dof, 4, 4), or (N, dof, 4, 4) for q
+        of shape (N, dof). Joint `i` moves about / along its axis at the origin of its frame."""
     # END GENERATED export
     # --- dynamics (D(q) qddot + C(q, qdot) qdot + g(q) = tau); (N, dof) batches broadcast ---
     # BEGIN GENERATED dynamics: from src/python/dynamics.rs by `python tests/python/test_stubs.py --write`

@@ -32,6 +32,26 @@ robot_methods! {
         }
         Ok(xml)
     }
+
+    /// World pose (4, 4) of every joint frame at `q`, shape (dof, 4, 4), or (N, dof, 4, 4) for q
+    /// of shape (N, dof). Joint `i` moves about / along its axis at the origin of its frame.
+    stub "(self, q: ArrayLike) -> FloatArray";
+    fn joint_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let model = self.model();
+        let n = model.dof();
+        let q = convert::rows(q, "q", n)?;
+        self.map_rows(py, &[&q], &[n, 4, 4], |m, d, ins, out| {
+            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+            for (k, t) in d.world_from_joint.iter().enumerate() {
+                convert::write_row_major(&t.to_homogeneous(), &mut out[16 * k..16 * (k + 1)]);
+            }
+            Ok(())
+        })
+    }
 }
 
 /// Write `bytes` to `path` so that a reader (or a crash) sees the old file or the new one,
@@ -83,27 +103,6 @@ impl PyRobot {
             let m = self.model();
             let data: Vec<f64> = m.joint_axes.iter().flat_map(|a| [a.x, a.y, a.z]).collect();
             convert::array(py, &[m.dof(), 3], data)
-        })
-    }
-
-    /// World pose (4, 4) of every joint frame at `q`, shape (dof, 4, 4), or (N, dof, 4, 4) for q
-    /// of shape (N, dof). Joint `i` moves about / along its axis at the origin of its frame.
-    fn joint_poses<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let model = self.model();
-            let n = model.dof();
-            let q = convert::rows(q, "q", n)?;
-            self.map_rows(py, &[&q], &[n, 4, 4], |m, d, ins, out| {
-                kinematics::forward_kinematics_unchecked(m, d, ins[0]);
-                for (k, t) in d.world_from_joint.iter().enumerate() {
-                    convert::write_row_major(&t.to_homogeneous(), &mut out[16 * k..16 * (k + 1)]);
-                }
-                Ok(())
-            })
         })
     }
 }

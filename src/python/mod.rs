@@ -51,6 +51,7 @@ fn __stub_entries__() -> PyResult<
             singularity::STUBS,
             ik::STUBS,
             export::STUBS,
+            pickle::STUBS,
             interop::STUBS,
             robot::STUBS,
             robot::STUBS_DHLINK,

@@ -4,35 +4,37 @@
 //! corrupt or hostile bytes give `InvalidParameterError`, never a crash. `copy.copy` and
 //! `copy.deepcopy` go through the same path.
 
+use super::declare::robot_methods;
 use super::errors::{guard, IntoPyResult};
 use super::robot::PyRobot;
 use crate::model::Model;
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-#[pymethods]
-impl PyRobot {
-    /// The robot as bytes (a versioned, lossless encoding of the model); `Robot.from_bytes`
-    /// gives it back. This is what pickle stores.
+robot_methods! {
+    section "pickle";
+
+    /// The robot as bytes: a versioned, lossless encoding of the model (every number bit for
+    /// bit, +-inf limits, gravity and end effector as set). What pickle stores.
+    stub "(self) -> bytes";
     fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        guard(|| Ok(PyBytes::new(py, &self.model().to_bytes().py()?)))
+        Ok(PyBytes::new(py, &self.model().to_bytes().py()?))
     }
 
-    /// A robot from `Robot.to_bytes()` output (checked: corrupt bytes raise
-    /// `InvalidParameterError`).
+    /// A robot from ``to_bytes()`` output; corrupt or foreign bytes raise InvalidParameterError.
+    @staticmethod stub "(data: bytes) -> Robot";
     #[staticmethod]
     fn from_bytes(data: &[u8]) -> PyResult<Self> {
-        guard(|| Ok(PyRobot::new(Model::from_bytes(data).py()?)))
+        Ok(PyRobot::new(Model::from_bytes(data).py()?))
     }
 
+    stub "(self) -> tuple[Any, tuple[bytes]]";
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
-        guard(|| {
-            let f = py.import("denavit._core")?.getattr("_robot_from_bytes")?;
-            Ok((f, (PyBytes::new(py, &self.model().to_bytes().py()?),)))
-        })
+        let f = py.import("denavit._core")?.getattr("_robot_from_bytes")?;
+        Ok((f, (PyBytes::new(py, &self.model().to_bytes().py()?),)))
     }
 }
 
