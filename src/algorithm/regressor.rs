@@ -94,10 +94,6 @@ fn body_regressor(v: &Motion, a: &Motion) -> [Force; 10] {
 /// `data.v`, `data.a` (joint frames, gravity included). Checks the inputs;
 /// sizes the buffer on first use and allocates nothing afterwards.
 ///
-/// # Errors
-/// [`Error::SizeMismatch`] when `q`, `v` or `a` does not have `dof` entries, [`Error::NonFinite`]
-/// for a non-finite entry, [`Error::InvalidParameter`] when the n x 10n buffer cannot be allocated.
-///
 /// # Example
 /// ```
 /// use denavit::algorithm::{inertial_parameters, regressor};
@@ -169,36 +165,9 @@ pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64],
     }
 }
 
-/// Regressors for `N` rows (rayon): `q`, `v`, `a` are `N x dof` (or one shared row), `out` is
-/// `N x dof x 10 dof` (row-major per matrix).
-///
-/// # Errors
-/// [`Error::SizeMismatch`] for inputs that are neither `N x dof` nor one row or an `out` of the
-/// wrong size, a row's [`Error::NonFinite`] (naming the row), [`Error::Interrupted`] on Ctrl-C.
-pub fn regressor_batch(
-    model: &Model,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
-    out: &mut [f64],
-) -> Result<()> {
-    let n = model.dof();
-    super::batch::for_each_row(
-        model,
-        &[(q, n), (v, n), (a, n)],
-        out,
-        10 * n * n,
-        |m, d, ins, o| {
-            let y = regressor(m, d, ins[0], ins[1], ins[2])?;
-            for r in 0..n {
-                for c in 0..10 * n {
-                    o[r * 10 * n + c] = y[(r, c)];
-                }
-            }
-            Ok(())
-        },
-    )
-}
+/// Moved to [`batch`](super::batch), declared once with the Python binding (see
+/// [`super::batch::regressor_batch`]).
+pub use super::batch::regressor_batch;
 
 /// The result of [`identify`]: base parameters estimated by least squares and how they map to
 /// the inertial parameters `pi` ([`inertial_parameters`]' order).
@@ -233,10 +202,6 @@ impl Identification {
 
     /// Predicted torques `Y_b(q, qdot, qddot) beta + tau_act(qdot, qddot)` (n) into `tau`, with
     /// the model's actuator terms (armature and friction, zero unless set) added.
-    ///
-    /// # Errors
-    /// [`Error::SizeMismatch`] when `tau` does not have `dof` entries or the identification is of
-    /// another model, and as [`regressor`] for `q`, `v`, `a`.
     pub fn predict(
         &self,
         model: &Model,
@@ -278,11 +243,6 @@ impl Identification {
 ///
 /// Errors: sizes or finiteness of the inputs (naming the row), [`Error::InvalidParameter`] for
 /// no samples, a negative tolerance or a regressor without any independent column.
-///
-/// # Errors
-/// [`Error::InvalidParameter`] for a negative or non-finite `rank_tolerance` or no samples,
-/// [`Error::SizeMismatch`] for inputs that are not all `N x dof`, [`Error::NonFinite`] for a
-/// non-finite sample, and the errors of the least-squares solve.
 pub fn identify(
     model: &Model,
     q: &[f64],
