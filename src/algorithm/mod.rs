@@ -19,6 +19,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod regressor;
 pub mod rnea;
+pub mod simd;
 pub mod singularity;
 pub mod wrench;
 

@@ -179,6 +179,10 @@ pub(crate) fn rnea_passes(
 /// [`Error::SizeMismatch`] when an input is neither `N x dof` (row-major) nor one row (shared
 /// by all), or `tau` is not `N x dof`; the error of a row that fails.
 pub fn rnea_batch(model: &Model, q: &[f64], v: &[f64], a: &[f64], tau: &mut [f64]) -> Result<()> {
+    // several configurations per vector where the CPU has the width (see `simd`)
+    if let Some(r) = super::simd::rnea_batch(model, q, v, a, tau) {
+        return r;
+    }
     let n = model.dof();
     super::batch::for_each_row(
         model,

@@ -1,0 +1,459 @@
+//! The lane kernels of `algorithm::simd` (several configurations per vector) against the scalar
+//! kernels they batch: batched RNEA and frame poses equal the single calls to 1e-14 (relative)
+//! on random trees (every joint kind, branching parents), the built-in robots, the URDF fixture
+//! and, when example-robot-data is installed, UR5, Panda and Talos; on both lane paths
+//! (portable, and AVX2 where the CPU has it), for ragged row counts, broadcast inputs and rows
+//! that fail (the same error as the one-configuration-per-call batch).
+
+use denavit::algorithm::simd::{self, Path};
+use denavit::algorithm::{self, rnea};
+use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder};
+use denavit::{models, Data, Error, Inertia, Model, SE3};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::PathBuf;
+
+fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let n = v.norm();
+        if n > 0.1 && n < 1.0 {
+            return v / n;
+        }
+    }
+}
+
+/// An axis that is a signed coordinate axis two times in three, a general one otherwise.
+fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    let k = rng.random_range(0..9);
+    if k < 6 {
+        let mut a = Vector3::zeros();
+        a[k % 3] = if k < 3 { 1.0 } else { -1.0 };
+        a
+    } else {
+        rand_unit(rng)
+    }
+}
+
+/// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
+/// frames and gravity.
+fn random_tree(seed: u64, n: usize) -> Model {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut b = ModelBuilder::new("random_tree");
+    for i in 0..n {
+        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.15 {
+            None
+        } else if rng.random_range(0.0..1.0) < 0.6 {
+            Some(i - 1)
+        } else {
+            Some(rng.random_range(0..i))
+        };
+        let rot = Rotation3::from_axis_angle(
+            &Unit::new_normalize(rand_unit(&mut rng)),
+            rng.random_range(-3.0..3.0),
+        );
+        let placement = SE3::new(
+            *rot.matrix(),
+            Vector3::new(
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.5..0.5),
+            ),
+        );
+        let jt = if rng.random_range(0.0..1.0) < 0.3 {
+            JointType::Prismatic
+        } else {
+            JointType::Revolute
+        };
+        let j = b
+            .add_joint(
+                &format!("j{i}"),
+                parent,
+                placement,
+                jt,
+                rand_axis(&mut rng),
+                None,
+            )
+            .unwrap();
+        let l = Vector3::new(
+            rng.random_range(0.1..1.0),
+            rng.random_range(0.1..1.0),
+            rng.random_range(0.1..1.0),
+        );
+        let mass = rng.random_range(0.5..3.0);
+        let ic = Matrix3::from_diagonal(&Vector3::new(
+            mass * (l.y * l.y + l.z * l.z) / 12.0,
+            mass * (l.x * l.x + l.z * l.z) / 12.0,
+            mass * (l.x * l.x + l.y * l.y) / 12.0,
+        ));
+        let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(&mut rng)), 0.7);
+        let com = Vector3::new(
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+        );
+        b.add_inertia(j, Inertia::new(mass, com, r * ic * r.transpose()));
+        let tool = SE3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, -0.3));
+        b.add_frame(&format!("l{i}"), Some(j), tool, FrameKind::Link)
+            .unwrap();
+    }
+    let mut m = b.build().unwrap();
+    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
+    m
+}
+
+fn robots_dir() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
+        return Some(PathBuf::from(d));
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    for venv in [root.join(".venv"), PathBuf::from("/work/venv")] {
+        let Ok(rd) = std::fs::read_dir(venv.join("lib")) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e
+                .path()
+                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
+            if p.is_dir() {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// Every model compared: the library robots, random trees (and the same trees forced onto the
+/// unaligned kernels), one with every joint kind and actuators, the URDF fixture and the
+/// example-robot-data robots when found.
+fn models_under_test() -> Vec<Model> {
+    let mut v = vec![
+        models::ur5().unwrap(),
+        models::puma560().unwrap(),
+        models::stanford().unwrap(),
+        models::planar_2r(0.7, 0.5, 1.3, 0.8).unwrap(),
+        every_kind(),
+    ];
+    for (seed, n) in [(1, 4), (2, 9), (3, 15), (4, 24)] {
+        let t = random_tree(seed, n);
+        v.push(t.with_unaligned_joints());
+        v.push(t);
+    }
+    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
+    v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
+    match robots_dir() {
+        Some(d) => {
+            for rel in [
+                "ur_description/urdf/ur5_robot.urdf",
+                "panda_description/urdf/panda.urdf",
+                "talos_data/robots/talos_reduced.urdf",
+            ] {
+                if let Ok(xml) = std::fs::read_to_string(d.join(rel)) {
+                    v.push(urdf::from_str(&xml).unwrap());
+                } else {
+                    eprintln!("{rel} not found under {}", d.display());
+                }
+            }
+        }
+        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
+    }
+    v
+}
+
+/// A tree with each of the eight joint kinds (both signs of the aligned axes), branching
+/// parents, armature and friction.
+fn every_kind() -> Model {
+    let g = Vector3::new(0.48, -0.6, 0.64);
+    let joints: [(JointType, Vector3<f64>, Option<usize>); 11] = [
+        (JointType::Revolute, Vector3::z(), None),
+        (JointType::Revolute, Vector3::x(), Some(0)),
+        (JointType::Revolute, -Vector3::y(), Some(1)),
+        (JointType::Prismatic, Vector3::x(), Some(1)),
+        (JointType::Prismatic, -Vector3::y(), Some(3)),
+        (JointType::Prismatic, Vector3::z(), Some(4)),
+        (JointType::Revolute, g, Some(2)),
+        (JointType::Prismatic, g, Some(6)),
+        (JointType::Revolute, Vector3::y(), Some(0)),
+        (JointType::Revolute, -Vector3::z(), Some(8)),
+        (JointType::Prismatic, -Vector3::x(), None),
+    ];
+    let mut b = ModelBuilder::new("every_kind");
+    for (i, (jt, axis, parent)) in joints.iter().enumerate() {
+        let placement =
+            SE3::from_rpy_xyz([0.3 * i as f64, -0.2, 0.1], [0.1, -0.05 * i as f64, 0.2]);
+        let j = b
+            .add_joint(&format!("j{i}"), *parent, placement, *jt, *axis, None)
+            .unwrap();
+        let ic = Matrix3::new(0.5, 0.01, -0.02, 0.01, 0.4, 0.03, -0.02, 0.03, 0.3);
+        b.add_inertia(
+            j,
+            Inertia::new(1.0 + 0.1 * i as f64, Vector3::new(0.1, -0.2, 0.05), ic),
+        );
+        b.add_frame(
+            &format!("l{i}"),
+            Some(j),
+            SE3::from_rpy_xyz([0.1, 0.2, 0.3], [0.0, 0.1, 0.2]),
+            FrameKind::Link,
+        )
+        .unwrap();
+    }
+    let mut m = b.build().unwrap();
+    let n = m.dof();
+    m.set_armature(&(0..n).map(|i| 0.01 * i as f64).collect::<Vec<_>>())
+        .unwrap();
+    m.set_viscous_friction(&(0..n).map(|i| 0.2 + 0.1 * i as f64).collect::<Vec<_>>())
+        .unwrap();
+    m.set_coulomb_friction(&vec![[0.3, -0.25]; n]).unwrap();
+    let kinds: Vec<String> = m
+        .joints()
+        .iter()
+        .map(|j| format!("{:?}", j).split('(').next().unwrap().to_string())
+        .collect();
+    for k in [
+        "RevoluteX",
+        "RevoluteY",
+        "RevoluteZ",
+        "RevoluteUnaligned",
+        "PrismaticX",
+        "PrismaticY",
+        "PrismaticZ",
+        "PrismaticUnaligned",
+    ] {
+        assert!(kinds.iter().any(|s| s == k), "{k} missing from {kinds:?}");
+    }
+    assert!(m
+        .joints()
+        .iter()
+        .any(|j| matches!(j, Joint::RevoluteY(s) if *s < 0.0)));
+    m
+}
+
+/// Equal errors (by their debug form: a NaN value compares unequal to itself).
+fn assert_same(got: &Error, want: &Error) {
+    assert_eq!(format!("{got:?}"), format!("{want:?}"));
+}
+
+fn lane_paths() -> Vec<Path> {
+    let mut p = vec![Path::Portable];
+    if Path::Avx2.available() {
+        p.push(Path::Avx2);
+    } else {
+        eprintln!("no AVX2 on this CPU: the AVX2 lane path is not tested here");
+    }
+    p
+}
+
+fn assert_close(what: &str, got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len(), "{what}");
+    let scale = want.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+    for (k, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= 1e-14 * scale,
+            "{what}[{k}]: lanes {g}, scalar {w} (scale {scale})"
+        );
+    }
+}
+
+fn random_rows(rng: &mut ChaCha8Rng, rows: usize, n: usize, s: f64) -> Vec<f64> {
+    (0..rows * n).map(|_| rng.random_range(-s..s)).collect()
+}
+
+/// Ragged and chunk-crossing row counts.
+const ROWS: [usize; 7] = [1, 3, 4, 5, 17, 64, 261];
+
+#[test]
+fn batched_rnea_equals_single_calls() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for m in models_under_test() {
+        let n = m.dof();
+        let mut d = Data::new(&m);
+        for rows in ROWS {
+            let (q, v, a) = (
+                random_rows(&mut rng, rows, n, 3.0),
+                random_rows(&mut rng, rows, n, 2.0),
+                random_rows(&mut rng, rows, n, 5.0),
+            );
+            let mut want = vec![0.0; rows * n];
+            for r in 0..rows {
+                let s = r * n..(r + 1) * n;
+                let t =
+                    rnea::rnea(&m, &mut d, &q[s.clone()], &v[s.clone()], &a[s.clone()]).unwrap();
+                want[s].copy_from_slice(t.as_slice());
+            }
+            for path in lane_paths() {
+                let mut got = vec![f64::NAN; rows * n];
+                simd::rnea_rows(&m, &[(&q, n), (&v, n), (&a, n)], &mut got, path).unwrap();
+                assert_close(
+                    &format!("{} rnea {rows} rows {path:?}", m.name()),
+                    &got,
+                    &want,
+                );
+            }
+            // the public batch (whatever path this CPU takes)
+            let mut got = vec![f64::NAN; rows * n];
+            rnea::rnea_batch(&m, &q, &v, &a, &mut got).unwrap();
+            assert_close(&format!("{} rnea_batch {rows}", m.name()), &got, &want);
+        }
+    }
+}
+
+#[test]
+fn batched_rnea_broadcasts_shared_rows() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    for m in [every_kind(), random_tree(9, 12)] {
+        let n = m.dof();
+        let rows = 13;
+        let q = random_rows(&mut rng, rows, n, 3.0);
+        let v1 = random_rows(&mut rng, 1, n, 2.0);
+        let a1 = random_rows(&mut rng, 1, n, 5.0);
+        let v: Vec<f64> = (0..rows).flat_map(|_| v1.clone()).collect();
+        let a: Vec<f64> = (0..rows).flat_map(|_| a1.clone()).collect();
+        let mut want = vec![0.0; rows * n];
+        simd::rnea_rows(&m, &[(&q, n), (&v, n), (&a, n)], &mut want, Path::Scalar).unwrap();
+        for path in lane_paths() {
+            let mut got = vec![0.0; rows * n];
+            simd::rnea_rows(&m, &[(&q, n), (&v1, n), (&a1, n)], &mut got, path).unwrap();
+            assert_close(&format!("{} broadcast {path:?}", m.name()), &got, &want);
+            // one shared q too
+            let q1 = &q[..n];
+            let mut got = vec![0.0; rows * n];
+            simd::rnea_rows(&m, &[(q1, n), (&v, n), (&a, n)], &mut got, path).unwrap();
+            let mut want1 = vec![0.0; rows * n];
+            simd::rnea_rows(&m, &[(q1, n), (&v, n), (&a, n)], &mut want1, Path::Scalar).unwrap();
+            assert_close("shared q", &got, &want1);
+        }
+    }
+}
+
+#[test]
+fn failing_rows_give_the_scalar_batch_error() {
+    let m = every_kind();
+    let n = m.dof();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let rows = 17;
+    let q = random_rows(&mut rng, rows, n, 3.0);
+    let v = random_rows(&mut rng, rows, n, 2.0);
+    let mut a = random_rows(&mut rng, rows, n, 5.0);
+    a[9 * n + 2] = f64::NAN; // row 9, inside the third lane group
+    a[14 * n] = f64::INFINITY;
+    let mut out = vec![0.0; rows * n];
+    let want =
+        simd::rnea_rows(&m, &[(&q, n), (&v, n), (&a, n)], &mut out, Path::Scalar).unwrap_err();
+    assert!(
+        matches!(&want, Error::NonFinite { what, index: 2, .. } if what.contains("row 9")),
+        "{want:?}"
+    );
+    for path in lane_paths() {
+        let got = simd::rnea_rows(&m, &[(&q, n), (&v, n), (&a, n)], &mut out, path).unwrap_err();
+        assert_same(&got, &want);
+    }
+    // a NaN in the ragged tail (row 16) and in a shared row
+    let mut q2 = q.clone();
+    q2[16 * n + 1] = f64::NAN;
+    let want =
+        simd::rnea_rows(&m, &[(&q2, n), (&v, n), (&v, n)], &mut out, Path::Scalar).unwrap_err();
+    let mut bad = v[..n].to_vec();
+    bad[0] = f64::NAN;
+    let want_shared =
+        simd::rnea_rows(&m, &[(&q, n), (&bad, n), (&v, n)], &mut out, Path::Scalar).unwrap_err();
+    for path in lane_paths() {
+        let got = simd::rnea_rows(&m, &[(&q2, n), (&v, n), (&v, n)], &mut out, path).unwrap_err();
+        assert_same(&got, &want);
+        let got = simd::rnea_rows(&m, &[(&q, n), (&bad, n), (&v, n)], &mut out, path).unwrap_err();
+        assert_same(&got, &want_shared);
+    }
+    // wrong sizes: the same SizeMismatch as the generic batch
+    let short = &a[..a.len() - 1];
+    let want =
+        simd::rnea_rows(&m, &[(&q, n), (&v, n), (short, n)], &mut out, Path::Scalar).unwrap_err();
+    assert!(matches!(want, Error::SizeMismatch { .. }));
+    for path in lane_paths() {
+        let got = simd::rnea_rows(&m, &[(&q, n), (&v, n), (short, n)], &mut out, path).unwrap_err();
+        assert_same(&got, &want);
+    }
+}
+
+/// The pose of `frame` by single calls, 16 row-major values per row.
+fn frame_rows_single(m: &Model, q: &[f64], frame: usize) -> Vec<f64> {
+    let n = m.dof();
+    let mut d = Data::new(m);
+    let rows = q.len() / n.max(1);
+    let mut out = Vec::new();
+    for r in 0..rows {
+        algorithm::forward_kinematics(m, &mut d, &q[r * n..(r + 1) * n]).unwrap();
+        let t = algorithm::frame_placement(m, &d, frame).to_homogeneous();
+        for i in 0..4 {
+            for j in 0..4 {
+                out.push(t[(i, j)]);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn batched_frame_poses_equal_single_calls() {
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    for m in models_under_test() {
+        let n = m.dof();
+        let nf = m.frames().len();
+        // the end effector, the first and the last frame, and one in the middle
+        let mut frames = vec![m.end_effector(), 0, nf - 1, nf / 2];
+        frames.dedup();
+        for rows in ROWS {
+            let q = random_rows(&mut rng, rows, n, 3.0);
+            for &f in &frames {
+                let want = frame_rows_single(&m, &q, f);
+                for path in [Path::Scalar].into_iter().chain(lane_paths()) {
+                    let mut got = vec![f64::NAN; rows * 16];
+                    simd::frame_pose_rows(&m, &q, f, &mut got, path).unwrap();
+                    assert_close(
+                        &format!("{} frame {f} {rows} rows {path:?}", m.name()),
+                        &got,
+                        &want,
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn frame_pose_errors_match_the_scalar_batch() {
+    // a prismatic chain overflows for huge finite q
+    let m = every_kind();
+    let n = m.dof();
+    let f = m.frames().iter().position(|fr| fr.name == "l5").unwrap();
+    let rows = 9;
+    let mut q = vec![0.1; rows * n];
+    for k in 3..6 {
+        q[6 * n + k] = 1e308; // row 6: joints 3, 4, 5 are prismatic on the frame's support
+    }
+    let mut out = vec![0.0; rows * 16];
+    let want = simd::frame_pose_rows(&m, &q, f, &mut out, Path::Scalar).unwrap_err();
+    assert!(
+        matches!(&want, Error::Numerical { what, .. } if what.contains("row 6")),
+        "{want:?}"
+    );
+    let mut qn = vec![0.1; rows * n];
+    qn[2 * n + 1] = f64::NAN;
+    let want_nan = simd::frame_pose_rows(&m, &qn, f, &mut out, Path::Scalar).unwrap_err();
+    assert!(matches!(&want_nan, Error::NonFinite { what, .. } if what.contains("row 2")));
+    for path in lane_paths() {
+        assert_same(
+            &simd::frame_pose_rows(&m, &q, f, &mut out, path).unwrap_err(),
+            &want,
+        );
+        let got = simd::frame_pose_rows(&m, &qn, f, &mut out, path).unwrap_err();
+        assert_same(&got, &want_nan);
+        let e = simd::frame_pose_rows(&m, &q, m.frames().len(), &mut out, path).unwrap_err();
+        assert!(matches!(e, Error::InvalidParameter { .. }));
+        let e = simd::frame_pose_rows(&m, &q[1..], f, &mut out, path).unwrap_err();
+        assert!(matches!(e, Error::SizeMismatch { .. }));
+    }
+}
