@@ -345,6 +345,12 @@ impl PyRobot {
             Some((f, r)) => (f, Some(r)),
             None => (Vec::new(), None),
         };
+        // batches without external forces: several configurations per vector (`simd`)
+        if !has_f_ext && frame_rows.is_none() && recursion == wrench::Recursion::Inverse {
+            if let Some(r) = self.rnea_lanes(py, &model, inputs, out)? {
+                return Ok(r);
+            }
+        }
         let extra = fe.into_iter().chain(frame_rows);
         let f = move |m: &Model, d: &mut Data, ins: &[&[f64]], out: &mut [f64]| {
             dynamics_row(m, d, ins, has_f_ext, &frames, reference, recursion)?;

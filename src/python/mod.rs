@@ -23,6 +23,7 @@ mod jacobian;
 mod lagrangian;
 mod pickle;
 mod robot;
+mod simd;
 mod singularity;
 
 use errors::guard;

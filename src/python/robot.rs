@@ -824,6 +824,10 @@ robot_methods! {
         let model = self.model();
         let q = joint_rows(q, "q", model.dof())?;
         let f = model.frame_or_ee(frame).py()?;
+        // batches: several configurations per vector (`simd`)
+        if let Some(r) = self.fk_lanes(py, &model, &q, f, out)? {
+            return Ok(r);
+        }
         self.map_rows_in(py, model, &[&q], &[4, 4], out, move |m, d, ins, out| {
             // kinematics along the frame's support only (its joint and the ancestors)
             if let Some(j) = m.frames[f].parent {
