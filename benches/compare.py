@@ -78,7 +78,7 @@ PYTHON_OP_GOALS = {"rnea_derivatives": 0.8, "aba_derivatives": 0.8}
 
 def py_goal(op: str) -> float:
     return PYTHON_OP_GOALS.get(op, PYTHON_GOAL)
-BATCH_GOAL = 0.8  # denavit batch time <= 0.8 x Pinocchio's rneaInParallel (beat it by 20%)
+BATCH_GOAL = 0.4  # issue 18: batched RNEA and FK per configuration <= 0.4 x Pinocchio's rneaInParallel
 #: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
 NATIVE_NOTES = {
     "crba": "Pinocchio's crba executes about as many instructions per call as denavit's "
@@ -422,6 +422,34 @@ def batch_rows(name: str, n: int) -> dict:
         out["cpu_per_wall"] = (time.process_time() - c0) / (time.perf_counter() - w0)
         out["outputs_mb"] = tau.nbytes / 2**20
     out["denavit_fk"] = best(lambda: robot.fk(Q))
+    # The lane kernels (several configurations per vector) against the one-configuration-per-call
+    # batch they replace (DENAVIT_SIMD=0, read at each call), interleaved round by round with
+    # rneaInParallel so that the machine's load hits all three alike.
+    if idyn is not None:
+        prev = os.environ.get("DENAVIT_SIMD")
+        keys = ["pin", "rnea_simd", "rnea_scalar", "fk_simd", "fk_scalar"]
+        rounds = {k: [] for k in keys}
+        for _ in range(5):
+            for k in keys:
+                if k.endswith("scalar"):
+                    os.environ["DENAVIT_SIMD"] = "0"
+                elif prev is None:
+                    os.environ.pop("DENAVIT_SIMD", None)
+                else:
+                    os.environ["DENAVIT_SIMD"] = prev
+                if k == "pin":
+                    f = lambda: pin.rneaInParallel(2, pool, QT, VT, AT, TAU)
+                elif k.startswith("rnea"):
+                    f = lambda: idyn(Q, V, A)
+                else:
+                    f = lambda: robot.fk(Q)
+                rounds[k].append(best(f, r=3))
+        if prev is None:
+            os.environ.pop("DENAVIT_SIMD", None)
+        else:
+            os.environ["DENAVIT_SIMD"] = prev
+        out["side_by_side"] = {k: min(v) for k, v in rounds.items()}
+        out["side_by_side_rounds"] = rounds
     rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     out["peak_rss_growth_mb"] = (rss1 - rss0) / 1024
     out["inputs_mb"] = 3 * Q.nbytes / 2**20
@@ -557,6 +585,27 @@ def table(native: dict, pinc: dict, py: dict, batch: dict, mism: list[str]) -> s
                 )
         if notes:
             lines += ["", "What stands in the way of the 1.6x:", ""] + notes
+        lines += [
+            "",
+            "Batches, side by side (issue 18: per configuration <= 0.4 of `rneaInParallel`, 2 threads; "
+            "5 interleaved rounds, best of each): SIMD = several configurations per vector "
+            "(`algorithm::simd`), scalar = one configuration per call (`DENAVIT_SIMD=0`).",
+            "",
+            "| robot | N | rneaInParallel ns/row | RNEA SIMD / pin | RNEA scalar / pin | goal met | FK SIMD / pin | FK scalar / pin | goal met | SIMD speed-up RNEA | SIMD speed-up FK |",
+            "|---|---:|---:|---:|---:|:-:|---:|---:|:-:|---:|---:|",
+        ]
+        for robot, b in batch.items():
+            s = b.get("side_by_side")
+            if not s:
+                continue
+            p = s["pin"]
+            rs, gr = fmt(ratio(s["rnea_simd"], p), BATCH_GOAL)
+            fs, gf = fmt(ratio(s["fk_simd"], p), BATCH_GOAL)
+            lines.append(
+                f"| {robot} | {b['n']} | {p:.0f} | {rs} | {s['rnea_scalar'] / p:.2f} | {gr} | {fs} | "
+                f"{s['fk_scalar'] / p:.2f} | {gf} | {s['rnea_scalar'] / s['rnea_simd']:.2f} | "
+                f"{s['fk_scalar'] / s['fk_simd']:.2f} |"
+            )
     if mism:
         lines += ["", "Check vectors that disagree (denavit vs Pinocchio at configuration 0): " + ", ".join(mism)]
     return "\n".join(lines)
