@@ -6,8 +6,9 @@
 //! with `is_x86_feature_detected!`; the wheel itself is built for baseline x86-64);
 //! [`Path::Portable`] the same source without those features (two SSE2 instructions per lane
 //! operation on x86-64, or what the target vectorises); [`Path::Scalar`] the one-configuration-
-//! per-call batch of today. [`Path::auto`] picks AVX2 when the CPU has it, else the scalar path
-//! (see the module's measurements in the report of `benches/compare.py`), and the environment
+//! per-call batch of today. [`Path::auto`] picks AVX2 when the CPU has it, else the portable
+//! lanes on x86-64 (measured faster than scalar there, `benches/simd.rs`) and the scalar path
+//! on other targets (not measured), and the environment
 //! variable `DENAVIT_SIMD` overrides it: `0` / `off` / `scalar`, `portable`, `avx2` (read at each
 //! batch call, so a benchmark can switch in one process).
 //!
@@ -19,6 +20,9 @@
 //!
 //! What does not live here: the scalar kernels (`rnea`, `kinematics`), the generic batch
 //! (`batch`), the Python conversion (`python::simd`).
+
+// lane loops index several arrays by the same lane / joint on purpose (they vectorise)
+#![allow(clippy::needless_range_loop)]
 
 mod kernels;
 mod lanes;
@@ -60,7 +64,7 @@ impl Path {
     }
 
     /// The path batches take: `DENAVIT_SIMD` if set (and available), else AVX2 when the CPU
-    /// has it, else scalar.
+    /// has it, else portable lanes on x86-64 and scalar elsewhere.
     pub fn auto() -> Path {
         let chosen = match std::env::var_os("DENAVIT_SIMD") {
             Some(v) if v == "0" || v == "off" || v == "scalar" => Some(Path::Scalar),
@@ -71,6 +75,9 @@ impl Path {
         match chosen {
             Some(p) if p.available() => p,
             _ if has_avx2() => Path::Avx2,
+            // measured on x86-64 (SSE2, two lanes per instruction): 1.1-1.7x the scalar batch
+            _ if cfg!(target_arch = "x86_64") => Path::Portable,
+            // not measured elsewhere: keep the one-configuration-per-call batch
             _ => Path::Scalar,
         }
     }
@@ -269,7 +276,7 @@ where
     G: Fn(&Model, &mut Work, &[[&[f64]; LANES]], &mut [f64]) -> bool + Sync,
     S: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> Result<()> + Sync,
 {
-    let n_rows = if out_len > 0 { out.len() / out_len } else { 0 };
+    let n_rows = out.len().checked_div(out_len).unwrap_or(0);
     let broadcast = |k: usize| inputs[k].0.len() == inputs[k].1 && n_rows != 1;
     let sizes_ok = inputs
         .iter()
