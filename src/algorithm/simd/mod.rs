@@ -344,9 +344,16 @@ where
         }
         Ok(())
     };
+    // at least a quarter of each thread's share per rayon split: a workspace per split (`init`)
+    // then costs a few per thread, not one per chunk (a Talos `Data` is not free to build)
+    let min_len = n_rows
+        .div_ceil(CHUNK)
+        .div_ceil(4 * parallel::num_threads())
+        .max(1);
     let results: Vec<Result<()>> = stop.watch(|| {
         parallel::install(|| {
             out.par_chunks_mut(CHUNK * out_len)
+                .with_min_len(min_len)
                 .enumerate()
                 .map_init(init, |st, (c, o)| run_chunk(st, c, o))
                 .collect()
