@@ -6,25 +6,17 @@
 //! Also: the builder resolves the kinds, and the model keeps its invariants by construction.
 
 use denavit::algorithm::{self, jacobian::Reference};
-use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder, ModelWarning};
+use denavit::model::{urdf, Joint, JointType, ModelBuilder, ModelWarning};
 use denavit::{models, Data, Force, Inertia, Model, SE3};
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Rotation3, Unit, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
+mod common;
+
 fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let n = v.norm();
-        if n > 0.1 && n < 1.0 {
-            return v / n;
-        }
-    }
+    common::rand_unit_min(rng, 0.1)
 }
 
 /// An axis that is a signed coordinate axis two times in three, a general one otherwise.
@@ -39,71 +31,42 @@ fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     }
 }
 
+/// The inertia of a uniform box with sides in [0.1, 1] m and mass in [0.5, 3] kg, turned by
+/// 0.7 rad about a random axis, centre of mass within 0.3 m.
+fn rand_box_inertia(rng: &mut ChaCha8Rng) -> Inertia {
+    let l = Vector3::new(
+        rng.random_range(0.1..1.0),
+        rng.random_range(0.1..1.0),
+        rng.random_range(0.1..1.0),
+    );
+    let mass = rng.random_range(0.5..3.0);
+    let ic = Matrix3::from_diagonal(&Vector3::new(
+        mass * (l.y * l.y + l.z * l.z) / 12.0,
+        mass * (l.x * l.x + l.z * l.z) / 12.0,
+        mass * (l.x * l.x + l.y * l.y) / 12.0,
+    ));
+    let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(rng)), 0.7);
+    let com = Vector3::new(
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+    );
+    Inertia::new(mass, com, r * ic * r.transpose())
+}
+
 /// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
 /// frames and gravity.
 fn random_tree(seed: u64, n: usize) -> Model {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new("random_tree");
-    for i in 0..n {
-        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.15 {
-            None
-        } else if rng.random_range(0.0..1.0) < 0.6 {
-            Some(i - 1)
-        } else {
-            Some(rng.random_range(0..i))
-        };
-        let rot = Rotation3::from_axis_angle(
-            &Unit::new_normalize(rand_unit(&mut rng)),
-            rng.random_range(-3.0..3.0),
-        );
-        let placement = SE3::new(
-            *rot.matrix(),
-            Vector3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            ),
-        );
-        let jt = if rng.random_range(0.0..1.0) < 0.3 {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        };
-        let j = b
-            .add_joint(
-                &format!("j{i}"),
-                parent,
-                placement,
-                jt,
-                rand_axis(&mut rng),
-                None,
-            )
-            .unwrap();
-        let l = Vector3::new(
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-        );
-        let mass = rng.random_range(0.5..3.0);
-        let ic = Matrix3::from_diagonal(&Vector3::new(
-            mass * (l.y * l.y + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.y * l.y) / 12.0,
-        ));
-        let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(&mut rng)), 0.7);
-        let com = Vector3::new(
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-        );
-        b.add_inertia(j, Inertia::new(mass, com, r * ic * r.transpose()));
-        let tool = SE3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, -0.3));
-        b.add_frame(&format!("l{i}"), Some(j), tool, FrameKind::Link)
-            .unwrap();
-    }
-    let mut m = b.build().unwrap();
-    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
-    m
+    let shape = common::TreeShape {
+        root: 0.15,
+        chain: Some(0.6),
+        prismatic: 0.3,
+        unit: rand_unit,
+        axis: rand_axis,
+        inertia: rand_box_inertia,
+        link_offset: [0.1, 0.2, -0.3],
+    };
+    common::random_tree(seed, n, &shape)
 }
 
 fn robots_dir() -> Option<PathBuf> {
@@ -438,4 +401,189 @@ fn crba_of_the_unaligned_path_is_symmetric_positive_definite() {
         (&mass - &want).amax() < 1e-12 * (1.0 + want.amax()),
         "{mass} vs {want}"
     );
+}
+
+/// The RNEA as it stood before issue 18's second round (world poses from the full forward
+/// kinematics, the root's parent motion moved like any other): the same primitives in the same
+/// order, so the kernel must agree exactly.
+fn rnea_reference(m: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Vec<f64> {
+    let n = m.dof();
+    let x: Vec<SE3> = (0..n)
+        .map(|i| m.joints()[i].compose_after(&m.joint_placements()[i], q[i]))
+        .collect();
+    let a_base = denavit::Motion::new(-m.gravity(), Vector3::zeros());
+    let (mut vs, mut acc, mut fs) = (vec![], vec![], vec![]);
+    for i in 0..n {
+        let j = &m.joints()[i];
+        let (vp, ap) = match m.parents()[i] {
+            Some(p) => (vs[p], acc[p]),
+            None => (denavit::Motion::zero(), a_base),
+        };
+        let vi = j.add_motion(&x[i].act_inv_motion(&vp), v[i]);
+        let ai = j.add_motion(&x[i].act_inv_motion(&ap), a[i]) + j.cross_motion(&vi, v[i]);
+        let ine = &m.inertias()[i];
+        fs.push(ine.mul_motion(&ai) + vi.cross_force(&ine.mul_motion(&vi)));
+        vs.push(vi);
+        acc.push(ai);
+    }
+    let mut tau = vec![0.0; n];
+    for i in (0..n).rev() {
+        let c = m.coulomb_friction()[i];
+        let coulomb = if v[i] > 0.0 {
+            c[0]
+        } else if v[i] < 0.0 {
+            c[1]
+        } else {
+            0.0
+        };
+        let act = m.armature()[i] * a[i] + (m.viscous_friction()[i] * v[i] + coulomb);
+        tau[i] = m.joints()[i].project(&fs[i]) + act;
+        if let Some(p) = m.parents()[i] {
+            let fp = x[i].act_force(&fs[i]);
+            fs[p] += fp;
+        }
+    }
+    tau
+}
+
+/// The world-frame CRBA as it stood before issue 18's second round.
+fn crba_reference(m: &Model, q: &[f64]) -> Vec<f64> {
+    let n = m.dof();
+    let mut d = Data::new(m);
+    algorithm::forward_kinematics(m, &mut d, q).unwrap();
+    let s: Vec<_> = (0..n)
+        .map(|i| m.joints()[i].subspace_in(&d.world_from_joint[i]))
+        .collect();
+    let mut y: Vec<_> = (0..n)
+        .map(|i| d.world_from_joint[i].act_spatial_inertia(&m.inertias()[i].about_origin()))
+        .collect();
+    for i in (0..n).rev() {
+        if let Some(p) = m.parents()[i] {
+            let yi = y[i];
+            y[p] += yi;
+        }
+    }
+    let mut out = vec![0.0; n * n];
+    for i in (0..n).rev() {
+        let f = y[i].mul_motion(&s[i]);
+        out[i * n + i] = s[i].dot(&f) + m.armature()[i];
+        let mut j = m.parents()[i];
+        while let Some(k) = j {
+            out[k * n + i] = s[k].dot(&f);
+            out[i * n + k] = out[k * n + i];
+            j = m.parents()[k];
+        }
+    }
+    out
+}
+
+/// The ABA as it stood before issue 18's second round (no actuators: the models compared here
+/// have none, see the assertion at the call).
+fn aba_reference(m: &Model, q: &[f64], v: &[f64], tau: &[f64]) -> Vec<f64> {
+    use denavit::spatial::InertiaMatrix;
+    use denavit::Motion;
+    let n = m.dof();
+    let x: Vec<SE3> = (0..n)
+        .map(|i| m.joints()[i].compose_after(&m.joint_placements()[i], q[i]))
+        .collect();
+    let a_base = Motion::new(-m.gravity(), Vector3::zeros());
+    let (mut vs, mut c, mut ia, mut pa) = (vec![], vec![], vec![], vec![]);
+    for i in 0..n {
+        let j = &m.joints()[i];
+        let vp = match m.parents()[i] {
+            Some(p) => x[i].act_inv_motion(&vs[p]),
+            None => Motion::zero(),
+        };
+        let vi = j.add_motion(&vp, v[i]);
+        let ine = m.inertias()[i].about_origin();
+        c.push(j.cross_motion(&vi, v[i]));
+        ia.push(InertiaMatrix::from_inertia(&ine));
+        pa.push(vi.cross_force(&ine.mul_motion(&vi)));
+        vs.push(vi);
+    }
+    let (mut u_vec, mut d, mut u) = (vec![Force::zero(); n], vec![0.0; n], vec![0.0; n]);
+    for i in (0..n).rev() {
+        let j = &m.joints()[i];
+        u_vec[i] = j.inertia_times(&ia[i]);
+        d[i] = j.project(&u_vec[i]);
+        u[i] = tau[i] - j.project(&pa[i]);
+        if let Some(p) = m.parents()[i] {
+            let dinv = 1.0 / d[i];
+            let ia_a = ia[i].rank1_sub(&u_vec[i], dinv);
+            let pa_a =
+                pa[i] + ia[i].mul_motion(&c[i]) + u_vec[i] * ((u[i] - c[i].dot(&u_vec[i])) * dinv);
+            let (ip, fp) = (x[i].act_inertia_blocks(&ia_a), x[i].act_force(&pa_a));
+            ia[p] += ip;
+            pa[p] += fp;
+        }
+    }
+    let mut acc: Vec<Motion> = vec![];
+    let mut qdd = vec![0.0; n];
+    for i in 0..n {
+        let ap = match m.parents()[i] {
+            Some(p) => acc[p],
+            None => a_base,
+        };
+        let a1 = x[i].act_inv_motion(&ap) + c[i];
+        qdd[i] = (u[i] - u_vec[i].to_vector().dot(&a1.to_vector())) / d[i];
+        acc.push(m.joints()[i].add_motion(&a1, qdd[i]));
+    }
+    qdd
+}
+
+/// The kernels of issue 18's second round (local kinematics in the RNEA and ABA, the root's
+/// parent motion without products by zeros, AVX2 copies where the CPU has AVX2) against the
+/// algorithms as they stood: the RNEA, FK and frames to the last bit (the same operations in the
+/// same order; only signed zeros may differ, and `==` equates them), the CRBA (each body's
+/// inertia now moved to world coordinates in its (m, c, Ic) form) and the ABA to 1e-14.
+#[test]
+fn kernels_equal_their_reference_forms() {
+    let mut rng = ChaCha8Rng::seed_from_u64(18);
+    for m in models_under_test() {
+        let n = m.dof();
+        let mut d = Data::new(&m);
+        for trial in 0..3 {
+            let mut r = |s: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-s..s)).collect() };
+            let (q, v, a, tau) = (r(3.0), r(2.0), r(5.0), r(10.0));
+            let what = format!("{} trial {trial}", m.name());
+            let got = algorithm::rnea(&m, &mut d, &q, &v, &a).unwrap().clone();
+            assert_eq!(
+                got.as_slice(),
+                &rnea_reference(&m, &q, &v, &a)[..],
+                "rnea {what}"
+            );
+            let got = algorithm::crba(&m, &mut d, &q).unwrap().clone();
+            assert_close(
+                &format!("crba {what}"),
+                got.as_slice(),
+                &crba_reference(&m, &q),
+            );
+            if !m.has_actuators() {
+                let got = algorithm::aba(&m, &mut d, &q, &v, &tau).unwrap().clone();
+                assert_close(
+                    &format!("aba {what}"),
+                    got.as_slice(),
+                    &aba_reference(&m, &q, &v, &tau),
+                );
+            }
+            // the world poses and frames of the dispatched FK: the plain products
+            algorithm::forward_kinematics(&m, &mut d, &q).unwrap();
+            algorithm::update_frames(&m, &mut d);
+            for (i, &qi) in q.iter().enumerate() {
+                let lmi = m.joints()[i].compose_after(&m.joint_placements()[i], qi);
+                let want = match m.parents()[i] {
+                    Some(p) => d.world_from_joint[p] * lmi,
+                    None => lmi,
+                };
+                assert_eq!(d.world_from_joint[i], want, "fk {what} joint {i}");
+            }
+            for (k, f) in m.frames().iter().enumerate() {
+                let want = match f.parent {
+                    Some(j) => d.world_from_joint[j] * f.placement,
+                    None => f.placement,
+                };
+                assert_eq!(d.world_from_frame[k], want, "frame {k} {what}");
+            }
+        }
+    }
 }

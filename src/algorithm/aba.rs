@@ -14,7 +14,7 @@
 //! singular) is reported as [`Error::NotPositiveDefinite`] rather than dividing by zero.
 
 use super::actuator::friction_torque;
-use super::kinematics::forward_kinematics_unchecked;
+use super::kinematics::local_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -22,8 +22,8 @@ use crate::spatial::{Force, InertiaMatrix, Motion};
 use nalgebra::{DVector, Vector3};
 
 /// ABA forward dynamics: `qddot` (n) in `data.ddq` such that `rnea(q, v, qddot) == tau`.
-/// Also fills `data.v`, `data.a` (gravity included), the articulated inertias and the
-/// kinematics. Checks `q`, `v`, `tau`; returns [`Error::NotPositiveDefinite`] when `D(q)` is
+/// Also fills `data.v`, `data.a` (gravity included), the articulated inertias and the joint
+/// transforms `data.parent_from_joint` (not the world poses: the passes run in local frames). Checks `q`, `v`, `tau`; returns [`Error::NotPositiveDefinite`] when `D(q)` is
 /// singular.
 ///
 /// # Errors
@@ -82,6 +82,9 @@ pub fn aba_with_external<'a>(
 /// rank-1 update `IA - U U^T / D` in 3x3 blocks ([`InertiaMatrix`]), moved by
 /// [`crate::spatial::SE3::act_inertia_blocks`]; a chain link's inertia and bias reach the parent
 /// in registers.
+///
+/// # Errors
+/// [`Error::NotPositiveDefinite`] when `D(q)` is singular.
 pub fn aba_unchecked(
     model: &Model,
     data: &mut Data,
@@ -90,11 +93,35 @@ pub fn aba_unchecked(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<()> {
-    forward_kinematics_unchecked(model, data, q);
+    super::kinematics::avx2_dispatch!(
+        aba_body,
+        aba_avx2,
+        (
+            model: &Model,
+            data: &mut Data,
+            q: &[f64],
+            v: &[f64],
+            tau: &[f64],
+            f_ext: Option<&[Force]>
+        ) -> Result<()>
+    );
+}
+
+#[inline(always)]
+fn aba_body(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    f_ext: Option<&[Force]>,
+) -> Result<()> {
+    local_kinematics_unchecked(model, data, q);
     aba_passes(model, data, v, tau, f_ext)
 }
 
 /// The ABA's three passes with the kinematics already at `q` (`data.parent_from_joint`).
+#[inline(always)]
 pub(crate) fn aba_passes(
     model: &Model,
     data: &mut Data,
@@ -174,11 +201,13 @@ pub(crate) fn aba_passes(
     }
     // Pass 3 (forward): accelerations.
     for i in 0..n {
+        let x = &data.parent_from_joint[i];
+        // a root's parent is the base accelerating at -g (no angular part: no products by it)
         let a_parent = match model.parents[i] {
-            Some(p) => data.a[p],
-            None => a_base,
+            Some(p) => x.act_inv_motion(&data.a[p]),
+            None => Motion::new(x.rot.tr_mul(&a_base.linear), Vector3::zeros()),
         };
-        let a_prime = data.parent_from_joint[i].act_inv_motion(&a_parent) + data.tmp_motion[i];
+        let a_prime = a_parent + data.tmp_motion[i];
         let qdd = (data.aba_bias[i] - data.aba_u[i].dot(&a_prime.to_vector())) / data.aba_d[i];
         data.ddq[i] = qdd;
         data.a[i] = model.joints[i].add_motion(&a_prime, qdd);
@@ -186,23 +215,6 @@ pub(crate) fn aba_passes(
     Ok(())
 }
 
-/// Forward dynamics for `N` rows (rayon): `q`, `v`, `tau` are `N x dof`, `ddq` is `N x dof`.
-///
-/// # Errors
-/// [`Error::SizeMismatch`] when an input is neither `N x dof` (row-major) nor one row (shared
-/// by all), or `ddq` is not `N x dof`; the error of a row that fails
-/// ([`Error::NotPositiveDefinite`] included).
-pub fn aba_batch(model: &Model, q: &[f64], v: &[f64], tau: &[f64], ddq: &mut [f64]) -> Result<()> {
-    let n = model.dof();
-    super::batch::for_each_row(
-        model,
-        &[(q, n), (v, n), (tau, n)],
-        ddq,
-        n,
-        |m, d, ins, out| {
-            aba(m, d, ins[0], ins[1], ins[2])?;
-            out.copy_from_slice(d.ddq.as_slice());
-            Ok(())
-        },
-    )
-}
+/// Moved to [`batch`](super::batch), declared once with the Python binding (see
+/// [`super::batch::aba_batch`]).
+pub use super::batch::aba_batch;

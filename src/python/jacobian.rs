@@ -4,7 +4,7 @@
 
 use super::args::Int;
 use super::convert;
-use super::declare::robot_methods;
+use super::declare::{getters, robot_methods};
 use super::errors::{guard, IntoPyResult, InvalidParameterError};
 use super::robot::PyRobot;
 use crate::algorithm::jacobian::{
@@ -49,6 +49,39 @@ fn with_jac<R>(d: &mut Data, f: impl FnOnce(&mut Data, &mut Matrix6xX<f64>) -> R
     r
 }
 
+impl PyRobot {
+    /// A (6, dof) Jacobian per row of `q` ((dof,) or (N, dof)) through the row mapper:
+    /// `kernel(model, data, q_row, j)` fills the workspace's Jacobian buffer `j`, which is then
+    /// written row-major into the output.
+    fn map_jacobian_rows<'py>(
+        &self,
+        py: Python<'py>,
+        model: &std::sync::Arc<Model>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+        kernel: impl Fn(&Model, &mut Data, &[f64], &mut Matrix6xX<f64>) -> crate::Result<()>
+            + Sync
+            + Send,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let item = [6, model.dof()];
+        self.map_joint_rows_in(
+            py,
+            model,
+            &[(q, "q")],
+            None,
+            &item,
+            out,
+            move |m, d, ins, out| {
+                with_jac(d, |d, j| {
+                    kernel(m, d, ins[0], j)?;
+                    convert::write_row_major(j, out);
+                    Ok(())
+                })
+            },
+        )
+    }
+}
+
 /// The singularity report of a configuration (see `Robot.singularity`).
 #[pyclass(name = "SingularityReport", module = "denavit._core", frozen)]
 pub struct PySingularityReport {
@@ -80,6 +113,29 @@ pub struct PySingularityReport {
     characteristic_length: f64,
 }
 
+getters! {
+    const STUBS_SINGULARITY_REPORT;
+    class PySingularityReport as "SingularityReport";
+    section "jacobian:SingularityReport";
+
+    /// Plain words per lost direction, e.g. "translation along [0.00, 0.71, 0.71]".
+    lost_descriptions: Vec<String> as "list[str]" = |s| s.report.lost_descriptions.clone();
+
+    /// "wrist", "elbow", "shoulder" (6-joint arms on all rows, from the causes),
+    /// "translational", "rotational", "mixed" (otherwise), or "none" when not singular.
+    kind: &'static str as "str" = |s| s.report.kind.as_str();
+
+    /// Every kind that applies, primary first (empty when not singular).
+    kinds: Vec<&'static str> as "list[str]" = |s| s.report.kinds.iter().map(|k| k.as_str()).collect();
+
+    /// Plain-words explanations of a wrist / elbow / shoulder kind (aligned axes, the
+    /// direction the wrist centre cannot move).
+    notes: Vec<String> as "list[str]" = |s| s.report.note_strings();
+
+    /// The selected task rows (0-2 linear, 3-5 angular).
+    rows: Vec<usize> as "list[int]" = |s| s.report.rows.clone();
+}
+
 #[pymethods]
 impl PySingularityReport {
     /// Singular values of the selected Jacobian rows, descending, shape (min(rows, dof),).
@@ -95,35 +151,10 @@ impl PySingularityReport {
     fn lost_directions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::dmatrix(py, &self.report.lost_directions))
     }
-    /// Plain-words description of each lost direction.
-    #[getter]
-    fn lost_descriptions(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.report.lost_descriptions.clone()))
-    }
     /// Orthonormal joint velocities that do not move the frame, shape (dof, m).
     #[getter]
     fn self_motions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         guard(|| convert::dmatrix(py, &self.report.self_motions))
-    }
-    /// "wrist", "elbow", "shoulder", "translational", "rotational", "mixed" or "none".
-    #[getter]
-    fn kind(&self) -> PyResult<&'static str> {
-        guard(|| Ok(self.report.kind.as_str()))
-    }
-    /// Every kind that applies, primary first (empty when not singular).
-    #[getter]
-    fn kinds(&self) -> PyResult<Vec<&'static str>> {
-        guard(|| Ok(self.report.kinds.iter().map(|k| k.as_str()).collect()))
-    }
-    /// Plain-words explanations of a wrist / elbow / shoulder kind.
-    #[getter]
-    fn notes(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.report.note_strings()))
-    }
-    /// The selected task rows (0-2 linear, 3-5 angular).
-    #[getter]
-    fn rows(&self) -> PyResult<Vec<usize>> {
-        guard(|| Ok(self.report.rows.clone()))
     }
     /// The selected rows of the world Jacobian, shape (rows, dof).
     #[getter]
@@ -266,25 +297,13 @@ robot_methods! {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model();
-        let n = model.dof();
         let f = model.frame_or_ee(frame).py()?;
         let r = Reference::parse(reference).py()?;
-        self.map_joint_rows_in(
-            py,
-            &model,
-            &[(q, "q")],
-            None,
-            &[6, n],
-            out,
-            move |m, d, ins, out| {
-                with_jac(d, |d, j| {
-                    // kinematics along the frame's support only
-                    frame_jacobian_at_unchecked(m, d, ins[0], f, r, j);
-                    convert::write_row_major(j, out);
-                });
-                Ok(())
-            },
-        )
+        self.map_jacobian_rows(py, &model, q, out, move |m, d, q, j| {
+            // kinematics along the frame's support only
+            frame_jacobian_at_unchecked(m, d, q, f, r, j);
+            Ok(())
+        })
     }
 
     /// Time derivative of the Jacobian, dJ/dt (6, dof), at (q, qdot), same references as
@@ -330,24 +349,12 @@ robot_methods! {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model = self.model();
-        let n = model.dof();
         let f = model.frame_or_ee(frame).py()?;
         let c = EulerConvention::parse(representation).py()?;
-        self.map_joint_rows_in(
-            py,
-            &model,
-            &[(q, "q")],
-            None,
-            &[6, n],
-            out,
-            move |m, d, ins, out| {
-                with_jac(d, |d, j| {
-                    analytic_jacobian(m, d, ins[0], f, c, j)?;
-                    convert::write_row_major(j, out);
-                    Ok(())
-                })
-            },
-        )
+        self.map_jacobian_rows(py, &model, q, out, move |m, d, q, j| {
+            analytic_jacobian(m, d, q, f, c, j)?;
+            Ok(())
+        })
     }
 
     /// Manipulability of the `axes` rows ("all", "position", "orientation" or a list of rows)

@@ -47,12 +47,22 @@ fn __stub_entries__() -> PyResult<
     guard(|| {
         let all = [
             dynamics::STUBS,
+            derivatives::STUBS,
             jacobian::STUBS,
             singularity::STUBS,
             ik::STUBS,
             export::STUBS,
+            pickle::STUBS,
             interop::STUBS,
             robot::STUBS,
+            robot::STUBS_DHLINK,
+            derivatives::STUBS_IDENTIFICATION,
+            jacobian::STUBS_SINGULARITY_REPORT,
+            singularity::STUBS_SINGULARITY_CAUSE,
+            lagrangian::STUBS_COUPLING,
+            lagrangian::STUBS_PLANAR_ELBOW,
+            lagrangian::STUBS_SIMULATION_RESULT,
+            lagrangian::STUBS_JOINT_TRAJECTORY,
         ];
         Ok(all
             .iter()
