@@ -187,7 +187,7 @@ pub const MAX_OP_INPUTS: usize = 4;
 /// [`Error::SizeMismatch`] when `inputs` does not hold one buffer per [`RowOp::INPUTS`], an
 /// input is neither `N x dof` nor one row, or `out` is not `N x` the row's size; the first
 /// failing row's error (its index attached).
-pub fn run<Op: RowOp>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Result<()> {
+pub fn run<Op: RowOp + 'static>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Result<()> {
     let n = model.dof();
     if inputs.len() != Op::INPUTS.len() || inputs.len() > MAX_OP_INPUTS {
         return Err(Error::SizeMismatch {
@@ -195,6 +195,12 @@ pub fn run<Op: RowOp>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Resu
             expected: Op::INPUTS.len(),
             got: inputs.len(),
         });
+    }
+    // RNEA: several configurations per vector where the CPU has the width (`simd`)
+    if std::any::TypeId::of::<Op>() == std::any::TypeId::of::<Rnea>() {
+        if let Some(r) = super::simd::rnea_batch(model, inputs[0], inputs[1], inputs[2], out) {
+            return r;
+        }
     }
     let mut bufs: [(&[f64], usize); MAX_OP_INPUTS] = [(&[], 0); MAX_OP_INPUTS];
     for (slot, x) in bufs.iter_mut().zip(inputs) {

@@ -360,6 +360,12 @@ impl PyRobot {
             None => (Vec::new(), None),
         };
         if !has_f_ext && frame_rows.is_none() {
+            // batches of inverse dynamics: several configurations per vector (`simd`)
+            if recursion == wrench::Recursion::Inverse {
+                if let Some(r) = self.rnea_lanes(py, &model, inputs, out)? {
+                    return Ok(r);
+                }
+            }
             // the plain rows: the kernels of `algorithm::batch` (`rnea_batch`, `aba_batch`)
             let (named, item) = (inputs.as_slice(), &[n][..]);
             return match recursion {
