@@ -155,9 +155,9 @@ fn entry_points(src: &str) -> Vec<(String, usize, usize)> {
 }
 
 /// Methods declared in `robot_methods! { ... }` blocks (each `array fn`, `scalar fn` or
-/// `stub "...";` declaration) and properties declared in `getters! { ... }` blocks: guarded by
-/// construction, since every arm of the macros wraps the body in `guard` (checked as entry
-/// points of src/python/declare.rs).
+/// `stub "...";` declaration) and property getters and setters declared in `getters! { ... }`
+/// blocks: guarded by construction, since every arm of the macros wraps the body in `guard`
+/// (checked as entry points of src/python/declare.rs).
 fn declared(src: &str) -> usize {
     let m = mask(src);
     let mut n = 0;
@@ -171,7 +171,8 @@ fn declared(src: &str) -> usize {
         n += body.split_whitespace().filter(|w| *w == "stub").count();
         k = end;
     }
-    // `getters! { ...; name: T as "py type" = |s| value; ... }`: one property per `= |`
+    // `getters! { ...; name: T as "py type" = |s| value; set fn f(v: U as "py") = |s| ...; }`:
+    // one getter or setter per `= |`
     let mut k = 0;
     while let Some(a) = find(&m, b"getters! {", k) {
         let open = a + "getters! ".len();
@@ -278,16 +279,19 @@ getters! {
     /// doc: = | in a comment does not count
     f: bool as "bool" = |s| s.f;
     g<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| convert::array(py, &[1], vec![s.g]);
+    h: f64 as "float" = |s| s.h;
+    set fn set_h(v: f64 as "float") = |s| s.update(v);
 }
 "##;
-    assert_eq!(declared(src), 7);
+    // five methods, three getters and one setter
+    assert_eq!(declared(src), 9);
     let declare = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("src/python/declare.rs"),
     )
     .expect("declare.rs");
     // `robot_methods!`'s five method arms (array / scalar with an inline kernel or a `batch::`
-    // row operation, stub) and `getters!`'s two each generate a method; all seven bodies are one
-    // `guard` call
-    assert_eq!(entry_points(&declare).len(), 7);
+    // row operation, stub) and `getters!`'s three helper arms (getter, getter with the GIL
+    // token, setter) each generate a method; all eight bodies are one `guard` call
+    assert_eq!(entry_points(&declare).len(), 8);
     assert!(unguarded(&declare).is_empty());
 }

@@ -281,70 +281,91 @@ class Robot:
     @staticmethod
     def builtin(name: str) -> Robot:
         """A built-in robot by name (see ``BUILTIN_NAMES``)."""
+    # BEGIN GENERATED robot:Robot: from src/python/robot.rs by `python tests/python/test_stubs.py --write`
     @property
-    def dof(self) -> int: ...
+    def dof(self) -> int:
+        """Number of degrees of freedom (length of q)."""
     @property
-    def name(self) -> str: ...
+    def name(self) -> str:
+        """The robot's name."""
     @property
     def joint_names(self) -> list[str]:
-        """Joint names in configuration order (``q[i]`` moves ``joint_names[i]``)."""
+        """Joint names in configuration order (`q[i]` moves `joint_names[i]`)."""
     @property
-    def joint_types(self) -> list[str]: ...
+    def joint_types(self) -> list[str]:
+        """Joint types ("revolute" / "prismatic"), in configuration order."""
     @property
-    def frame_names(self) -> list[str]: ...
+    def frame_names(self) -> list[str]:
+        """Frame names (fk_all's keys)."""
     @property
     def parents(self) -> list[int]:
         """Parent joint index of every joint (-1 for the world)."""
     @property
-    def end_effector(self) -> str: ...
+    def end_effector(self) -> str:
+        """The default end-effector frame (settable)."""
     @end_effector.setter
     def end_effector(self, name: str) -> None: ...
     @property
     def gravity(self) -> FloatArray:
-        """Gravity in world axes, m/s^2 (default [0, 0, -9.81])."""
+        """Gravity in world axes, m/s^2 (settable; default [0, 0, -9.81])."""
     @gravity.setter
     def gravity(self, g: ArrayLike) -> None: ...
     @property
+    def lower_limits(self) -> FloatArray:
+        """Lower position limits (dof,), -inf where unlimited."""
+    @property
+    def upper_limits(self) -> FloatArray:
+        """Upper position limits (dof,), +inf where unlimited."""
+    @property
+    def velocity_limits(self) -> FloatArray:
+        """Velocity limits (dof,), +inf where unknown."""
+    @property
+    def effort_limits(self) -> FloatArray:
+        """Effort limits (dof,), +inf where unknown."""
+    @property
+    def mimic_joints(self) -> list[tuple[str, str, float, float]]:
+        """Mimic relations read from a URDF, as (joint, mimicked, multiplier, offset); the joints are
+        independent coordinates in q."""
+    @property
+    def total_mass(self) -> float:
+        """Total mass of the moving links, kg."""
+    @property
+    def warnings(self) -> list[str]:
+        """What the loader accepted but found suspicious (physically inconsistent inertias, ...)."""
+    @property
+    def dh_convention(self) -> Optional[str]:
+        """The DH convention of a DH robot, "standard" or "modified"; None otherwise."""
+    @property
+    def base(self) -> FloatArray:
+        """The base transform of a DH robot (4, 4); identity for URDF robots."""
+    @property
+    def tool(self) -> FloatArray:
+        """The tool transform of a DH robot (4, 4); identity for URDF robots."""
+    # END GENERATED robot:Robot
+    # BEGIN GENERATED actuators:Robot: from src/python/actuators.rs by `python tests/python/test_stubs.py --write`
+    @property
     def armature(self) -> FloatArray:
-        """(dof,) reflected rotor inertia Jm G^2, link side, added to the mass matrix diagonal."""
+        """Armature (dof,): the rotor inertia reflected through the gearbox, `Jm G^2`, link side,
+        added to the diagonal of the mass matrix (settable)."""
     @armature.setter
     def armature(self, value: ArrayLike) -> None: ...
     @property
     def viscous_friction(self) -> FloatArray:
-        """(dof,) viscous friction B G^2, link side: inverse dynamics adds viscous * v."""
+        """Viscous friction (dof,), link side `B G^2`: inverse dynamics adds `viscous * v`
+        (settable)."""
     @viscous_friction.setter
     def viscous_friction(self, value: ArrayLike) -> None: ...
     @property
     def coulomb_friction(self) -> FloatArray:
-        """(dof, 2) Coulomb friction |G| (Tc+, Tc-), link side: column 0 is added for v > 0,
-        column 1 (<= 0) for v < 0, nothing at v = 0. A (dof,) value c sets (c, -c)."""
+        """Coulomb friction (dof, 2), link side `|G| (Tc+, Tc-)`: inverse dynamics adds column 0
+        when `v > 0`, column 1 (<= 0) when `v < 0`, nothing at `v = 0` (settable; a (dof,)
+        array `c` means `[c, -c]`)."""
     @coulomb_friction.setter
     def coulomb_friction(self, value: ArrayLike) -> None: ...
     @property
     def has_actuators(self) -> bool:
         """Whether any joint has armature or friction."""
-    @property
-    def lower_limits(self) -> FloatArray: ...
-    @property
-    def upper_limits(self) -> FloatArray: ...
-    @property
-    def velocity_limits(self) -> FloatArray: ...
-    @property
-    def effort_limits(self) -> FloatArray: ...
-    @property
-    def mimic_joints(self) -> list[tuple[str, str, float, float]]:
-        """(joint, mimicked, multiplier, offset) read from a URDF; the joints stay independent."""
-    @property
-    def total_mass(self) -> float: ...
-    @property
-    def warnings(self) -> list[str]:
-        """What the loader accepted but found suspicious."""
-    @property
-    def dh_convention(self) -> Optional[str]: ...
-    @property
-    def base(self) -> FloatArray: ...
-    @property
-    def tool(self) -> FloatArray: ...
+    # END GENERATED actuators:Robot
     def dh_table(self) -> Optional[list[dict[str, Any]]]:
         """The DH rows as dicts (a, alpha, d, theta, joint, name, mass), None for URDF robots."""
     def dh_links(self) -> Optional[list[DHLink]]: ...
@@ -363,12 +384,15 @@ class Robot:
         (N, nframes, 4, 4) for q of shape (N, dof): `fk_all` without the dict (the fast path,
         like reading Pinocchio's `data.oMf` after `framesForwardKinematics`)."""
     # END GENERATED robot
+    # BEGIN GENERATED export:Robot: from src/python/export.rs by `python tests/python/test_stubs.py --write`
     @property
     def frame_parents(self) -> list[int]:
-        """The joint carrying each frame (index into joint_names), -1 for world-fixed frames."""
+        """The joint whose body carries each frame (index into `joint_names`), -1 for frames fixed
+        to the world; in `frame_names` order."""
     @property
     def joint_axes(self) -> FloatArray:
-        """Joint axes (dof, 3), unit vectors in each joint's own frame (DH joints: z)."""
+        """Joint axes (dof, 3): unit vectors in each joint's own frame (DH joints: z)."""
+    # END GENERATED export:Robot
     def symbolic(self, numeric: bool = False, symbols: Iterable[str] = ..., frame: Optional[str] = None) -> Any:
         """Symbolic A_i, T_0^i and J(q) in the notes' shorthand (a ``denavit.symbolic.SymbolicRobot``;
         needs sympy). Defined in Python (``denavit/__init__.py``), attached to this class."""

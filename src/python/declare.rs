@@ -263,10 +263,11 @@ macro_rules! robot_methods {
 
 pub(super) use robot_methods;
 
-/// Declare read-only properties of a class once: each entry gives the `#[getter]` (its body in
-/// `guard`) and its `.pyi` entry (`@property`, the Python type, the docstring) in the class's
-/// generated section `"file:Class"`. Produces one `#[pymethods]` block per property and
-/// `const $stubs: &[StubEntry]` (listed in `python::__stub_entries__`).
+/// Declare properties of a class once: each entry gives the `#[getter]` (its body in `guard`),
+/// optionally a `#[setter]` (`set fn ...`, its body in `guard`), and their `.pyi` entries
+/// (`@property`, the Python type, the docstring; `@name.setter` and the value's Python type) in
+/// the class's generated section `"file:Class"`. Produces one `#[pymethods]` block per getter
+/// and per setter, and `const $stubs: &[StubEntry]` (listed in `python::__stub_entries__`).
 ///
 /// ```ignore
 /// getters! {
@@ -275,11 +276,15 @@ pub(super) use robot_methods;
 ///     decoupled: bool as "bool" = |s| s.c.decoupled;
 ///     /// max over samples |c_ijk|, shape (n, n, n).
 ///     max_abs_christoffel<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| convert::array(py, ...);
+///     /// The default end-effector frame (settable).
+///     end_effector: String as "str" = |s| s.ee_name();
+///     set fn set_end_effector(name: &str as "str") = |s| s.update_model(|m| m.set_end_effector(name));
 /// }
 /// ```
 ///
-/// The first form returns the value (`Ok(value)` is added); the second, with the GIL token,
-/// returns a `PyResult` itself.
+/// The first getter form returns the value (`Ok(value)` is added); the second, with the GIL
+/// token, returns a `PyResult` itself. A setter returns `PyResult<()>`; its Rust name (with an
+/// optional visibility, for Rust callers) is given, the Python name is the property's.
 macro_rules! getters {
     (const $stubs:ident; class $cls:ident as $pycls:literal; section $section:literal; $($rest:tt)*) => {
         $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [] $($rest)*);
@@ -288,11 +293,51 @@ macro_rules! getters {
         /// This class's generated entries of the `.pyi` (see `python::declare`).
         pub(crate) const $stubs: &[$crate::python::declare::StubEntry] = &[$($entries,)*];
     };
+    // with a setter (these two arms come first: without `set fn` they do not match)
+    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        $name:ident: $t:ty as $pyt:literal = |$s:ident| $e:expr;
+        set $svis:vis fn $set:ident($v:ident: $vt:ty as $pyvt:literal) = |$s2:ident| $se:expr;
+        $($rest:tt)*
+    ) => {
+        $crate::python::declare::getters!(@get $cls [$($doc)*] $name $t, $s $e);
+        $crate::python::declare::getters!(@set $cls $name [$svis] $set $v $vt, $s2 $se);
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
+            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),
+            $crate::python::declare::getters!(@set_entry $pycls $section $name $v $pyvt),] $($rest)*);
+    };
+    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        $name:ident<$lt:lifetime>($py:ident): $t:ty as $pyt:literal = |$s:ident| $e:expr;
+        set $svis:vis fn $set:ident($v:ident: $vt:ty as $pyvt:literal) = |$s2:ident| $se:expr;
+        $($rest:tt)*
+    ) => {
+        $crate::python::declare::getters!(@get_py $cls [$($doc)*] $name $lt $py $t, $s $e);
+        $crate::python::declare::getters!(@set $cls $name [$svis] $set $v $vt, $s2 $se);
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
+            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),
+            $crate::python::declare::getters!(@set_entry $pycls $section $name $v $pyvt),] $($rest)*);
+    };
+    // read-only
     (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
         $(#[doc = $doc:literal])*
         $name:ident: $t:ty as $pyt:literal = |$s:ident| $e:expr;
         $($rest:tt)*
     ) => {
+        $crate::python::declare::getters!(@get $cls [$($doc)*] $name $t, $s $e);
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
+            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),] $($rest)*);
+    };
+    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
+        $(#[doc = $doc:literal])*
+        $name:ident<$lt:lifetime>($py:ident): $t:ty as $pyt:literal = |$s:ident| $e:expr;
+        $($rest:tt)*
+    ) => {
+        $crate::python::declare::getters!(@get_py $cls [$($doc)*] $name $lt $py $t, $s $e);
+        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
+            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),] $($rest)*);
+    };
+    (@get $cls:ident [$($doc:literal)*] $name:ident $t:ty, $s:ident $e:expr) => {
         #[pyo3::pymethods]
         impl $cls {
             $(#[doc = $doc])*
@@ -304,14 +349,8 @@ macro_rules! getters {
                 })
             }
         }
-        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
-            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),] $($rest)*);
     };
-    (@munch $stubs:ident $cls:ident $pycls:literal $section:literal [$($entries:expr,)*]
-        $(#[doc = $doc:literal])*
-        $name:ident<$lt:lifetime>($py:ident): $t:ty as $pyt:literal = |$s:ident| $e:expr;
-        $($rest:tt)*
-    ) => {
+    (@get_py $cls:ident [$($doc:literal)*] $name:ident $lt:lifetime $py:ident $t:ty, $s:ident $e:expr) => {
         #[pyo3::pymethods]
         impl $cls {
             $(#[doc = $doc])*
@@ -323,8 +362,18 @@ macro_rules! getters {
                 })
             }
         }
-        $crate::python::declare::getters!(@munch $stubs $cls $pycls $section [$($entries,)*
-            $crate::python::declare::getters!(@entry $pycls $section $name $pyt $($doc)*),] $($rest)*);
+    };
+    (@set $cls:ident $name:ident [$svis:vis] $set:ident $v:ident $vt:ty, $s:ident $se:expr) => {
+        #[pyo3::pymethods]
+        impl $cls {
+            #[setter($name)]
+            $svis fn $set(&self, $v: $vt) -> PyResult<()> {
+                guard(|| {
+                    let $s = self;
+                    $se
+                })
+            }
+        }
     };
     (@entry $pycls:literal $section:literal $name:ident $pyt:literal $($doc:literal)*) => {
         $crate::python::declare::StubEntry {
@@ -334,6 +383,16 @@ macro_rules! getters {
             name: stringify!($name),
             signature: concat!("(self) -> ", $pyt),
             doc: concat!($($doc, "\n",)*),
+        }
+    };
+    (@set_entry $pycls:literal $section:literal $name:ident $v:ident $pyvt:literal) => {
+        $crate::python::declare::StubEntry {
+            class: $pycls,
+            section: $section,
+            decorators: concat!("@", stringify!($name), ".setter\n"),
+            name: stringify!($name),
+            signature: concat!("(self, ", stringify!($v), ": ", $pyvt, ") -> None"),
+            doc: "",
         }
     };
 }

@@ -2,7 +2,7 @@
 //! structure for drawing (`frame_parents`, `joint_poses`).
 
 use super::convert;
-use super::declare::robot_methods;
+use super::declare::{getters, robot_methods};
 use super::errors::{guard, IntoPyResult};
 use super::robot::PyRobot;
 use crate::algorithm::kinematics;
@@ -79,30 +79,21 @@ fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()>
     result
 }
 
-/// The tree's structure, for drawing and for tools that rebuild the model elsewhere.
-#[pymethods]
-impl PyRobot {
+// The tree's structure, for drawing and for tools that rebuild the model elsewhere.
+getters! {
+    const STUBS_ROBOT;
+    class PyRobot as "Robot";
+    section "export:Robot";
+
     /// The joint whose body carries each frame (index into `joint_names`), -1 for frames fixed
     /// to the world; in `frame_names` order.
-    #[getter]
-    fn frame_parents(&self) -> PyResult<Vec<i64>> {
-        guard(|| {
-            Ok(self
-                .model()
-                .frames
-                .iter()
-                .map(|f| f.parent.map_or(-1, |j| j as i64))
-                .collect())
-        })
-    }
+    frame_parents: Vec<i64> as "list[int]" =
+        |s| s.model().frames.iter().map(|f| f.parent.map_or(-1, |j| j as i64)).collect();
 
     /// Joint axes (dof, 3): unit vectors in each joint's own frame (DH joints: z).
-    #[getter]
-    fn joint_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            let data: Vec<f64> = m.joint_axes.iter().flat_map(|a| [a.x, a.y, a.z]).collect();
-            convert::array(py, &[m.dof(), 3], data)
-        })
-    }
+    joint_axes<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        let data: Vec<f64> = m.joint_axes.iter().flat_map(|a| [a.x, a.y, a.z]).collect();
+        convert::array(py, &[m.dof(), 3], data)
+    };
 }

@@ -548,19 +548,6 @@ impl PyRobot {
         })
     }
 
-    /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
-    #[getter]
-    fn warnings(&self) -> PyResult<Vec<String>> {
-        guard(|| {
-            Ok(self
-                .model()
-                .warnings
-                .iter()
-                .map(|w| w.to_string())
-                .collect())
-        })
-    }
-
     /// A built-in robot by name (see `denavit.models`).
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
@@ -574,142 +561,6 @@ impl PyRobot {
                 ),
             })),
         })
-    }
-
-    /// Number of degrees of freedom (length of q).
-    #[getter]
-    fn dof(&self) -> PyResult<usize> {
-        guard(|| Ok(self.model().dof()))
-    }
-    /// The robot's name.
-    #[getter]
-    fn name(&self) -> PyResult<String> {
-        guard(|| Ok(self.model().name.clone()))
-    }
-    /// Joint names in configuration order (q[i] moves joint_names[i]).
-    #[getter]
-    fn joint_names(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.model().joint_names.clone()))
-    }
-    /// Joint types ("revolute" / "prismatic"), in configuration order.
-    #[getter]
-    fn joint_types(&self) -> PyResult<Vec<&'static str>> {
-        guard(|| {
-            Ok({
-                self.model()
-                    .joint_types
-                    .iter()
-                    .map(|t| t.as_str())
-                    .collect()
-            })
-        })
-    }
-    /// Frame names (fk_all's keys).
-    #[getter]
-    fn frame_names(&self) -> PyResult<Vec<String>> {
-        guard(|| Ok(self.model().frame_names()))
-    }
-    /// Parent joint index of every joint (-1 for the world).
-    #[getter]
-    fn parents(&self) -> PyResult<Vec<i64>> {
-        guard(|| {
-            Ok({
-                self.model()
-                    .parents
-                    .iter()
-                    .map(|p| p.map_or(-1, |x| x as i64))
-                    .collect()
-            })
-        })
-    }
-    /// The default end-effector frame (settable).
-    #[getter]
-    fn get_end_effector(&self) -> PyResult<String> {
-        guard(|| {
-            Ok({
-                let m = self.model();
-                m.frames[m.end_effector].name.clone()
-            })
-        })
-    }
-    #[setter]
-    fn set_end_effector(&self, name: &str) -> PyResult<()> {
-        guard(|| self.update_model(|m| m.set_end_effector(name)))
-    }
-    /// Gravity in world axes, m/s^2 (settable; default [0, 0, -9.81]).
-    #[getter]
-    fn get_gravity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| convert::array(py, &[3], self.model().gravity.as_slice().to_vec()))
-    }
-    #[setter]
-    fn set_gravity(&self, g: &Bound<'_, PyAny>) -> PyResult<()> {
-        guard(|| {
-            let g = convert::vector(g, "gravity", 3)?;
-            self.update_model(|m| m.set_gravity(Vector3::new(g[0], g[1], g[2])))
-        })
-    }
-    /// Lower position limits (dof,), -inf where unlimited.
-    #[getter]
-    fn lower_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            convert::array(py, &[m.dof()], m.lower_limits.clone())
-        })
-    }
-    /// Upper position limits (dof,), +inf where unlimited.
-    #[getter]
-    fn upper_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            convert::array(py, &[m.dof()], m.upper_limits.clone())
-        })
-    }
-    /// Velocity limits (dof,), +inf where unknown.
-    #[getter]
-    fn velocity_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            convert::array(py, &[m.dof()], m.velocity_limits.clone())
-        })
-    }
-    /// Effort limits (dof,), +inf where unknown.
-    #[getter]
-    fn effort_limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            convert::array(py, &[m.dof()], m.effort_limits.clone())
-        })
-    }
-    /// Mimic relations read from a URDF, as (joint, mimicked, multiplier, offset); the joints are
-    /// independent coordinates in q.
-    #[getter]
-    fn mimic_joints(&self) -> PyResult<Vec<(String, String, f64, f64)>> {
-        guard(|| {
-            Ok({
-                let m = self.model();
-                m.mimics
-                    .iter()
-                    .map(|x| {
-                        (
-                            m.joint_names[x.joint].clone(),
-                            m.joint_names[x.mimicked].clone(),
-                            x.multiplier,
-                            x.offset,
-                        )
-                    })
-                    .collect()
-            })
-        })
-    }
-    /// Total mass of the moving links, kg.
-    #[getter]
-    fn total_mass(&self) -> PyResult<f64> {
-        guard(|| Ok(self.model().total_mass()))
-    }
-    /// "standard" or "modified" for DH robots, None otherwise.
-    #[getter]
-    fn dh_convention(&self) -> PyResult<Option<&'static str>> {
-        guard(|| Ok(self.model().dh.as_ref().map(|t| t.convention.as_str())))
     }
 
     /// The DH table as a list of dicts (a, alpha, d, theta, joint, name), or None for URDF robots.
@@ -769,25 +620,112 @@ impl PyRobot {
             convert::array(py, &[a.len(), 4, 4], out)
         })
     }
+}
+
+getters! {
+    const STUBS_ROBOT;
+    class PyRobot as "Robot";
+    section "robot:Robot";
+
+    /// Number of degrees of freedom (length of q).
+    dof: usize as "int" = |s| s.model().dof();
+
+    /// The robot's name.
+    name: String as "str" = |s| s.model().name.clone();
+
+    /// Joint names in configuration order (`q[i]` moves `joint_names[i]`).
+    joint_names: Vec<String> as "list[str]" = |s| s.model().joint_names.clone();
+
+    /// Joint types ("revolute" / "prismatic"), in configuration order.
+    joint_types: Vec<&'static str> as "list[str]" =
+        |s| s.model().joint_types.iter().map(|t| t.as_str()).collect();
+
+    /// Frame names (fk_all's keys).
+    frame_names: Vec<String> as "list[str]" = |s| s.model().frame_names();
+
+    /// Parent joint index of every joint (-1 for the world).
+    parents: Vec<i64> as "list[int]" =
+        |s| s.model().parents.iter().map(|p| p.map_or(-1, |x| x as i64)).collect();
+
+    /// The default end-effector frame (settable).
+    end_effector: String as "str" = |s| {
+        let m = s.model();
+        m.frames[m.end_effector].name.clone()
+    };
+    set fn set_end_effector(name: &str as "str") = |s| s.update_model(|m| m.set_end_effector(name));
+
+    /// Gravity in world axes, m/s^2 (settable; default [0, 0, -9.81]).
+    gravity<'py>(py): Bound<'py, PyAny> as "FloatArray" =
+        |s| convert::array(py, &[3], s.model().gravity.as_slice().to_vec());
+    set fn set_gravity(g: &Bound<'_, PyAny> as "ArrayLike") = |s| {
+        let g = convert::vector(g, "gravity", 3)?;
+        s.update_model(|m| m.set_gravity(Vector3::new(g[0], g[1], g[2])))
+    };
+
+    /// Lower position limits (dof,), -inf where unlimited.
+    lower_limits<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        convert::array(py, &[m.dof()], m.lower_limits.clone())
+    };
+
+    /// Upper position limits (dof,), +inf where unlimited.
+    upper_limits<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        convert::array(py, &[m.dof()], m.upper_limits.clone())
+    };
+
+    /// Velocity limits (dof,), +inf where unknown.
+    velocity_limits<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        convert::array(py, &[m.dof()], m.velocity_limits.clone())
+    };
+
+    /// Effort limits (dof,), +inf where unknown.
+    effort_limits<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        convert::array(py, &[m.dof()], m.effort_limits.clone())
+    };
+
+    /// Mimic relations read from a URDF, as (joint, mimicked, multiplier, offset); the joints are
+    /// independent coordinates in q.
+    mimic_joints: Vec<(String, String, f64, f64)> as "list[tuple[str, str, float, float]]" = |s| {
+        let m = s.model();
+        m.mimics
+            .iter()
+            .map(|x| {
+                (
+                    m.joint_names[x.joint].clone(),
+                    m.joint_names[x.mimicked].clone(),
+                    x.multiplier,
+                    x.offset,
+                )
+            })
+            .collect()
+    };
+
+    /// Total mass of the moving links, kg.
+    total_mass: f64 as "float" = |s| s.model().total_mass();
+
+    /// What the loader accepted but found suspicious (physically inconsistent inertias, ...).
+    warnings: Vec<String> as "list[str]" = |s| s.model().warnings.iter().map(|w| w.to_string()).collect();
+
+    /// The DH convention of a DH robot, "standard" or "modified"; None otherwise.
+    dh_convention: Option<&'static str> as "Optional[str]" =
+        |s| s.model().dh.as_ref().map(|t| t.convention.as_str());
 
     /// The base transform of a DH robot (4, 4); identity for URDF robots.
-    #[getter]
-    fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.base);
-            convert::mat4(py, &b.to_homogeneous())
-        })
-    }
+    base<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.base);
+        convert::mat4(py, &b.to_homogeneous())
+    };
+
     /// The tool transform of a DH robot (4, 4); identity for URDF robots.
-    #[getter]
-    fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| {
-            let m = self.model();
-            let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.tool);
-            convert::mat4(py, &b.to_homogeneous())
-        })
-    }
+    tool<'py>(py): Bound<'py, PyAny> as "FloatArray" = |s| {
+        let m = s.model();
+        let b = m.dh.as_ref().map_or(SE3::identity(), |t| t.tool);
+        convert::mat4(py, &b.to_homogeneous())
+    };
 }
 
 robot_methods! {

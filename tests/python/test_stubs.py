@@ -103,10 +103,13 @@ def test_generated_methods_are_declared_once():
     from denavit import _core
 
     stub = open(STUB).read()
-    for cls, _, _, name, _, _ in _core.__stub_entries__():
+    entries = _core.__stub_entries__()
+    for cls, _, _, name, _, _ in entries:
         body = stub[stub.index(f"\nclass {cls}:") + 1:]
         body = body[: re.search(r"\n(@final\n)?class ", body).start()] if re.search(r"\n(@final\n)?class ", body) else body
-        assert len(re.findall(rf"\n    def {name}\(", body)) == 1, (cls, name)
+        # a property with a setter has two entries (getter, `@name.setter`), each one `def`
+        declared = sum(1 for e in entries if (e[0], e[3]) == (cls, name))
+        assert len(re.findall(rf"\n    def {name}\(", body)) == declared, (cls, name)
 
 
 def test_builtin_robots_come_from_one_table():
