@@ -84,14 +84,31 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 /// target, as CRBA's AVX2 copy).
 #[inline(always)]
 pub(crate) fn forward_kinematics_inline(model: &Model, data: &mut Data, q: &[f64]) {
-    for i in 0..model.dof() {
-        let lmi = model.joints[i].compose_after(&model.joint_placements[i], q[i]);
-        data.parent_from_joint[i] = lmi;
-        data.world_from_joint[i] = match model.parents[i] {
-            Some(p) => data.world_from_joint[p] * lmi,
-            None => lmi,
-        };
+    let n = model.dof();
+    for i0 in (0..n).step_by(4) {
+        let (s, c) = sin_cos_of(|l| q[i0 + l], (n - i0).min(4));
+        for l in 0..(n - i0).min(4) {
+            let i = i0 + l;
+            let lmi =
+                model.joints[i].compose_after_sc(&model.joint_placements[i], q[i], s[l], c[l]);
+            data.parent_from_joint[i] = lmi;
+            data.world_from_joint[i] = match model.parents[i] {
+                Some(p) => data.world_from_joint[p] * lmi,
+                None => lmi,
+            };
+        }
     }
+}
+
+/// `(sin, cos)` of `m <= 4` joint values `value(0..m)` in one 4-wide pass
+/// ([`sin_cos4`](crate::model::sin_cos4); the unused lanes hold 0).
+#[inline(always)]
+fn sin_cos_of(value: impl Fn(usize) -> f64, m: usize) -> ([f64; 4], [f64; 4]) {
+    let mut x = [0.0; 4];
+    for (l, xl) in x.iter_mut().enumerate().take(m) {
+        *xl = value(l);
+    }
+    crate::model::sin_cos4(x)
 }
 
 /// The joint transforms only: `data.parent_from_joint[i] = placement_i * joint_i(q_i)` for every
@@ -104,8 +121,13 @@ pub fn local_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     let (joints, placements) = (&model.joints[..n], &model.joint_placements[..n]);
     let (q, out) = (&q[..n], &mut data.parent_from_joint[..n]);
-    for ((x, joint), (placement, &qi)) in out.iter_mut().zip(joints).zip(placements.iter().zip(q)) {
-        *x = joint.compose_after(placement, qi);
+    for i0 in (0..n).step_by(4) {
+        let m = (n - i0).min(4);
+        let (s, c) = sin_cos_of(|l| q[i0 + l], m);
+        for l in 0..m {
+            let i = i0 + l;
+            out[i] = joints[i].compose_after_sc(&placements[i], q[i], s[l], c[l]);
+        }
     }
 }
 
@@ -141,14 +163,22 @@ pub(crate) fn forward_kinematics_support_inline(
         data.chain.push(k);
         j = model.parents[k];
     }
-    for c in (0..data.chain.len()).rev() {
-        let i = data.chain[c];
-        let lmi = model.joints[i].compose_after(&model.joint_placements[i], q[i]);
-        data.parent_from_joint[i] = lmi;
-        data.world_from_joint[i] = match model.parents[i] {
-            Some(p) => data.world_from_joint[p] * lmi,
-            None => lmi,
-        };
+    // root first: chain position `len - 1 - k` for k = 0, 1, ...
+    let len = data.chain.len();
+    for k0 in (0..len).step_by(4) {
+        let m = (len - k0).min(4);
+        let chain = &data.chain;
+        let (s, c) = sin_cos_of(|l| q[chain[len - 1 - k0 - l]], m);
+        for l in 0..m {
+            let i = data.chain[len - 1 - k0 - l];
+            let lmi =
+                model.joints[i].compose_after_sc(&model.joint_placements[i], q[i], s[l], c[l]);
+            data.parent_from_joint[i] = lmi;
+            data.world_from_joint[i] = match model.parents[i] {
+                Some(p) => data.world_from_joint[p] * lmi,
+                None => lmi,
+            };
+        }
     }
 }
 

@@ -283,6 +283,48 @@ impl Joint {
         dispatch!(self, rev, pri, gen, (placement, q))
     }
 
+    /// [`Joint::compose_after`] with `(sin q, cos q)` given (from [`sin_cos4`], which the
+    /// kinematics passes evaluate for four joints at a time); a prismatic joint ignores them.
+    #[inline(always)]
+    pub(crate) fn compose_after_sc(&self, placement: &SE3, q: f64, s: f64, c: f64) -> SE3 {
+        #[inline(always)]
+        fn rev<const K: usize>(sign: f64, x: &SE3, _q: f64, s: f64, c: f64) -> SE3 {
+            let s = sign * s;
+            let (ia, ib) = ((K + 1) % 3, (K + 2) % 3);
+            let r = &x.rot;
+            let ca = r.column(ia).into_owned();
+            let cb = r.column(ib).into_owned();
+            let mut rot = *r;
+            rot.set_column(ia, &(ca * c + cb * s));
+            rot.set_column(ib, &(cb * c - ca * s));
+            SE3 {
+                rot,
+                trans: x.trans,
+            }
+        }
+        #[inline(always)]
+        fn pri<const K: usize>(sign: f64, x: &SE3, q: f64, _s: f64, _c: f64) -> SE3 {
+            SE3 {
+                rot: x.rot,
+                trans: x.trans + x.rot.column(K) * (sign * q),
+            }
+        }
+        #[inline(always)]
+        fn gen(t: JointType, a: &Vector3<f64>, x: &SE3, q: f64, s: f64, c: f64) -> SE3 {
+            match t {
+                JointType::Revolute => SE3 {
+                    rot: x.rot * axis_angle_sc(a, s, c),
+                    trans: x.trans,
+                },
+                JointType::Prismatic => SE3 {
+                    rot: x.rot,
+                    trans: x.trans + x.rot * (a * q),
+                },
+            }
+        }
+        dispatch!(self, rev, pri, gen, (placement, q, s, c))
+    }
+
     /// The motion subspace `S` (the joint's twist per unit velocity, in its frame).
     #[inline(always)]
     pub fn motion_subspace(&self) -> Motion {
@@ -456,6 +498,85 @@ pub(crate) fn sin_cos(q: f64) -> (f64, f64) {
     }
 }
 
+// sin_cos4 keeps fdlibm's published constants digit for digit (the reduction constants of
+// e_rem_pio2.c and the minimax coefficients of k_sin.c and k_cos.c, in the branch-free
+// arrangement of musl's __sin/__cos), which carry this notice: "Copyright (C) 1993 by Sun
+// Microsystems, Inc. All rights reserved. Developed at SunSoft, a Sun Microsystems, Inc.
+// business. Permission to use, copy, modify, and distribute this software is freely granted,
+// provided that this notice is preserved."
+
+/// `x = a + b` exactly as `hi + lo` (Knuth's two-sum, no condition on the sizes).
+#[inline(always)]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// `(sin x, cos x)` of four values in one branch-free pass, written lane by lane so that the
+/// AVX2 copies of the kinematics kernels evaluate it as 4-wide vectors: the reduction by
+/// `pi / 2` in three 33-bit pieces of fdlibm's `pio2` (each product with the quadrant exact for
+/// `|x| <= 1e5`, the differences in two-sums, so that arguments next to a multiple of `pi / 2`
+/// keep their digits), then fdlibm's minimax kernels on `[-pi / 4, pi / 4]` with the tail of
+/// the reduced argument. Lanes with `|x| > 1e5` or a non-finite `x` go to libm ([`sin_cos`]).
+#[inline(always)]
+#[allow(clippy::excessive_precision)]
+pub(crate) fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // 0x3FF921FB_54400000
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11; // 0x3DD0B461_1A600000
+    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21; // 0x3BA3198A_2E000000
+    const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    // 1.5 * 2^52: adding it rounds to an integer held in the low mantissa bits
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let (mut sin, mut cos) = ([0.0; 4], [0.0; 4]);
+    for l in 0..4 {
+        let xl = x[l];
+        let k = xl * std::f64::consts::FRAC_2_PI + MAGIC;
+        let n = k.to_bits();
+        let f = k - MAGIC;
+        let t1 = xl - f * PIO2_1; // exact: f * PIO2_1 has at most 17 + 33 bits, Sterbenz
+        let (h, e1) = two_sum(t1, -(f * PIO2_2));
+        let (h2, e2) = two_sum(h, -(f * PIO2_3));
+        let lo = (e1 + e2) - f * PIO2_3T;
+        let y0 = h2 + lo;
+        let yy0 = lo - (y0 - h2);
+        // f = 0: the argument as it is (keeps the sign of -0)
+        let (y, yy) = if f == 0.0 { (xl, 0.0) } else { (y0, yy0) };
+        let z = y * y;
+        let w = z * z;
+        let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+        let v = z * y;
+        let sk = y - ((z * (0.5 * yy - v * r) - yy) - v * S1);
+        let rc = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+        let hz = 0.5 * z;
+        let wc = 1.0 - hz;
+        let ck = wc + (((1.0 - wc) - hz) + (z * rc - y * yy));
+        let odd = n & 1 == 1;
+        let (a, b) = if odd { (ck, sk) } else { (sk, ck) };
+        sin[l] = f64::from_bits(a.to_bits() ^ ((n & 2) << 62));
+        cos[l] = f64::from_bits(b.to_bits() ^ ((n.wrapping_add(1) & 2) << 62));
+    }
+    for l in 0..4 {
+        // NaN fails the comparison too
+        if !(x[l].abs() <= 1e5) {
+            (sin[l], cos[l]) = sin_cos(x[l]);
+        }
+    }
+    (sin, cos)
+}
+
 /// `rot * axis`, a column copy for a coordinate axis.
 #[inline]
 pub(crate) fn rotate_axis(rot: &Matrix3<f64>, axis: &Vector3<f64>) -> Vector3<f64> {
@@ -480,6 +601,12 @@ pub(crate) fn unit_axis(a: &Vector3<f64>) -> Option<(usize, f64)> {
 #[inline]
 pub(crate) fn axis_angle(a: &Vector3<f64>, q: f64) -> Matrix3<f64> {
     let (s, c) = q.sin_cos();
+    axis_angle_sc(a, s, c)
+}
+
+/// [`axis_angle`] from `(sin q, cos q)`.
+#[inline]
+pub(crate) fn axis_angle_sc(a: &Vector3<f64>, s: f64, c: f64) -> Matrix3<f64> {
     let t = 1.0 - c;
     let (x, y, z) = (a.x, a.y, a.z);
     Matrix3::new(
@@ -508,6 +635,82 @@ mod tests {
                 "{q}"
             );
         }
+    }
+
+    /// Distance in units in the last place (same sign: ordered bit patterns).
+    fn ulps(a: f64, b: f64) -> u64 {
+        if a == b {
+            return 0;
+        }
+        let key = |x: f64| {
+            let i = x.to_bits() as i64;
+            if i < 0 {
+                i64::MIN - i
+            } else {
+                i
+            }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    #[test]
+    fn sin_cos4_is_within_an_ulp_or_two_of_libm() {
+        let mut xs: Vec<f64> = Vec::new();
+        // dense grid over [-40, 40], and a coarser one out to 2e5 (past the libm fallback)
+        xs.extend((-400_000..=400_000).map(|k| k as f64 * 1e-4 + 1.234e-7));
+        xs.extend((-20_000..=20_000).map(|k| k as f64 * 10.000_37));
+        // next to multiples of pi/2, where the reduction cancels
+        for k in -70_000i64..=70_000 {
+            let m = k as f64 * std::f64::consts::FRAC_PI_2;
+            let mut x = m;
+            for _ in 0..3 {
+                xs.push(x);
+                x = f64::from_bits(x.to_bits() + 1);
+            }
+            xs.push(f64::from_bits(m.to_bits().wrapping_sub(1)));
+        }
+        xs.extend([
+            0.0,
+            -0.0,
+            1e-300,
+            -1e-300,
+            5e-324,
+            1e5,
+            -1e5,
+            1e300,
+            f64::MAX,
+            f64::MIN,
+        ]);
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::NAN]);
+        let mut worst = (0, 0.0);
+        for chunk in xs.chunks(4) {
+            let mut x = [0.3; 4];
+            x[..chunk.len()].copy_from_slice(chunk);
+            let (s, c) = sin_cos4(x);
+            for l in 0..4 {
+                let (s0, c0) = sin_cos(x[l]);
+                if x[l].is_nan() {
+                    assert!(s[l].is_nan() && c[l].is_nan());
+                    continue;
+                }
+                if !x[l].is_finite() {
+                    assert!(s[l].is_nan() && c[l].is_nan(), "{}", x[l]);
+                    continue;
+                }
+                let d = ulps(s[l], s0).max(ulps(c[l], c0));
+                if d > worst.0 {
+                    worst = (d, x[l]);
+                }
+                assert_eq!(
+                    s[l].to_bits() >> 63,
+                    s0.to_bits() >> 63,
+                    "sign of sin {}",
+                    x[l]
+                );
+            }
+        }
+        assert!(worst.0 <= 2, "{} ulp at {:e}", worst.0, worst.1);
+        eprintln!("sin_cos4: worst {} ulp at {:e}", worst.0, worst.1);
     }
 
     #[test]

@@ -26,6 +26,7 @@ mod serial;
 mod warning;
 
 pub use builder::ModelBuilder;
+pub(crate) use joint::sin_cos4;
 pub use joint::{Joint, JointType};
 pub use warning::ModelWarning;
 
