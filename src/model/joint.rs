@@ -505,6 +505,41 @@ pub(crate) fn sin_cos(q: f64) -> (f64, f64) {
 // business. Permission to use, copy, modify, and distribute this software is freely granted,
 // provided that this notice is preserved."
 
+#[allow(clippy::excessive_precision)]
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // 0x3FF921FB_54400000
+#[allow(clippy::excessive_precision)]
+const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11; // 0x3DD0B461_1A600000
+#[allow(clippy::excessive_precision)]
+const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21; // 0x3BA3198A_2E000000
+#[allow(clippy::excessive_precision)]
+const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
+#[allow(clippy::excessive_precision)]
+const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+#[allow(clippy::excessive_precision)]
+const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+#[allow(clippy::excessive_precision)]
+const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+#[allow(clippy::excessive_precision)]
+const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+#[allow(clippy::excessive_precision)]
+const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+#[allow(clippy::excessive_precision)]
+const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+#[allow(clippy::excessive_precision)]
+const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+#[allow(clippy::excessive_precision)]
+const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+#[allow(clippy::excessive_precision)]
+const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+#[allow(clippy::excessive_precision)]
+const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+#[allow(clippy::excessive_precision)]
+const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+#[allow(clippy::excessive_precision)]
+const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+// 1.5 * 2^52: adding it rounds to an integer held in the low mantissa bits
+const MAGIC: f64 = 6_755_399_441_055_744.0;
+
 /// `x = a + b` exactly as `hi + lo` (Knuth's two-sum, no condition on the sizes).
 #[inline(always)]
 fn two_sum(a: f64, b: f64) -> (f64, f64) {
@@ -520,26 +555,18 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
 /// keep their digits), then fdlibm's minimax kernels on `[-pi / 4, pi / 4]` with the tail of
 /// the reduced argument. Lanes with `|x| > 1e5` or a non-finite `x` go to libm ([`sin_cos`]).
 #[inline(always)]
-#[allow(clippy::excessive_precision)]
 pub(crate) fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // 0x3FF921FB_54400000
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11; // 0x3DD0B461_1A600000
-    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21; // 0x3BA3198A_2E000000
-    const PIO2_3T: f64 = 8.478_427_660_368_899_569_97e-32;
-    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
-    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
-    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
-    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
-    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
-    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
-    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
-    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
-    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
-    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
-    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
-    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
-    // 1.5 * 2^52: adding it rounds to an integer held in the low mantissa bits
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    #[cfg(target_arch = "x86_64")]
+    if crate::algorithm::kinematics::has_avx2() {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { sin_cos4_avx2(x) };
+    }
+    sin_cos4_scalar(x)
+}
+
+/// [`sin_cos4`] lane by lane (CPUs without AVX2).
+#[inline(always)]
+fn sin_cos4_scalar(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let (mut sin, mut cos) = ([0.0; 4], [0.0; 4]);
     for l in 0..4 {
         let xl = x[l];
@@ -575,6 +602,89 @@ pub(crate) fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         }
     }
     (sin, cos)
+}
+
+/// [`sin_cos4`] in AVX2 vectors, operation for operation the scalar lanes (no FMA).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn sin_cos4_avx2(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    use std::arch::x86_64::*;
+    let c = |v: f64| _mm256_set1_pd(v);
+    let (add, sub, mul) = (
+        |a, b| _mm256_add_pd(a, b),
+        |a, b| _mm256_sub_pd(a, b),
+        |a, b| _mm256_mul_pd(a, b),
+    );
+    let two_sum = |a, b| {
+        let s = add(a, b);
+        let bb = sub(s, a);
+        (s, add(sub(a, sub(s, bb)), sub(b, bb)))
+    };
+    // SAFETY: reads four f64 from a [f64; 4]
+    let xv = unsafe { _mm256_loadu_pd(x.as_ptr()) };
+    let k = add(mul(xv, c(std::f64::consts::FRAC_2_PI)), c(MAGIC));
+    let n = _mm256_castpd_si256(k);
+    let f = sub(k, c(MAGIC));
+    let t1 = sub(xv, mul(f, c(PIO2_1)));
+    let (h, e1) = two_sum(t1, sub(c(0.0), mul(f, c(PIO2_2))));
+    let (h2, e2) = two_sum(h, sub(c(0.0), mul(f, c(PIO2_3))));
+    let lo = sub(add(e1, e2), mul(f, c(PIO2_3T)));
+    let y0 = add(h2, lo);
+    let yy0 = sub(lo, sub(y0, h2));
+    let zero_f = _mm256_cmp_pd::<_CMP_EQ_OQ>(f, c(0.0));
+    let y = _mm256_blendv_pd(y0, xv, zero_f);
+    let yy = _mm256_blendv_pd(yy0, c(0.0), zero_f);
+    let z = mul(y, y);
+    let w = mul(z, z);
+    let r = add(
+        add(c(S2), mul(z, add(c(S3), mul(z, c(S4))))),
+        mul(mul(z, w), add(c(S5), mul(z, c(S6)))),
+    );
+    let v = mul(z, y);
+    let sk = sub(
+        y,
+        sub(
+            sub(mul(z, sub(mul(c(0.5), yy), mul(v, r))), yy),
+            mul(v, c(S1)),
+        ),
+    );
+    let rc = add(
+        mul(z, add(c(C1), mul(z, add(c(C2), mul(z, c(C3)))))),
+        mul(mul(w, w), add(c(C4), mul(z, add(c(C5), mul(z, c(C6)))))),
+    );
+    let hz = mul(c(0.5), z);
+    let wc = sub(c(1.0), hz);
+    let ck = add(
+        wc,
+        add(sub(sub(c(1.0), wc), hz), sub(mul(z, rc), mul(y, yy))),
+    );
+    let one = _mm256_set1_epi64x(1);
+    let two = _mm256_set1_epi64x(2);
+    let odd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(n, one), one));
+    let a = _mm256_blendv_pd(sk, ck, odd);
+    let b = _mm256_blendv_pd(ck, sk, odd);
+    let sa = _mm256_slli_epi64::<62>(_mm256_and_si256(n, two));
+    let sb = _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(n, one), two));
+    let sin = _mm256_xor_pd(a, _mm256_castsi256_pd(sa));
+    let cos = _mm256_xor_pd(b, _mm256_castsi256_pd(sb));
+    let (mut so, mut co) = ([0.0; 4], [0.0; 4]);
+    // SAFETY: writes four f64 into each [f64; 4]
+    unsafe {
+        _mm256_storeu_pd(so.as_mut_ptr(), sin);
+        _mm256_storeu_pd(co.as_mut_ptr(), cos);
+    }
+    let abs = _mm256_andnot_pd(c(-0.0), xv);
+    let ok = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(abs, c(1e5)));
+    if ok != 0b1111 {
+        for l in 0..4 {
+            // NaN fails the comparison too
+            if !(x[l].abs() <= 1e5) {
+                (so[l], co[l]) = sin_cos(x[l]);
+            }
+        }
+    }
+    (so, co)
 }
 
 /// `rot * axis`, a column copy for a coordinate axis.
@@ -687,6 +797,11 @@ mod tests {
             let mut x = [0.3; 4];
             x[..chunk.len()].copy_from_slice(chunk);
             let (s, c) = sin_cos4(x);
+            let (s1, c1) = sin_cos4_scalar(x);
+            assert_eq!(
+                (s.map(f64::to_bits), c.map(f64::to_bits)),
+                (s1.map(f64::to_bits), c1.map(f64::to_bits))
+            );
             for l in 0..4 {
                 let (s0, c0) = sin_cos(x[l]);
                 if x[l].is_nan() {
