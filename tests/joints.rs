@@ -533,8 +533,9 @@ fn aba_reference(m: &Model, q: &[f64], v: &[f64], tau: &[f64]) -> Vec<f64> {
 
 /// The kernels of issue 18's second round (local kinematics in the RNEA and ABA, the root's
 /// parent motion without products by zeros, AVX2 copies where the CPU has AVX2) against the
-/// algorithms as they stood: the RNEA, FK and frames to the last bit (the same operations in the
-/// same order; only signed zeros may differ, and `==` equates them), the CRBA (each body's
+/// algorithms as they stood: the frames to the last bit (the same operations in the same order;
+/// only signed zeros may differ, and `==` equates them), the RNEA and FK to 1e-14 (their sin/cos
+/// come from `sin_cos4`, within an ulp of libm's), the CRBA (each body's
 /// inertia now moved to world coordinates in its (m, c, Ic) form) and the ABA to 1e-14.
 #[test]
 fn kernels_equal_their_reference_forms() {
@@ -547,10 +548,12 @@ fn kernels_equal_their_reference_forms() {
             let (q, v, a, tau) = (r(3.0), r(2.0), r(5.0), r(10.0));
             let what = format!("{} trial {trial}", m.name());
             let got = algorithm::rnea(&m, &mut d, &q, &v, &a).unwrap().clone();
-            assert_eq!(
+            // 1e-14, no longer to the bit: the kinematics passes take sin/cos from
+            // `sin_cos4` (within 1 ulp of the libm `sincos` the reference forms call)
+            assert_close(
+                &format!("rnea {what}"),
                 got.as_slice(),
-                &rnea_reference(&m, &q, &v, &a)[..],
-                "rnea {what}"
+                &rnea_reference(&m, &q, &v, &a),
             );
             let got = algorithm::crba(&m, &mut d, &q).unwrap().clone();
             assert_close(
@@ -575,7 +578,11 @@ fn kernels_equal_their_reference_forms() {
                     Some(p) => d.world_from_joint[p] * lmi,
                     None => lmi,
                 };
-                assert_eq!(d.world_from_joint[i], want, "fk {what} joint {i}");
+                assert_close(
+                    &format!("fk {what} joint {i}"),
+                    &flat_poses(&d.world_from_joint[i..=i]),
+                    &flat_poses(&[want]),
+                );
             }
             for (k, f) in m.frames().iter().enumerate() {
                 let want = match f.parent {
