@@ -55,37 +55,19 @@ impl Work {
     }
 }
 
-/// `(sin q, cos q)` as `algorithm::kinematics` computes them for aligned joints (glibc's
-/// `sincos` where there is one, else `f64::sin_cos`).
-#[inline(always)]
-fn sin_cos(q: f64) -> (f64, f64) {
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    {
-        extern "C" {
-            fn sincos(x: f64, s: *mut f64, c: *mut f64);
-        }
-        let (mut s, mut c) = (0.0, 0.0);
-        // SAFETY: glibc's sincos writes one f64 through each pointer, both valid locals.
-        unsafe { sincos(q, &mut s, &mut c) };
-        (s, c)
-    }
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    {
-        q.sin_cos()
-    }
-}
+const _: () = assert!(L % 4 == 0, "sin_cos_lanes takes four lanes at a time");
 
+/// Every lane's `(sin, cos)` as the single-call kinematics passes take them now, aligned and
+/// unaligned joints alike: `model::sin_cos4` (four lanes in one pass; `_std` is no longer used).
 #[inline(always)]
-fn sin_cos_lanes(q: V, std: bool) -> (V, V) {
+fn sin_cos_lanes(q: V, _std: bool) -> (V, V) {
     let (mut s, mut c) = (V::ZERO, V::ZERO);
-    for l in 0..L {
-        let (sl, cl) = if std {
-            q.0[l].sin_cos()
-        } else {
-            sin_cos(q.0[l])
-        };
-        s.0[l] = sl;
-        c.0[l] = cl;
+    for l0 in (0..L).step_by(4) {
+        let mut x = [0.0; 4];
+        x.copy_from_slice(&q.0[l0..l0 + 4]);
+        let (sl, cl) = crate::model::sin_cos4(x);
+        s.0[l0..l0 + 4].copy_from_slice(&sl);
+        c.0[l0..l0 + 4].copy_from_slice(&cl);
     }
     (s, c)
 }
