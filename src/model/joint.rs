@@ -596,8 +596,8 @@ fn sin_cos4_scalar(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         cos[l] = f64::from_bits(b.to_bits() ^ ((n.wrapping_add(1) & 2) << 62));
     }
     for l in 0..4 {
-        // NaN fails the comparison too
-        if !(x[l].abs() <= 1e5) {
+        // huge, infinite or NaN: libm
+        if x[l].abs() > 1e5 || x[l].is_nan() {
             (sin[l], cos[l]) = sin_cos(x[l]);
         }
     }
@@ -678,8 +678,8 @@ unsafe fn sin_cos4_avx2(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     let ok = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(abs, c(1e5)));
     if ok != 0b1111 {
         for l in 0..4 {
-            // NaN fails the comparison too
-            if !(x[l].abs() <= 1e5) {
+            // huge, infinite or NaN: libm
+            if x[l].abs() > 1e5 || x[l].is_nan() {
                 (so[l], co[l]) = sin_cos(x[l]);
             }
         }
