@@ -12,6 +12,31 @@
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector, Matrix6};
 
+/// Whether every value is finite. `x * 0.0` is (signed) zero for a finite `x` and NaN for an
+/// infinity or a NaN, so the sum over eight independent lanes is zero exactly when all are
+/// finite: the compiler turns this into packed multiplies and adds (about 0.3 instructions per
+/// value), where `fold(true, |a, x| a & x.is_finite())` took 4.5 (callgrind, 176 values of a
+/// UR5's frame poses: 785 instructions per call). Every result check of the bindings and the
+/// batches goes through it.
+#[inline]
+pub(crate) fn all_finite(xs: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = xs.chunks_exact(8);
+    for c in &mut chunks {
+        for k in 0..8 {
+            acc[k] += c[k] * 0.0;
+        }
+    }
+    let mut s = 0.0;
+    for x in chunks.remainder() {
+        s += x * 0.0;
+    }
+    for a in acc {
+        s += a;
+    }
+    s == 0.0
+}
+
 /// From this many rows or columns on, [`svd_full`] of a square or tall matrix (and
 /// [`singular_values`] of any) uses faer instead of nalgebra (the measured n x n crossover of
 /// `benches/jacobian.rs`; see docs/DECISIONS.md, "SVD crossover").

@@ -43,10 +43,7 @@ fn aba_kernel(
 
 /// `NumericalError` when a result is not finite (as `map_rows` checks every output).
 fn check_finite(outs: [&[f64]; 3], item: usize, batched: bool) -> PyResult<()> {
-    if outs
-        .iter()
-        .all(|o| o.iter().fold(true, |acc, x| acc & x.is_finite()))
-    {
+    if outs.iter().all(|o| crate::linalg::all_finite(o)) {
         return Ok(());
     }
     let names = ["first", "second", "third"];

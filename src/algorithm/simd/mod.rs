@@ -230,7 +230,7 @@ pub fn frame_pose_rows(
             pose_rows(&t.lane(l), &mut o[16 * l..16 * (l + 1)]);
         }
         // an overflowed lane: the scalar kernel redoes the group and reports it
-        o.iter().fold(true, |acc, x| acc & x.is_finite())
+        crate::linalg::all_finite(o)
     };
     drive(model, &[(q, n)], out, 16, path, group, scalar)
 }
@@ -250,7 +250,7 @@ fn pose_rows(t: &crate::spatial::SE3, o: &mut [f64]) {
 
 /// The error the batched Python `fk` gives for a pose that overflowed.
 fn check_pose_finite(out: &[f64]) -> Result<()> {
-    if out.iter().fold(true, |a, x| a & x.is_finite()) {
+    if crate::linalg::all_finite(out) {
         Ok(())
     } else {
         Err(Error::Numerical {
