@@ -39,8 +39,12 @@ impl PyRobot {
         inputs: &[(&Bound<'py, PyAny>, &str); 3],
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        // the batch test first: single calls must not pay for `Path::auto`'s environment read
+        if !inputs.iter().any(|(o, _)| is_batch(o)) {
+            return Ok(None);
+        }
         let path = Path::auto();
-        if path == Path::Scalar || !inputs.iter().any(|(o, _)| is_batch(o)) {
+        if path == Path::Scalar {
             return Ok(None);
         }
         let n = model.dof();
@@ -69,8 +73,11 @@ impl PyRobot {
         frame: usize,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        if !q.batched {
+            return Ok(None);
+        }
         let path = Path::auto();
-        if path == Path::Scalar || !q.batched {
+        if path == Path::Scalar {
             return Ok(None);
         }
         let shape = convert::out_shape(true, q.rows, &[4, 4]);
