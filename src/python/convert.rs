@@ -40,6 +40,36 @@ impl Rows<'_> {
     }
 }
 
+/// `obj` as a float64 numpy array in native byte order, or `None`: the array type check and two
+/// field reads of its descriptor. rust-numpy's `cast::<PyArrayDyn<f64>>` fetches the float64
+/// descriptor and calls `PyArray_EquivTypes` for every argument (about 200 instructions, the
+/// largest part of a single call's conversion); anything this refuses still goes through the
+/// general conversion, so only the speed differs.
+pub fn as_f64_array<'a, 'py>(
+    obj: &'a Bound<'py, PyAny>,
+) -> Option<&'a Bound<'py, PyArrayDyn<f64>>> {
+    use numpy::npyffi::{PyArrayObject, NPY_TYPES};
+    // SAFETY: `obj` is a live object (we hold the GIL); after `PyArray_Check` it is a numpy
+    // array whose `descr` is a valid descriptor for as long as the array lives.
+    unsafe {
+        if numpy::npyffi::PyArray_Check(obj.py(), obj.as_ptr()) == 0 {
+            return None;
+        }
+        let descr = (*(obj.as_ptr() as *mut PyArrayObject)).fields.descr;
+        let f = &(*descr).fields;
+        let native = match f.byteorder as u8 {
+            b'=' | b'|' => true,
+            b'<' => cfg!(target_endian = "little"),
+            b'>' => cfg!(target_endian = "big"),
+            _ => false,
+        };
+        if f.type_num != NPY_TYPES::NPY_DOUBLE as std::ffi::c_int || !native {
+            return None;
+        }
+        Some(obj.cast_unchecked::<PyArrayDyn<f64>>())
+    }
+}
+
 /// The buffer of an aligned, C-contiguous, native-endian float64 array, read in place, with its
 /// shape; `None` for anything else.
 ///
@@ -50,7 +80,7 @@ impl Rows<'_> {
 /// borrows, which do not see Python-side writes either) offer: results are then unspecified,
 /// never memory-unsafe for us, since the buffer stays alive and the right size.
 fn in_place<'a>(obj: &'a Bound<'_, PyAny>) -> Option<(&'a [f64], Vec<usize>)> {
-    let a = obj.cast::<PyArrayDyn<f64>>().ok()?;
+    let a = as_f64_array(obj)?;
     if !flat_layout(a) {
         return None;
     }
@@ -103,7 +133,7 @@ pub fn f64_array<'a>(
 
 /// Any array-like as an `f64` array of any shape, with the shape (always a copy).
 pub fn to_f64_array(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Vec<f64>, Vec<usize>)> {
-    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+    if let Some(a) = as_f64_array(obj) {
         let ro = a
             .try_readonly()
             .map_err(|e| DTypeError::new_err(format!("{what}: cannot be read ({e})")))?;
@@ -260,7 +290,7 @@ const HEADROOM: usize = 256 << 20;
 
 fn check_finite(what: &str, data: &[f64], shape: &[usize]) -> PyResult<()> {
     // a branch-free reduction first (vectorised), the index only when something is wrong
-    if data.iter().fold(true, |a, x| a & x.is_finite()) {
+    if crate::linalg::all_finite(data) {
         return Ok(());
     }
     if let Some(k) = data.iter().position(|x| !x.is_finite()) {
@@ -429,7 +459,7 @@ pub fn fill_into<'py>(
     let Some(obj) = out.filter(|o| !o.is_none()) else {
         return fill_array(py, shape, f);
     };
-    let a = obj.cast::<PyArrayDyn<f64>>().map_err(|_| {
+    let a = as_f64_array(obj).ok_or(()).map_err(|_| {
         let got = match obj.getattr("dtype") {
             Ok(dt) => format!("an array of dtype {dt}"),
             Err(_) => obj
@@ -506,35 +536,49 @@ pub fn fill_array<'py>(
     Ok(a.into_any())
 }
 
+/// Outputs up to this many elements (64 KiB) are zeroed by [`zeros`] itself, larger ones by calloc.
+const SMALL_ZEROED: usize = 8192;
+
 /// A zeroed C-ordered float64 numpy array of `shape`, or the `MemoryError` numpy raised (with
 /// the size asked for) when it cannot be allocated. (rust-numpy's `zeros` does not check for
 /// that and turns the failure into a null-pointer panic.)
 fn zeros<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     use numpy::npyffi::{npy_intp, PY_ARRAY_API};
     use numpy::{Element, PyArrayDescrMethods};
-    let mut dims = shape
-        .iter()
-        .map(|&d| npy_intp::try_from(d))
-        .collect::<Result<Vec<npy_intp>, _>>()
-        .map_err(|_| {
+    // at most 8 dimensions (denavit's outputs have up to 4): a stack array, no allocation
+    let mut dims: [npy_intp; 8] = [0; 8];
+    if shape.len() > dims.len() {
+        return Err(DimensionError::new_err("internal: too many dimensions"));
+    }
+    for (d, &s) in dims.iter_mut().zip(shape) {
+        *d = npy_intp::try_from(s).map_err(|_| {
             PyMemoryError::new_err(format!("output of shape {} is too large", shape_str(shape)))
         })?;
-    let nd = std::ffi::c_int::try_from(dims.len())
-        .map_err(|_| DimensionError::new_err("internal: too many dimensions"))?;
+    }
+    let nd = shape.len() as std::ffi::c_int;
     // SAFETY: `dims` holds `nd` dimensions and outlives the call; the descriptor reference is
     // stolen by PyArray_Zeros (into_dtype_ptr hands one over); a null result carries the
     // Python exception, which `from_owned_ptr_or_err` fetches.
-    unsafe {
-        let ptr = PY_ARRAY_API.PyArray_Zeros(
-            py,
-            nd,
-            dims.as_mut_ptr(),
-            f64::get_dtype(py).into_dtype_ptr(),
-            0,
-        );
-        let a = Bound::from_owned_ptr_or_err(py, ptr)?;
-        Ok(a.cast_into_unchecked())
+    // Small outputs: PyArray_Empty, zeroed here. numpy's zeroed allocation (calloc) releases
+    // and re-takes the GIL around calloc for any buffer over 1 KiB (a (11, 4, 4) pose array
+    // already), which cost more than the whole conversion of a single call's inputs. Large
+    // ones (batches) keep calloc: fresh pages come zeroed without being written.
+    let len: usize = shape.iter().product();
+    let small = len <= SMALL_ZEROED;
+    let descr = f64::get_dtype(py).into_dtype_ptr();
+    let a: Bound<'py, PyArrayDyn<f64>> = unsafe {
+        let ptr = if small {
+            PY_ARRAY_API.PyArray_Empty(py, nd, dims.as_mut_ptr(), descr, 0)
+        } else {
+            PY_ARRAY_API.PyArray_Zeros(py, nd, dims.as_mut_ptr(), descr, 0)
+        };
+        Bound::from_owned_ptr_or_err(py, ptr)?.cast_into_unchecked()
+    };
+    if small && len > 0 {
+        // SAFETY: just created (C-contiguous, aligned, `len` f64 elements), not yet shared.
+        unsafe { std::slice::from_raw_parts_mut(a.data(), len) }.fill(0.0);
     }
+    Ok(a)
 }
 
 /// A 4x4 matrix as a numpy array.

@@ -278,6 +278,25 @@ impl PyRobot {
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()> + Sync + Send,
     {
         let n = model.dof();
+        let mut extra = extra.into_iter().peekable();
+        // the common single call (every input one aligned float64 row, no extra inputs, an
+        // array result): straight to the kernel, without the general `Rows` plumbing
+        if !item.is_empty() && named.len() <= MAX_INPUTS && extra.peek().is_none() {
+            let mut ins: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+            let all = named.iter().zip(ins.iter_mut()).all(|((obj, _), slot)| {
+                super::robot::single_row(obj, n)
+                    .map(|r| *slot = r)
+                    .is_some()
+            });
+            if all {
+                let ins = &ins[..named.len()];
+                let out_len: usize = item.iter().product();
+                return convert::fill_into(py, item, out, ins, |o| {
+                    self.with_data(model, |d| f(model, d, ins, o)).py()?;
+                    super::robot::check_no_nan(o, out_len, false)
+                });
+            }
+        }
         // a fixed array, not a Vec: no allocation for the inputs of a single call
         let mut rows: [Rows<'a>; MAX_INPUTS] = Default::default();
         let mut k = 0;

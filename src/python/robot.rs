@@ -83,13 +83,23 @@ impl PyRobot {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let item = [model.nframes(), 4, 4];
-        self.map_rows_in(py, model, &[q], &item, out, |m, d, ins, out| {
-            kinematics::forward_kinematics_unchecked(m, d, ins[0]);
+        let poses = |m: &Model, d: &mut Data, q: &[f64], out: &mut [f64]| {
+            kinematics::forward_kinematics_unchecked(m, d, q);
             kinematics::update_frames(m, d);
             for (t, o) in d.world_from_frame.iter().zip(out.chunks_exact_mut(16)) {
                 se3_rows(t, o);
             }
             check_pose_finite(out)
+        };
+        if !q.batched {
+            // a single call: one result check (the pose's), not `map_rows_in`'s second one
+            let q = q.row(0);
+            return convert::fill_into(py, &item, out, &[q], |o| {
+                self.with_data(&model, |d| poses(&model, d, q, o)).py()
+            });
+        }
+        self.map_rows_in(py, model, &[q], &item, out, move |m, d, ins, out| {
+            poses(m, d, ins[0], out)
         })
     }
 
@@ -175,39 +185,47 @@ impl PyRobot {
 }
 
 /// A joint-space input, `(n,)` or `(N, n)`, as [`convert::rows`] gives it; the common single
-/// call (an aligned, C-contiguous, finite float64 array of shape `(n,)`) is read in place
-/// without the general conversion (no shape vector, no copy: the single-call fast path).
+/// call ([`single_row`]) is read in place without the general conversion (no shape vector, no
+/// copy: the single-call fast path).
 pub(super) fn joint_rows<'a>(
     obj: &'a Bound<'_, PyAny>,
     what: &str,
     n: usize,
 ) -> PyResult<Rows<'a>> {
-    if let Ok(a) = obj.cast::<numpy::PyArrayDyn<f64>>() {
-        use numpy::{PyArrayMethods, PyUntypedArrayMethods};
-        if a.shape() == [n]
-            && a.is_c_contiguous()
-            && (a.data() as usize) % std::mem::align_of::<f64>() == 0
-        {
-            let s: &'a [f64] = if n == 0 {
-                &[]
-            } else {
-                // SAFETY: C-contiguous and aligned (checked), `n` elements of f64 (the dtype
-                // matched exactly), alive as long as `obj`; concurrent writers as in
-                // `convert::in_place`.
-                unsafe { std::slice::from_raw_parts(a.data() as *const f64, n) }
-            };
-            if s.iter().fold(true, |acc, x| acc & x.is_finite()) {
-                return Ok(Rows {
-                    data: std::borrow::Cow::Borrowed(s),
-                    rows: 1,
-                    cols: n,
-                    batched: false,
-                });
-            }
-        }
+    if let Some(s) = single_row(obj, n) {
+        return Ok(Rows {
+            data: std::borrow::Cow::Borrowed(s),
+            rows: 1,
+            cols: n,
+            batched: false,
+        });
     }
     // everything else, and the error messages, from the general conversion
     convert::rows(obj, what, n)
+}
+
+/// The values of a single call's input when it is an aligned, C-contiguous float64 array of
+/// shape `(n,)` with finite values, read in place; `None` for anything else (lists, batches,
+/// other dtypes or layouts, non-finite values), which the general conversion then handles and
+/// names in its errors.
+#[inline]
+pub(super) fn single_row<'a>(obj: &'a Bound<'_, PyAny>, n: usize) -> Option<&'a [f64]> {
+    use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+    let a = convert::as_f64_array(obj)?;
+    if a.shape() != [n]
+        || !a.is_c_contiguous()
+        || (a.data() as usize) % std::mem::align_of::<f64>() != 0
+    {
+        return None;
+    }
+    let s: &'a [f64] = if n == 0 {
+        &[]
+    } else {
+        // SAFETY: C-contiguous and aligned (checked), `n` elements of f64 (the dtype matched
+        // exactly), alive as long as `obj`; concurrent writers as in `convert::in_place`.
+        unsafe { std::slice::from_raw_parts(a.data() as *const f64, n) }
+    };
+    crate::linalg::all_finite(s).then_some(s)
 }
 
 /// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
@@ -219,7 +237,7 @@ pub(super) const MAX_INPUTS: usize = 8;
 /// singularity, are not returned through `map_rows`).
 pub(super) fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResult<()> {
     // a branch-free reduction first (vectorised), the position only when there is one
-    if out.iter().fold(true, |a, x| a & x.is_finite()) {
+    if crate::linalg::all_finite(out) {
         return Ok(());
     }
     if let Some(k) = out.iter().position(|x| !x.is_finite()) {
@@ -247,7 +265,7 @@ pub(super) fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResu
 /// Fail with `NumericalError` if a pose overflowed (finite q can still overflow: a prismatic
 /// coordinate of 1e308 twice is infinite).
 fn check_pose_finite(out: &[f64]) -> crate::Result<()> {
-    if out.iter().fold(true, |a, x| a & x.is_finite()) {
+    if crate::linalg::all_finite(out) {
         Ok(())
     } else {
         Err(crate::Error::Numerical {
