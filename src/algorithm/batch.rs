@@ -110,15 +110,31 @@ where
     Ok(())
 }
 
-/// Write a column-major nalgebra matrix into a row-major slice (`out[r * ncols + c]`).
+/// Write a column-major nalgebra matrix into a row-major slice (`out[r * ncols + c]`; callers
+/// size `out`, a shorter one is filled as far as it goes). Column by column: contiguous reads,
+/// strided writes, no index checks (the indexed double loop took ~4 instructions per value).
+///
+/// ```
+/// let m = nalgebra::DMatrix::from_fn(3, 5, |r, c| (10 * r + c) as f64);
+/// let mut out = vec![0.0; 15];
+/// denavit::algorithm::batch::write_row_major(&m, &mut out);
+/// assert_eq!(&out[..6], &[0.0, 1.0, 2.0, 3.0, 4.0, 10.0]);
+/// assert_eq!(out[14], 24.0);
+/// ```
 pub fn write_row_major<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
     m: &nalgebra::Matrix<f64, R, C, S>,
     out: &mut [f64],
 ) {
     let nc = m.ncols();
-    for r in 0..m.nrows() {
-        for c in 0..nc {
-            out[r * nc + c] = m[(r, c)];
+    if nc == 0 {
+        return;
+    }
+    for (c, col) in m.column_iter().enumerate() {
+        let Some(tail) = out.get_mut(c..) else {
+            return;
+        };
+        for (o, x) in tail.iter_mut().step_by(nc).zip(col.iter()) {
+            *o = *x;
         }
     }
 }
@@ -319,7 +335,8 @@ row_ops! {
     kernel |m, d, ins, out| {
         d.ensure_square()?;
         crba::crba_unchecked(m, d, ins[0]);
-        write_row_major(&d.mass_matrix, out);
+        // both triangles are filled: the column-major storage is already row-major
+        out.copy_from_slice(d.mass_matrix.as_slice());
         Ok(())
     }
 

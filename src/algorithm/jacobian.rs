@@ -55,6 +55,13 @@ impl Reference {
     /// # Errors
     /// [`Error::InvalidParameter`] for any other name.
     pub fn parse(s: &str) -> Result<Self> {
+        // the names as written first: no lower-cased copy (an allocation) on every call
+        match s {
+            "world" => return Ok(Reference::World),
+            "local" => return Ok(Reference::Local),
+            "spatial" => return Ok(Reference::Spatial),
+            _ => {}
+        }
         match s.to_ascii_lowercase().as_str() {
             "world" | "local_world_aligned" | "lwa" => Ok(Reference::World),
             "local" | "body" => Ok(Reference::Local),
