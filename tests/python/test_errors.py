@@ -382,6 +382,45 @@ def test_layouts_and_dtypes_give_identical_results(puma):
     assert np.array_equal(puma.fk(np.asfortranarray(q)[2]), ref[2])
 
 
+def test_single_row_layouts_give_identical_results(puma):
+    # single calls read an aligned, native float64 row in place (the fast path); every other
+    # 1-D layout and dtype goes through the general conversion and must give the same numbers
+    q = np.random.default_rng(4).uniform(-3, 3, 6)
+
+    class Sub(np.ndarray):
+        pass
+
+    variants = {
+        "big endian": q.astype(">f8"),
+        "little endian spelled out": q.astype("<f8"),
+        "strided": np.repeat(q, 2)[::2],
+        "readonly": np.frombuffer(q.tobytes(), dtype=np.float64),
+        "misaligned": np.frombuffer(b"\0" + q.tobytes(), dtype=np.float64, offset=1),
+        "float32": q.astype(np.float32).astype(np.float64),
+        "list": q.tolist(),
+        "subclass": q.view(Sub),
+    }
+    assert not variants["misaligned"].flags.aligned
+    calls = {
+        "fk_frames": lambda x: puma.fk_frames(x),
+        "jacobian": lambda x: puma.jacobian(x),
+        "mass_matrix": lambda x: puma.mass_matrix(x),
+        "inverse_dynamics": lambda x: puma.inverse_dynamics(x, x, x),
+        "forward_dynamics": lambda x: puma.forward_dynamics(x, x, x),
+    }
+    for cname, call in calls.items():
+        ref = call(q)
+        for name, v in variants.items():
+            want = call(np.array(v, dtype=float)) if name == "float32" else ref
+            assert np.array_equal(call(v), want), (cname, name)
+    # non-finite values in a single row are still named, whatever the layout
+    for bad in (np.array([0, 0, np.nan, 0, 0, 0.0]), np.array([0, 0, 0, np.inf, 0, 0.0]).astype(">f8")):
+        with pytest.raises(dv.NonFiniteError, match=r"q\[\d\] is not finite"):
+            puma.inverse_dynamics(bad, np.zeros(6), np.zeros(6))
+        with pytest.raises(dv.NonFiniteError):
+            puma.mass_matrix(bad)
+
+
 def test_empty_batches_give_empty_results_of_the_right_shape(puma):
     assert puma.fk(np.zeros((0, 6))).shape == (0, 4, 4)
     assert puma.fk(np.zeros((0, 6)), frame="link3").shape == (0, 4, 4)
