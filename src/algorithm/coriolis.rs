@@ -267,16 +267,41 @@ pub fn christoffel_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     let nn = n * n;
     let dd = &data.mass_matrix_derivative;
+    let out = &mut data.christoffel;
     // dd is exactly symmetric in its last two indices, so
-    // c_ijk = 1/2 (dd[i,k,j] + dd[j,k,i] - dd[k,i,j]) = 1/2 (dd[i,j,k] + dd[j,i,k] - dd[k,i,j]):
-    // two of the three reads run along k with unit stride.
-    for i in 0..n {
-        for j in 0..n {
-            let out = &mut data.christoffel[i * nn + j * n..i * nn + j * n + n];
-            let a = &dd[i * nn + j * n..i * nn + j * n + n];
-            let b = &dd[j * nn + i * n..j * nn + i * n + n];
-            for (k, o) in out.iter_mut().enumerate() {
-                *o = 0.5 * (a[k] + b[k] - dd[k * nn + i * n + j]);
+    // c_ijk = 1/2 (dd[i,k,j] + dd[j,k,i] - dd[k,i,j]) = 1/2 (dd[i,j,k] + dd[j,i,k] - dd[k,i,j]).
+    // dd[a,b,c] is non-zero only when a, b, c lie on one path from the root (each an ancestor of
+    // or equal to another; see the module docs), so c_ijk is too: on a tree most of the n^3
+    // entries are structural zeros, and the dense loop's read dd[k,i,j] at stride n^2 (a cache
+    // conflict on every entry) costs more than the rest. Zero everything once, then visit the
+    // pairs i, j on one path (d the deeper, a on its root path, both orders) and for them the k
+    // on a path with d: its ancestors, itself and its descendants.
+    out.fill(0.0);
+    let path = &mut data.chain;
+    for d in 0..n {
+        path.clear();
+        let mut up = Some(d);
+        while let Some(x) = up {
+            path.push(x);
+            up = model.parents[x];
+        }
+        let n_up = path.len();
+        // parents come before their children: a later joint whose parent is d or already listed
+        // below d descends from d (the part below d is in increasing order)
+        for x in (d + 1)..n {
+            if let Some(p) = model.parents[x] {
+                if p == d || path[n_up..].binary_search(&p).is_ok() {
+                    path.push(x);
+                }
+            }
+        }
+        for t in 0..n_up {
+            let a = path[t];
+            let (row_da, row_ad) = (d * nn + a * n, a * nn + d * n);
+            for &k in path.iter() {
+                let c = 0.5 * (dd[row_da + k] + dd[row_ad + k] - dd[k * nn + d * n + a]);
+                out[row_da + k] = c;
+                out[row_ad + k] = c;
             }
         }
     }

@@ -23,7 +23,7 @@ use super::kinematics::forward_kinematics_unchecked;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{Inertia, Motion, SE3};
 use nalgebra::{DMatrix, Vector3};
 
 impl Inertia {
@@ -58,34 +58,83 @@ pub fn inertial_parameters(model: &Model) -> Vec<f64> {
         .collect()
 }
 
-/// The 6 x 10 body regressor: `f = Phi(v, a) pi` is the net force `I a + v x* I v` of a body
-/// with parameters `pi` moving with twist `v` and acceleration `a` (its frame).
-fn body_regressor(v: &Motion, a: &Motion) -> [Force; 10] {
-    let (vl, w) = (&v.linear, &v.angular);
-    let (al, aw) = (&a.linear, &a.angular);
-    let z = Vector3::zeros();
-    let acc = al + w.cross(vl);
-    let mut phi = [Force::zero(); 10];
-    phi[0] = Force::new(acc, z);
-    for k in 0..3 {
-        let e = Vector3::ith(k, 1.0);
-        // force: (aw x + w x w x) h; moment: h x (al + w x vl)
-        phi[1 + k] = Force::new(aw.cross(&e) + w.cross(&w.cross(&e)), e.cross(&acc));
-    }
-    // moment I aw + w x (I w) for I = each symmetric basis matrix (xx, xy, yy, xz, yz, zz)
-    let basis = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
-    for (c, &(r, s)) in basis.iter().enumerate() {
-        let apply = |x: &Vector3<f64>| {
-            let mut y = Vector3::zeros();
-            y[r] += x[s];
-            if r != s {
-                y[s] += x[r];
+/// Body `j`'s 6 x 10 regressor `X*_{world <- j} Phi(v_j, a_j)` in world axes about the world
+/// origin (`f = Phi(v, a) pi` is the net force `I a + v x* I v` of a body with parameters `pi`
+/// moving with twist `v` and acceleration `a`, its frame), stored by rows so that a joint's
+/// entries `S . column` are one small matrix-vector product: `lin[r][c]` is the force's
+/// component `r` of column `c` (zero for the six rotational-inertia columns, so only 4 are
+/// kept), `ang[r][c]` the moment's.
+struct WorldBodyRegressor {
+    lin: [[f64; 4]; 3],
+    ang: [[f64; 10]; 3],
+}
+
+impl WorldBodyRegressor {
+    /// Built from the body's local `v`, `a` and its pose `x = (R, p)`, without forming the local
+    /// columns: with `r_k` the columns of `R`, `Om = R w`, `Om' = R w'`, `A = R (a_lin + w x v_lin)`
+    /// and `u_k = Om x r_k`, the columns in world axes are
+    /// `m: (A, p x A)`; `m c_k: (F_k, r_k x A + p x F_k)` with `F_k = Om' x r_k + Om x u_k`;
+    /// `I_rs: (0, r_r w'_s + r_s w'_r + u_r w_s + u_s w_r)` (halved for `r = s`), the local
+    /// `E_rs w' + w x E_rs w` rotated (`E_rs` the symmetric basis matrix).
+    #[inline(always)]
+    fn new(x: &SE3, v: &Motion, a: &Motion) -> Self {
+        let (rot, p) = (&x.rot, &x.trans);
+        let (w, aw) = (&v.angular, &a.angular);
+        let acc = rot * (a.linear + w.cross(&v.linear));
+        let om = rot * w;
+        let om_dot = rot * aw;
+        let r: [Vector3<f64>; 3] = [
+            rot.column(0).into_owned(),
+            rot.column(1).into_owned(),
+            rot.column(2).into_owned(),
+        ];
+        let u = [om.cross(&r[0]), om.cross(&r[1]), om.cross(&r[2])];
+        let mut lin = [[0.0; 4]; 3];
+        let mut ang = [[0.0; 10]; 3];
+        let mut put = |c: usize, f: Option<&Vector3<f64>>, n: &Vector3<f64>| {
+            for k in 0..3 {
+                if let Some(f) = f {
+                    lin[k][c] = f[k];
+                }
+                ang[k][c] = n[k];
             }
-            y
         };
-        phi[4 + c] = Force::new(z, apply(aw) + w.cross(&apply(w)));
+        put(0, Some(&acc), &p.cross(&acc));
+        for k in 0..3 {
+            let f = om_dot.cross(&r[k]) + om.cross(&u[k]);
+            put(1 + k, Some(&f), &(r[k].cross(&acc) + p.cross(&f)));
+        }
+        // Pinocchio's order of the rotational inertia: xx, xy, yy, xz, yz, zz
+        const BASIS: [(usize, usize); 6] = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
+        for (c, &(i, k)) in BASIS.iter().enumerate() {
+            let n = if i == k {
+                r[i] * aw[i] + u[i] * w[i]
+            } else {
+                r[i] * aw[k] + r[k] * aw[i] + u[i] * w[k] + u[k] * w[i]
+            };
+            put(4 + c, None, &n);
+        }
+        WorldBodyRegressor { lin, ang }
     }
-    phi
+
+    /// The ten entries `S . column` for a joint axis `s` (world axes about the origin).
+    #[inline(always)]
+    fn project(&self, s: &Motion) -> [f64; 10] {
+        let mut y = [0.0; 10];
+        for r in 0..3 {
+            let sa = s.angular[r];
+            for (yc, x) in y.iter_mut().zip(&self.ang[r]) {
+                *yc += sa * x;
+            }
+        }
+        for r in 0..3 {
+            let sl = s.linear[r];
+            for (yc, x) in y.iter_mut().zip(&self.lin[r]) {
+                *yc += sl * x;
+            }
+        }
+        y
+    }
 }
 
 /// The joint-torque regressor `Y(q, qdot, qddot)` (n x 10 n, gravity included) in
@@ -121,44 +170,49 @@ pub fn regressor<'a>(
 /// [`regressor`] without the input checks; the buffer must have been sized by
 /// [`Data::ensure_regressor`].
 pub fn regressor_unchecked(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
+    super::kinematics::avx2_dispatch!(
+        regressor_body,
+        regressor_avx2,
+        (model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64])
+    );
+}
+
+#[inline(always)]
+fn regressor_body(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
     forward_kinematics_unchecked(model, data, q);
     let n = model.dof();
-    // the RNEA's forward pass for the body velocities and accelerations only (joint frames,
-    // the base accelerating at -g): the forces are what the regressor replaces
-    let a_base = Motion::new(-model.gravity, Vector3::zeros());
+    // The RNEA's forward pass for the body velocities and accelerations only (joint frames,
+    // the base accelerating at -g): the forces are what the regressor replaces. The world axes
+    // about the world origin too, so that every ancestor's entries are dot products with the
+    // body's columns moved to world axes once (not a force transform per ancestor).
+    let minus_g = -model.gravity;
     for i in 0..n {
-        let s = model.joint_types[i].motion_subspace(&model.joint_axes[i]);
+        let joint = &model.joints[i];
         let x = &data.parent_from_joint[i];
         let (v_parent, a_parent) = match model.parents[i] {
-            Some(p) => (data.v[p], data.a[p]),
-            None => (Motion::zero(), a_base),
+            Some(p) => (x.act_inv_motion(&data.v[p]), x.act_inv_motion(&data.a[p])),
+            None => (
+                Motion::zero(),
+                Motion::new(x.rot.tr_mul(&minus_g), Vector3::zeros()),
+            ),
         };
-        let vj = s * v[i];
-        let vi = x.act_inv_motion(&v_parent) + vj;
-        data.a[i] = x.act_inv_motion(&a_parent) + s * a[i] + vi.cross(&vj);
+        let vi = joint.add_motion(&v_parent, v[i]);
+        data.a[i] = joint.add_motion(&a_parent, a[i]) + joint.cross_motion(&vi, v[i]);
         data.v[i] = vi;
+        data.world_axis[i] = joint.subspace_in(&data.world_from_joint[i]);
     }
-    // world axes about the world origin, so each body's 10 columns are moved to world axes once
-    // and every ancestor's entry is a dot product (instead of a force transform per ancestor)
-    for i in 0..n {
-        data.world_axis[i] =
-            model.joint_types[i].subspace_in(&data.world_from_joint[i], &model.joint_axes[i]);
-    }
-    let y = &mut data.derivatives.regressor;
-    y.fill(0.0);
-    let ys = y.as_mut_slice();
+    // a plain slice fill (a memset; the matrix's own `fill` walks it element by element)
+    let ys = data.derivatives.regressor.as_mut_slice();
+    ys.fill(0.0);
     for j in 0..n {
-        let mut phi = body_regressor(&data.v[j], &data.a[j]);
-        let x = &data.world_from_joint[j];
-        for f in phi.iter_mut() {
-            *f = x.act_force(f);
-        }
-        // column 10 j + c starts at (10 j + c) n; entry (i, 10 j + c) is at (10 j + c) n + i
+        let phi = WorldBodyRegressor::new(&data.world_from_joint[j], &data.v[j], &data.a[j]);
+        // body j's 10 columns, column-major: entry (i, 10 j + c) is at c n + i of the block
+        let block = &mut ys[10 * j * n..10 * (j + 1) * n];
         let mut i = Some(j);
         while let Some(ii) = i {
-            let s = &data.world_axis[ii];
-            for (c, f) in phi.iter().enumerate() {
-                ys[(10 * j + c) * n + ii] = s.dot(f);
+            let y = phi.project(&data.world_axis[ii]);
+            for (col, yc) in block.chunks_exact_mut(n).zip(y) {
+                col[ii] = yc;
             }
             i = model.parents[ii];
         }
