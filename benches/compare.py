@@ -176,6 +176,13 @@ NATIVE_NOTES = {
     "4049 against 5658 measured in the second pass) at a lower IPC; tried without gain: fusing the "
     "kinematics and inertia loops, full 3x3 products, a polynomial sincos, a local-frame composite "
     "scheme (8-15 % slower)",
+    "regressor": "each body's 10 columns in world axes in closed form (about 250 flops per body) and "
+    "42 multiply-adds per (joint, ancestor) pair; the zero fill of the dense n x 10n output (a "
+    "memset, as Pinocchio's setZero) is about 16 % of a Talos call (perf)",
+    "christoffel": "the two n^3 outputs (dD/dq and the symbols) are zeroed every call (a memset of "
+    "2 x 256 KB on Talos, about a third of the call), where Pinocchio writes only the entries on "
+    "a common support into tensors zeroed once; the non-zero entries are visited only for joints "
+    "on one root path",
 }
 
 

@@ -19,7 +19,9 @@
 //!   `dD_jk/dq_i = S_j . (S_i x* Ic_k S_k)` when `i` lies on the path from `j` (excluded) to
 //!   `k` (included), `S_j . (S_i x* Ic_i S_k - Ic_i (S_i x S_k))` when `i` is below `k`, and zero
 //!   otherwise (moving joint `i` above `j` rotates the whole subsystem rigidly). [`christoffel`]
-//!   combines those n^3 derivatives; nothing is differenced.
+//!   combines those derivatives; nothing is differenced. Both are non-zero only for
+//!   `i, j, k` on one path from the root, so on a tree most of the n^3 entries are structural
+//!   zeros that are filled once per call and never visited.
 //!
 //! What does not live here: inverse and forward dynamics (`rnea`, `aba`), `D(q)` (`crba`), the
 //! Coriolis factor itself ([`crate::spatial::CoriolisFactor`]), systems given by `D(q)` and
