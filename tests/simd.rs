@@ -9,103 +9,12 @@ use denavit::algorithm::simd::{self, Path};
 use denavit::algorithm::{self, rnea};
 use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder};
 use denavit::{models, Data, Error, Inertia, Model, SE3};
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
-fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let n = v.norm();
-        if n > 0.1 && n < 1.0 {
-            return v / n;
-        }
-    }
-}
-
-/// An axis that is a signed coordinate axis two times in three, a general one otherwise.
-fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    let k = rng.random_range(0..9);
-    if k < 6 {
-        let mut a = Vector3::zeros();
-        a[k % 3] = if k < 3 { 1.0 } else { -1.0 };
-        a
-    } else {
-        rand_unit(rng)
-    }
-}
-
-/// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
-/// frames and gravity.
-fn random_tree(seed: u64, n: usize) -> Model {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new("random_tree");
-    for i in 0..n {
-        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.15 {
-            None
-        } else if rng.random_range(0.0..1.0) < 0.6 {
-            Some(i - 1)
-        } else {
-            Some(rng.random_range(0..i))
-        };
-        let rot = Rotation3::from_axis_angle(
-            &Unit::new_normalize(rand_unit(&mut rng)),
-            rng.random_range(-3.0..3.0),
-        );
-        let placement = SE3::new(
-            *rot.matrix(),
-            Vector3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            ),
-        );
-        let jt = if rng.random_range(0.0..1.0) < 0.3 {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        };
-        let j = b
-            .add_joint(
-                &format!("j{i}"),
-                parent,
-                placement,
-                jt,
-                rand_axis(&mut rng),
-                None,
-            )
-            .unwrap();
-        let l = Vector3::new(
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-        );
-        let mass = rng.random_range(0.5..3.0);
-        let ic = Matrix3::from_diagonal(&Vector3::new(
-            mass * (l.y * l.y + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.y * l.y) / 12.0,
-        ));
-        let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(&mut rng)), 0.7);
-        let com = Vector3::new(
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-        );
-        b.add_inertia(j, Inertia::new(mass, com, r * ic * r.transpose()));
-        let tool = SE3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, -0.3));
-        b.add_frame(&format!("l{i}"), Some(j), tool, FrameKind::Link)
-            .unwrap();
-    }
-    let mut m = b.build().unwrap();
-    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
-    m
-}
+mod common;
 
 fn robots_dir() -> Option<PathBuf> {
     if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
@@ -140,7 +49,7 @@ fn models_under_test() -> Vec<Model> {
         every_kind(),
     ];
     for (seed, n) in [(1, 4), (2, 9), (3, 15), (4, 24)] {
-        let t = random_tree(seed, n);
+        let t = common::random_tree(seed, n, &common::TreeShape::MIXED_AXES);
         v.push(t.with_unaligned_joints());
         v.push(t);
     }
@@ -305,7 +214,10 @@ fn batched_rnea_equals_single_calls() {
 #[test]
 fn batched_rnea_broadcasts_shared_rows() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
-    for m in [every_kind(), random_tree(9, 12)] {
+    for m in [
+        every_kind(),
+        common::random_tree(9, 12, &common::TreeShape::MIXED_AXES),
+    ] {
         let n = m.dof();
         let rows = 13;
         let q = random_rows(&mut rng, rows, n, 3.0);

@@ -41,6 +41,24 @@ pub fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     rand_unit_min(rng, 0.2)
 }
 
+/// A random unit vector ([`rand_unit_min`] with norms above 0.1; the lane-kernel trees).
+pub fn rand_unit_wide(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    rand_unit_min(rng, 0.1)
+}
+
+/// An axis that is a signed coordinate axis two times in three, a general one
+/// ([`rand_unit_wide`]) otherwise.
+pub fn rand_axis_mixed(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    let k = rng.random_range(0..9);
+    if k < 6 {
+        let mut a = Vector3::zeros();
+        a[k % 3] = if k < 3 { 1.0 } else { -1.0 };
+        a
+    } else {
+        rand_unit_wide(rng)
+    }
+}
+
 /// A rotation by an angle in `(-3, 3)` about an axis drawn by `unit` (drawn first).
 pub fn rand_rotation_with(
     rng: &mut ChaCha8Rng,
@@ -78,6 +96,29 @@ pub fn rand_inertia(rng: &mut ChaCha8Rng) -> Inertia {
     .unwrap()
 }
 
+/// The inertia of a uniform box with sides in [0.1, 1] m and mass in [0.5, 3] kg, turned by
+/// 0.7 rad about a [`rand_unit_wide`] axis, centre of mass within 0.3 m.
+pub fn rand_box_inertia(rng: &mut ChaCha8Rng) -> Inertia {
+    let l = Vector3::new(
+        rng.random_range(0.1..1.0),
+        rng.random_range(0.1..1.0),
+        rng.random_range(0.1..1.0),
+    );
+    let mass = rng.random_range(0.5..3.0);
+    let ic = Matrix3::from_diagonal(&Vector3::new(
+        mass * (l.y * l.y + l.z * l.z) / 12.0,
+        mass * (l.x * l.x + l.z * l.z) / 12.0,
+        mass * (l.x * l.x + l.y * l.y) / 12.0,
+    ));
+    let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit_wide(rng)), 0.7);
+    let com = Vector3::new(
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+        rng.random_range(-0.3..0.3),
+    );
+    Inertia::new(mass, com, r * ic * r.transpose())
+}
+
 /// The distribution of a [`random_tree`]. The draws happen in a fixed order per joint (parent,
 /// placement rotation and translation, type, axis, inertia), then the gravity direction.
 #[derive(Clone, Copy)]
@@ -110,6 +151,20 @@ impl TreeShape {
         axis: rand_unit,
         inertia: rand_inertia,
         link_offset: [0.0; 3],
+    };
+
+    /// Mostly chains (15% of the joints after the first on the world, six in ten of the others
+    /// continue the chain), 30% prismatic, [`rand_axis_mixed`] joint axes (coordinate axes two
+    /// times in three), [`rand_unit_wide`] placements and gravity, [`rand_box_inertia`]
+    /// inertias, link frames offset by (0.1, 0.2, -0.3) (the lane-kernel tests).
+    pub const MIXED_AXES: TreeShape = TreeShape {
+        root: 0.15,
+        chain: Some(0.6),
+        prismatic: 0.3,
+        unit: rand_unit_wide,
+        axis: rand_axis_mixed,
+        inertia: rand_box_inertia,
+        link_offset: [0.1, 0.2, -0.3],
     };
 }
 
