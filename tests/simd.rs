@@ -5,6 +5,7 @@
 //! (portable, and AVX2 where the CPU has it), for ragged row counts, broadcast inputs and rows
 //! that fail (the same error as the one-configuration-per-call batch).
 
+use denavit::algorithm::batch::{self, RowOp};
 use denavit::algorithm::simd::{self, Path};
 use denavit::algorithm::{self, rnea};
 use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder};
@@ -209,6 +210,68 @@ fn batched_rnea_equals_single_calls() {
             assert_close(&format!("{} rnea_batch {rows}", m.name()), &got, &want);
         }
     }
+}
+
+/// An operation whose lane kernel and row kernel give different numbers, to see which one
+/// [`batch::run`] took: the lane kernel writes 2 (or answers `None` when `q[0]` is negative),
+/// the row kernel 1.
+struct Marked;
+
+impl RowOp for Marked {
+    const INPUTS: &'static [&'static str] = &["q"];
+    fn shape(_: usize) -> batch::Shape {
+        batch::Shape::new([1])
+    }
+    fn kernel(_: &Model, _: &mut Data, _: &[&[f64]], out: &mut [f64]) -> Result<(), Error> {
+        out[0] = 1.0;
+        Ok(())
+    }
+    fn lanes(_: &Model, ins: &[&[f64]], out: &mut [f64]) -> Option<Result<(), Error>> {
+        (ins[0][0] >= 0.0).then(|| {
+            out.fill(2.0);
+            Ok(())
+        })
+    }
+}
+
+/// [`batch::run`] takes an operation's lane kernel ([`RowOp::lanes`]) when it answers, its row
+/// kernel otherwise; RNEA's answers exactly where [`Path::auto`] has lanes, and the public
+/// batch gives its result bit for bit; operations without one answer `None`.
+#[test]
+fn the_public_batch_takes_the_lane_kernel() {
+    let ur5 = models::ur5().unwrap();
+    let mut out = vec![0.0; 3];
+    batch::run::<Marked>(&ur5, &[&[0.1; 18]], &mut out).unwrap();
+    assert_eq!(out, [2.0; 3]);
+    batch::run::<Marked>(&ur5, &[&[-0.1; 18]], &mut out).unwrap();
+    assert_eq!(out, [1.0; 3]);
+
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let path = Path::auto();
+    for m in models_under_test() {
+        let n = m.dof();
+        let rows = 17;
+        let q = random_rows(&mut rng, rows, n, 3.0);
+        let v = random_rows(&mut rng, rows, n, 2.0);
+        let a = random_rows(&mut rng, rows, n, 5.0);
+        let mut lanes = vec![f64::NAN; rows * n];
+        let r = <batch::Rnea as RowOp>::lanes(&m, &[&q, &v, &a], &mut lanes);
+        if path == Path::Scalar {
+            assert!(r.is_none(), "{}: lanes on the scalar path", m.name());
+            continue;
+        }
+        r.expect("RNEA has a lane kernel").unwrap();
+        let mut got = vec![f64::NAN; rows * n];
+        rnea::rnea_batch(&m, &q, &v, &a, &mut got).unwrap();
+        assert_eq!(
+            got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            lanes.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            "{}: rnea_batch differs from the lane kernel",
+            m.name()
+        );
+    }
+    let mut out = vec![0.0; 2 * 36];
+    assert!(<batch::Crba as RowOp>::lanes(&ur5, &[&[0.1; 12]], &mut out).is_none());
 }
 
 #[test]

@@ -174,6 +174,17 @@ pub trait RowOp {
     /// # Errors
     /// The operation's own errors (a singular mass matrix, a robot without mass, ...).
     fn kernel(model: &Model, data: &mut Data, ins: &[&[f64]], out: &mut [f64]) -> Result<()>;
+    /// All rows at once on a lane kernel (several rows per vector, [`super::simd`]), which
+    /// [`run`] tries first: `inputs` (one buffer per [`RowOp::INPUTS`], already checked) and
+    /// `out` as [`run`] takes them, their sizes and values not yet checked. `None` when
+    /// the operation has no lane kernel (the default) or [`super::simd::Path::auto`] is the
+    /// scalar path; [`run`] then maps [`RowOp::kernel`] over the rows. Same results (to
+    /// rounding) and errors as that row loop.
+    #[inline]
+    fn lanes(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Option<Result<()>> {
+        let _ = (model, inputs, out);
+        None
+    }
 }
 
 /// The most inputs a [`RowOp`] takes.
@@ -187,7 +198,7 @@ pub const MAX_OP_INPUTS: usize = 4;
 /// [`Error::SizeMismatch`] when `inputs` does not hold one buffer per [`RowOp::INPUTS`], an
 /// input is neither `N x dof` nor one row, or `out` is not `N x` the row's size; the first
 /// failing row's error (its index attached).
-pub fn run<Op: RowOp + 'static>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Result<()> {
+pub fn run<Op: RowOp>(model: &Model, inputs: &[&[f64]], out: &mut [f64]) -> Result<()> {
     let n = model.dof();
     if inputs.len() != Op::INPUTS.len() || inputs.len() > MAX_OP_INPUTS {
         return Err(Error::SizeMismatch {
@@ -196,11 +207,9 @@ pub fn run<Op: RowOp + 'static>(model: &Model, inputs: &[&[f64]], out: &mut [f64
             got: inputs.len(),
         });
     }
-    // RNEA: several configurations per vector where the CPU has the width (`simd`)
-    if std::any::TypeId::of::<Op>() == std::any::TypeId::of::<Rnea>() {
-        if let Some(r) = super::simd::rnea_batch(model, inputs[0], inputs[1], inputs[2], out) {
-            return r;
-        }
+    // several configurations per vector where the operation has a lane kernel (`simd`)
+    if let Some(r) = Op::lanes(model, inputs, out) {
+        return r;
     }
     let mut bufs: [(&[f64], usize); MAX_OP_INPUTS] = [(&[], 0); MAX_OP_INPUTS];
     for (slot, x) in bufs.iter_mut().zip(inputs) {
@@ -229,12 +238,15 @@ pub fn run<Op: RowOp + 'static>(model: &Model, inputs: &[&[f64]], out: &mut [f64
 /// ```ignore
 /// /// Doc: what one row computes, with its shape in Python terms ((dof, dof) or (N, dof, dof)).
 /// Crba: fn crba_batch(q) -> out |n| [n, n];
+/// // optional: a lane kernel for all rows at once (`RowOp::lanes`, an `Option<Result<()>>`)
+/// lanes |m, ins, out| { ... }
 /// kernel |m, d, ins, out| { ...; Ok(()) }
 /// ```
 macro_rules! row_ops {
     (@with_dollar ($dollar:tt) $(
         $(#[doc = $doc:literal])*
         $op:ident: fn $batch:ident($($arg:ident),+) -> $out:ident |$dof:ident| $shape:expr;
+        $(lanes |$lm:ident, $lins:ident, $lo:ident| $lbody:block)?
         kernel |$m:ident, $d:ident, $ins:ident, $o:ident| $body:block
     )*) => {
         $(
@@ -252,6 +264,12 @@ macro_rules! row_ops {
                 fn kernel($m: &Model, $d: &mut Data, $ins: &[&[f64]], $o: &mut [f64]) -> Result<()> {
                     $body
                 }
+                $(
+                    #[inline]
+                    fn lanes($lm: &Model, $lins: &[&[f64]], $lo: &mut [f64]) -> Option<Result<()>> {
+                        $lbody
+                    }
+                )?
             }
 
             $(#[doc = $doc])*
@@ -296,6 +314,8 @@ row_ops! {
     /// `tau = D(q) a + C(q, v) v + g(q) + tau_act(v, a)` (the actuator terms zero unless the
     /// model has actuators), (dof,) or (N, dof).
     Rnea: fn rnea_batch(q, v, a) -> tau |n| [n];
+    // several configurations per vector where the CPU has the width
+    lanes |m, ins, out| { super::simd::rnea_batch(m, ins[0], ins[1], ins[2], out) }
     kernel |m, d, ins, out| {
         rnea::rnea_unchecked(m, d, ins[0], Some(ins[1]), Some(ins[2]), None);
         out.copy_from_slice(d.tau.as_slice());
