@@ -69,6 +69,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// `atan(t)` for `t` in `[0, 1]` (fdlibm's reduction and minimax polynomial, within 1 ulp).
 #[inline]
 fn atan01(t: f64) -> f64 {
+    // fdlibm's high parts of atan(1/2) and atan(1) = pi/4 (the low parts in ATANLO), not PI
+    #[allow(clippy::approx_constant)]
     const ATANHI: [f64; 2] = [
         4.636_476_090_008_060_935_15e-1,
         7.853_981_633_974_482_789_99e-1,
@@ -118,8 +120,11 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     if !(x.is_finite() && y.is_finite()) || (x == 0.0 && y == 0.0) {
         return y.atan2(x);
     }
+    // fdlibm's split of pi/2 and pi into high and low parts (the sums carry more than one f64)
+    #[allow(clippy::approx_constant)]
     const PIO2_HI: f64 = 1.570_796_326_794_896_558;
     const PIO2_LO: f64 = 6.123_233_995_736_766_036e-17;
+    #[allow(clippy::approx_constant)]
     const PI_HI: f64 = 3.141_592_653_589_793_116;
     const PI_LO: f64 = 1.224_646_799_147_353_207e-16;
     let (ax, ay) = (x.abs(), y.abs());
