@@ -4,7 +4,7 @@
 
 use denavit::algorithm::ik::{ik, IkOptions, IkStatus};
 use denavit::algorithm::ik_closed::ClosedFormStatus;
-use denavit::algorithm::ik_geo::{ik_all, IkAllOptions};
+use denavit::algorithm::ik_geo::{ik_all, IkAllOptions, IkAllResult};
 use denavit::algorithm::{forward_kinematics, frame_placement};
 use denavit::{models, Data, DhConvention, DhLink, DhTable, JointType, Model, SE3};
 use nalgebra::Vector3;
@@ -16,6 +16,18 @@ fn fk(model: &Model, q: &[f64], frame: usize) -> SE3 {
     let mut d = Data::new(model);
     forward_kinematics(model, &mut d, q).unwrap();
     frame_placement(model, &d, frame)
+}
+
+/// `ik_all` at the model's end effector with the default options.
+fn solve(model: &Model, data: &mut Data, target: &SE3) -> IkAllResult {
+    ik_all(
+        model,
+        data,
+        target,
+        model.end_effector(),
+        &IkAllOptions::default(),
+    )
+    .unwrap()
 }
 
 /// Position error and rotation angle, from `asin(|vee(R^T R' - R'^T R)| / 2)` (accurate near 0).
@@ -68,7 +80,7 @@ fn check_arm(model: &Model, solver: &str, targets: usize, starts: usize, seed: u
     for _ in 0..targets {
         let q0 = random_q(model, &mut rng);
         let t = fk(model, &q0, frame);
-        let r = ik_all(model, &mut data, &t, frame, &IkAllOptions::default()).unwrap();
+        let r = solve(model, &mut data, &t);
         assert_eq!(r.solver, solver);
         assert_eq!(
             r.status,
@@ -126,6 +138,21 @@ fn std_dh(rows: &[(f64, f64, f64, f64)], name: &str) -> Model {
         .unwrap()
 }
 
+/// The KUKA KR5 (alpha2 = pi): the MATLAB Toolbox's mdl_KR5, rows (a, alpha, d, theta).
+fn kr5() -> Model {
+    std_dh(
+        &[
+            (0.18, -FRAC_PI_2, 0.4, 0.0),
+            (0.6, PI, 0.0, 0.0),
+            (0.12, FRAC_PI_2, 0.0, 0.0),
+            (0.0, FRAC_PI_2, -0.62, 0.0),
+            (0.0, -FRAC_PI_2, 0.0, 0.0),
+            (0.0, PI, -0.115, 0.0),
+        ],
+        "kr5",
+    )
+}
+
 #[test]
 fn puma560_standard_dh() {
     let c = check_arm(&models::puma560().unwrap(), "spherical_wrist", 6, 150, 1);
@@ -156,18 +183,7 @@ fn puma560_modified_dh_craig() {
 
 #[test]
 fn kr5_alpha2_pi() {
-    // the MATLAB Toolbox's mdl_KR5 (theta, d, a, alpha)
-    let m = std_dh(
-        &[
-            (0.18, -FRAC_PI_2, 0.4, 0.0),
-            (0.6, PI, 0.0, 0.0),
-            (0.12, FRAC_PI_2, 0.0, 0.0),
-            (0.0, FRAC_PI_2, -0.62, 0.0),
-            (0.0, -FRAC_PI_2, 0.0, 0.0),
-            (0.0, PI, -0.115, 0.0),
-        ],
-        "kr5",
-    );
+    let m = kr5();
     let c = check_arm(&m, "spherical_wrist", 5, 150, 3);
     // with a shoulder offset one shoulder branch may miss the elbow's reach: 4 or 8
     assert!(
@@ -248,19 +264,16 @@ fn random_spherical_wrist_arms() {
 
 #[test]
 fn wrist_at_the_base_by_reversal() {
-    // the Puma read backwards: the spherical wrist at the base
-    let p = models::puma560().unwrap();
-    let dh = p.dh().clone().unwrap();
-    let mut rows: Vec<(f64, f64, f64, f64)> = Vec::new();
     // a reversed Puma-like chain built by hand: a spherical joint at the base, then 2 || 3
-    rows.push((0.0, -FRAC_PI_2, 0.3, 0.0));
-    rows.push((0.0, FRAC_PI_2, 0.0, 0.0));
-    rows.push((0.0, -FRAC_PI_2, 0.15, 0.0));
-    rows.push((0.4, 0.0, 0.1, 0.0));
-    rows.push((0.35, FRAC_PI_2, 0.0, 0.0));
-    rows.push((0.1, 0.0, 0.05, 0.0));
+    let rows = [
+        (0.0, -FRAC_PI_2, 0.3, 0.0),
+        (0.0, FRAC_PI_2, 0.0, 0.0),
+        (0.0, -FRAC_PI_2, 0.15, 0.0),
+        (0.4, 0.0, 0.1, 0.0),
+        (0.35, FRAC_PI_2, 0.0, 0.0),
+        (0.1, 0.0, 0.05, 0.0),
+    ];
     let m = std_dh(&rows, "wrist_base");
-    let _ = dh;
     check_arm(&m, "spherical_wrist", 5, 100, 55);
 }
 
@@ -272,14 +285,7 @@ fn singular_and_unreachable_targets() {
     data = Data::new(&p);
     let q = [0.4, 0.7, -0.5, 0.3, 0.0, 0.2];
     let t = fk(&p, &q, p.end_effector());
-    let r = ik_all(
-        &p,
-        &mut data,
-        &t,
-        p.end_effector(),
-        &IkAllOptions::default(),
-    )
-    .unwrap();
+    let r = solve(&p, &mut data, &t);
     assert_eq!(r.status, ClosedFormStatus::Singular);
     let f = r.free.clone().unwrap();
     assert_eq!(
@@ -305,14 +311,7 @@ fn singular_and_unreachable_targets() {
     let u = models::ur5().unwrap();
     data = Data::new(&u);
     let t = fk(&u, &[0.4, -1.1, 1.2, -0.5, 0.0, 0.7], u.end_effector());
-    let r = ik_all(
-        &u,
-        &mut data,
-        &t,
-        u.end_effector(),
-        &IkAllOptions::default(),
-    )
-    .unwrap();
+    let r = solve(&u, &mut data, &t);
     assert_eq!(r.status, ClosedFormStatus::Singular, "{}", r.detail);
     let f = r.free.clone().unwrap();
     assert_eq!(f.kind, "wrist");
@@ -323,41 +322,44 @@ fn singular_and_unreachable_targets() {
     // elbow stretched (q3 = 0 on the Puma is not stretched: a3 and d4 offset); UR elbow q3 = 0
     let q0 = [0.4, -1.1, 0.0, -0.5, 0.9, 0.7];
     let t = fk(&u, &q0, u.end_effector());
-    let r = ik_all(
-        &u,
-        &mut data,
-        &t,
-        u.end_effector(),
-        &IkAllOptions::default(),
-    )
-    .unwrap();
+    let r = solve(&u, &mut data, &t);
     assert_eq!(r.status, ClosedFormStatus::Singular, "{}", r.detail);
     // the other branches do not reach the stretched elbow's distance: q0 alone, reported once
     assert!(r.free.is_none() && r.solutions.iter().any(|s| dist(&u, s, &q0) < 1e-7));
     assert!(r.solutions.iter().filter(|s| s[2].abs() < 1e-6).count() == 1);
     // unreachable
-    let mut far = SE3::identity();
-    far.trans = Vector3::new(2.0, 2.0, 2.0);
-    let r = ik_all(
-        &u,
-        &mut data,
-        &far,
-        u.end_effector(),
-        &IkAllOptions::default(),
-    )
-    .unwrap();
+    let far = SE3::translation(2.0, 2.0, 2.0);
+    let r = solve(&u, &mut data, &far);
     assert_eq!(r.status, ClosedFormStatus::Unreachable);
     assert!(r.solutions.is_empty() && !r.detail.is_empty());
     data = Data::new(&p);
-    let r = ik_all(
-        &p,
-        &mut data,
-        &far,
-        p.end_effector(),
-        &IkAllOptions::default(),
-    )
-    .unwrap();
+    let r = solve(&p, &mut data, &far);
     assert_eq!(r.status, ClosedFormStatus::Unreachable);
+}
+
+/// `ik_all` finds the same solution set (to 1e-8) on `m` and on `m` read back from its URDF,
+/// for `targets` random reachable targets drawn from `rng`; both by `solver` when given.
+fn same_set_as_urdf(m: &Model, rng: &mut ChaCha8Rng, targets: usize, solver: Option<&str>) {
+    let u = denavit::model::urdf::from_str(&m.to_urdf().unwrap()).unwrap();
+    let (mut d1, mut d2) = (Data::new(m), Data::new(&u));
+    for _ in 0..targets {
+        let q0 = random_q(m, rng);
+        let t = fk(m, &q0, m.end_effector());
+        let tu = fk(&u, &q0, u.end_effector());
+        let a = solve(m, &mut d1, &t);
+        let b = solve(&u, &mut d2, &tu);
+        if let Some(s) = solver {
+            assert_eq!((a.solver, b.solver), (s, s), "{}", m.name());
+        }
+        assert_eq!(a.solutions.len(), b.solutions.len(), "{}", m.name());
+        for s in &a.solutions {
+            assert!(
+                b.solutions.iter().any(|x| dist(m, x, s) < 1e-8),
+                "{}",
+                m.name()
+            );
+        }
+    }
 }
 
 #[test]
@@ -367,24 +369,8 @@ fn same_set_from_dh_and_from_urdf() {
         models::ur5().unwrap(),
         models::stanford().unwrap(),
     ] {
-        let u = denavit::model::urdf::from_str(&m.to_urdf().unwrap()).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let (mut d1, mut d2) = (Data::new(&m), Data::new(&u));
-        for _ in 0..4 {
-            let q0 = random_q(&m, &mut rng);
-            let t = fk(&m, &q0, m.end_effector());
-            let tu = fk(&u, &q0, u.end_effector());
-            let a = ik_all(&m, &mut d1, &t, m.end_effector(), &IkAllOptions::default()).unwrap();
-            let b = ik_all(&u, &mut d2, &tu, u.end_effector(), &IkAllOptions::default()).unwrap();
-            assert_eq!(a.solutions.len(), b.solutions.len(), "{}", m.name());
-            for s in &a.solutions {
-                assert!(
-                    b.solutions.iter().any(|x| dist(&m, x, s) < 1e-8),
-                    "{}",
-                    m.name()
-                );
-            }
-        }
+        same_set_as_urdf(&m, &mut rng, 4, None);
     }
 }
 
@@ -419,16 +405,8 @@ fn general_6r_random_dh() {
     // far outside the workspace: unreachable, with a reason
     let m = std_dh(&random_general_6r(&mut rng), "general");
     let mut data = Data::new(&m);
-    let mut far = SE3::identity();
-    far.trans = Vector3::new(5.0, 0.0, 1.0);
-    let r = ik_all(
-        &m,
-        &mut data,
-        &far,
-        m.end_effector(),
-        &IkAllOptions::default(),
-    )
-    .unwrap();
+    let far = SE3::translation(5.0, 0.0, 1.0);
+    let r = solve(&m, &mut data, &far);
     assert_eq!(
         (r.solver, r.status),
         ("general_6r", ClosedFormStatus::Unreachable)
@@ -441,20 +419,7 @@ fn general_6r_same_set_from_urdf() {
     let mut rng = ChaCha8Rng::seed_from_u64(610);
     for _ in 0..3 {
         let m = std_dh(&random_general_6r(&mut rng), "general");
-        let u = denavit::model::urdf::from_str(&m.to_urdf().unwrap()).unwrap();
-        let (mut d1, mut d2) = (Data::new(&m), Data::new(&u));
-        for _ in 0..3 {
-            let q0 = random_q(&m, &mut rng);
-            let t = fk(&m, &q0, m.end_effector());
-            let tu = fk(&u, &q0, u.end_effector());
-            let a = ik_all(&m, &mut d1, &t, m.end_effector(), &IkAllOptions::default()).unwrap();
-            let b = ik_all(&u, &mut d2, &tu, u.end_effector(), &IkAllOptions::default()).unwrap();
-            assert_eq!((a.solver, b.solver), ("general_6r", "general_6r"));
-            assert_eq!(a.solutions.len(), b.solutions.len());
-            for s in &a.solutions {
-                assert!(b.solutions.iter().any(|x| dist(&m, x, s) < 1e-8));
-            }
-        }
+        same_set_as_urdf(&m, &mut rng, 3, Some("general_6r"));
     }
 }
 
@@ -492,19 +457,8 @@ fn general_6r_on_special_arms_cross_check() {
     use denavit::algorithm::ik_geo::families::Family;
     use denavit::algorithm::ik_geo::geometry::Chain;
     use denavit::algorithm::ik_geo::{general, ik_all_on};
-    let kr5 = std_dh(
-        &[
-            (0.18, -FRAC_PI_2, 0.4, 0.0),
-            (0.6, PI, 0.0, 0.0),
-            (0.12, FRAC_PI_2, 0.0, 0.0),
-            (0.0, FRAC_PI_2, -0.62, 0.0),
-            (0.0, -FRAC_PI_2, 0.0, 0.0),
-            (0.0, PI, -0.115, 0.0),
-        ],
-        "kr5",
-    );
     let mut rng = ChaCha8Rng::seed_from_u64(630);
-    for m in [models::puma560().unwrap(), models::ur5().unwrap(), kr5] {
+    for m in [models::puma560().unwrap(), models::ur5().unwrap(), kr5()] {
         let mut data = Data::new(&m);
         let chain = Chain::extract(&m, &mut data, m.end_effector(), &[], None).unwrap();
         let ok = general::applicable(&chain);
@@ -515,14 +469,7 @@ fn general_6r_on_special_arms_cross_check() {
         for _ in 0..3 {
             let q0 = random_q(&m, &mut rng);
             let t = fk(&m, &q0, m.end_effector());
-            let a = ik_all(
-                &m,
-                &mut data,
-                &t,
-                m.end_effector(),
-                &IkAllOptions::default(),
-            )
-            .unwrap();
+            let a = solve(&m, &mut data, &t);
             let g = ik_all_on(&m, &chain, Family::General6R, &t).unwrap();
             assert_eq!(a.solutions.len(), g.solutions.len(), "{}", m.name());
             for s in &a.solutions {
