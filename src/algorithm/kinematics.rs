@@ -6,7 +6,8 @@
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::SE3;
+use crate::spatial::mat3_vec;
+use crate::spatial::{RotShape, SE3};
 
 /// Whether this CPU runs AVX2 (checked once by the standard library, then a cached flag): the
 /// kernels that pay for it run a copy compiled for AVX2 (VEX three-operand instructions, 256-bit
@@ -85,18 +86,62 @@ pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 #[inline(always)]
 pub(crate) fn forward_kinematics_inline(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
+    let mut pass = Pass::new(model, data, n);
+    let q = &q[..n];
     for i0 in (0..n).step_by(4) {
-        let (s, c) = sin_cos_of(|l| q[i0 + l], (n - i0).min(4));
-        for l in 0..(n - i0).min(4) {
-            let i = i0 + l;
-            let lmi =
-                model.joints[i].compose_after_sc(&model.joint_placements[i], q[i], s[l], c[l]);
-            data.parent_from_joint[i] = lmi;
-            data.world_from_joint[i] = match model.parents[i] {
-                Some(p) => data.world_from_joint[p] * lmi,
-                None => lmi,
-            };
+        let m = (n - i0).min(4);
+        let (s, c) = sin_cos_of(|l| q[i0 + l], m);
+        for l in 0..m {
+            pass.joint(i0 + l, q[i0 + l], s[l], c[l]);
         }
+    }
+}
+
+/// The model's joint arrays and `data`'s pose arrays, all cut to the `n` joints, so that one
+/// bounds check per joint covers them all.
+struct Pass<'a> {
+    joints: &'a [crate::model::Joint],
+    placements: &'a [SE3],
+    local_rot: &'a [RotShape],
+    parents: &'a [Option<usize>],
+    parent_from_joint: &'a mut [SE3],
+    world_from_joint: &'a mut [SE3],
+}
+
+impl<'a> Pass<'a> {
+    #[inline(always)]
+    fn new(model: &'a Model, data: &'a mut Data, n: usize) -> Self {
+        Pass {
+            joints: &model.joints[..n],
+            placements: &model.joint_placements[..n],
+            local_rot: &model.shapes.local_rot[..n],
+            parents: &model.parents[..n],
+            parent_from_joint: &mut data.parent_from_joint[..n],
+            world_from_joint: &mut data.world_from_joint[..n],
+        }
+    }
+
+    /// Joint `i`'s `parent_from_joint = placement * joint(q)` and `world_from_joint =
+    /// world_from_parent * parent_from_joint`, with `(s, c) = (sin q, cos q)`. The local
+    /// rotation's zeros and ones are known when the model is made (`Model::shapes`): on an
+    /// identity placement (most URDF joints, a DH joint with `alpha = 0`) a revolute joint's is
+    /// a rotation about its axis, so the world rotation is the parent's with two columns mixed
+    /// (12 multiplications instead of 27), a prismatic joint's is the identity (a copy). Equal
+    /// to the dense product to the sign of a zero.
+    #[inline(always)]
+    fn joint(&mut self, i: usize, q: f64, s: f64, c: f64) {
+        let lmi = self.joints[i].compose_after_sc(&self.placements[i], q, s, c);
+        self.parent_from_joint[i] = lmi;
+        self.world_from_joint[i] = match self.parents[i] {
+            Some(p) => {
+                let w = &self.world_from_joint[p];
+                SE3 {
+                    rot: self.local_rot[i].left_mul(&w.rot, &lmi.rot),
+                    trans: mat3_vec(&w.rot, &lmi.trans) + w.trans,
+                }
+            }
+            None => lmi,
+        };
     }
 }
 
@@ -164,22 +209,18 @@ pub(crate) fn forward_kinematics_support_inline(
         j = model.parents[k];
     }
     // root first: chain position `len - 1 - k` for k = 0, 1, ...
-    let len = data.chain.len();
+    let chain = std::mem::take(&mut data.chain);
+    let len = chain.len();
+    let mut pass = Pass::new(model, data, model.dof());
     for k0 in (0..len).step_by(4) {
         let m = (len - k0).min(4);
-        let chain = &data.chain;
         let (s, c) = sin_cos_of(|l| q[chain[len - 1 - k0 - l]], m);
         for l in 0..m {
-            let i = data.chain[len - 1 - k0 - l];
-            let lmi =
-                model.joints[i].compose_after_sc(&model.joint_placements[i], q[i], s[l], c[l]);
-            data.parent_from_joint[i] = lmi;
-            data.world_from_joint[i] = match model.parents[i] {
-                Some(p) => data.world_from_joint[p] * lmi,
-                None => lmi,
-            };
+            let i = chain[len - 1 - k0 - l];
+            pass.joint(i, q[i], s[l], c[l]);
         }
     }
+    data.chain = chain;
 }
 
 /// Fills `data.world_from_frame` (nframes) from `data.world_from_joint`; call after
@@ -195,23 +236,16 @@ pub fn update_frames(model: &Model, data: &mut Data) {
 
 #[inline(always)]
 fn update_frames_inline(model: &Model, data: &mut Data) {
-    for (k, f) in model.frames.iter().enumerate() {
-        data.world_from_frame[k] = match f.parent {
+    let shapes = &model.shapes.frames[..model.frames.len()];
+    let out = &mut data.world_from_frame[..model.frames.len()];
+    for ((f, shape), o) in model.frames.iter().zip(shapes).zip(out) {
+        *o = match f.parent {
             // URDF link frames usually coincide with their joint frame: a copy, not a product
-            Some(j) if is_identity(&f.placement) => data.world_from_joint[j],
-            Some(j) => data.world_from_joint[j] * f.placement,
+            Some(j) if shape.is_identity() => data.world_from_joint[j],
+            Some(j) => shape.left_mul(&data.world_from_joint[j], &f.placement),
             None => f.placement,
         };
     }
-}
-
-/// Exactly the identity (12 comparisons; cheaper than the 36 multiplications it saves).
-#[inline]
-fn is_identity(t: &SE3) -> bool {
-    t.trans.x == 0.0
-        && t.trans.y == 0.0
-        && t.trans.z == 0.0
-        && t.rot == nalgebra::Matrix3::identity()
 }
 
 /// `world_from_frame` of frame `frame` from `data.world_from_joint` (after
@@ -230,7 +264,7 @@ fn is_identity(t: &SE3) -> bool {
 pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> SE3 {
     let f = &model.frames[frame];
     match f.parent {
-        Some(j) => data.world_from_joint[j] * f.placement,
+        Some(j) => model.shapes.frames[frame].left_mul(&data.world_from_joint[j], &f.placement),
         None => f.placement,
     }
 }

@@ -57,6 +57,7 @@ impl ModelBuilder {
                 dh: None,
                 warnings: vec![],
                 joints: vec![],
+                shapes: Default::default(),
             },
             end_effector: None,
             frame_names: Default::default(),

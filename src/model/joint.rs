@@ -9,7 +9,7 @@
 //! here. [`Joint::unaligned`] gives the general kernel for any axis, which the tests compare the
 //! typed ones against.
 
-use crate::spatial::{Force, InertiaMatrix, Motion, SE3};
+use crate::spatial::{Force, InertiaMatrix, Motion, RotShape, SE3};
 use nalgebra::{Matrix3, Vector3};
 
 /// The type of a 1-DOF joint. The joint moves along or about its unit axis, given in its frame.
@@ -243,86 +243,87 @@ impl Joint {
     /// aligned prismatic joint adds one scaled column.
     #[inline(always)]
     pub fn compose_after(&self, placement: &SE3, q: f64) -> SE3 {
-        #[inline(always)]
-        fn rev<const K: usize>(sign: f64, x: &SE3, q: f64) -> SE3 {
-            let (s, c) = sin_cos(q);
-            let s = sign * s;
-            // columns (a, b) of R mix as R Rk(q): x -> (1, 2), y -> (2, 0), z -> (0, 1)
-            let (ia, ib) = ((K + 1) % 3, (K + 2) % 3);
-            let r = &x.rot;
-            let ca = r.column(ia).into_owned();
-            let cb = r.column(ib).into_owned();
-            let mut rot = *r;
-            rot.set_column(ia, &(ca * c + cb * s));
-            rot.set_column(ib, &(cb * c - ca * s));
-            SE3 {
-                rot,
-                trans: x.trans,
-            }
-        }
-        #[inline(always)]
-        fn pri<const K: usize>(sign: f64, x: &SE3, q: f64) -> SE3 {
-            SE3 {
-                rot: x.rot,
-                trans: x.trans + x.rot.column(K) * (sign * q),
-            }
-        }
-        #[inline(always)]
-        fn gen(t: JointType, a: &Vector3<f64>, x: &SE3, q: f64) -> SE3 {
-            match t {
-                JointType::Revolute => SE3 {
-                    rot: x.rot * axis_angle(a, q),
-                    trans: x.trans,
-                },
-                JointType::Prismatic => SE3 {
-                    rot: x.rot,
-                    trans: x.trans + x.rot * (a * q),
-                },
-            }
-        }
-        dispatch!(self, rev, pri, gen, (placement, q))
+        self.compose_after_with(placement, q, || sin_cos(q))
     }
 
     /// [`Joint::compose_after`] with `(sin q, cos q)` given (from [`sin_cos4`], which the
     /// kinematics passes evaluate for four joints at a time); a prismatic joint ignores them.
     #[inline(always)]
     pub(crate) fn compose_after_sc(&self, placement: &SE3, q: f64, s: f64, c: f64) -> SE3 {
+        self.compose_after_with(placement, q, || (s, c))
+    }
+
+    /// [`Joint::compose_after`] with `sc() = (sin q, cos q)`, called by the revolute kinds only.
+    #[inline(always)]
+    fn compose_after_with(&self, x: &SE3, q: f64, sc: impl FnOnce() -> (f64, f64)) -> SE3 {
         #[inline(always)]
-        fn rev<const K: usize>(sign: f64, x: &SE3, _q: f64, s: f64, c: f64) -> SE3 {
-            let s = sign * s;
-            let (ia, ib) = ((K + 1) % 3, (K + 2) % 3);
-            let r = &x.rot;
-            let ca = r.column(ia).into_owned();
-            let cb = r.column(ib).into_owned();
-            let mut rot = *r;
-            rot.set_column(ia, &(ca * c + cb * s));
-            rot.set_column(ib, &(cb * c - ca * s));
+        fn rev<const K: usize>(
+            sign: f64,
+            x: &SE3,
+            _q: f64,
+            sc: impl FnOnce() -> (f64, f64),
+        ) -> SE3 {
+            let (s, c) = sc();
             SE3 {
-                rot,
+                rot: mix_columns::<K>(&x.rot, sign * s, c),
                 trans: x.trans,
             }
         }
         #[inline(always)]
-        fn pri<const K: usize>(sign: f64, x: &SE3, q: f64, _s: f64, _c: f64) -> SE3 {
+        fn pri<const K: usize>(
+            sign: f64,
+            x: &SE3,
+            q: f64,
+            _sc: impl FnOnce() -> (f64, f64),
+        ) -> SE3 {
             SE3 {
                 rot: x.rot,
                 trans: x.trans + x.rot.column(K) * (sign * q),
             }
         }
         #[inline(always)]
-        fn gen(t: JointType, a: &Vector3<f64>, x: &SE3, q: f64, s: f64, c: f64) -> SE3 {
+        fn gen(
+            t: JointType,
+            a: &Vector3<f64>,
+            x: &SE3,
+            q: f64,
+            sc: impl FnOnce() -> (f64, f64),
+        ) -> SE3 {
             match t {
-                JointType::Revolute => SE3 {
-                    rot: x.rot * axis_angle_sc(a, s, c),
-                    trans: x.trans,
-                },
+                JointType::Revolute => {
+                    let (s, c) = sc();
+                    SE3 {
+                        rot: x.rot * axis_angle_sc(a, s, c),
+                        trans: x.trans,
+                    }
+                }
                 JointType::Prismatic => SE3 {
                     rot: x.rot,
                     trans: x.trans + x.rot * (a * q),
                 },
             }
         }
-        dispatch!(self, rev, pri, gen, (placement, q, s, c))
+        dispatch!(self, rev, pri, gen, (x, q, sc))
+    }
+
+    /// The [`RotShape`] of `placement * transform(q)`'s rotation for every `q`, given the
+    /// placement's: a prismatic joint keeps the placement's, a revolute joint about `e_K` on an
+    /// identity placement (or on one about the same `e_K`) is a rotation about `e_K`, anything
+    /// else is general. What [`Joint::compose_after`] leaves exactly zero and one, so that
+    /// `world_from_parent * parent_from_joint` can skip those products.
+    pub(crate) fn local_rot_shape(&self, placement: RotShape) -> RotShape {
+        let about = |k: RotShape| match placement {
+            RotShape::Identity => k,
+            p if p == k => k,
+            _ => RotShape::General,
+        };
+        match self {
+            Joint::RevoluteX(_) => about(RotShape::AboutX),
+            Joint::RevoluteY(_) => about(RotShape::AboutY),
+            Joint::RevoluteZ(_) => about(RotShape::AboutZ),
+            Joint::RevoluteUnaligned(_) => RotShape::General,
+            _ => placement,
+        }
     }
 
     /// The motion subspace `S` (the joint's twist per unit velocity, in its frame).
@@ -687,6 +688,19 @@ unsafe fn sin_cos4_avx2(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
     (so, co)
 }
 
+/// `r * Rk(q)` for a rotation about `e_K` given by `(s, c) = (sin q, cos q)`: columns
+/// `(a, b)` of `r` mix, x -> (1, 2), y -> (2, 0), z -> (0, 1); column `K` is kept.
+#[inline(always)]
+fn mix_columns<const K: usize>(r: &Matrix3<f64>, s: f64, c: f64) -> Matrix3<f64> {
+    let (ia, ib) = ((K + 1) % 3, (K + 2) % 3);
+    let ca = r.column(ia).into_owned();
+    let cb = r.column(ib).into_owned();
+    let mut rot = *r;
+    rot.set_column(ia, &(ca * c + cb * s));
+    rot.set_column(ib, &(cb * c - ca * s));
+    rot
+}
+
 /// `rot * axis`, a column copy for a coordinate axis.
 #[inline]
 pub(crate) fn rotate_axis(rot: &Matrix3<f64>, axis: &Vector3<f64>) -> Vector3<f64> {
@@ -861,6 +875,63 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// [`Joint::local_rot_shape`] is what `compose_after` leaves: for every joint kind and
+    /// placement shape, the local rotation at any `q` has the predicted shape's exact zeros and
+    /// ones, and `compose_after` is `compose_after_sc` with libm's sin and cos.
+    #[test]
+    fn local_rotation_shapes_hold_at_every_angle() {
+        use crate::spatial::Se3Shape;
+        let axes = [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+            Vector3::new(0.48, -0.6, 0.64),
+        ];
+        let t = Vector3::new(0.1, -0.0, 0.3);
+        let placements = [
+            SE3::new(Matrix3::identity(), t),
+            SE3::rot_x(0.4),
+            SE3::new(SE3::rot_y(-1.3).rot, t),
+            SE3::rot_z(2.9),
+            SE3::from_rpy_xyz([0.3, -0.7, 1.1], [0.1, -0.2, 0.3]),
+        ];
+        let mut seen = std::collections::HashSet::new();
+        for jt in [JointType::Revolute, JointType::Prismatic] {
+            for a in &axes {
+                for j in [Joint::new(jt, a), Joint::unaligned(jt, a)] {
+                    for x in &placements {
+                        let want = j.local_rot_shape(Se3Shape::of(x).rot);
+                        seen.insert(format!("{want:?}"));
+                        for q in [-2.1, 0.0, 0.4, 3.0, 1e6] {
+                            let (s, c) = sin_cos(q);
+                            let local = j.compose_after_sc(x, q, s, c);
+                            assert_eq!(j.compose_after(x, q), local);
+                            // the predicted exact zeros and ones (General promises none)
+                            let r = &local.rot;
+                            let about = |k: usize| {
+                                r[(k, k)] == 1.0
+                                    && (0..3)
+                                        .all(|i| i == k || (r[(k, i)] == 0.0 && r[(i, k)] == 0.0))
+                            };
+                            let holds = match want {
+                                RotShape::Identity => *r == Matrix3::identity(),
+                                RotShape::AboutX => about(0),
+                                RotShape::AboutY => about(1),
+                                RotShape::AboutZ => about(2),
+                                RotShape::General => true,
+                            };
+                            assert!(holds, "{want:?}: {j:?} on {x:?} at {q}");
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(seen.len(), 5, "{seen:?}");
     }
 
     /// Every typed method equals the general (unaligned) kernel and the dense definition, for

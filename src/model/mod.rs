@@ -31,7 +31,7 @@ pub use joint::{Joint, JointType};
 pub use warning::ModelWarning;
 
 use crate::error::{close_matches, Error, Result};
-use crate::spatial::{Inertia, SE3};
+use crate::spatial::{Inertia, RotShape, Se3Shape, SE3};
 use nalgebra::Vector3;
 
 /// What a frame marks.
@@ -138,6 +138,40 @@ pub struct Model {
     /// typed kinds once, when the model is made ([`Joint::new`]).
     #[serde(skip)]
     pub(crate) joints: Vec<Joint>,
+    /// The shapes of `joint_placements` (n) and of the frames' placements (nframes), found
+    /// when the model is made: which products the kinematics can skip.
+    #[serde(skip)]
+    pub(crate) shapes: PlacementShapes,
+}
+
+/// `Model::shapes`: the [`Se3Shape`] of each joint placement and frame placement.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct PlacementShapes {
+    /// One per joint placement (n).
+    pub joints: Vec<Se3Shape>,
+    /// The shape of each `parent_from_joint` rotation at every `q` (n):
+    /// [`Joint::local_rot_shape`] of the placement's.
+    pub local_rot: Vec<RotShape>,
+    /// One per frame placement (nframes).
+    pub frames: Vec<Se3Shape>,
+}
+
+impl PlacementShapes {
+    /// The shapes of `m`'s placements, for its typed joints.
+    fn of(m: &Model) -> PlacementShapes {
+        let joints: Vec<Se3Shape> = m.joint_placements.iter().map(Se3Shape::of).collect();
+        PlacementShapes {
+            local_rot: (m.joints.iter().zip(&joints))
+                .map(|(j, p)| j.local_rot_shape(p.rot))
+                .collect(),
+            joints,
+            frames: m
+                .frames
+                .iter()
+                .map(|f| Se3Shape::of(&f.placement))
+                .collect(),
+        }
+    }
 }
 
 /// Everything a [`Model`] is made of, as plain public fields, unchecked: what
@@ -263,6 +297,7 @@ impl Model {
             dh: p.dh,
             warnings: p.warnings,
             joints: Vec::new(),
+            shapes: PlacementShapes::default(),
         };
         m.sealed()
     }
@@ -305,6 +340,7 @@ impl Model {
             .zip(&self.joint_axes)
             .map(|(t, a)| Joint::new(*t, a))
             .collect();
+        self.shapes = PlacementShapes::of(&self);
         Ok(self)
     }
 
@@ -320,6 +356,7 @@ impl Model {
         {
             *j = Joint::unaligned(*t, a);
         }
+        m.shapes = PlacementShapes::of(&m);
         m
     }
 

@@ -19,6 +19,7 @@ pub use coriolis_factor::CoriolisFactor;
 pub use inertia::{Inertia, InertiaMatrix, SpatialInertia};
 pub use motion::{Force, Motion};
 pub use se3::SE3;
+pub(crate) use se3::{mat3_vec, RotShape, Se3Shape};
 pub use so3::log3;
 
 use nalgebra::{Matrix3, Vector3};

@@ -311,6 +311,110 @@ impl SE3 {
     }
 }
 
+/// The sparsity of a fixed transform's rotation, found once when a model is made, so that
+/// products by a placement skip what is exactly zero or one (as Pinocchio's joint types do for
+/// the joint transforms; Pinocchio multiplies frame placements in full).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RotShape {
+    /// Exactly the identity.
+    Identity,
+    /// A rotation about `e_K` with exact zeros and one: row and column `K` are `e_K`
+    /// (`AboutX` is K = 0, and so on).
+    AboutX,
+    /// About `e_y` (K = 1).
+    AboutY,
+    /// About `e_z` (K = 2).
+    AboutZ,
+    /// Any other rotation.
+    General,
+}
+
+/// The shape of a fixed transform `b` (a joint or frame placement): its rotation's
+/// [`RotShape`] and whether its translation is exactly zero. [`Se3Shape::left_mul`] is `a * b`
+/// without the products by those zeros and ones: equal to [`SE3::mul`] bit for bit, except
+/// that a zero may come out with the other sign (`x + 0 * y` for `x = -0`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Se3Shape {
+    /// The rotation's shape.
+    pub rot: RotShape,
+    /// Whether the translation is exactly zero.
+    pub zero_trans: bool,
+}
+
+impl Se3Shape {
+    /// The shape of `b`, read entry by entry (exact comparisons: a rotation by `pi / 2` read
+    /// from a URDF holds `6e-17`s where the zeros would be, and stays [`RotShape::General`] or
+    /// [`RotShape::AboutX`] as its zeros say).
+    pub fn of(b: &SE3) -> Se3Shape {
+        let r = &b.rot;
+        let about = |k: usize| {
+            (0..3).all(|j| j == k || (r[(k, j)] == 0.0 && r[(j, k)] == 0.0)) && r[(k, k)] == 1.0
+        };
+        let rot = if *r == Matrix3::identity() {
+            RotShape::Identity
+        } else if about(0) {
+            RotShape::AboutX
+        } else if about(1) {
+            RotShape::AboutY
+        } else if about(2) {
+            RotShape::AboutZ
+        } else {
+            RotShape::General
+        };
+        Se3Shape {
+            rot,
+            zero_trans: b.trans == Vector3::zeros(),
+        }
+    }
+
+    /// Whether `b` is exactly the identity (a product by it is a copy).
+    #[inline(always)]
+    pub fn is_identity(&self) -> bool {
+        self.rot == RotShape::Identity && self.zero_trans
+    }
+
+    /// `a * b` for a `b` of this shape (see [`Se3Shape`]).
+    #[inline(always)]
+    pub fn left_mul(&self, a: &SE3, b: &SE3) -> SE3 {
+        SE3 {
+            rot: self.rot.left_mul(&a.rot, &b.rot),
+            trans: if self.zero_trans {
+                a.trans
+            } else {
+                mat3_vec(&a.rot, &b.trans) + a.trans
+            },
+        }
+    }
+}
+
+impl RotShape {
+    /// `a * b` for a rotation `b` of this shape (equal to [`mat3_mul`] to the sign of a zero).
+    #[inline(always)]
+    pub fn left_mul(&self, a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+        match self {
+            RotShape::Identity => *a,
+            RotShape::AboutX => mat3_mul_about::<0>(a, b),
+            RotShape::AboutY => mat3_mul_about::<1>(a, b),
+            RotShape::AboutZ => mat3_mul_about::<2>(a, b),
+            RotShape::General => mat3_mul(a, b),
+        }
+    }
+}
+
+/// `a * b` for a `b` whose row and column `K` are `e_K`: column `K` of `a` is kept, the other
+/// two columns are sums of two products, taken in [`mat3_mul`]'s order (ascending index), so
+/// that the result is [`mat3_mul`]'s to the sign of a zero.
+#[inline(always)]
+fn mat3_mul_about<const K: usize>(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let (lo, hi) = ((K + 1) % 3, (K + 2) % 3);
+    let (lo, hi) = (lo.min(hi), lo.max(hi));
+    let (al, ah) = (a.column(lo).into_owned(), a.column(hi).into_owned());
+    let mut out = *a;
+    out.set_column(lo, &(al * b[(lo, lo)] + ah * b[(hi, lo)]));
+    out.set_column(hi, &(al * b[(lo, hi)] + ah * b[(hi, hi)]));
+    out
+}
+
 /// `a * b` for 3x3 matrices, written out (column-major storage; LLVM schedules the 27
 /// products better than nalgebra's generic product loop).
 #[inline(always)]
@@ -367,6 +471,78 @@ impl std::ops::Mul<&SE3> for &SE3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `==` entry by entry (`-0 == 0`).
+    fn same(a: &SE3, b: &SE3) -> bool {
+        a.rot == b.rot && a.trans == b.trans
+    }
+
+    #[test]
+    fn shapes_are_read_from_exact_entries() {
+        let t = Vector3::new(0.1, 0.0, -0.3);
+        let shape = |x: SE3| Se3Shape::of(&x);
+        let rpy = |r: [f64; 3]| SE3::from_rpy_xyz(r, [0.0; 3]);
+        let half = std::f64::consts::FRAC_PI_2;
+        assert!(shape(SE3::identity()).is_identity());
+        let tr = shape(SE3::translation(t.x, t.y, t.z));
+        assert_eq!((tr.rot, tr.zero_trans), (RotShape::Identity, false));
+        assert!(!tr.is_identity());
+        assert_eq!(shape(SE3::rot_x(0.4)).rot, RotShape::AboutX);
+        assert_eq!(shape(SE3::rot_y(-2.0)).rot, RotShape::AboutY);
+        assert_eq!(shape(SE3::rot_z(3.0)).rot, RotShape::AboutZ);
+        assert!(shape(SE3::rot_z(3.0)).zero_trans);
+        // URDF rpy of pi/2 about x: 6e-17 on the diagonal, exact zeros in row and column 0
+        assert_eq!(shape(rpy([half, 0.0, 0.0])).rot, RotShape::AboutX);
+        assert_eq!(shape(rpy([0.3, 0.2, 0.1])).rot, RotShape::General);
+        let mut near = SE3::identity();
+        near.rot[(0, 1)] = 1e-300;
+        // row and column 2 are still e_z: a (degenerate) rotation about z
+        assert_eq!(shape(near).rot, RotShape::AboutZ);
+        near.rot[(2, 0)] = 1e-300;
+        assert_eq!(shape(near).rot, RotShape::General);
+        near = SE3::rot_x(0.3);
+        near.rot[(1, 0)] = -1e-300;
+        assert_eq!(shape(near).rot, RotShape::General);
+        near.trans.z = 1e-300;
+        assert!(!shape(near).zero_trans);
+    }
+
+    /// [`Se3Shape::left_mul`] is the dense product, bit for bit up to the sign of a zero, for
+    /// every shape and for left factors with zeros, negative zeros and huge entries.
+    #[test]
+    fn left_mul_by_a_shape_is_the_dense_product() {
+        let a_all = [
+            SE3::from_rpy_xyz([0.4, -1.2, 2.0], [0.3, -0.5, 0.7]),
+            SE3::from_rpy_xyz([0.0, 1.0, 0.0], [-0.0, 0.0, 1e200]),
+            SE3::rot_y(-0.0),
+        ];
+        let half = std::f64::consts::FRAC_PI_2;
+        let t = [0.2, -0.1, 0.0];
+        let bs = [
+            SE3::identity(),
+            SE3::translation(0.0, 0.3, 0.0),
+            SE3::rot_x(0.7),
+            SE3::rot_y(-2.5),
+            SE3::rot_z(1.1),
+            SE3::new(SE3::rot_x(0.7).rot, Vector3::from(t)),
+            SE3::new(SE3::rot_y(3.0).rot, Vector3::from(t)),
+            SE3::new(SE3::rot_z(-1.0).rot, Vector3::from(t)),
+            SE3::from_rpy_xyz([half, 0.0, 0.0], t),
+            SE3::from_rpy_xyz([0.0, -half, 0.0], t),
+            SE3::from_rpy_xyz([0.0, 0.0, half], [0.0; 3]),
+            SE3::from_rpy_xyz([0.3, 0.2, 0.1], t),
+        ];
+        let mut seen = std::collections::HashSet::new();
+        for a in &a_all {
+            for b in &bs {
+                let shape = Se3Shape::of(b);
+                seen.insert(format!("{:?}{}", shape.rot, shape.zero_trans));
+                let want = a * b;
+                assert!(same(&shape.left_mul(a, b), &want), "{shape:?} {b:?}");
+            }
+        }
+        assert_eq!(seen.len(), 9, "{seen:?}");
+    }
 
     #[test]
     fn act_inertia_about_origin_is_the_moved_inertia() {
