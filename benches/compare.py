@@ -163,11 +163,15 @@ def py_goal(op: str) -> float:
 BATCH_GOAL = 0.4  # issue 18: batched RNEA and FK per configuration <= 0.4 x Pinocchio's rneaInParallel
 #: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
 NATIVE_NOTES = {
-    "fk_all": "one sincos per joint (glibc, about 130 instructions) is a third of the call "
-    "(callgrind, UR5: 786 of 2452 instructions per call) and Pinocchio pays the same, which pulls "
-    "the ratio towards 1; the rest is the joint transform (13 mul + 6 add), the world product "
-    "(36 + 27) and the frame poses (copies where a frame sits on its joint); a polynomial sincos "
-    "measured fewer instructions and the same time in the CRBA (docs/PERFORMANCE.md)",
+    "fk_all": "placement shapes are found when the model is made (identity, rotation about x/y/z, "
+    "zero translation): a joint on an identity placement mixes two columns of its parent's "
+    "rotation (12 mul), a frame on its joint is a copy and other frames skip their exact zeros; "
+    "what is left (callgrind, Puma 560: 1736 instructions per call) is sin/cos of every joint "
+    "(sin_cos4, about 175 instructions per group of four joints: a fifth of the call), the dense "
+    "world product of a joint on a rotated placement (27 + 9 mul, 18 + 9 add: about 60 "
+    "instructions, 2-wide), and 24 stores per joint (parent_from_joint and world_from_joint, "
+    "as Pinocchio's liMi and oMi); Pinocchio pays the same dense products and a full product per "
+    "frame",
     "jacobian": "the kinematics along the support (sincos again about a third: 786 of 2440 "
     "instructions on UR5) and one cross product per column",
     "rnea": "see the floor table: about 2x the scalar operation-count floor; sincos is 786 of "

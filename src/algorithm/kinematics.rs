@@ -209,18 +209,24 @@ pub(crate) fn forward_kinematics_support_inline(
         j = model.parents[k];
     }
     // root first: chain position `len - 1 - k` for k = 0, 1, ...
-    let chain = std::mem::take(&mut data.chain);
-    let len = chain.len();
-    let mut pass = Pass::new(model, data, model.dof());
+    // (the dense world product: the shapes' shortcuts, which pay in the full pass, measured
+    // 3-8 % slower here on Panda, Puma and Talos)
+    let len = data.chain.len();
     for k0 in (0..len).step_by(4) {
         let m = (len - k0).min(4);
+        let chain = &data.chain;
         let (s, c) = sin_cos_of(|l| q[chain[len - 1 - k0 - l]], m);
         for l in 0..m {
-            let i = chain[len - 1 - k0 - l];
-            pass.joint(i, q[i], s[l], c[l]);
+            let i = data.chain[len - 1 - k0 - l];
+            let lmi =
+                model.joints[i].compose_after_sc(&model.joint_placements[i], q[i], s[l], c[l]);
+            data.parent_from_joint[i] = lmi;
+            data.world_from_joint[i] = match model.parents[i] {
+                Some(p) => data.world_from_joint[p] * lmi,
+                None => lmi,
+            };
         }
     }
-    data.chain = chain;
 }
 
 /// Fills `data.world_from_frame` (nframes) from `data.world_from_joint`; call after
