@@ -163,11 +163,15 @@ def py_goal(op: str) -> float:
 BATCH_GOAL = 0.4  # issue 18: batched RNEA and FK per configuration <= 0.4 x Pinocchio's rneaInParallel
 #: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
 NATIVE_NOTES = {
-    "fk_all": "one sincos per joint (glibc, about 130 instructions) is a third of the call "
-    "(callgrind, UR5: 786 of 2452 instructions per call) and Pinocchio pays the same, which pulls "
-    "the ratio towards 1; the rest is the joint transform (13 mul + 6 add), the world product "
-    "(36 + 27) and the frame poses (copies where a frame sits on its joint); a polynomial sincos "
-    "measured fewer instructions and the same time in the CRBA (docs/PERFORMANCE.md)",
+    "fk_all": "placement shapes are found when the model is made (identity, rotation about x/y/z, "
+    "zero translation): a joint on an identity placement mixes two columns of its parent's "
+    "rotation (12 mul), a frame on its joint is a copy and other frames skip their exact zeros; "
+    "what is left (callgrind, Puma 560: 1736 instructions per call) is sin/cos of every joint "
+    "(sin_cos4, about 175 instructions per group of four joints: a fifth of the call), the dense "
+    "world product of a joint on a rotated placement (27 + 9 mul, 18 + 9 add: about 60 "
+    "instructions, 2-wide), and 24 stores per joint (parent_from_joint and world_from_joint, "
+    "as Pinocchio's liMi and oMi); Pinocchio pays the same dense products and a full product per "
+    "frame",
     "jacobian": "the kinematics along the support (sincos again about a third: 786 of 2440 "
     "instructions on UR5) and one cross product per column",
     "rnea": "see the floor table: about 2x the scalar operation-count floor; sincos is 786 of "
@@ -176,6 +180,13 @@ NATIVE_NOTES = {
     "4049 against 5658 measured in the second pass) at a lower IPC; tried without gain: fusing the "
     "kinematics and inertia loops, full 3x3 products, a polynomial sincos, a local-frame composite "
     "scheme (8-15 % slower)",
+    "regressor": "each body's 10 columns in world axes in closed form (about 250 flops per body) and "
+    "42 multiply-adds per (joint, ancestor) pair; the zero fill of the dense n x 10n output (a "
+    "memset, as Pinocchio's setZero) is about 16 % of a Talos call (perf)",
+    "christoffel": "the two n^3 outputs (dD/dq and the symbols) are zeroed every call (a memset of "
+    "2 x 256 KB on Talos, about a third of the call), where Pinocchio writes only the entries on "
+    "a common support into tensors zeroed once; the non-zero entries are visited only for joints "
+    "on one root path",
 }
 
 

@@ -5,107 +5,17 @@
 //! (portable, and AVX2 where the CPU has it), for ragged row counts, broadcast inputs and rows
 //! that fail (the same error as the one-configuration-per-call batch).
 
+use denavit::algorithm::batch::{self, RowOp};
 use denavit::algorithm::simd::{self, Path};
 use denavit::algorithm::{self, rnea};
 use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder};
 use denavit::{models, Data, Error, Inertia, Model, SE3};
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
-fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let n = v.norm();
-        if n > 0.1 && n < 1.0 {
-            return v / n;
-        }
-    }
-}
-
-/// An axis that is a signed coordinate axis two times in three, a general one otherwise.
-fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    let k = rng.random_range(0..9);
-    if k < 6 {
-        let mut a = Vector3::zeros();
-        a[k % 3] = if k < 3 { 1.0 } else { -1.0 };
-        a
-    } else {
-        rand_unit(rng)
-    }
-}
-
-/// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
-/// frames and gravity.
-fn random_tree(seed: u64, n: usize) -> Model {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new("random_tree");
-    for i in 0..n {
-        let parent = if i == 0 || rng.random_range(0.0..1.0) < 0.15 {
-            None
-        } else if rng.random_range(0.0..1.0) < 0.6 {
-            Some(i - 1)
-        } else {
-            Some(rng.random_range(0..i))
-        };
-        let rot = Rotation3::from_axis_angle(
-            &Unit::new_normalize(rand_unit(&mut rng)),
-            rng.random_range(-3.0..3.0),
-        );
-        let placement = SE3::new(
-            *rot.matrix(),
-            Vector3::new(
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
-            ),
-        );
-        let jt = if rng.random_range(0.0..1.0) < 0.3 {
-            JointType::Prismatic
-        } else {
-            JointType::Revolute
-        };
-        let j = b
-            .add_joint(
-                &format!("j{i}"),
-                parent,
-                placement,
-                jt,
-                rand_axis(&mut rng),
-                None,
-            )
-            .unwrap();
-        let l = Vector3::new(
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-            rng.random_range(0.1..1.0),
-        );
-        let mass = rng.random_range(0.5..3.0);
-        let ic = Matrix3::from_diagonal(&Vector3::new(
-            mass * (l.y * l.y + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.z * l.z) / 12.0,
-            mass * (l.x * l.x + l.y * l.y) / 12.0,
-        ));
-        let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(&mut rng)), 0.7);
-        let com = Vector3::new(
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-            rng.random_range(-0.3..0.3),
-        );
-        b.add_inertia(j, Inertia::new(mass, com, r * ic * r.transpose()));
-        let tool = SE3::new(Matrix3::identity(), Vector3::new(0.1, 0.2, -0.3));
-        b.add_frame(&format!("l{i}"), Some(j), tool, FrameKind::Link)
-            .unwrap();
-    }
-    let mut m = b.build().unwrap();
-    m.set_gravity(rand_unit(&mut rng) * 9.81).unwrap();
-    m
-}
+mod common;
 
 fn robots_dir() -> Option<PathBuf> {
     if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
@@ -140,7 +50,7 @@ fn models_under_test() -> Vec<Model> {
         every_kind(),
     ];
     for (seed, n) in [(1, 4), (2, 9), (3, 15), (4, 24)] {
-        let t = random_tree(seed, n);
+        let t = common::random_tree(seed, n, &common::TreeShape::MIXED_AXES);
         v.push(t.with_unaligned_joints());
         v.push(t);
     }
@@ -302,10 +212,75 @@ fn batched_rnea_equals_single_calls() {
     }
 }
 
+/// An operation whose lane kernel and row kernel give different numbers, to see which one
+/// [`batch::run`] took: the lane kernel writes 2 (or answers `None` when `q[0]` is negative),
+/// the row kernel 1.
+struct Marked;
+
+impl RowOp for Marked {
+    const INPUTS: &'static [&'static str] = &["q"];
+    fn shape(_: usize) -> batch::Shape {
+        batch::Shape::new([1])
+    }
+    fn kernel(_: &Model, _: &mut Data, _: &[&[f64]], out: &mut [f64]) -> Result<(), Error> {
+        out[0] = 1.0;
+        Ok(())
+    }
+    fn lanes(_: &Model, ins: &[&[f64]], out: &mut [f64]) -> Option<Result<(), Error>> {
+        (ins[0][0] >= 0.0).then(|| {
+            out.fill(2.0);
+            Ok(())
+        })
+    }
+}
+
+/// [`batch::run`] takes an operation's lane kernel ([`RowOp::lanes`]) when it answers, its row
+/// kernel otherwise; RNEA's answers exactly where [`Path::auto`] has lanes, and the public
+/// batch gives its result bit for bit; operations without one answer `None`.
+#[test]
+fn the_public_batch_takes_the_lane_kernel() {
+    let ur5 = models::ur5().unwrap();
+    let mut out = vec![0.0; 3];
+    batch::run::<Marked>(&ur5, &[&[0.1; 18]], &mut out).unwrap();
+    assert_eq!(out, [2.0; 3]);
+    batch::run::<Marked>(&ur5, &[&[-0.1; 18]], &mut out).unwrap();
+    assert_eq!(out, [1.0; 3]);
+
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let path = Path::auto();
+    for m in models_under_test() {
+        let n = m.dof();
+        let rows = 17;
+        let q = random_rows(&mut rng, rows, n, 3.0);
+        let v = random_rows(&mut rng, rows, n, 2.0);
+        let a = random_rows(&mut rng, rows, n, 5.0);
+        let mut lanes = vec![f64::NAN; rows * n];
+        let r = <batch::Rnea as RowOp>::lanes(&m, &[&q, &v, &a], &mut lanes);
+        if path == Path::Scalar {
+            assert!(r.is_none(), "{}: lanes on the scalar path", m.name());
+            continue;
+        }
+        r.expect("RNEA has a lane kernel").unwrap();
+        let mut got = vec![f64::NAN; rows * n];
+        rnea::rnea_batch(&m, &q, &v, &a, &mut got).unwrap();
+        assert_eq!(
+            got.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            lanes.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            "{}: rnea_batch differs from the lane kernel",
+            m.name()
+        );
+    }
+    let mut out = vec![0.0; 2 * 36];
+    assert!(<batch::Crba as RowOp>::lanes(&ur5, &[&[0.1; 12]], &mut out).is_none());
+}
+
 #[test]
 fn batched_rnea_broadcasts_shared_rows() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
-    for m in [every_kind(), random_tree(9, 12)] {
+    for m in [
+        every_kind(),
+        common::random_tree(9, 12, &common::TreeShape::MIXED_AXES),
+    ] {
         let n = m.dof();
         let rows = 13;
         let q = random_rows(&mut rng, rows, n, 3.0);
