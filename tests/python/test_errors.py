@@ -441,6 +441,17 @@ def test_overflowing_prismatic_chain_is_a_numerical_error():
     with pytest.raises(dv.NumericalError) as info:
         r.fk([[0, 0], [1e308, 1e308]])
     assert "row 1" in str(info.value)
+    # all frames at once (the translation-only check of fk_frames), single, batched, and out=
+    for call in (lambda q: r.fk_frames(q), lambda q: r.fk_all(q),
+                 lambda q: r.fk_frames(q, out=np.empty((len(r.frame_names), 4, 4)))):
+        with pytest.raises(dv.NumericalError) as info:
+            call([1e308, 1e308])
+        assert "forward kinematics" in str(info.value) and "overflowed" in str(info.value)
+    with pytest.raises(dv.NumericalError) as info:
+        r.fk_frames([[0, 0], [1e308, 1e308]])
+    assert "row 1" in str(info.value)
+    # huge but finite translations that do not overflow are not refused
+    assert np.isfinite(r.fk_frames([1e307, 1e307])).all()
 
 
 def test_huge_revolute_angles_stay_finite(puma):
