@@ -124,18 +124,26 @@ pub fn rnea_unchecked(
     a: Option<&[f64]>,
     f_ext: Option<&[Force]>,
 ) {
-    super::kinematics::avx2_dispatch!(
-        rnea_body,
-        rnea_avx2,
-        (
-            model: &Model,
-            data: &mut Data,
-            q: &[f64],
-            v: Option<&[f64]>,
-            a: Option<&[f64]>,
-            f_ext: Option<&[Force]>
-        )
-    );
+    #[cfg(target_arch = "x86_64")]
+    if avx::available() {
+        // SAFETY: the CPU has AVX2 and FMA (checked just above).
+        return unsafe { avx::rnea(model, data, q, v, a, f_ext) };
+    }
+    rnea_body(model, data, q, v, a, f_ext);
+}
+
+/// The portable RNEA (local kinematics, then [`rnea_passes`]); the reference the AVX2 passes
+/// are tested against (`tests/joints.rs`). Same contract as [`rnea_unchecked`].
+#[doc(hidden)]
+pub fn rnea_portable_unchecked(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+) {
+    rnea_body(model, data, q, v, a, f_ext);
 }
 
 #[inline(always)]
@@ -237,4 +245,249 @@ pub(crate) fn check_external(model: &Model, f_ext: &[Force]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The RNEA's two passes in AVX2 + FMA registers: each 3-vector one `__m256d` `[x, y, z, 0]`
+/// (the fourth lane stays zero: loads are masked, and every shuffle keeps lane 3 in lane 3),
+/// cross products as `(a * b.yzx - a.yzx * b).yzx` (three permutes), rotations by columns
+/// (`R u`) or by rows (`R^T u`, the rows from one 3x3 transpose per joint), a chain's parent
+/// velocity, acceleration and child force carried in registers from the previous joint (no
+/// store-to-load round trip on the dependency chain; branches go through `Data`). The same
+/// equations as [`rnea_passes`], rounded differently (FMA): `tests/joints.rs` holds it to
+/// 1e-14 of the portable kernel.
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::actuator_torque;
+    use crate::algorithm::kinematics::local_kinematics_unchecked;
+    use crate::data::Data;
+    use crate::model::{Joint, JointType, Model};
+    use crate::spatial::{Force, Inertia, SE3};
+    use std::arch::x86_64::*;
+
+    type V = __m256d;
+
+    /// Whether the CPU runs AVX2 and FMA (cached by the standard library).
+    #[inline(always)]
+    pub(super) fn available() -> bool {
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+    }
+
+    /// `[p[0], p[1], p[2], 0]`, reading nothing past `p[2]`.
+    #[inline(always)]
+    unsafe fn ld3(p: *const f64) -> V {
+        _mm256_maskload_pd(p, _mm256_setr_epi64x(-1, -1, -1, 0))
+    }
+
+    /// Writes lanes 0..3 to `p[0..3]`.
+    #[inline(always)]
+    unsafe fn st3(p: *mut f64, v: V) {
+        _mm_storeu_pd(p, _mm256_castpd256_pd128(v));
+        _mm_store_sd(p.add(2), _mm256_extractf128_pd(v, 1));
+    }
+
+    #[inline(always)]
+    unsafe fn yzx(v: V) -> V {
+        _mm256_permute4x64_pd(v, 0b11_00_10_01)
+    }
+
+    /// `a x b`.
+    #[inline(always)]
+    unsafe fn cross(a: V, b: V) -> V {
+        yzx(_mm256_fmsub_pd(a, yzx(b), _mm256_mul_pd(yzx(a), b)))
+    }
+
+    /// `c0 u_x + c1 u_y + c2 u_z` (`R u` for the columns of `R`, `R^T u` for its rows).
+    #[inline(always)]
+    unsafe fn comb(c: &[V; 3], u: V) -> V {
+        let x = _mm256_permute4x64_pd(u, 0b00_00_00_00);
+        let y = _mm256_permute4x64_pd(u, 0b01_01_01_01);
+        let z = _mm256_permute4x64_pd(u, 0b10_10_10_10);
+        _mm256_fmadd_pd(c[2], z, _mm256_fmadd_pd(c[1], y, _mm256_mul_pd(c[0], x)))
+    }
+
+    /// The columns of a column-major 3x3.
+    #[inline(always)]
+    unsafe fn cols(p: *const f64) -> [V; 3] {
+        [ld3(p), ld3(p.add(3)), ld3(p.add(6))]
+    }
+
+    /// The rows of the matrix whose columns are `c` (lane 3 zero).
+    #[inline(always)]
+    unsafe fn transpose(c: &[V; 3]) -> [V; 3] {
+        let z = _mm256_setzero_pd();
+        let t0 = _mm256_unpacklo_pd(c[0], c[1]); // c0x c1x c0z c1z
+        let t1 = _mm256_unpackhi_pd(c[0], c[1]); // c0y c1y 0 0
+        let t2 = _mm256_unpacklo_pd(c[2], z); // c2x 0 c2z 0
+        let t3 = _mm256_unpackhi_pd(c[2], z); // c2y 0 0 0
+        [
+            _mm256_permute2f128_pd(t0, t2, 0x20),
+            _mm256_permute2f128_pd(t1, t3, 0x20),
+            _mm256_permute2f128_pd(t0, t2, 0x31),
+        ]
+    }
+
+    /// `I v = [m (v - c x w); Ic w + c x h_lin]` for a body inertia (mass, com, Ic columns).
+    #[inline(always)]
+    unsafe fn inertia_mul(m: V, c: V, ic: &[V; 3], vl: V, va: V) -> (V, V) {
+        let lin = _mm256_mul_pd(m, _mm256_sub_pd(vl, cross(c, va)));
+        (lin, _mm256_add_pd(comb(ic, va), cross(c, lin)))
+    }
+
+    /// The joint's axis `[x, y, z, 0]` and whether it turns.
+    #[inline(always)]
+    unsafe fn axis(j: &Joint) -> (V, bool) {
+        let z = 0.0;
+        match *j {
+            Joint::RevoluteX(s) => (_mm256_setr_pd(s, z, z, z), true),
+            Joint::RevoluteY(s) => (_mm256_setr_pd(z, s, z, z), true),
+            Joint::RevoluteZ(s) => (_mm256_setr_pd(z, z, s, z), true),
+            Joint::PrismaticX(s) => (_mm256_setr_pd(s, z, z, z), false),
+            Joint::PrismaticY(s) => (_mm256_setr_pd(z, s, z, z), false),
+            Joint::PrismaticZ(s) => (_mm256_setr_pd(z, z, s, z), false),
+            Joint::RevoluteUnaligned(a) => (_mm256_setr_pd(a.x, a.y, a.z, z), true),
+            Joint::PrismaticUnaligned(a) => (_mm256_setr_pd(a.x, a.y, a.z, z), false),
+        }
+    }
+
+    #[inline(always)]
+    unsafe fn se3(x: &SE3) -> ([V; 3], V) {
+        (cols(x.rot.as_ptr()), ld3(x.trans.as_ptr()))
+    }
+
+    #[inline(always)]
+    unsafe fn body(i: &Inertia) -> (V, V, [V; 3]) {
+        (
+            _mm256_set1_pd(i.mass),
+            ld3(i.com.as_ptr()),
+            cols(i.inertia_com.as_ptr()),
+        )
+    }
+
+    /// [`super::rnea_unchecked`] on AVX2 + FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn rnea(
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        v: Option<&[f64]>,
+        a: Option<&[f64]>,
+        f_ext: Option<&[Force]>,
+    ) {
+        local_kinematics_unchecked(model, data, q);
+        let n = model.dof();
+        let parents = &model.parents[..n];
+        let joints = &model.joints[..n];
+        let inertias = &model.inertias[..n];
+        let x = &data.parent_from_joint[..n];
+        let (dv, da, df) = (&mut data.v[..n], &mut data.a[..n], &mut data.f[..n]);
+        let zero = _mm256_setzero_pd();
+        let g = ld3(model.gravity.as_ptr());
+        let a_base = _mm256_sub_pd(zero, g);
+        // the previous joint's velocity and acceleration, in registers
+        let (mut pvl, mut pva, mut pal, mut paa) = (zero, zero, zero, zero);
+        for i in 0..n {
+            let qd = _mm256_set1_pd(v.map_or(0.0, |v| v[i]));
+            let qdd = _mm256_set1_pd(a.map_or(0.0, |a| a[i]));
+            let (vl, va, al, aa) = match parents[i] {
+                Some(p) if p + 1 == i => (pvl, pva, pal, paa),
+                Some(p) => (
+                    ld3(dv[p].linear.as_ptr()),
+                    ld3(dv[p].angular.as_ptr()),
+                    ld3(da[p].linear.as_ptr()),
+                    ld3(da[p].angular.as_ptr()),
+                ),
+                None => (zero, zero, a_base, zero),
+            };
+            // X v_parent, X a_parent: R^T (lin - t x ang), R^T ang
+            let (c, t) = se3(&x[i]);
+            let r = transpose(&c);
+            let mut vl = comb(&r, _mm256_sub_pd(vl, cross(t, va)));
+            let mut va = comb(&r, va);
+            let mut al = comb(&r, _mm256_sub_pd(al, cross(t, aa)));
+            let mut aa = comb(&r, aa);
+            // + S qd, + S qdd + v x S qd (v x S = v_parent x S)
+            let (s, revolute) = axis(&joints[i]);
+            let sqd = _mm256_mul_pd(s, qd);
+            let sqdd = _mm256_mul_pd(s, qdd);
+            if revolute {
+                al = _mm256_add_pd(al, cross(vl, sqd));
+                aa = _mm256_add_pd(aa, _mm256_add_pd(sqdd, cross(va, sqd)));
+                va = _mm256_add_pd(va, sqd);
+            } else {
+                al = _mm256_add_pd(al, _mm256_add_pd(sqdd, cross(va, sqd)));
+                vl = _mm256_add_pd(vl, sqd);
+            }
+            // f = I a + v x* (I v)
+            let (m, com, ic) = body(&inertias[i]);
+            let (hl, ha) = inertia_mul(m, com, &ic, vl, va);
+            let (fl, fa) = inertia_mul(m, com, &ic, al, aa);
+            let mut fl = _mm256_add_pd(fl, cross(va, hl));
+            let mut fa = _mm256_add_pd(fa, _mm256_add_pd(cross(va, ha), cross(vl, hl)));
+            if let Some(fe) = f_ext {
+                fl = _mm256_sub_pd(fl, ld3(fe[i].linear.as_ptr()));
+                fa = _mm256_sub_pd(fa, ld3(fe[i].angular.as_ptr()));
+            }
+            st3(dv[i].linear.as_mut_ptr(), vl);
+            st3(dv[i].angular.as_mut_ptr(), va);
+            st3(da[i].linear.as_mut_ptr(), al);
+            st3(da[i].angular.as_mut_ptr(), aa);
+            st3(df[i].linear.as_mut_ptr(), fl);
+            st3(df[i].angular.as_mut_ptr(), fa);
+            (pvl, pva, pal, paa) = (vl, va, al, aa);
+        }
+        // Backward pass: a chain's child force is carried in registers, a branch's goes
+        // through `data.f[parent]`.
+        let (mut cl, mut ca) = (zero, zero);
+        for i in (0..n).rev() {
+            let mut fl = ld3(df[i].linear.as_ptr());
+            let mut fa = ld3(df[i].angular.as_ptr());
+            if i + 1 < n && parents[i + 1] == Some(i) {
+                fl = _mm256_add_pd(fl, cl);
+                fa = _mm256_add_pd(fa, ca);
+                st3(df[i].linear.as_mut_ptr(), fl);
+                st3(df[i].angular.as_mut_ptr(), fa);
+            }
+            let (qd, qdd) = (v.map_or(0.0, |v| v[i]), a.map_or(0.0, |a| a[i]));
+            let tau = match joints[i].joint_type() {
+                JointType::Revolute => project(&joints[i], fa),
+                JointType::Prismatic => project(&joints[i], fl),
+            };
+            data.tau[i] = tau + actuator_torque(model, i, qd, qdd);
+            if let Some(p) = parents[i] {
+                // X^* f: R f_lin, R n + t x (R f_lin)
+                let (c, t) = se3(&x[i]);
+                let pl = comb(&c, fl);
+                let pa = _mm256_add_pd(comb(&c, fa), cross(t, pl));
+                if p + 1 == i {
+                    (cl, ca) = (pl, pa);
+                } else {
+                    let ql = _mm256_add_pd(ld3(df[p].linear.as_ptr()), pl);
+                    let qa = _mm256_add_pd(ld3(df[p].angular.as_ptr()), pa);
+                    st3(df[p].linear.as_mut_ptr(), ql);
+                    st3(df[p].angular.as_mut_ptr(), qa);
+                }
+            }
+        }
+    }
+
+    /// `S^T f` from the part of the force the joint sees (`n` for a revolute, `f` for a
+    /// prismatic joint): one lane for an aligned joint.
+    #[inline(always)]
+    unsafe fn project(j: &Joint, f: V) -> f64 {
+        let lo = _mm256_castpd256_pd128(f);
+        match *j {
+            Joint::RevoluteX(s) | Joint::PrismaticX(s) => s * _mm_cvtsd_f64(lo),
+            Joint::RevoluteY(s) | Joint::PrismaticY(s) => {
+                s * _mm_cvtsd_f64(_mm_unpackhi_pd(lo, lo))
+            }
+            Joint::RevoluteZ(s) | Joint::PrismaticZ(s) => {
+                s * _mm_cvtsd_f64(_mm256_extractf128_pd(f, 1))
+            }
+            Joint::RevoluteUnaligned(a) | Joint::PrismaticUnaligned(a) => {
+                let mut w = [0.0; 4];
+                _mm256_storeu_pd(w.as_mut_ptr(), f);
+                a.x * w[0] + a.y * w[1] + a.z * w[2]
+            }
+        }
+    }
 }
