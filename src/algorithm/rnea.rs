@@ -379,6 +379,14 @@ mod avx {
         let joints = &model.joints[..n];
         let inertias = &model.inertias[..n];
         let x = &data.parent_from_joint[..n];
+        // `x[i]`, or 0 for `None` (a closure, `map_or`, would not be inlined here)
+        #[inline(always)]
+        fn at(x: Option<&[f64]>, i: usize) -> f64 {
+            match x {
+                Some(x) => x[i],
+                None => 0.0,
+            }
+        }
         let (dv, da, df) = (&mut data.v[..n], &mut data.a[..n], &mut data.f[..n]);
         let zero = _mm256_setzero_pd();
         let g = ld3(model.gravity.as_ptr());
@@ -386,8 +394,8 @@ mod avx {
         // the previous joint's velocity and acceleration, in registers
         let (mut pvl, mut pva, mut pal, mut paa) = (zero, zero, zero, zero);
         for i in 0..n {
-            let qd = _mm256_set1_pd(v.map_or(0.0, |v| v[i]));
-            let qdd = _mm256_set1_pd(a.map_or(0.0, |a| a[i]));
+            let qd = _mm256_set1_pd(at(v, i));
+            let qdd = _mm256_set1_pd(at(a, i));
             let (vl, va, al, aa) = match parents[i] {
                 Some(p) if p + 1 == i => (pvl, pva, pal, paa),
                 Some(p) => (
@@ -447,7 +455,7 @@ mod avx {
                 st3(df[i].linear.as_mut_ptr(), fl);
                 st3(df[i].angular.as_mut_ptr(), fa);
             }
-            let (qd, qdd) = (v.map_or(0.0, |v| v[i]), a.map_or(0.0, |a| a[i]));
+            let (qd, qdd) = (at(v, i), at(a, i));
             let tau = match joints[i].joint_type() {
                 JointType::Revolute => project(&joints[i], fa),
                 JointType::Prismatic => project(&joints[i], fl),
