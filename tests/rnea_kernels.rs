@@ -4,10 +4,8 @@
 //! relative, with and without velocities, accelerations and external wrenches, on random trees
 //! (chains, branches, several roots, prismatic joints, aligned and general axes, actuator
 //! terms), the DH library (Puma 560, Stanford with its prismatic joint) and, when
-//! example-robot-data is installed, the UR5, Panda and Talos URDFs. The same for the ABA
-//! (`aba_unchecked` against `aba_portable_unchecked`: `qddot`, `data.v`, `data.a`).
+//! example-robot-data is installed, the UR5, Panda and Talos URDFs.
 
-use denavit::algorithm::aba::{aba_portable_unchecked, aba_unchecked};
 use denavit::algorithm::rnea::{rnea_portable_unchecked, rnea_unchecked};
 use denavit::model::urdf;
 use denavit::{models, Data, Force, Model};
@@ -160,47 +158,4 @@ fn dispatched_rnea_equals_the_portable_kernel() {
         }
     }
     assert!(compared >= 4 * 4 * 10, "{compared} comparisons");
-}
-
-#[test]
-fn dispatched_aba_equals_the_portable_kernel() {
-    let mut rng = ChaCha8Rng::seed_from_u64(1819);
-    let mut compared = 0;
-    for m in models_under_test() {
-        let n = m.dof();
-        let (mut d1, mut d2) = (Data::new(&m), Data::new(&m));
-        for trial in 0..4 {
-            let mut r = |s: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-s..s)).collect() };
-            let (q, v, tau) = (r(3.0), r(2.0), r(10.0));
-            let (fl, fa) = (r(4.0), r(2.0));
-            let fext: Vec<Force> = (0..n)
-                .map(|i| {
-                    Force::new(
-                        Vector3::new(fl[i], -fa[i], 0.5 * fl[i]),
-                        Vector3::new(fa[i], 0.3 * fl[i], -fa[i]),
-                    )
-                })
-                .collect();
-            for (k, fe) in [None, Some(&fext[..])].into_iter().enumerate() {
-                let what = format!("{} trial {trial} case {k}", m.name());
-                let e1 = aba_unchecked(&m, &mut d1, &q, &v, &tau, fe);
-                let e2 = aba_portable_unchecked(&m, &mut d2, &q, &v, &tau, fe);
-                assert_eq!(e1.is_ok(), e2.is_ok(), "{what}");
-                assert!(e1.is_ok(), "{what}: {e1:?}");
-                assert_close(&format!("ddq {what}"), d1.ddq.as_slice(), d2.ddq.as_slice());
-                let flat = |d: &Data| -> Vec<f64> {
-                    (0..n)
-                        .flat_map(|i| {
-                            let mut x = d.v[i].to_vector().as_slice().to_vec();
-                            x.extend(d.a[i].to_vector().iter());
-                            x
-                        })
-                        .collect()
-                };
-                assert_close(&format!("v, a {what}"), &flat(&d1), &flat(&d2));
-                compared += 1;
-            }
-        }
-    }
-    assert!(compared >= 4 * 2 * 10, "{compared} comparisons");
 }

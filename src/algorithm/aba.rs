@@ -93,49 +93,18 @@ pub fn aba_unchecked(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<()> {
-    #[cfg(target_arch = "x86_64")]
-    if super::rnea::avx::available() {
-        // SAFETY: the CPU has AVX2 and FMA (checked just above).
-        return unsafe { aba_avx(model, data, q, v, tau, f_ext) };
-    }
-    aba_body(model, data, q, v, tau, f_ext)
-}
-
-/// The ABA with its first and last passes in AVX2 + FMA registers
-/// (`rnea::avx::aba_velocities`, `rnea::avx::aba_accelerations`) and the backward pass
-/// [`aba_backward`] compiled for AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn aba_avx(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
-    f_ext: Option<&[Force]>,
-) -> Result<()> {
-    local_kinematics_unchecked(model, data, q);
-    super::rnea::avx::aba_velocities(model, data, v, f_ext);
-    aba_backward(model, data, v, tau)?;
-    super::rnea::avx::aba_accelerations(model, data);
-    Ok(())
-}
-
-/// The portable ABA (local kinematics, then [`aba_passes`]); the reference the AVX2 passes are
-/// tested against (`tests/rnea_kernels.rs`). Same contract as [`aba_unchecked`].
-///
-/// # Errors
-/// As [`aba_unchecked`].
-#[doc(hidden)]
-pub fn aba_portable_unchecked(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
-    f_ext: Option<&[Force]>,
-) -> Result<()> {
-    aba_body(model, data, q, v, tau, f_ext)
+    super::kinematics::avx2_dispatch!(
+        aba_body,
+        aba_avx2,
+        (
+            model: &Model,
+            data: &mut Data,
+            q: &[f64],
+            v: &[f64],
+            tau: &[f64],
+            f_ext: Option<&[Force]>
+        ) -> Result<()>
+    );
 }
 
 #[inline(always)]
@@ -160,16 +129,8 @@ pub(crate) fn aba_passes(
     tau: &[f64],
     f_ext: Option<&[Force]>,
 ) -> Result<()> {
-    aba_velocities(model, data, v, f_ext);
-    aba_backward(model, data, v, tau)?;
-    aba_accelerations(model, data);
-    Ok(())
-}
-
-/// Pass 1 of [`aba_passes`].
-#[inline(always)]
-fn aba_velocities(model: &Model, data: &mut Data, v: &[f64], f_ext: Option<&[Force]>) {
     let n = model.dof();
+    let a_base = Motion::new(-model.gravity, Vector3::zeros());
     // Pass 1 (forward): velocities, velocity-product terms c_i, rigid inertias and bias forces.
     for i in 0..n {
         let joint = &model.joints[i];
@@ -188,15 +149,6 @@ fn aba_velocities(model: &Model, data: &mut Data, v: &[f64], f_ext: Option<&[For
         }
         data.articulated_bias[i] = p;
     }
-}
-
-/// Pass 2 of [`aba_passes`].
-///
-/// # Errors
-/// [`Error::NotPositiveDefinite`] when `D(q)` is singular.
-#[inline(always)]
-fn aba_backward(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) -> Result<()> {
-    let n = model.dof();
     // Pass 2 (backward): articulated inertias and bias forces, handed to the parents
     // (`IA_p += X IA^a_i`, `pA_p += X pA^a_i`; a chain link's sum waits in `from_child`).
     let mut from_child = (InertiaMatrix::zero(), Force::zero());
@@ -247,14 +199,6 @@ fn aba_backward(model: &Model, data: &mut Data, v: &[f64], tau: &[f64]) -> Resul
         data.articulated_inertia[i] = ia;
         data.articulated_bias[i] = pa;
     }
-    Ok(())
-}
-
-/// Pass 3 of [`aba_passes`].
-#[inline(always)]
-fn aba_accelerations(model: &Model, data: &mut Data) {
-    let n = model.dof();
-    let a_base = Motion::new(-model.gravity, Vector3::zeros());
     // Pass 3 (forward): accelerations.
     for i in 0..n {
         let x = &data.parent_from_joint[i];
@@ -268,6 +212,7 @@ fn aba_accelerations(model: &Model, data: &mut Data) {
         data.ddq[i] = qdd;
         data.a[i] = model.joints[i].add_motion(&a_prime, qdd);
     }
+    Ok(())
 }
 
 /// Moved to [`batch`](super::batch), declared once with the Python binding (see

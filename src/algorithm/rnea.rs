@@ -256,19 +256,19 @@ pub(crate) fn check_external(model: &Model, f_ext: &[Force]) -> Result<()> {
 /// equations as [`rnea_passes`], rounded differently (FMA): `tests/joints.rs` holds it to
 /// 1e-14 of the portable kernel.
 #[cfg(target_arch = "x86_64")]
-pub(crate) mod avx {
+mod avx {
     use super::actuator_torque;
     use crate::algorithm::kinematics::local_kinematics_unchecked;
     use crate::data::Data;
     use crate::model::{Joint, JointType, Model};
-    use crate::spatial::{Force, Inertia, InertiaMatrix, SE3};
+    use crate::spatial::{Force, Inertia, SE3};
     use std::arch::x86_64::*;
 
     type V = __m256d;
 
     /// Whether the CPU runs AVX2 and FMA (cached by the standard library).
     #[inline(always)]
-    pub(crate) fn available() -> bool {
+    pub(super) fn available() -> bool {
         std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
     }
 
@@ -475,121 +475,6 @@ pub(crate) mod avx {
                     st3(df[p].angular.as_mut_ptr(), qa);
                 }
             }
-        }
-    }
-
-    /// The ABA's first pass (`aba::aba_velocities`) in registers: `data.v`, the
-    /// velocity-product terms `data.tmp_motion`, the rigid inertias `data.articulated_inertia`
-    /// and the bias forces `data.articulated_bias` (`v x* I v - f_ext`).
-    #[target_feature(enable = "avx2,fma")]
-    pub(crate) unsafe fn aba_velocities(
-        model: &Model,
-        data: &mut Data,
-        v: &[f64],
-        f_ext: Option<&[Force]>,
-    ) {
-        let n = model.dof();
-        let (parents, joints) = (&model.parents[..n], &model.joints[..n]);
-        let (inertias, v) = (&model.inertias[..n], &v[..n]);
-        let x = &data.parent_from_joint[..n];
-        let (dv, dc) = (&mut data.v[..n], &mut data.tmp_motion[..n]);
-        let (dia, dp) = (
-            &mut data.articulated_inertia[..n],
-            &mut data.articulated_bias[..n],
-        );
-        let zero = _mm256_setzero_pd();
-        let (mut pvl, mut pva) = (zero, zero);
-        for i in 0..n {
-            let qd = _mm256_set1_pd(v[i]);
-            let (vl, va) = match parents[i] {
-                Some(p) if p + 1 == i => (pvl, pva),
-                Some(p) => (ld3(dv[p].linear.as_ptr()), ld3(dv[p].angular.as_ptr())),
-                None => (zero, zero),
-            };
-            let (c, t) = se3(&x[i]);
-            let r = transpose(&c);
-            let mut vl = comb(&r, _mm256_sub_pd(vl, cross(t, va)));
-            let mut va = comb(&r, va);
-            let (s, revolute) = axis(&joints[i]);
-            let sqd = _mm256_mul_pd(s, qd);
-            // c = v x S qd
-            let (cl, ca) = if revolute {
-                va = _mm256_add_pd(va, sqd);
-                (cross(vl, sqd), cross(va, sqd))
-            } else {
-                vl = _mm256_add_pd(vl, sqd);
-                (cross(va, sqd), zero)
-            };
-            let (m, com, ic) = body(&inertias[i]);
-            let (hl, ha) = inertia_mul(m, com, &ic, vl, va);
-            let mut pl = cross(va, hl);
-            let mut pa = _mm256_add_pd(cross(va, ha), cross(vl, hl));
-            if let Some(fe) = f_ext {
-                pl = _mm256_sub_pd(pl, ld3(fe[i].linear.as_ptr()));
-                pa = _mm256_sub_pd(pa, ld3(fe[i].angular.as_ptr()));
-            }
-            dia[i] = InertiaMatrix::from_inertia(&inertias[i].about_origin());
-            st3(dv[i].linear.as_mut_ptr(), vl);
-            st3(dv[i].angular.as_mut_ptr(), va);
-            st3(dc[i].linear.as_mut_ptr(), cl);
-            st3(dc[i].angular.as_mut_ptr(), ca);
-            st3(dp[i].linear.as_mut_ptr(), pl);
-            st3(dp[i].angular.as_mut_ptr(), pa);
-            (pvl, pva) = (vl, va);
-        }
-    }
-
-    /// `a . b + c . d` of 3-vectors (lane 3 zero).
-    #[inline(always)]
-    unsafe fn dot2(a: V, b: V, c: V, d: V) -> f64 {
-        let w = _mm256_fmadd_pd(c, d, _mm256_mul_pd(a, b));
-        let s = _mm_add_pd(_mm256_castpd256_pd128(w), _mm256_extractf128_pd(w, 1));
-        _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)))
-    }
-
-    /// The ABA's last pass (`aba::aba_accelerations`) in registers: `data.ddq` and `data.a`
-    /// from the backward pass' `U`, `D`, `u` and the velocity-product terms.
-    #[target_feature(enable = "avx2,fma")]
-    pub(crate) unsafe fn aba_accelerations(model: &Model, data: &mut Data) {
-        let n = model.dof();
-        let (parents, joints) = (&model.parents[..n], &model.joints[..n]);
-        let x = &data.parent_from_joint[..n];
-        let (dc, du) = (&data.tmp_motion[..n], &data.aba_u[..n]);
-        let (dd, db) = (&data.aba_d[..n], &data.aba_bias[..n]);
-        let da = &mut data.a[..n];
-        let zero = _mm256_setzero_pd();
-        let a_base = _mm256_sub_pd(zero, ld3(model.gravity.as_ptr()));
-        let (mut pal, mut paa) = (zero, zero);
-        for i in 0..n {
-            let (c, t) = se3(&x[i]);
-            let r = transpose(&c);
-            // X a_parent (a root's parent is the base accelerating at -g) + c
-            let (al, aa) = match parents[i] {
-                Some(p) => {
-                    let (al, aa) = if p + 1 == i {
-                        (pal, paa)
-                    } else {
-                        (ld3(da[p].linear.as_ptr()), ld3(da[p].angular.as_ptr()))
-                    };
-                    (comb(&r, _mm256_sub_pd(al, cross(t, aa))), comb(&r, aa))
-                }
-                None => (comb(&r, a_base), zero),
-            };
-            let mut al = _mm256_add_pd(al, ld3(dc[i].linear.as_ptr()));
-            let mut aa = _mm256_add_pd(aa, ld3(dc[i].angular.as_ptr()));
-            let u = du[i].as_ptr();
-            let qdd = (db[i] - dot2(ld3(u), al, ld3(u.add(3)), aa)) / dd[i];
-            data.ddq[i] = qdd;
-            let (s, revolute) = axis(&joints[i]);
-            let sqdd = _mm256_mul_pd(s, _mm256_set1_pd(qdd));
-            if revolute {
-                aa = _mm256_add_pd(aa, sqdd);
-            } else {
-                al = _mm256_add_pd(al, sqdd);
-            }
-            st3(da[i].linear.as_mut_ptr(), al);
-            st3(da[i].angular.as_mut_ptr(), aa);
-            (pal, paa) = (al, aa);
         }
     }
 
