@@ -1,7 +1,7 @@
 //! The dispatched RNEA (`rnea_unchecked`: the AVX2 + FMA passes where the CPU has them) against
 //! the portable kernel (`rnea_portable_unchecked`, the scalar passes of `rnea_passes`): the
-//! torques and every buffer the RNEA fills (`data.v`, `data.a`, `data.f`) agree to 1e-14
-//! relative, with and without velocities, accelerations and external wrenches, on random trees
+//! torques and every buffer the RNEA fills (`data.v`, `data.a`, `data.f`) agree bit for bit
+//! (the AVX2 passes form the same products and sums in the same order, without FMA), with and without velocities, accelerations and external wrenches, on random trees
 //! (chains, branches, several roots, prismatic joints, aligned and general axes, actuator
 //! terms), the DH library (Puma 560, Stanford with its prismatic joint) and, when
 //! example-robot-data is installed, the UR5, Panda and Talos URDFs.
@@ -98,14 +98,11 @@ fn models_under_test() -> Vec<Model> {
     v
 }
 
+/// Equal value for value (`==`: a zero's sign may differ, as `0 * -x` against a skipped term).
 fn assert_close(what: &str, got: &[f64], want: &[f64]) {
     assert_eq!(got.len(), want.len(), "{what}");
-    let scale = want.iter().fold(1.0f64, |s, x| s.max(x.abs()));
     for (k, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= 1e-14 * scale,
-            "{what}[{k}]: dispatched {g}, portable {w} (scale {scale})"
-        );
+        assert!(g == w, "{what}[{k}]: dispatched {g}, portable {w}");
     }
 }
 

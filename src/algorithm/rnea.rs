@@ -126,7 +126,7 @@ pub fn rnea_unchecked(
 ) {
     #[cfg(target_arch = "x86_64")]
     if avx::available() {
-        // SAFETY: the CPU has AVX2 and FMA (checked just above).
+        // SAFETY: the CPU has AVX2 (checked just above).
         return unsafe { avx::rnea(model, data, q, v, a, f_ext) };
     }
     rnea_body(model, data, q, v, a, f_ext);
@@ -247,14 +247,15 @@ pub(crate) fn check_external(model: &Model, f_ext: &[Force]) -> Result<()> {
     Ok(())
 }
 
-/// The RNEA's two passes in AVX2 + FMA registers: each 3-vector one `__m256d` `[x, y, z, 0]`
+/// The RNEA's two passes in AVX2 registers: each 3-vector one `__m256d` `[x, y, z, 0]`
 /// (the fourth lane stays zero: loads are masked, and every shuffle keeps lane 3 in lane 3),
 /// cross products as `(a * b.yzx - a.yzx * b).yzx` (three permutes), rotations by columns
 /// (`R u`) or by rows (`R^T u`, the rows from one 3x3 transpose per joint), a chain's parent
 /// velocity, acceleration and child force carried in registers from the previous joint (no
-/// store-to-load round trip on the dependency chain; branches go through `Data`). The same
-/// equations as [`rnea_passes`], rounded differently (FMA): `tests/joints.rs` holds it to
-/// 1e-14 of the portable kernel.
+/// store-to-load round trip on the dependency chain; branches go through `Data`). Every
+/// product and sum is the one [`rnea_passes`] forms, in the same order and without FMA, so the
+/// result is the portable kernel's bit for bit (and the SIMD batches' lanes still equal single
+/// calls): `tests/rnea_kernels.rs`.
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use super::actuator_torque;
@@ -266,10 +267,10 @@ mod avx {
 
     type V = __m256d;
 
-    /// Whether the CPU runs AVX2 and FMA (cached by the standard library).
+    /// Whether the CPU runs AVX2 (cached by the standard library).
     #[inline(always)]
     pub(super) fn available() -> bool {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+        crate::algorithm::kinematics::has_avx2()
     }
 
     /// `[p[0], p[1], p[2], 0]`, reading nothing past `p[2]`.
@@ -293,7 +294,10 @@ mod avx {
     /// `a x b`.
     #[inline(always)]
     unsafe fn cross(a: V, b: V) -> V {
-        yzx(_mm256_fmsub_pd(a, yzx(b), _mm256_mul_pd(yzx(a), b)))
+        yzx(_mm256_sub_pd(
+            _mm256_mul_pd(a, yzx(b)),
+            _mm256_mul_pd(yzx(a), b),
+        ))
     }
 
     /// `c0 u_x + c1 u_y + c2 u_z` (`R u` for the columns of `R`, `R^T u` for its rows).
@@ -302,7 +306,8 @@ mod avx {
         let x = _mm256_permute4x64_pd(u, 0b00_00_00_00);
         let y = _mm256_permute4x64_pd(u, 0b01_01_01_01);
         let z = _mm256_permute4x64_pd(u, 0b10_10_10_10);
-        _mm256_fmadd_pd(c[2], z, _mm256_fmadd_pd(c[1], y, _mm256_mul_pd(c[0], x)))
+        let xy = _mm256_add_pd(_mm256_mul_pd(c[0], x), _mm256_mul_pd(c[1], y));
+        _mm256_add_pd(xy, _mm256_mul_pd(c[2], z))
     }
 
     /// The columns of a column-major 3x3.
@@ -363,8 +368,8 @@ mod avx {
         )
     }
 
-    /// [`super::rnea_unchecked`] on AVX2 + FMA.
-    #[target_feature(enable = "avx2,fma")]
+    /// [`super::rnea_unchecked`] on AVX2.
+    #[target_feature(enable = "avx2")]
     pub(super) unsafe fn rnea(
         model: &Model,
         data: &mut Data,
@@ -417,13 +422,24 @@ mod avx {
             let (s, revolute) = axis(&joints[i]);
             let sqd = _mm256_mul_pd(s, qd);
             let sqdd = _mm256_mul_pd(s, qdd);
+            // v_i x (S qd), v_i = X v_parent + S qd: as `Joint::cross_motion`, `u x (s qd)`
+            // for a coordinate axis and `(u x s) qd` for a general one
+            let aligned = joints[i].is_aligned();
+            #[inline(always)]
+            unsafe fn times_s(aligned: bool, u: V, s: V, sqd: V, qd: V) -> V {
+                if aligned {
+                    cross(u, sqd)
+                } else {
+                    _mm256_mul_pd(cross(u, s), qd)
+                }
+            }
             if revolute {
-                al = _mm256_add_pd(al, cross(vl, sqd));
-                aa = _mm256_add_pd(aa, _mm256_add_pd(sqdd, cross(va, sqd)));
                 va = _mm256_add_pd(va, sqd);
+                al = _mm256_add_pd(al, times_s(aligned, vl, s, sqd, qd));
+                aa = _mm256_add_pd(_mm256_add_pd(aa, sqdd), times_s(aligned, va, s, sqd, qd));
             } else {
-                al = _mm256_add_pd(al, _mm256_add_pd(sqdd, cross(va, sqd)));
                 vl = _mm256_add_pd(vl, sqd);
+                al = _mm256_add_pd(_mm256_add_pd(al, sqdd), times_s(aligned, va, s, sqd, qd));
             }
             // f = I a + v x* (I v)
             let (m, com, ic) = body(&inertias[i]);
