@@ -170,8 +170,20 @@ NATIVE_NOTES = {
     "measured fewer instructions and the same time in the CRBA (docs/PERFORMANCE.md)",
     "jacobian": "the kinematics along the support (sincos again about a third: 786 of 2440 "
     "instructions on UR5) and one cross product per column",
-    "rnea": "see the floor table: about 2x the scalar operation-count floor; sincos is 786 of "
-    "4294 instructions per UR5 call",
+    "rnea": "see the floor table: about 1.75x the scalar operation-count floor (UR5, callgrind: "
+    "2680 instructions per call, was 3982, after the AVX2 passes on [x, y, z, 0] registers with a "
+    "chain's v, a and f carried in registers; no FMA, so bit for bit the portable kernel; with "
+    "FMA 2519). Between it and the 2-wide floor (3.5x): a "
+    "lane of four idle in every vector operation; the shuffles of that layout (3 permutes per "
+    "cross product, 3 broadcasts per rotation, one 3x3 transpose per joint: about 400 "
+    "instructions); about 650 integer and branch instructions (joint-kind dispatch, parent tests, "
+    "bounds checks, the kinematics' lane loop); sin_cos4 (about 250) and the scalar joint "
+    "transforms of the local kinematics. Fusing the kinematics into the forward pass (sin_cos4 "
+    "inside the loop, transforms in registers) measured the same time with 6 % more "
+    "instructions (register spills)",
+    "aba": "the backward pass (6x6 articulated inertias moved by act_inertia_blocks, rank-1 "
+    "updates) is most of the call; first and last passes on AVX2 registers like the RNEA's "
+    "executed 6 % fewer instructions but measured 3-10 % slower (reverted)",
     "crba": "denavit now executes fewer instructions than Pinocchio's crba LOCAL (callgrind on UR5: "
     "4049 against 5658 measured in the second pass) at a lower IPC; tried without gain: fusing the "
     "kinematics and inertia loops, full 3x3 products, a polynomial sincos, a local-frame composite "
