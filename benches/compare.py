@@ -402,18 +402,20 @@ def first_attr(obj, names):
     return None
 
 
-def time_py(f, k: int, number: int = 2000, repeat: int = 15) -> float:
-    """Median ns per call of f(i) over `repeat` loops of `number` calls."""
-    for i in range(200):
-        f(i % k)
-    samples = []
-    for _ in range(repeat):
-        t = time.perf_counter_ns()
-        for i in range(number):
+def time_py_interleaved(fs: list, k: int, number: int = 2000, repeat: int = 15) -> list:
+    """Median ns per call of each f(i), timed in alternating loops (f0, f1, ..., f0, f1, ...)
+    so that a slow phase of a shared machine falls on every candidate alike."""
+    for f in fs:
+        for i in range(200):
             f(i % k)
-        samples.append((time.perf_counter_ns() - t) / number)
-    samples.sort()
-    return samples[len(samples) // 2]
+    samples = [[] for _ in fs]
+    for _ in range(repeat):
+        for f, s in zip(fs, samples):
+            t = time.perf_counter_ns()
+            for i in range(number):
+                f(i % k)
+            s.append((time.perf_counter_ns() - t) / number)
+    return [sorted(s)[len(s) // 2] for s in samples]
 
 
 def python_rows(name: str) -> dict:
@@ -467,22 +469,29 @@ def python_rows(name: str) -> dict:
     out = {}
     for op in OPS:
         pc, dc = pin_calls[op], den[op]
-        p_ns = time_py(pc, k) if pc else None
-        d_ns = d_out_ns = None
+        # the calls of one operation are timed interleaved (Pinocchio, denavit, denavit out=)
+        fs, slots = [], []
+        if pc:
+            fs.append(pc)
+            slots.append("pinocchio")
         if dc is not None:
             pre = [args[op](i) for i in range(k)]
             try:
                 res = dc(*pre[0])
-                d_ns = time_py(lambda i: dc(*pre[i]), k)
+                fs.append(lambda i, dc=dc, pre=pre: dc(*pre[i]))
+                slots.append("denavit")
                 # the same call writing into a preallocated array (as Pinocchio writes into data);
                 # tuple-valued calls (the derivatives) have no out=
                 if isinstance(res, np.ndarray):
                     buf = np.empty_like(res)
                     dc(*pre[0], out=buf)
-                    d_out_ns = time_py(lambda i: dc(*pre[i], out=buf), k)
+                    fs.append(lambda i, dc=dc, pre=pre, buf=buf: dc(*pre[i], out=buf))
+                    slots.append("denavit_out")
             except Exception as e:  # an op whose signature differs is reported, not fatal
                 print(f"python {name} {op}: {e}", file=sys.stderr)
-        out[op] = {"denavit": d_ns, "denavit_out": d_out_ns, "pinocchio": p_ns}
+        row = {"denavit": None, "denavit_out": None, "pinocchio": None}
+        row.update(zip(slots, time_py_interleaved(fs, k)))
+        out[op] = row
     return out
 
 

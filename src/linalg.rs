@@ -407,7 +407,14 @@ mod finite_tests {
     #[test]
     fn all_finite_finds_every_non_finite_value_in_every_lane_and_the_tail() {
         assert!(all_finite(&[]));
-        assert!(all_finite(&[-0.0, 0.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324]));
+        assert!(all_finite(&[
+            -0.0,
+            0.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324
+        ]));
         for len in [1usize, 7, 8, 9, 16, 17, 176] {
             let ok: Vec<f64> = (0..len).map(|k| (k as f64 - 3.0) * 1e300).collect();
             assert!(all_finite(&ok), "len {len}");

@@ -111,8 +111,9 @@ where
 }
 
 /// Write a column-major nalgebra matrix into a row-major slice (`out[r * ncols + c]`; callers
-/// size `out`, a shorter one is filled as far as it goes). Column by column: contiguous reads,
-/// strided writes, no index checks (the indexed double loop took ~4 instructions per value).
+/// size `out`, a shorter one is filled as far as it goes). Contiguous storage: output rows in
+/// order with strided reads; views: column by column. No index checks either way (the indexed
+/// double loop took ~4 instructions per value).
 ///
 /// ```
 /// let m = nalgebra::DMatrix::from_fn(3, 5, |r, c| (10 * r + c) as f64);
@@ -120,14 +121,31 @@ where
 /// denavit::algorithm::batch::write_row_major(&m, &mut out);
 /// assert_eq!(&out[..6], &[0.0, 1.0, 2.0, 3.0, 4.0, 10.0]);
 /// assert_eq!(out[14], 24.0);
+/// // a view (not contiguous) gives the same rows
+/// let mut part = vec![0.0; 6];
+/// denavit::algorithm::batch::write_row_major(&m.view((1, 1), (2, 3)), &mut part);
+/// assert_eq!(part, [11.0, 12.0, 13.0, 21.0, 22.0, 23.0]);
+/// // wider than four columns: the blocks of four and the remainder
+/// let w = nalgebra::DMatrix::from_fn(3, 10, |r, c| (100 * r + c) as f64);
+/// let mut wo = vec![0.0; 30];
+/// denavit::algorithm::batch::write_row_major(&w, &mut wo);
+/// assert!((0..3).all(|r| (0..10).all(|c| wo[r * 10 + c] == w[(r, c)])));
 /// ```
 pub fn write_row_major<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStorage<f64, R, C>>(
     m: &nalgebra::Matrix<f64, R, C, S>,
     out: &mut [f64],
 ) {
-    let nc = m.ncols();
-    if nc == 0 {
+    let (nr, nc) = m.shape();
+    if nc == 0 || nr == 0 {
         return;
+    }
+    if m.data.is_contiguous() {
+        // SAFETY: the storage says it is one contiguous column-major run of nr * nc values.
+        let s = unsafe { m.data.as_slice_unchecked() };
+        if out.len() >= nr * nc && s.len() == nr * nc {
+            transpose_into(s, nr, nc, &mut out[..nr * nc]);
+            return;
+        }
     }
     for (c, col) in m.column_iter().enumerate() {
         let Some(tail) = out.get_mut(c..) else {
@@ -135,6 +153,33 @@ pub fn write_row_major<R: nalgebra::Dim, C: nalgebra::Dim, S: nalgebra::RawStora
         };
         for (o, x) in tail.iter_mut().step_by(nc).zip(col.iter()) {
             *o = *x;
+        }
+    }
+}
+
+/// `out` (row-major `nr x nc`) from the column-major `s`: four columns at a time, so each output
+/// row gets four neighbouring values per step (about 2.5 instructions per value; nalgebra's view
+/// iterators took ~25 on a 32 x 320 regressor).
+fn transpose_into(s: &[f64], nr: usize, nc: usize, out: &mut [f64]) {
+    let mut c = 0;
+    while c + 4 <= nc {
+        let a = &s[c * nr..(c + 1) * nr];
+        let b = &s[(c + 1) * nr..(c + 2) * nr];
+        let e = &s[(c + 2) * nr..(c + 3) * nr];
+        let f = &s[(c + 3) * nr..(c + 4) * nr];
+        for r in 0..nr {
+            let o = &mut out[r * nc + c..r * nc + c + 4];
+            o[0] = a[r];
+            o[1] = b[r];
+            o[2] = e[r];
+            o[3] = f[r];
+        }
+        c += 4;
+    }
+    for c in c..nc {
+        let col = &s[c * nr..(c + 1) * nr];
+        for (r, x) in col.iter().enumerate() {
+            out[r * nc + c] = *x;
         }
     }
 }

@@ -536,8 +536,9 @@ pub fn fill_array<'py>(
     Ok(a.into_any())
 }
 
-/// Outputs up to this many elements (64 KiB) are zeroed by [`zeros`] itself, larger ones by calloc.
-const SMALL_ZEROED: usize = 8192;
+/// Outputs up to this many elements (1 MiB) are zeroed by [`zeros`] itself, larger ones by
+/// calloc (glibc serves smaller ones from its heap, where calloc writes the zeros anyway).
+const SMALL_ZEROED: usize = 1 << 17;
 
 /// A zeroed C-ordered float64 numpy array of `shape`, or the `MemoryError` numpy raised (with
 /// the size asked for) when it cannot be allocated. (rust-numpy's `zeros` does not check for
