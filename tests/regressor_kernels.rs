@@ -18,27 +18,6 @@ use std::path::PathBuf;
 mod common;
 use common::rvec;
 
-fn robots_dir() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
-        return Some(PathBuf::from(d));
-    }
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for venv in [root.join(".venv"), PathBuf::from("/work/venv")] {
-        let Ok(rd) = std::fs::read_dir(venv.join("lib")) else {
-            continue;
-        };
-        for e in rd.flatten() {
-            let p = e
-                .path()
-                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
-            if p.is_dir() {
-                return Some(p);
-            }
-        }
-    }
-    None
-}
-
 /// Random trees (chains, branching, many roots), the DH library, the URDF fixture and the
 /// example-robot-data robots, each with its typed joints and on the general kernels.
 fn models_under_test() -> Vec<Model> {
@@ -58,7 +37,7 @@ fn models_under_test() -> Vec<Model> {
     v.push(common::random_tree(7, 20, &chain));
     let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
     v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
-    match robots_dir() {
+    match common::robots_dir() {
         Some(d) => {
             for rel in [
                 "ur_description/urdf/ur5_robot.urdf",

@@ -12,7 +12,6 @@ use denavit::{models, Data, Force, Model};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::PathBuf;
 
 mod common;
 
@@ -29,27 +28,6 @@ fn mixed_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
     } else {
         common::rand_unit(rng)
     }
-}
-
-fn robots_dir() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
-        return Some(PathBuf::from(d));
-    }
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for venv in [root.join(".venv"), PathBuf::from("/work/venv")] {
-        let Ok(rd) = std::fs::read_dir(venv.join("lib")) else {
-            continue;
-        };
-        for e in rd.flatten() {
-            let p = e
-                .path()
-                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
-            if p.is_dir() {
-                return Some(p);
-            }
-        }
-    }
-    None
 }
 
 fn models_under_test() -> Vec<Model> {
@@ -79,7 +57,7 @@ fn models_under_test() -> Vec<Model> {
     act.set_viscous_friction(&vec![0.3; n]).unwrap();
     act.set_coulomb_friction(&vec![[0.2, -0.1]; n]).unwrap();
     v.push(act);
-    match robots_dir() {
+    match common::robots_dir() {
         Some(d) => {
             for rel in [
                 "ur_description/urdf/ur5_robot.urdf",

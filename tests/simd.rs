@@ -17,27 +17,6 @@ use std::path::PathBuf;
 
 mod common;
 
-fn robots_dir() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
-        return Some(PathBuf::from(d));
-    }
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    for venv in [root.join(".venv"), PathBuf::from("/work/venv")] {
-        let Ok(rd) = std::fs::read_dir(venv.join("lib")) else {
-            continue;
-        };
-        for e in rd.flatten() {
-            let p = e
-                .path()
-                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
-            if p.is_dir() {
-                return Some(p);
-            }
-        }
-    }
-    None
-}
-
 /// Every model compared: the library robots, random trees (and the same trees forced onto the
 /// unaligned kernels), one with every joint kind and actuators, the URDF fixture and the
 /// example-robot-data robots when found.
@@ -56,7 +35,7 @@ fn models_under_test() -> Vec<Model> {
     }
     let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
     v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
-    match robots_dir() {
+    match common::robots_dir() {
         Some(d) => {
             for rel in [
                 "ur_description/urdf/ur5_robot.urdf",

@@ -215,3 +215,26 @@ pub fn random_tree(seed: u64, n: usize, shape: &TreeShape) -> Model {
     m.set_gravity((shape.unit)(&mut rng) * 9.81).unwrap();
     m
 }
+
+/// example-robot-data's `robots` directory: `$DENAVIT_ROBOTS`, else the one inside `.venv` (or
+/// the development venv) where `pip install example-robot-data` put it; `None` when absent.
+pub fn robots_dir() -> Option<std::path::PathBuf> {
+    if let Ok(d) = std::env::var("DENAVIT_ROBOTS") {
+        return Some(std::path::PathBuf::from(d));
+    }
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    for venv in [root.join(".venv"), std::path::PathBuf::from("/work/venv")] {
+        let Ok(rd) = std::fs::read_dir(venv.join("lib")) else {
+            continue;
+        };
+        for e in rd.flatten() {
+            let p = e
+                .path()
+                .join("site-packages/cmeel.prefix/share/example-robot-data/robots");
+            if p.is_dir() {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
