@@ -289,12 +289,7 @@ impl PyRobot {
                     .is_some()
             });
             if all {
-                let ins = &ins[..named.len()];
-                let out_len: usize = item.iter().product();
-                return convert::fill_into(py, item, out, ins, |o| {
-                    self.with_data(model, |d| f(model, d, ins, o)).py()?;
-                    super::robot::check_no_nan(o, out_len, false)
-                });
+                return self.single_call(py, model, &ins[..named.len()], item, out, f);
             }
         }
         // a fixed array, not a Vec: no allocation for the inputs of a single call

@@ -129,6 +129,28 @@ impl PyRobot {
         self.map_rows_in(py, self.model(), inputs, item, None, f)
     }
 
+    /// One call of `f` on single input rows: the output array (or `out`), `f` on the robot's
+    /// workspace, the NaN check. Every caller is an entry point already inside `guard`: no
+    /// second one here.
+    pub(super) fn single_call<'py, F>(
+        &self,
+        py: Python<'py>,
+        model: &Model,
+        ins: &[&[f64]],
+        item: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()>,
+    {
+        let out_len: usize = item.iter().product();
+        convert::fill_into(py, item, out, ins, |o| {
+            self.with_data(model, |d| f(model, d, ins, o)).py()?;
+            check_no_nan(o, out_len, false)
+        })
+    }
+
     /// [`Self::map_rows`] with the model already in hand (`inputs` owned or borrowed rows),
     /// writing into the caller's `out` array when given (see [`convert::fill_into`]).
     pub fn map_rows_in<'a, 'py, R, F>(
@@ -155,11 +177,7 @@ impl PyRobot {
                 *slot = r.borrow().row(0);
             }
             let rows = &rows[..inputs.len()];
-            // every caller is an entry point already inside `guard`: no second one here
-            return convert::fill_into(py, item, out_arg, rows, |out| {
-                self.with_data(&model, |d| f(&model, d, rows, out)).py()?;
-                check_no_nan(out, out_len, false)
-            });
+            return self.single_call(py, &model, rows, item, out_arg, f);
         };
         // unbatched inputs are shared by every row (broadcast by `for_each_row`, not copied);
         // batched ones are read in place from the caller's arrays where their layout allows
