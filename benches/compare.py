@@ -430,17 +430,19 @@ def python_rows(name: str) -> dict:
     data = model.createData()
     robot = denavit_robot(name)
     robot.end_effector = pin_model_from_dump.ee_name  # the benchmarked frame (see benches/common)
+    # each function bound once (as denavit's bound methods are below), so neither side pays a
+    # module-attribute lookup per call
     pin_calls = {
-        "fk_all": lambda i: pin.framesForwardKinematics(model, data, Ql[i]),
-        "jacobian": lambda i: pin.computeFrameJacobian(model, data, Ql[i], ee, pin.LOCAL_WORLD_ALIGNED),
-        "rnea": lambda i: pin.rnea(model, data, Ql[i], Vl[i], Al[i]),
-        "crba": lambda i: pin.crba(model, data, Ql[i]),
-        "aba": lambda i: pin.aba(model, data, Ql[i], Vl[i], Al[i]),
-        "coriolis": lambda i: pin.computeCoriolisMatrix(model, data, Ql[i], Vl[i]),
+        "fk_all": lambda i, f=pin.framesForwardKinematics: f(model, data, Ql[i]),
+        "jacobian": lambda i, f=pin.computeFrameJacobian, lwa=pin.LOCAL_WORLD_ALIGNED: f(model, data, Ql[i], ee, lwa),
+        "rnea": lambda i, f=pin.rnea: f(model, data, Ql[i], Vl[i], Al[i]),
+        "crba": lambda i, f=pin.crba: f(model, data, Ql[i]),
+        "aba": lambda i, f=pin.aba: f(model, data, Ql[i], Vl[i], Al[i]),
+        "coriolis": lambda i, f=pin.computeCoriolisMatrix: f(model, data, Ql[i], Vl[i]),
         "christoffel": None,  # no Python binding of ComputeRNEASecondOrderDerivatives in pin 4.1
-        "rnea_derivatives": lambda i: pin.computeRNEADerivatives(model, data, Ql[i], Vl[i], Al[i]),
-        "aba_derivatives": lambda i: pin.computeABADerivatives(model, data, Ql[i], Vl[i], Al[i]),
-        "regressor": lambda i: pin.computeJointTorqueRegressor(model, data, Ql[i], Vl[i], Al[i]),
+        "rnea_derivatives": lambda i, f=pin.computeRNEADerivatives: f(model, data, Ql[i], Vl[i], Al[i]),
+        "aba_derivatives": lambda i, f=pin.computeABADerivatives: f(model, data, Ql[i], Vl[i], Al[i]),
+        "regressor": lambda i, f=pin.computeJointTorqueRegressor: f(model, data, Ql[i], Vl[i], Al[i]),
     }
     den = {
         "fk_all": first_attr(robot, ["fk_frames", "fk_all"]),
@@ -454,18 +456,19 @@ def python_rows(name: str) -> dict:
         "aba_derivatives": first_attr(robot, ["forward_dynamics_derivatives"]),
         "regressor": first_attr(robot, ["regressor"]),
     }
-    args = {
-        "fk_all": lambda i: (Ql[i],),
-        "jacobian": lambda i: (Ql[i],),
-        "rnea": lambda i: (Ql[i], Vl[i], Al[i]),
-        "crba": lambda i: (Ql[i],),
-        "aba": lambda i: (Ql[i], Vl[i], Al[i]),
-        "coriolis": lambda i: (Ql[i], Vl[i]),
-        "christoffel": lambda i: (Ql[i],),
-        "rnea_derivatives": lambda i: (Ql[i], Vl[i], Al[i]),
-        "aba_derivatives": lambda i: (Ql[i], Vl[i], Al[i]),
-        "regressor": lambda i: (Ql[i], Vl[i], Al[i]),
-    }
+    # the joint-space arguments of each call: (q,), (q, v) or (q, v, a)
+    arity = {"fk_all": 1, "jacobian": 1, "rnea": 3, "crba": 1, "aba": 3, "coriolis": 2,
+             "christoffel": 1, "rnea_derivatives": 3, "aba_derivatives": 3, "regressor": 3}
+
+    def direct(dc, n, buf=None):
+        """A loop body that calls dc the way the Pinocchio bodies above call Pinocchio: direct
+        positional arguments (and a literal `out=` keyword), never `dc(*args, **kw)`, whose
+        tuple and keyword-dict unpacking costs about 300 ns per call on its own."""
+        if buf is None:
+            return [lambda i: dc(Ql[i]), lambda i: dc(Ql[i], Vl[i]),
+                    lambda i: dc(Ql[i], Vl[i], Al[i])][n - 1]
+        return [lambda i: dc(Ql[i], out=buf), lambda i: dc(Ql[i], Vl[i], out=buf),
+                lambda i: dc(Ql[i], Vl[i], Al[i], out=buf)][n - 1]
     out = {}
     for op in OPS:
         pc, dc = pin_calls[op], den[op]
@@ -475,17 +478,17 @@ def python_rows(name: str) -> dict:
             fs.append(pc)
             slots.append("pinocchio")
         if dc is not None:
-            pre = [args[op](i) for i in range(k)]
             try:
-                res = dc(*pre[0])
-                fs.append(lambda i, dc=dc, pre=pre: dc(*pre[i]))
+                call = direct(dc, arity[op])
+                res = call(0)
+                fs.append(call)
                 slots.append("denavit")
                 # the same call writing into a preallocated array (as Pinocchio writes into data);
                 # tuple-valued calls (the derivatives) have no out=
                 if isinstance(res, np.ndarray):
-                    buf = np.empty_like(res)
-                    dc(*pre[0], out=buf)
-                    fs.append(lambda i, dc=dc, pre=pre, buf=buf: dc(*pre[i], out=buf))
+                    call = direct(dc, arity[op], np.empty_like(res))
+                    call(0)
+                    fs.append(call)
                     slots.append("denavit_out")
             except Exception as e:  # an op whose signature differs is reported, not fatal
                 print(f"python {name} {op}: {e}", file=sys.stderr)
