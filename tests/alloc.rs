@@ -78,11 +78,13 @@ fn forward_kinematics_does_not_allocate() {
     for m in models() {
         let mut d = Data::new(&m);
         let q = conf(m.dof(), 1.0);
+        let mut rows = vec![0.0; 16 * m.nframes()];
         alg::forward_kinematics(&m, &mut d, &q).unwrap();
         let n = allocations(|| {
             alg::forward_kinematics(&m, &mut d, &q).unwrap();
             alg::update_frames(&m, &mut d);
             std::hint::black_box(alg::frame_placement(&m, &d, m.end_effector()));
+            assert!(alg::frame_poses_row_major(&m, &d, &mut rows).unwrap());
         });
         assert_eq!(n, 0, "{}: forward kinematics allocated {n} times", m.name());
     }

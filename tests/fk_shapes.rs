@@ -10,8 +10,12 @@
 
 mod common;
 
-use denavit::algorithm::kinematics::forward_kinematics_support_unchecked;
-use denavit::algorithm::{forward_kinematics, frame_placement, update_frames};
+use denavit::algorithm::kinematics::{
+    forward_kinematics_support_unchecked, forward_kinematics_unchecked,
+};
+use denavit::algorithm::{
+    forward_kinematics, frame_placement, frame_poses_row_major, update_frames,
+};
 use denavit::model::urdf;
 use denavit::{
     models, Data, DhConvention, DhLink, DhTable, FrameKind, JointType, Model, ModelBuilder, SE3,
@@ -244,6 +248,87 @@ fn support_kinematics_equal_the_full_pass() {
                 assert_eq!(d.parent_from_joint[i], full.parent_from_joint[i]);
                 k = m.parents()[i];
             }
+        }
+    }
+}
+
+/// `frame_poses_row_major` (Python's `fk_frames` kernel) writes what `update_frames` stores,
+/// bit for bit, as row-major 4x4 matrices with the bottom row `0 0 0 1`, and reports every
+/// translation finite.
+#[test]
+fn row_major_frame_poses_equal_update_frames() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    for m in &models_under_test() {
+        let mut d = Data::new(m);
+        let mut out = vec![f64::NAN; 16 * m.nframes()];
+        for _ in 0..3 {
+            let q: Vec<f64> = (0..m.dof()).map(|_| rng.random_range(-3.0..3.0)).collect();
+            forward_kinematics(m, &mut d, &q).unwrap();
+            assert!(frame_poses_row_major(m, &d, &mut out).unwrap());
+            update_frames(m, &mut d);
+            for (k, t) in d.world_from_frame.iter().enumerate() {
+                let o = &out[16 * k..16 * (k + 1)];
+                for r in 0..3 {
+                    for c in 0..3 {
+                        assert_eq!(
+                            o[4 * r + c].to_bits(),
+                            t.rot[(r, c)].to_bits(),
+                            "{} frame {k}",
+                            m.name()
+                        );
+                    }
+                    assert_eq!(
+                        o[4 * r + 3].to_bits(),
+                        t.trans[r].to_bits(),
+                        "{} frame {k}",
+                        m.name()
+                    );
+                }
+                assert_eq!(&o[12..], &[0.0, 0.0, 0.0, 1.0]);
+            }
+        }
+    }
+}
+
+/// A pose that overflows (two finite but huge slides along one axis add up to infinity) is
+/// reported, and a wrong output length is a `SizeMismatch`, not a panic.
+#[test]
+fn row_major_frame_poses_report_overflow_and_wrong_sizes() {
+    let mut b = ModelBuilder::new("slides");
+    let (z, id) = (Vector3::z(), SE3::identity());
+    let s0 = b
+        .add_joint("s0", None, id, JointType::Prismatic, z, None)
+        .unwrap();
+    let s1 = b
+        .add_joint("s1", Some(s0), id, JointType::Prismatic, z, None)
+        .unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    b.add_inertia(s0, common::rand_inertia(&mut rng));
+    b.add_inertia(s1, common::rand_inertia(&mut rng));
+    b.add_frame(
+        "tip",
+        Some(s1),
+        SE3::translation(0.0, 0.0, 0.1),
+        FrameKind::Link,
+    )
+    .unwrap();
+    let m = b.build().unwrap();
+    let tip = m.frame_names().iter().position(|n| n == "tip").unwrap();
+    let mut d = Data::new(&m);
+    let mut out = vec![0.0; 16 * m.nframes()];
+    forward_kinematics(&m, &mut d, &[1.0, 2.0]).unwrap();
+    assert!(frame_poses_row_major(&m, &d, &mut out).unwrap());
+    assert_eq!(out[16 * tip + 11], 3.1);
+    forward_kinematics_unchecked(&m, &mut d, &[1.7e308, 1.7e308]);
+    assert!(!frame_poses_row_major(&m, &d, &mut out).unwrap());
+    assert_eq!(out[16 * tip + 11], f64::INFINITY);
+    for len in [0, 16 * m.nframes() - 1, 16 * m.nframes() + 16] {
+        let mut o = vec![0.0; len];
+        match frame_poses_row_major(&m, &d, &mut o) {
+            Err(denavit::Error::SizeMismatch { expected, got, .. }) => {
+                assert_eq!((expected, got), (16 * m.nframes(), len))
+            }
+            r => panic!("length {len}: {r:?}"),
         }
     }
 }

@@ -254,6 +254,95 @@ fn update_frames_inline(model: &Model, data: &mut Data) {
     }
 }
 
+/// Every frame's world pose as a row-major homogeneous 4x4 matrix (16 values per frame, in
+/// `model.frames` order, bottom row `0 0 0 1`) written into `out`, straight from
+/// `data.world_from_joint` (call after [`forward_kinematics`]): [`update_frames`] and the copy
+/// into an array in one pass, without storing `data.world_from_frame`. This is the kernel of
+/// Python's `fk_frames`, which returns this layout.
+///
+/// Returns whether every translation is finite. Rotation entries of finite joint values stay
+/// within 1 plus rounding (sums of products of sines, cosines and the model's orthonormal
+/// rotations), so a pose that overflowed always shows in its translation.
+///
+/// # Errors
+/// [`Error::SizeMismatch`](crate::Error::SizeMismatch) when `out` does not hold exactly
+/// `16 * nframes` values.
+///
+/// # Example
+/// ```
+/// use denavit::algorithm::{forward_kinematics, frame_poses_row_major};
+/// let model = denavit::models::planar_2r(1.0, 1.0, 1.0, 1.0).unwrap();
+/// let mut data = denavit::Data::new(&model);
+/// forward_kinematics(&model, &mut data, &[std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+/// let mut out = vec![0.0; 16 * model.nframes()];
+/// assert!(frame_poses_row_major(&model, &data, &mut out).unwrap());
+/// let tip = &out[16 * model.end_effector()..][..16];
+/// assert!(tip[3].abs() < 1e-12 && (tip[7] - 2.0).abs() < 1e-12 && tip[15] == 1.0);
+/// ```
+pub fn frame_poses_row_major(model: &Model, data: &Data, out: &mut [f64]) -> crate::Result<bool> {
+    if out.len() != 16 * model.frames.len() {
+        return Err(crate::Error::SizeMismatch {
+            what: "frame pose output".into(),
+            expected: 16 * model.frames.len(),
+            got: out.len(),
+        });
+    }
+    Ok(frame_poses_row_major_unchecked(model, data, out))
+}
+
+/// [`frame_poses_row_major`] without the length check (`out` must hold `16 * nframes` values;
+/// a shorter one leaves the frames past its end unwritten).
+pub fn frame_poses_row_major_unchecked(model: &Model, data: &Data, out: &mut [f64]) -> bool {
+    avx2_dispatch!(
+        frame_poses_inline,
+        frame_poses_avx2,
+        (model: &Model, data: &Data, out: &mut [f64]) -> bool
+    );
+}
+
+#[inline(always)]
+fn frame_poses_inline(model: &Model, data: &Data, out: &mut [f64]) -> bool {
+    let shapes = &model.shapes.frames[..model.frames.len()];
+    let mut z = 0.0;
+    for ((f, shape), o) in model
+        .frames
+        .iter()
+        .zip(shapes)
+        .zip(out.chunks_exact_mut(16))
+    {
+        let t = match f.parent {
+            Some(j) if shape.is_identity() => data.world_from_joint[j],
+            Some(j) => shape.left_mul(&data.world_from_joint[j], &f.placement),
+            None => f.placement,
+        };
+        let (r, p) = (&t.rot, &t.trans);
+        let Ok(o) = <&mut [f64; 16]>::try_from(o) else {
+            continue; // unreachable: chunks_exact(16)
+        };
+        *o = [
+            r[(0, 0)],
+            r[(0, 1)],
+            r[(0, 2)],
+            p.x,
+            r[(1, 0)],
+            r[(1, 1)],
+            r[(1, 2)],
+            p.y,
+            r[(2, 0)],
+            r[(2, 1)],
+            r[(2, 2)],
+            p.z,
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+        ];
+        // 0 * x is 0 for finite x and NaN otherwise: one comparison at the end
+        z += p.x * 0.0 + p.y * 0.0 + p.z * 0.0;
+    }
+    z == 0.0
+}
+
 /// `world_from_frame` of frame `frame` from `data.world_from_joint` (after
 /// [`forward_kinematics`]), without touching the other frames.
 ///

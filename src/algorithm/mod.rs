@@ -38,7 +38,10 @@ pub use jacobian::{
     analytic_jacobian, frame_jacobian, frame_jacobian_dot, frame_jacobian_dot_unchecked,
     frame_jacobian_unchecked, EulerConvention, Reference,
 };
-pub use kinematics::{forward_kinematics, frame_placement, update_frames};
+pub use kinematics::{
+    forward_kinematics, frame_placement, frame_poses_row_major, frame_poses_row_major_unchecked,
+    update_frames,
+};
 pub use regressor::{identify, inertial_parameters, regressor, Identification};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_external};
 pub use singularity::{

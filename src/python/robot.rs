@@ -85,17 +85,9 @@ impl PyRobot {
         let item = [model.nframes(), 4, 4];
         let poses = |m: &Model, d: &mut Data, q: &[f64], out: &mut [f64]| {
             kinematics::forward_kinematics_unchecked(m, d, q);
-            kinematics::update_frames(m, d);
-            // Only translations can overflow: every rotation entry is a sum of products of
-            // sines, cosines (of finite q) and the model's own orthonormal rotations, so it stays
-            // within 1 + rounding, and a non-finite pose always shows in its translation (a
-            // tenth of the values to check).
-            let mut z = 0.0;
-            for (t, o) in d.world_from_frame.iter().zip(out.chunks_exact_mut(16)) {
-                se3_rows(t, o);
-                z += t.trans.x * 0.0 + t.trans.y * 0.0 + t.trans.z * 0.0;
-            }
-            if z == 0.0 {
+            // the poses go straight into the array (no `world_from_frame` in between); only
+            // translations can overflow, so a finite result is known from them alone
+            if kinematics::frame_poses_row_major_unchecked(m, d, out) {
                 Ok(())
             } else {
                 check_pose_finite(out)

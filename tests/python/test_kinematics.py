@@ -38,9 +38,16 @@ def test_urdf_fk_matches_pinocchio_every_link(name):
         pin.forwardKinematics(model, data, pin_q(model, robot.joint_names, q))
         pin.updateFramePlacements(model, data)
         ours = robot.fk_all(q)
+        # fk_frames: the same poses from its own kernel (straight into the array), and `out=`
+        frames = robot.fk_frames(q)
+        out = np.full_like(frames, np.nan)
+        assert robot.fk_frames(q, out=out) is out
+        np.testing.assert_array_equal(out, frames)
         for fname in link_frames:
             expect = data.oMf[model.getFrameId(fname, pin.FrameType.BODY)].homogeneous
             np.testing.assert_allclose(ours[fname], expect, atol=1e-10, err_msg=f"{name}:{fname}")
+            k = robot.frame_names.index(fname)
+            np.testing.assert_allclose(frames[k], expect, atol=1e-10, err_msg=f"{name}:{fname}")
 
 
 def test_urdf_batch_equals_single_calls():
