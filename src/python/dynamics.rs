@@ -281,15 +281,9 @@ impl PyRobot {
         let mut extra = extra.into_iter().peekable();
         // the common single call (every input one aligned float64 row, no extra inputs, an
         // array result): straight to the kernel, without the general `Rows` plumbing
-        if !item.is_empty() && named.len() <= MAX_INPUTS && extra.peek().is_none() {
-            let mut ins: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
-            let all = named.iter().zip(ins.iter_mut()).all(|((obj, _), slot)| {
-                super::robot::single_row(obj, n)
-                    .map(|r| *slot = r)
-                    .is_some()
-            });
-            if all {
-                return self.single_call(py, model, &ins[..named.len()], item, out, f);
+        if !item.is_empty() && extra.peek().is_none() {
+            if let Some((ins, k)) = super::robot::single_rows(named, n) {
+                return self.single_call(py, model, &ins[..k], item, out, f);
             }
         }
         // a fixed array, not a Vec: no allocation for the inputs of a single call
@@ -334,6 +328,9 @@ impl PyRobot {
         named: &[(&Bound<'py, PyAny>, &str)],
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        if let Some(r) = self.try_single_call(py, named, Op::shape, out, Op::kernel) {
+            return r;
+        }
         let model = self.model();
         let shape = Op::shape(model.dof());
         self.map_joint_rows_in(py, &model, named, None, shape.dims(), out, Op::kernel)

@@ -11,6 +11,7 @@ use crate::{Data, SE3};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, RwLock};
 
 /// A robot: an immutable model plus a pool of workspaces. Thread-safe; batched calls release
@@ -18,19 +19,56 @@ use std::sync::{Arc, Mutex, RwLock};
 #[pyclass(name = "Robot", module = "denavit._core", frozen)]
 pub struct PyRobot {
     model: RwLock<Arc<Model>>,
-    /// The workspace of single calls (taken with `try_lock`: one uncontended lock per call).
-    single: Mutex<Data>,
+    /// Bumped by [`Self::update_model`] after each change of `model`, so that the copy of the
+    /// model in `single` knows when it is stale (a plain load per call, no read-modify-write).
+    generation: AtomicU64,
+    /// The workspace of single calls (taken with `try_lock`: one uncontended lock per call),
+    /// with the model it last saw.
+    single: Mutex<Single>,
     /// Further workspaces for threads that find `single` busy.
     pool: Mutex<Vec<Data>>,
 }
 
+/// The single-call workspace and a snapshot of the model, both behind one lock: a call through
+/// [`PyRobot::try_single`] pays two atomic operations (the lock and its release) instead of
+/// six (the model's read lock, an `Arc` clone and drop, the workspace lock).
+struct Single {
+    model: Arc<Model>,
+    /// The `PyRobot::generation` that `model` belongs to.
+    generation: u64,
+    data: Data,
+}
+
 impl PyRobot {
     pub fn new(model: Model) -> Self {
+        let model = Arc::new(model);
         Self {
-            single: Mutex::new(Data::new(&model)),
-            model: RwLock::new(Arc::new(model)),
+            single: Mutex::new(Single {
+                data: Data::new(&model),
+                model: model.clone(),
+                generation: 0,
+            }),
+            generation: AtomicU64::new(0),
+            model: RwLock::new(model),
             pool: Mutex::new(Vec::new()),
         }
+    }
+
+    /// `f(model, workspace)` under the single-call lock, with the current model; `None` (and
+    /// `f` not run) when another thread holds the lock, whose caller then takes the general
+    /// path ([`Self::model`] and [`Self::with_data`]). Never blocks, so a finaliser that calls
+    /// back into this robot while `f` runs cannot deadlock.
+    pub fn try_single<R>(&self, f: impl FnOnce(&Model, &mut Data) -> R) -> Option<R> {
+        let mut s = self.single.try_lock().ok()?;
+        let g = self.generation.load(Ordering::Acquire);
+        if s.generation != g {
+            // the model changed since this workspace last ran: take the new one (the lock
+            // order single -> model read is the only one; `update_model` never takes `single`)
+            s.model = self.model();
+            s.generation = g;
+        }
+        let s = &mut *s;
+        Some(f(&s.model, &mut s.data))
     }
 
     /// The current model (cheap: an `Arc` clone).
@@ -39,6 +77,38 @@ impl PyRobot {
             Ok(g) => g.clone(),
             Err(p) => p.into_inner().clone(),
         }
+    }
+
+    /// The common single call of a joint-space operation, under one lock ([`Self::try_single`]):
+    /// every named input an aligned float64 `(dof,)` row, a result of shape `item(dof)` (not a
+    /// number), `f` on the single-call workspace, the NaN check. `None` for anything else (a
+    /// batch, a list, another dtype or layout, a busy workspace): the caller's general path then
+    /// converts the inputs and names what is wrong.
+    pub(super) fn try_single_call<'py, F>(
+        &self,
+        py: Python<'py>,
+        named: &[(&Bound<'py, PyAny>, &str)],
+        item: impl FnOnce(usize) -> crate::algorithm::batch::Shape,
+        out: Option<&Bound<'py, PyAny>>,
+        f: F,
+    ) -> Option<PyResult<Bound<'py, PyAny>>>
+    where
+        F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()>,
+    {
+        self.try_single(|m, d| {
+            let shape = item(m.dof());
+            let item = shape.dims();
+            if item.is_empty() {
+                return None;
+            }
+            let (ins, k) = single_rows(named, m.dof())?;
+            let ins = &ins[..k];
+            Some(convert::fill_into(py, item, out, ins, |o| {
+                f(m, d, ins, o).py()?;
+                check_no_nan(o, shape.len(), false)
+            }))
+        })
+        .flatten()
     }
 
     /// Change the model (gravity, end effector): copy-on-write.
@@ -50,14 +120,17 @@ impl PyRobot {
         let mut m = (**g).clone();
         f(&mut m).py()?;
         *g = Arc::new(m);
+        // after the write, under the write lock: a `try_single` that sees the new generation
+        // reads the new model
+        self.generation.fetch_add(1, Ordering::Release);
         Ok(())
     }
 
     /// Run `f` with a pooled workspace (no allocation in the steady state). Workspaces only
     /// depend on the model's structure, which a `Robot` never changes.
     pub fn with_data<R>(&self, model: &Model, f: impl FnOnce(&mut Data) -> R) -> R {
-        if let Ok(mut d) = self.single.try_lock() {
-            return f(&mut d);
+        if let Ok(mut s) = self.single.try_lock() {
+            return f(&mut s.data);
         }
         let mut data = self
             .pool
@@ -83,25 +156,16 @@ impl PyRobot {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let item = [model.nframes(), 4, 4];
-        let poses = |m: &Model, d: &mut Data, q: &[f64], out: &mut [f64]| {
-            kinematics::forward_kinematics_unchecked(m, d, q);
-            // the poses go straight into the array (no `world_from_frame` in between); only
-            // translations can overflow, so a finite result is known from them alone
-            if kinematics::frame_poses_row_major_unchecked(m, d, out) {
-                Ok(())
-            } else {
-                check_pose_finite(out)
-            }
-        };
         if !q.batched {
             // a single call: one result check (the pose's), not `map_rows_in`'s second one
             let q = q.row(0);
             return convert::fill_into(py, &item, out, &[q], |o| {
-                self.with_data(&model, |d| poses(&model, d, q, o)).py()
+                self.with_data(&model, |d| frame_poses(&model, d, q, o))
+                    .py()
             });
         }
         self.map_rows_in(py, model, &[q], &item, out, move |m, d, ins, out| {
-            poses(m, d, ins[0], out)
+            frame_poses(m, d, ins[0], out)
         })
     }
 
@@ -248,6 +312,23 @@ pub(super) fn single_row<'a>(obj: &'a Bound<'_, PyAny>, n: usize) -> Option<&'a 
     crate::linalg::all_finite(s).then_some(s)
 }
 
+/// The inputs of the common single call, read in place: every named input an aligned float64
+/// `(n,)` row with finite values ([`single_row`]); `None` when one is not (or there are more
+/// than [`MAX_INPUTS`]).
+pub(super) fn single_rows<'a>(
+    named: &[(&'a Bound<'_, PyAny>, &str)],
+    n: usize,
+) -> Option<([&'a [f64]; MAX_INPUTS], usize)> {
+    if named.len() > MAX_INPUTS {
+        return None;
+    }
+    let mut ins: [&[f64]; MAX_INPUTS] = [&[]; MAX_INPUTS];
+    for ((obj, _), slot) in named.iter().zip(ins.iter_mut()) {
+        *slot = single_row(obj, n)?;
+    }
+    Some((ins, named.len()))
+}
+
 /// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
 pub(super) const MAX_INPUTS: usize = 8;
 
@@ -280,6 +361,18 @@ pub(super) fn check_no_nan(out: &[f64], out_len: usize, batched: bool) -> PyResu
         }));
     }
     Ok(())
+}
+
+/// All frame poses at `q` as row-major 4x4 matrices into `out` (`fk_frames`' kernel): the
+/// poses go straight into the array (no `world_from_frame` in between), and only translations
+/// can overflow, so a finite result is known from them alone.
+fn frame_poses(m: &Model, d: &mut Data, q: &[f64], out: &mut [f64]) -> crate::Result<()> {
+    kinematics::forward_kinematics_unchecked(m, d, q);
+    if kinematics::frame_poses_row_major_unchecked(m, d, out) {
+        Ok(())
+    } else {
+        check_pose_finite(out)
+    }
 }
 
 /// Fail with `NumericalError` if a pose overflowed (finite q can still overflow: a prismatic
@@ -835,6 +928,17 @@ robot_methods! {
         q: &Bound<'py, PyAny>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        // the common call (one aligned float64 row): the model and the workspace under one
+        // lock, nothing else (see `try_single`)
+        let fast = self.try_single(|m, d| {
+            let row = single_row(q, m.dof())?;
+            Some(convert::fill_into(py, &[m.nframes(), 4, 4], out, &[row], |o| {
+                frame_poses(m, d, row, o).py()
+            }))
+        });
+        if let Some(Some(r)) = fast {
+            return r;
+        }
         let model = self.model();
         let q = joint_rows(q, "q", model.dof())?;
         self.frames_array(py, model, &q, out)

@@ -153,6 +153,55 @@ def test_setters_are_copy_on_write_checked_and_pickled():
     np.testing.assert_array_equal(r.armature, arm)  # refused settings change nothing
 
 
+def test_settings_reach_the_single_call_path_at_once():
+    """Single calls keep a copy of the model next to their workspace (one lock per call, see
+    `PyRobot::try_single`): a setter must reach that copy before the next call, on the fast
+    path (aligned float64 rows) and the general one (lists) alike."""
+    r = dv.Robot.builtin("puma560")
+    q = np.linspace(0.1, 0.6, 6)
+    m0, g0 = r.mass_matrix(q), r.gravity_torques(q)
+    a0, delta = np.array(r.armature), np.linspace(0.1, 0.6, 6)
+    r.armature = a0 + delta
+    np.testing.assert_allclose(r.mass_matrix(q), m0 + np.diag(delta), rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(r.mass_matrix(list(q)), r.mass_matrix(q))
+    r.gravity = [0.0, 0.0, 0.0]
+    assert not r.gravity_torques(q).any()
+    r.gravity = [0.0, 0.0, -2 * 9.81]
+    np.testing.assert_allclose(r.gravity_torques(q), 2 * g0, rtol=1e-13, atol=1e-13)
+    np.testing.assert_array_equal(r.gravity_torques(list(q)), r.gravity_torques(q))
+
+
+def test_single_calls_from_threads_see_one_model_or_the_other():
+    """Threads calling while another one changes a setting each get a result of the old or of
+    the new model, never a mixture (the model copy and the workspace share one lock)."""
+    import threading
+
+    r = dv.Robot.builtin("puma560")
+    q = np.linspace(-0.4, 0.4, 6)
+    arms = [np.array(r.armature), np.array(r.armature) + 1.0]
+    want = []
+    for a in arms:
+        r.armature = a
+        want.append(r.mass_matrix(q))
+    bad, stop = [], threading.Event()
+
+    def worker():
+        while not stop.is_set():
+            m = r.mass_matrix(q)
+            if not (np.array_equal(m, want[0]) or np.array_equal(m, want[1])):
+                bad.append(m)
+
+    threads = [threading.Thread(target=worker) for _ in range(3)]
+    for t in threads:
+        t.start()
+    for k in range(400):
+        r.armature = arms[k % 2]
+    stop.set()
+    for t in threads:
+        t.join()
+    assert not bad
+
+
 def test_armature_matches_pinocchio():
     pin = pytest.importorskip("pinocchio")
     for name in ("ur5", "panda"):
