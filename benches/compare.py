@@ -152,6 +152,8 @@ def floor_rows(native: dict) -> list[str]:
         "| robot | mul + add | floor, scalar (ns) | floor, 2-wide (ns) | denavit (ns) | / scalar floor | within 3x | / 2-wide floor | within 3x |",
         "|---|---:|---:|---:|---:|---:|:-:|---:|:-:|",
         *rows,
+        "",
+        "What separates the RNEA from its floor (printed whether or not a goal is missed): " + FLOOR_GAP,
     ]
 PYTHON_GOAL = 0.6
 #: Operations whose Python goal differs from PYTHON_GOAL (issue #15: the derivatives, 0.8x per call).
@@ -161,6 +163,19 @@ PYTHON_OP_GOALS = {"rnea_derivatives": 0.8, "aba_derivatives": 0.8}
 def py_goal(op: str) -> float:
     return PYTHON_OP_GOALS.get(op, PYTHON_GOAL)
 BATCH_GOAL = 0.4  # issue 18: batched RNEA and FK per configuration <= 0.4 x Pinocchio's rneaInParallel
+#: Where the RNEA's time goes beyond the operation-count floor (callgrind, UR5).
+FLOOR_GAP = (
+    "the UR5 call executes 2680 instructions (was 3982 before the AVX2 passes on [x, y, z, 0] "
+    "registers with a chain's v, a and f carried in registers; no FMA, so bit for bit the portable "
+    "kernel; with FMA 2519). Against the scalar floor that is below 2x. Against the 2-wide floor "
+    "the rest is: a lane of four idle in every vector operation; the shuffles of that layout "
+    "(3 permutes per cross product, 3 broadcasts per rotation, one 3x3 transpose per joint: about "
+    "400 instructions); about 650 integer and branch instructions (joint-kind dispatch, parent "
+    "tests, bounds checks, the kinematics' lane loop); sin_cos4 (about 250, not counted in the "
+    "floor) and the scalar joint transforms of the local kinematics. Fusing the kinematics into "
+    "the forward pass (sin_cos4 inside the loop, transforms in registers) measured the same time "
+    "with 6 % more instructions (register spills)."
+)
 #: Why a native row misses its goal, where we know (ARCHITECTURE.md, Performance, has the detail).
 NATIVE_NOTES = {
     "fk_all": "placement shapes are found when the model is made (identity, rotation about x/y/z, "
@@ -174,17 +189,7 @@ NATIVE_NOTES = {
     "frame",
     "jacobian": "the kinematics along the support (sincos again about a third: 786 of 2440 "
     "instructions on UR5) and one cross product per column",
-    "rnea": "see the floor table: about 1.75x the scalar operation-count floor (UR5, callgrind: "
-    "2680 instructions per call, was 3982, after the AVX2 passes on [x, y, z, 0] registers with a "
-    "chain's v, a and f carried in registers; no FMA, so bit for bit the portable kernel; with "
-    "FMA 2519). Between it and the 2-wide floor (3.5x): a "
-    "lane of four idle in every vector operation; the shuffles of that layout (3 permutes per "
-    "cross product, 3 broadcasts per rotation, one 3x3 transpose per joint: about 400 "
-    "instructions); about 650 integer and branch instructions (joint-kind dispatch, parent tests, "
-    "bounds checks, the kinematics' lane loop); sin_cos4 (about 250) and the scalar joint "
-    "transforms of the local kinematics. Fusing the kinematics into the forward pass (sin_cos4 "
-    "inside the loop, transforms in registers) measured the same time with 6 % more "
-    "instructions (register spills)",
+    "rnea": "see the floor table and what follows it",
     "aba": "the backward pass (6x6 articulated inertias moved by act_inertia_blocks, rank-1 "
     "updates) is most of the call; first and last passes on AVX2 registers like the RNEA's "
     "executed 6 % fewer instructions but measured 3-10 % slower (reverted)",
