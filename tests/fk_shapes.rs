@@ -16,14 +16,12 @@ use denavit::algorithm::kinematics::{
 use denavit::algorithm::{
     forward_kinematics, frame_placement, frame_poses_row_major, update_frames,
 };
-use denavit::model::urdf;
 use denavit::{
     models, Data, DhConvention, DhLink, DhTable, FrameKind, JointType, Model, ModelBuilder, SE3,
 };
 use nalgebra::{Unit, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::PathBuf;
 
 /// A placement of one of the shapes the kinematics specialises, exact zeros and ones where the
 /// shape has them (`SE3::rot_x` etc. build them so).
@@ -142,23 +140,8 @@ fn models_under_test() -> Vec<Model> {
         ..common::TreeShape::GENERAL
     };
     v.push(common::random_tree(5, 20, &shape));
-    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
-    v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
-    match common::robots_dir() {
-        Some(d) => {
-            for rel in [
-                "ur_description/urdf/ur5_robot.urdf",
-                "panda_description/urdf/panda.urdf",
-                "talos_data/robots/talos_reduced.urdf",
-            ] {
-                match std::fs::read_to_string(d.join(rel)) {
-                    Ok(xml) => v.push(urdf::from_str(&xml).unwrap()),
-                    Err(_) => eprintln!("{rel} not found under {}", d.display()),
-                }
-            }
-        }
-        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
-    }
+    v.push(common::branching_urdf());
+    v.extend(common::erd_robots());
     v
 }
 

@@ -8,66 +8,11 @@
 use denavit::algorithm::{self, jacobian::Reference};
 use denavit::model::{urdf, Joint, JointType, ModelBuilder, ModelWarning};
 use denavit::{models, Data, Force, Inertia, Model, SE3};
-use nalgebra::{DMatrix, Matrix3, Matrix6xX, Rotation3, Unit, Vector3};
+use nalgebra::{DMatrix, Matrix3, Matrix6xX, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::PathBuf;
 
 mod common;
-
-fn rand_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    common::rand_unit_min(rng, 0.1)
-}
-
-/// An axis that is a signed coordinate axis two times in three, a general one otherwise.
-fn rand_axis(rng: &mut ChaCha8Rng) -> Vector3<f64> {
-    let k = rng.random_range(0..9);
-    if k < 6 {
-        let mut a = Vector3::zeros();
-        a[k % 3] = if k < 3 { 1.0 } else { -1.0 };
-        a
-    } else {
-        rand_unit(rng)
-    }
-}
-
-/// The inertia of a uniform box with sides in [0.1, 1] m and mass in [0.5, 3] kg, turned by
-/// 0.7 rad about a random axis, centre of mass within 0.3 m.
-fn rand_box_inertia(rng: &mut ChaCha8Rng) -> Inertia {
-    let l = Vector3::new(
-        rng.random_range(0.1..1.0),
-        rng.random_range(0.1..1.0),
-        rng.random_range(0.1..1.0),
-    );
-    let mass = rng.random_range(0.5..3.0);
-    let ic = Matrix3::from_diagonal(&Vector3::new(
-        mass * (l.y * l.y + l.z * l.z) / 12.0,
-        mass * (l.x * l.x + l.z * l.z) / 12.0,
-        mass * (l.x * l.x + l.y * l.y) / 12.0,
-    ));
-    let r = Rotation3::from_axis_angle(&Unit::new_normalize(rand_unit(rng)), 0.7);
-    let com = Vector3::new(
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-        rng.random_range(-0.3..0.3),
-    );
-    Inertia::new(mass, com, r * ic * r.transpose())
-}
-
-/// A random branching tree of `n` joints, both types, mixed axes, random placements, inertias,
-/// frames and gravity.
-fn random_tree(seed: u64, n: usize) -> Model {
-    let shape = common::TreeShape {
-        root: 0.15,
-        chain: Some(0.6),
-        prismatic: 0.3,
-        unit: rand_unit,
-        axis: rand_axis,
-        inertia: rand_box_inertia,
-        link_offset: [0.1, 0.2, -0.3],
-    };
-    common::random_tree(seed, n, &shape)
-}
 
 /// The models compared: random trees, the DH library, the URDF fixtures and (when found) the
 /// example-robot-data URDFs.
@@ -79,26 +24,10 @@ fn models_under_test() -> Vec<Model> {
         models::planar_2r(0.7, 0.5, 1.3, 0.8).unwrap(),
     ];
     for (seed, n) in [(1, 4), (2, 9), (3, 15), (4, 24), (5, 40)] {
-        v.push(random_tree(seed, n));
+        v.push(common::random_tree(seed, n, &common::TreeShape::MIXED_AXES));
     }
-    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
-    v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
-    match common::robots_dir() {
-        Some(d) => {
-            for rel in [
-                "ur_description/urdf/ur5_robot.urdf",
-                "panda_description/urdf/panda.urdf",
-                "talos_data/robots/talos_reduced.urdf",
-            ] {
-                if let Ok(xml) = std::fs::read_to_string(d.join(rel)) {
-                    v.push(urdf::from_str(&xml).unwrap());
-                } else {
-                    eprintln!("{rel} not found under {}", d.display());
-                }
-            }
-        }
-        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
-    }
+    v.push(common::branching_urdf());
+    v.extend(common::erd_robots());
     v
 }
 
@@ -349,7 +278,7 @@ fn warnings_are_typed_and_read_as_before() {
 fn crba_of_the_unaligned_path_is_symmetric_positive_definite() {
     // guards the comparison above against both paths being wrong the same way: the unaligned
     // kernel is the textbook one, checked here against M = sum J^T I J on a random tree
-    let m = random_tree(11, 8).with_unaligned_joints();
+    let m = common::random_tree(11, 8, &common::TreeShape::MIXED_AXES).with_unaligned_joints();
     let n = m.dof();
     let mut d = Data::new(&m);
     let q: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 1.0).collect();

@@ -7,13 +7,11 @@
 //! each also on the general (unaligned) joint kernels.
 
 use denavit::algorithm::{self as alg, coriolis as lag, regressor};
-use denavit::model::urdf;
 use denavit::spatial::{Force, Motion};
 use denavit::{models, Data, Model};
 use nalgebra::{DMatrix, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use std::path::PathBuf;
 
 mod common;
 use common::rvec;
@@ -35,24 +33,8 @@ fn models_under_test() -> Vec<Model> {
         ..common::TreeShape::GENERAL
     };
     v.push(common::random_tree(7, 20, &chain));
-    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
-    v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
-    match common::robots_dir() {
-        Some(d) => {
-            for rel in [
-                "ur_description/urdf/ur5_robot.urdf",
-                "panda_description/urdf/panda.urdf",
-                "talos_data/robots/talos_reduced.urdf",
-            ] {
-                if let Ok(xml) = std::fs::read_to_string(d.join(rel)) {
-                    v.push(urdf::from_str(&xml).unwrap());
-                } else {
-                    eprintln!("{rel} not found under {}", d.display());
-                }
-            }
-        }
-        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
-    }
+    v.push(common::branching_urdf());
+    v.extend(common::erd_robots());
     let unaligned: Vec<Model> = v.iter().map(|m| m.with_unaligned_joints()).collect();
     v.extend(unaligned);
     v

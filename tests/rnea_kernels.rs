@@ -7,7 +7,6 @@
 //! example-robot-data is installed, the UR5, Panda and Talos URDFs.
 
 use denavit::algorithm::rnea::{rnea_portable_unchecked, rnea_unchecked};
-use denavit::model::urdf;
 use denavit::{models, Data, Force, Model};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
@@ -57,22 +56,7 @@ fn models_under_test() -> Vec<Model> {
     act.set_viscous_friction(&vec![0.3; n]).unwrap();
     act.set_coulomb_friction(&vec![[0.2, -0.1]; n]).unwrap();
     v.push(act);
-    match common::robots_dir() {
-        Some(d) => {
-            for rel in [
-                "ur_description/urdf/ur5_robot.urdf",
-                "panda_description/urdf/panda.urdf",
-                "talos_data/robots/talos_reduced.urdf",
-            ] {
-                if let Ok(xml) = std::fs::read_to_string(d.join(rel)) {
-                    v.push(urdf::from_str(&xml).unwrap());
-                } else {
-                    eprintln!("{rel} not found under {}", d.display());
-                }
-            }
-        }
-        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
-    }
+    v.extend(common::erd_robots());
     v
 }
 

@@ -8,12 +8,11 @@
 use denavit::algorithm::batch::{self, RowOp};
 use denavit::algorithm::simd::{self, Path};
 use denavit::algorithm::{self, rnea};
-use denavit::model::{urdf, FrameKind, Joint, JointType, ModelBuilder};
+use denavit::model::{FrameKind, Joint, JointType, ModelBuilder};
 use denavit::{models, Data, Error, Inertia, Model, SE3};
 use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::path::PathBuf;
 
 mod common;
 
@@ -33,24 +32,8 @@ fn models_under_test() -> Vec<Model> {
         v.push(t.with_unaligned_joints());
         v.push(t);
     }
-    let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
-    v.push(urdf::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap());
-    match common::robots_dir() {
-        Some(d) => {
-            for rel in [
-                "ur_description/urdf/ur5_robot.urdf",
-                "panda_description/urdf/panda.urdf",
-                "talos_data/robots/talos_reduced.urdf",
-            ] {
-                if let Ok(xml) = std::fs::read_to_string(d.join(rel)) {
-                    v.push(urdf::from_str(&xml).unwrap());
-                } else {
-                    eprintln!("{rel} not found under {}", d.display());
-                }
-            }
-        }
-        None => eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)"),
-    }
+    v.push(common::branching_urdf());
+    v.extend(common::erd_robots());
     v
 }
 

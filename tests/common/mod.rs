@@ -238,3 +238,33 @@ pub fn robots_dir() -> Option<std::path::PathBuf> {
     }
     None
 }
+
+/// The branching URDF fixture (`tests/data/urdf/branching.urdf`: a tree with prismatic joints,
+/// mimics and fixed links).
+pub fn branching_urdf() -> Model {
+    let path =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/urdf/branching.urdf");
+    denavit::model::urdf::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The example-robot-data arms the kernel tests run on, as users load them: UR5, Panda (all 9
+/// joints) and Talos (`talos_reduced.urdf`, a 32-joint tree). Each missing file, or the whole
+/// package, is reported on stderr and skipped.
+pub fn erd_robots() -> Vec<Model> {
+    let Some(d) = robots_dir() else {
+        eprintln!("example-robot-data not found: URDF robots skipped (set DENAVIT_ROBOTS)");
+        return Vec::new();
+    };
+    let mut v = Vec::new();
+    for rel in [
+        "ur_description/urdf/ur5_robot.urdf",
+        "panda_description/urdf/panda.urdf",
+        "talos_data/robots/talos_reduced.urdf",
+    ] {
+        match std::fs::read_to_string(d.join(rel)) {
+            Ok(xml) => v.push(denavit::model::urdf::from_str(&xml).unwrap()),
+            Err(_) => eprintln!("{rel} not found under {}", d.display()),
+        }
+    }
+    v
+}
