@@ -750,6 +750,19 @@ pub(crate) fn axis_angle_sc(a: &Vector3<f64>, s: f64, c: f64) -> Matrix3<f64> {
 mod tests {
     use super::*;
 
+    /// Every signed coordinate axis and one general unit axis: each kind a joint resolves to.
+    fn test_axes() -> [Vector3<f64>; 7] {
+        [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+            Vector3::new(0.48, -0.6, 0.64),
+        ]
+    }
+
     #[test]
     fn sin_cos_matches_std() {
         for q in [-1e8, -3.0, -0.5, 0.0, 1e-300, 0.7, 2.0, 7.5, 1e12] {
@@ -856,16 +869,7 @@ mod tests {
     #[test]
     fn compose_after_equals_the_product_for_every_axis_kind() {
         let placement = SE3::from_rpy_xyz([0.3, -0.7, 1.1], [0.1, -0.2, 0.3]);
-        let general = Vector3::new(0.48, -0.6, 0.64);
-        let axes = [
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::z(),
-            -Vector3::x(),
-            -Vector3::y(),
-            -Vector3::z(),
-            general,
-        ];
+        let axes = test_axes();
         for jt in [JointType::Revolute, JointType::Prismatic] {
             for a in &axes {
                 for q in [-2.1, 0.0, 0.4, 3.0, 1e6] {
@@ -883,15 +887,7 @@ mod tests {
     #[test]
     fn local_rotation_shapes_hold_at_every_angle() {
         use crate::spatial::Se3Shape;
-        let axes = [
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::z(),
-            -Vector3::x(),
-            -Vector3::y(),
-            -Vector3::z(),
-            Vector3::new(0.48, -0.6, 0.64),
-        ];
+        let axes = test_axes();
         let t = Vector3::new(0.1, -0.0, 0.3);
         let placements = [
             SE3::new(Matrix3::identity(), t),
@@ -947,15 +943,7 @@ mod tests {
             Matrix3::new(0.5, 0.01, -0.02, 0.01, 0.4, 0.03, -0.02, 0.03, 0.3),
         );
         let ia = InertiaMatrix::from_inertia(&si.about_origin());
-        let axes = [
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::z(),
-            -Vector3::x(),
-            -Vector3::y(),
-            -Vector3::z(),
-            Vector3::new(0.48, -0.6, 0.64),
-        ];
+        let axes = test_axes();
         let close = |a: nalgebra::Vector6<f64>, b: nalgebra::Vector6<f64>| (a - b).amax() < 1e-14;
         for jt in [JointType::Revolute, JointType::Prismatic] {
             for (k, a) in axes.iter().enumerate() {
