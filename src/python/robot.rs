@@ -102,11 +102,7 @@ impl PyRobot {
                 return None;
             }
             let (ins, k) = single_rows(named, m.dof())?;
-            let ins = &ins[..k];
-            Some(convert::fill_into(py, item, out, ins, |o| {
-                f(m, d, ins, o).py()?;
-                check_no_nan(o, shape.len(), false)
-            }))
+            Some(fill_single(py, m, d, &ins[..k], item, out, &f))
         })
         .flatten()
     }
@@ -200,11 +196,7 @@ impl PyRobot {
     where
         F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()>,
     {
-        let out_len: usize = item.iter().product();
-        convert::fill_into(py, item, out, ins, |o| {
-            self.with_data(model, |d| f(model, d, ins, o)).py()?;
-            check_no_nan(o, out_len, false)
-        })
+        self.with_data(model, |d| fill_single(py, model, d, ins, item, out, &f))
     }
 
     /// [`Self::map_rows`] with the model already in hand (`inputs` owned or borrowed rows),
@@ -327,6 +319,27 @@ pub(super) fn single_rows<'a>(
         *slot = single_row(obj, n)?;
     }
     Some((ins, named.len()))
+}
+
+/// The body of every single call: the output array (or `out`) of shape `item`, `f` on the
+/// workspace `d`, the NaN check.
+fn fill_single<'py, F>(
+    py: Python<'py>,
+    model: &Model,
+    d: &mut Data,
+    ins: &[&[f64]],
+    item: &[usize],
+    out: Option<&Bound<'py, PyAny>>,
+    f: &F,
+) -> PyResult<Bound<'py, PyAny>>
+where
+    F: Fn(&Model, &mut Data, &[&[f64]], &mut [f64]) -> crate::Result<()>,
+{
+    let out_len: usize = item.iter().product();
+    convert::fill_into(py, item, out, ins, |o| {
+        f(model, d, ins, o).py()?;
+        check_no_nan(o, out_len, false)
+    })
 }
 
 /// Most array inputs one `map_rows` call takes (q, v, a, wrenches, ...).
